@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.25)
+project(penumbra VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PENUMBRA_NATIVE "Compile for this machine's CPU (-march=native)" OFF)
+option(PENUMBRA_BUILD_TESTS "Build the test suite" ON)
+
+find_package(embree 3.13 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(OpenEXR REQUIRED)
+find_package(PNG REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_library(STB_LIBRARY stb REQUIRED)  # Debian's libstb-dev (image decoding for OBJ textures)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(PENUMBRA_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+# The library: one folder per concept (see DESIGN.md section 2).
+file(GLOB_RECURSE PENUMBRA_SOURCES CONFIGURE_DEPENDS src/penumbra/*.cpp)
+add_library(penumbra_lib STATIC ${PENUMBRA_SOURCES})
+target_include_directories(penumbra_lib PUBLIC src)
+target_link_libraries(penumbra_lib PUBLIC
+  embree TBB::tbb OpenEXR::OpenEXR PNG::PNG TinyGLTF::TinyGLTF
+  tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json ${STB_LIBRARY})
+
+# Thin programs on top of the library.
+add_executable(penumbra apps/penumbra.cpp)
+target_link_libraries(penumbra PRIVATE penumbra_lib CLI11::CLI11)
+set_target_properties(penumbra PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+if(PENUMBRA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,221 @@
+// penumbra: the command-line renderer. `penumbra render SCENE [options]`; see --help.
+
+#include <CLI/CLI.hpp>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+
+#include "penumbra/accel/embree_scene.h"
+#include "penumbra/image/image_io.h"
+#include "penumbra/image/metrics.h"
+#include "penumbra/render/camera.h"
+#include "penumbra/render/gbuffer.h"
+#include "penumbra/render/reference.h"
+#include "penumbra/scene/loaders.h"
+#include "penumbra/util/error.h"
+#include "penumbra/util/log.h"
+
+using namespace penumbra;
+
+namespace {
+
+struct RenderArgs {
+  std::string scene;
+  std::string method = "reference";
+  int spp = 64;
+  std::string resolution;
+  std::string output;
+  uint64_t seed = 0;
+  int threads = 0;
+  int camera = -1;
+  bool quiet = false;
+  std::string statsFile;
+  bool pixelCenter = false;
+  bool noShadows = false;
+  std::string mis = "power";
+  float exposure = 0;
+  bool aovs = false;
+};
+
+std::pair<int, int> ParseResolution(const std::string& text) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X'))
+    throw std::invalid_argument("--resolution must look like 1920x1080, not '" + text + "'");
+  if (w < 1 || h < 1 || w > 16384 || h > 16384)
+    throw std::invalid_argument("--resolution must be between 1x1 and 16384x16384");
+  return {w, h};
+}
+
+// The image size: --resolution, else the scene file's, else 512 wide at the camera's aspect.
+std::pair<int, int> ImageSize(const RenderArgs& args, const Scene& scene, const Camera& camera) {
+  if (!args.resolution.empty()) return ParseResolution(args.resolution);
+  if (scene.resolution) return *scene.resolution;
+  const float aspect = camera.aspect.value_or(1.0f);
+  return {512, std::max(1, int(std::lround(512 / aspect)))};
+}
+
+void WriteTextFile(const std::string& path, const std::string& text) {
+  const std::string temp = path + ".tmp";
+  {
+    std::ofstream out(temp);
+    out << text;
+    if (!out) {
+      std::remove(temp.c_str());
+      throw InputError(path, "cannot write");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(temp, path, ec);
+  if (ec) throw InputError(path, "cannot write: " + ec.message());
+}
+
+int RunRender(const RenderArgs& args) {
+  SetQuiet(args.quiet);
+  // Check everything the user typed before the (possibly long) render.
+  std::optional<std::pair<int, int>> forcedSize;
+  if (!args.resolution.empty()) forcedSize = ParseResolution(args.resolution);
+  const std::string output =
+      args.output.empty() ? std::filesystem::path(args.scene).stem().string() + "_" + args.method + ".png" : args.output;
+  if (!IsSupportedImageExtension(output))
+    throw std::invalid_argument("--output must end in .exr or .png: '" + output + "'");
+  const auto outDir = std::filesystem::path(output).parent_path();
+  if (!outDir.empty() && !std::filesystem::is_directory(outDir))
+    throw InputError(output, "the output folder does not exist");
+
+  std::unique_ptr<tbb::global_control> threadLimit;
+  if (args.threads > 0)
+    threadLimit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, args.threads);
+
+  RenderStats stats;
+  stats.method = args.method;
+  stats.threads = args.threads > 0 ? args.threads : tbb::info::default_concurrency();
+  const auto loadStart = std::chrono::steady_clock::now();
+  const Scene scene = LoadScene(args.scene);
+  stats.passes.push_back({"load", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - loadStart).count()});
+  if (scene.lights.empty()) Warn(args.scene + ": the scene has no area lights; the image will be black but for emitters");
+  const Camera camera = SelectCamera(scene, args.camera);
+  const auto [width, height] = forcedSize ? *forcedSize : ImageSize(args, scene, camera);
+  stats.width = width;
+  stats.height = height;
+  Info("penumbra: " + args.scene + ": " + std::to_string(scene.mesh.TriangleCount()) + " triangles, " +
+       std::to_string(scene.lights.size()) + " lights, camera '" + camera.name + "', " + std::to_string(width) + "x" +
+       std::to_string(height));
+
+  EmbreeDevice device;
+  const EmbreeScene accel(device, scene);
+  stats.bvhBuildMs = accel.BuildMilliseconds();
+
+  ReferenceOptions ref;
+  ref.spp = args.spp;
+  ref.seed = args.seed;
+  ref.pixelCenter = args.pixelCenter;
+  ref.shadows = !args.noShadows;
+  ref.heuristic = args.mis == "balance" ? MisHeuristic::Balance : MisHeuristic::Power;
+  ref.progressBar = !args.quiet;
+  const Image color = RenderReference(scene, accel, camera, width, height, ref, stats);
+
+  std::vector<ImageLayer> layers = {{"", &color}};
+  Image albedo, normal, depth;
+  if (args.aovs) {
+    const GBuffer g = RenderGBuffer(scene, accel, camera, width, height, stats);
+    albedo = AlbedoImage(g);
+    normal = NormalImage(g);
+    depth = DepthImage(g);
+  }
+  const auto writeStart = std::chrono::steady_clock::now();
+  PngOptions png;
+  png.exposure = args.exposure;
+  if (args.aovs && std::filesystem::path(output).extension() == ".exr") {
+    layers.push_back({"albedo", &albedo});
+    layers.push_back({"normal", &normal});
+    layers.push_back({"depth", &depth});
+    WriteImage(output, layers, png);
+  } else {
+    WriteImage(output, layers, png);
+    if (args.aovs) {
+      const std::string stem = (std::filesystem::path(output).parent_path() / std::filesystem::path(output).stem()).string();
+      WriteExr(stem + ".albedo.exr", {{"", &albedo}});
+      WriteExr(stem + ".normal.exr", {{"", &normal}});
+      WriteExr(stem + ".depth.exr", {{"", &depth}});
+    }
+  }
+  stats.passes.push_back({"write", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - writeStart).count()});
+  if (!args.statsFile.empty()) WriteTextFile(args.statsFile, stats.ToJson());
+  Info(stats.Summary());
+  Info("wrote " + output);
+  return 0;
+}
+
+struct CompareArgs {
+  std::string test, reference, emission;
+};
+
+int RunCompare(const CompareArgs& args) {
+  const Image test = ReadExr(args.test), reference = ReadExr(args.reference);
+  const PixelMask mask = args.emission.empty() ? PixelMask{} : MaskOutEmitters(ReadExr(args.emission));
+  const Vec3f mt = MaskedMean(test, mask), mr = MaskedMean(reference, mask);
+  std::printf("mean test      %.6g %.6g %.6g\n", mt.x, mt.y, mt.z);
+  std::printf("mean reference %.6g %.6g %.6g\n", mr.x, mr.y, mr.z);
+  std::printf("ratio          %.5f %.5f %.5f\n", mt.x / mr.x, mt.y / mr.y, mt.z / mr.z);
+  std::printf("relMSE         %.6g\n", RelativeMse(test, reference, mask));
+  std::printf("MSE            %.6g\n", Mse(test, reference, mask));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"penumbra: correct soft shadows from area lights (Heitz, Hill & McGuire 2018)"};
+  app.require_subcommand(1);
+  RenderArgs args;
+  CLI::App* render = app.add_subcommand("render", "Render a scene (glTF, OBJ or penumbra JSON) to an EXR or PNG image");
+  render->add_option("scene", args.scene, "Scene file: .gltf, .glb, .obj or .json")->required();
+  render->add_option("--method,-m", args.method, "Rendering method")
+      ->check(CLI::IsMember({"reference"}))
+      ->group("Method");
+  render->add_flag("--no-shadows", args.noShadows, "Reference without visibility: the unshadowed truth U")->group("Method");
+  render->add_option("--mis", args.mis, "MIS heuristic of the reference renderer")
+      ->check(CLI::IsMember({"power", "balance"}))
+      ->group("Method");
+  render->add_option("--spp,-s", args.spp, "Samples per pixel")->check(CLI::Range(1, 1 << 20))->group("Sampling");
+  render->add_option("--seed", args.seed, "Random seed (same seed, same image, any thread count)")->group("Sampling");
+  render->add_flag("--pixel-center", args.pixelCenter, "Trace every sample through the pixel centre (no box filter)")
+      ->group("Sampling");
+  render->add_option("--resolution,-r", args.resolution, "Image size WxH (default: the scene's, else 512 wide)")
+      ->group("Camera");
+  render->add_option("--camera,-c", args.camera, "Index of the scene camera to use (default: the first)")
+      ->check(CLI::NonNegativeNumber)
+      ->group("Camera");
+  render->add_option("--output,-o", args.output, "Output image, .exr (linear float) or .png (sRGB, clamped)")
+      ->group("Output");
+  render->add_option("--exposure", args.exposure, "PNG exposure in stops (linear x 2^EV before clamping)")->group("Output");
+  render->add_flag("--aov", args.aovs, "Also write albedo, normal and depth (EXR layers, or .albedo/.normal/.depth.exr)")
+      ->group("Output");
+  render->add_option("--stats", args.statsFile, "Write timings and ray counts as JSON to this file")->group("Output");
+  render->add_option("--threads,-t", args.threads, "Worker threads (default: all cores)")
+      ->check(CLI::Range(1, 1024))
+      ->group("Performance");
+  render->add_flag("--quiet,-q", args.quiet, "No progress bar or summary")->group("Output");
+
+  CompareArgs compareArgs;
+  CLI::App* compare = app.add_subcommand("compare", "Compare two EXR images: per-channel means and relative MSE");
+  compare->add_option("test", compareArgs.test, "Image to measure (.exr)")->required();
+  compare->add_option("reference", compareArgs.reference, "Reference image (.exr)")->required();
+  compare->add_option("--mask-emission", compareArgs.emission, "Leave out pixels where this EXR is non-zero");
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (render->parsed()) return RunRender(args);
+    if (compare->parsed()) return RunCompare(compareArgs);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "penumbra: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

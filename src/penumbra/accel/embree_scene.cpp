@@ -1,0 +1,188 @@
+#include "penumbra/accel/embree_scene.h"
+
+#include <pmmintrin.h>
+#include <xmmintrin.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+namespace penumbra {
+
+namespace {
+
+void ErrorCallback(void*, RTCError code, const char* message) {
+  // Embree reports misuse and out-of-memory here; callers check rtcGetDeviceError after
+  // each build (an exception must not unwind through Embree's C frames).
+  std::fprintf(stderr, "Embree error %d: %s\n", int(code), message ? message : "");
+}
+
+// Adds 'ulps' units in the last place to v's integer representation, mirrored for
+// negative v so that a positive count always moves towards +infinity.
+float OffsetUlps(float v, int32_t ulps) {
+  int32_t i;
+  std::memcpy(&i, &v, 4);
+  i += v < 0 ? -ulps : ulps;
+  float out;
+  std::memcpy(&out, &i, 4);
+  return out;
+}
+
+}  // namespace
+
+Vec3f OffsetRayOrigin(Vec3f p, Vec3f ng, Vec3f w) {
+  constexpr float origin = 1.0f / 32.0f, floatScale = 1.0f / 65536.0f, intScale = 256.0f;
+  const Vec3f n = Dot(ng, w) < 0 ? -ng : ng;
+  Vec3f out;
+  for (int i = 0; i < 3; ++i) {
+    out[i] = std::abs(p[i]) < origin ? p[i] + floatScale * n[i] : OffsetUlps(p[i], int32_t(intScale * n[i]));
+  }
+  return out;
+}
+
+void EnableFlushToZero() {
+  _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+  _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+}
+
+EmbreeDevice::EmbreeDevice() {
+  // No "threads=" here: it would cap all of TBB in the process (DESIGN.md section 4).
+  device_ = rtcNewDevice(nullptr);
+  if (!device_) throw std::runtime_error("Embree: cannot create a device (error " + std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
+  rtcSetDeviceErrorFunction(device_, ErrorCallback, nullptr);
+}
+
+EmbreeDevice::~EmbreeDevice() { rtcReleaseDevice(device_); }
+
+EmbreeScene::EmbreeScene(const EmbreeDevice& device, const Scene& scene) : source_(&scene) {
+  const auto start = std::chrono::steady_clock::now();
+  const TriangleMesh& mesh = scene.mesh;
+  scene_ = rtcNewScene(device.Handle());
+  rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_MEDIUM);
+  rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
+
+  // The geometry owns its buffers (rtcSetNewGeometryBuffer); we copy into them and commit.
+  RTCGeometry geom = rtcNewGeometry(device.Handle(), RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                               3 * sizeof(float), mesh.VertexCount()));
+  for (size_t i = 0; i < mesh.VertexCount(); ++i) {
+    vertices[3 * i] = mesh.positions[i].x;
+    vertices[3 * i + 1] = mesh.positions[i].y;
+    vertices[3 * i + 2] = mesh.positions[i].z;
+  }
+  auto* indices = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                 3 * sizeof(uint32_t), mesh.TriangleCount()));
+  std::memcpy(indices, mesh.indices.data(), mesh.indices.size() * sizeof(uint32_t));
+
+  singleSided_.resize(mesh.TriangleCount());
+  bool anySingleSided = false;
+  for (size_t t = 0; t < mesh.TriangleCount(); ++t) {
+    singleSided_[t] = !scene.materials[mesh.triangleMaterial[t]].doubleSided;
+    anySingleSided = anySingleSided || singleSided_[t];
+  }
+  if (anySingleSided) {
+    rtcSetGeometryUserData(geom, this);
+    rtcSetGeometryIntersectFilterFunction(geom, CullBackFaces);
+  }
+  rtcCommitGeometry(geom);
+  rtcAttachGeometry(scene_, geom);
+  rtcReleaseGeometry(geom);  // the scene holds the reference now
+  rtcCommitScene(scene_);
+  if (const RTCError error = rtcGetDeviceError(device.Handle()); error != RTC_ERROR_NONE) {
+    rtcReleaseScene(scene_);
+    throw std::runtime_error("Embree could not build the scene (error " + std::to_string(int(error)) + ")");
+  }
+  buildMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+EmbreeScene::~EmbreeScene() { rtcReleaseScene(scene_); }
+
+void EmbreeScene::CullBackFaces(const RTCFilterFunctionNArguments* args) {
+  const auto* self = static_cast<const EmbreeScene*>(args->geometryUserPtr);
+  const TriangleMesh& mesh = self->source_->mesh;
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    const uint32_t prim = RTCHitN_primID(args->hit, args->N, i);
+    if (!self->singleSided_[prim]) continue;
+    const uint32_t* idx = &mesh.indices[3 * prim];
+    const Vec3f p0 = mesh.positions[idx[0]];
+    const Vec3f ng = Cross(mesh.positions[idx[1]] - p0, mesh.positions[idx[2]] - p0);
+    const Vec3f d{RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i),
+                  RTCRayN_dir_z(args->ray, args->N, i)};
+    if (Dot(ng, d) > 0) args->valid[i] = 0;  // a back face: look further
+  }
+}
+
+void EmbreeScene::IntersectCamera(std::span<const Ray> rays, std::span<RayHit> hits) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  for (size_t base = 0; base < rays.size(); base += 16) {
+    alignas(64) RTCRayHit16 packet;
+    alignas(64) int valid[16];
+    const size_t n = std::min<size_t>(16, rays.size() - base);
+    for (size_t i = 0; i < 16; ++i) {
+      const Ray& r = rays[base + std::min(i, n - 1)];
+      valid[i] = i < n ? -1 : 0;
+      packet.ray.org_x[i] = r.origin.x;
+      packet.ray.org_y[i] = r.origin.y;
+      packet.ray.org_z[i] = r.origin.z;
+      packet.ray.tnear[i] = r.tnear;
+      packet.ray.dir_x[i] = r.direction.x;
+      packet.ray.dir_y[i] = r.direction.y;
+      packet.ray.dir_z[i] = r.direction.z;
+      packet.ray.time[i] = 0;
+      packet.ray.tfar[i] = r.tfar;
+      packet.ray.mask[i] = 0xFFFFFFFFu;
+      packet.ray.id[i] = unsigned(i);
+      packet.ray.flags[i] = 0;
+      packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+      packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect16(valid, scene_, &context, &packet);
+    for (size_t i = 0; i < n; ++i) {
+      RayHit& h = hits[base + i];
+      if (packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) {
+        h = RayHit{};
+      } else {
+        h.t = packet.ray.tfar[i];
+        h.triangle = packet.hit.primID[i];
+        h.u = packet.hit.u[i];
+        h.v = packet.hit.v[i];
+      }
+    }
+  }
+}
+
+void EmbreeScene::Occluded(std::span<const Ray> rays, std::span<uint8_t> occluded) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  for (size_t base = 0; base < rays.size(); base += 16) {
+    alignas(64) RTCRay16 packet;
+    alignas(64) int valid[16];
+    const size_t n = std::min<size_t>(16, rays.size() - base);
+    for (size_t i = 0; i < 16; ++i) {
+      const Ray& r = rays[base + std::min(i, n - 1)];
+      valid[i] = i < n ? -1 : 0;
+      packet.org_x[i] = r.origin.x;
+      packet.org_y[i] = r.origin.y;
+      packet.org_z[i] = r.origin.z;
+      packet.tnear[i] = r.tnear;
+      packet.dir_x[i] = r.direction.x;
+      packet.dir_y[i] = r.direction.y;
+      packet.dir_z[i] = r.direction.z;
+      packet.time[i] = 0;
+      packet.tfar[i] = r.tfar;
+      packet.mask[i] = 0xFFFFFFFFu;
+      packet.id[i] = unsigned(i);
+      packet.flags[i] = 0;
+    }
+    rtcOccluded16(valid, scene_, &context, &packet);
+    for (size_t i = 0; i < n; ++i) occluded[base + i] = packet.tfar[i] < 0 ? 1 : 0;  // hit: tfar = -inf
+  }
+}
+
+}  // namespace penumbra

@@ -1,0 +1,82 @@
+#pragma once
+// Embree 3 behind small RAII wrappers (ownership as in Embree's tutorials/minimal):
+// one device per process, one scene holding every triangle of the TriangleMesh as a
+// single triangle geometry whose primID is our triangle index.
+//
+// Camera rays cull the back faces of single-sided materials (glTF doubleSided = false)
+// through an intersection filter; occlusion rays have no filter, so every surface,
+// front or back, blocks shadow rays.
+
+#include <embree3/rtcore.h>
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "penumbra/math/vec.h"
+#include "penumbra/scene/scene.h"
+
+namespace penumbra {
+
+inline constexpr uint32_t NoHit = std::numeric_limits<uint32_t>::max();
+
+struct Ray {
+  Vec3f origin;
+  float tnear = 0;
+  Vec3f direction;
+  float tfar = std::numeric_limits<float>::infinity();
+};
+
+struct RayHit {
+  float t = 0;
+  uint32_t triangle = NoHit;  // NoHit when the ray escaped
+  float u = 0, v = 0;         // barycentrics of vertices 1 and 2
+};
+
+// Offset a ray origin on a surface along the geometric normal, to the side of 'w', by a
+// few float ulps of the position (Waechter & Binder 2019, Ray Tracing Gems ch. 6).
+Vec3f OffsetRayOrigin(Vec3f p, Vec3f ng, Vec3f w);
+
+class EmbreeDevice {
+ public:
+  EmbreeDevice();
+  ~EmbreeDevice();
+  EmbreeDevice(const EmbreeDevice&) = delete;
+  EmbreeDevice& operator=(const EmbreeDevice&) = delete;
+  RTCDevice Handle() const { return device_; }
+
+ private:
+  RTCDevice device_ = nullptr;
+};
+
+class EmbreeScene {
+ public:
+  // Copies the mesh into Embree's buffers and builds the BVH (medium quality: faster to
+  // build and to trace than high, DESIGN.md section 4).
+  EmbreeScene(const EmbreeDevice& device, const Scene& scene);
+  ~EmbreeScene();
+  EmbreeScene(const EmbreeScene&) = delete;
+  EmbreeScene& operator=(const EmbreeScene&) = delete;
+
+  // Closest hits of camera rays, in 16-wide coherent packets (the spans' sizes match).
+  void IntersectCamera(std::span<const Ray> rays, std::span<RayHit> hits) const;
+  // occluded[i] = 1 when something lies on rays[i] between tnear and tfar (incoherent
+  // 16-wide packets).
+  void Occluded(std::span<const Ray> rays, std::span<uint8_t> occluded) const;
+
+  double BuildMilliseconds() const { return buildMs_; }
+
+ private:
+  static void CullBackFaces(const RTCFilterFunctionNArguments* args);
+  RTCScene scene_ = nullptr;
+  const Scene* source_;
+  std::vector<uint8_t> singleSided_;  // per triangle
+  double buildMs_ = 0;
+};
+
+// Sets flush-to-zero and denormals-are-zero in the calling thread (Embree's advice).
+void EnableFlushToZero();
+
+}  // namespace penumbra

@@ -1,0 +1,183 @@
+#include "penumbra/image/image_io.h"
+
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+#include <ImfOutputFile.h>
+#include <png.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <random>
+
+#include "penumbra/scene/texture.h"
+#include "penumbra/util/error.h"
+
+namespace penumbra {
+
+namespace {
+
+std::string Extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = char(std::tolower(c));
+  return ext;
+}
+
+// A temporary name next to 'path' and a rename onto it when the write succeeded.
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::string path) : path_(std::move(path)) {
+    std::random_device rd;
+    temp_ = path_ + ".tmp" + std::to_string(rd() % 1000000);
+  }
+  ~AtomicFile() {
+    if (!committed_) std::remove(temp_.c_str());
+  }
+  const std::string& TempPath() const { return temp_; }
+  void Commit() {
+    std::error_code ec;
+    std::filesystem::rename(temp_, path_, ec);
+    if (ec) throw InputError(path_, "cannot write: " + ec.message());
+    committed_ = true;
+  }
+
+ private:
+  std::string path_, temp_;
+  bool committed_ = false;
+};
+
+const char* ChannelSuffix(int channels, int c) {
+  static const char* rgb[] = {"R", "G", "B", "A"};
+  static const char* xyz[] = {"X", "Y", "Z"};
+  if (channels == 1) return "Z";
+  return channels == 3 ? rgb[c] : (channels == 4 ? rgb[c] : xyz[c % 3]);
+}
+
+}  // namespace
+
+bool IsSupportedImageExtension(const std::string& path) {
+  const std::string ext = Extension(path);
+  return ext == ".exr" || ext == ".png";
+}
+
+void WriteExr(const std::string& path, const std::vector<ImageLayer>& layers) {
+  if (layers.empty() || !layers[0].image) throw InputError(path, "no image to write");
+  const int w = layers[0].image->Width(), h = layers[0].image->Height();
+  AtomicFile file(path);
+  try {
+    Imf::Header header(w, h);
+    Imf::FrameBuffer frame;
+    for (const ImageLayer& layer : layers) {
+      const Image& img = *layer.image;
+      if (img.Width() != w || img.Height() != h) throw InputError(path, "layers differ in size");
+      for (int c = 0; c < img.Channels(); ++c) {
+        std::string name = ChannelSuffix(img.Channels(), c);
+        if (!layer.name.empty()) name = layer.name + "." + name;
+        header.channels().insert(name, Imf::Channel(Imf::FLOAT));
+        frame.insert(name, Imf::Slice(Imf::FLOAT, (char*)(img.Data() + c), sizeof(float) * img.Channels(),
+                                      sizeof(float) * img.Channels() * w));
+      }
+    }
+    header.compression() = Imf::ZIP_COMPRESSION;
+    {
+      Imf::OutputFile out(file.TempPath().c_str(), header);
+      out.setFrameBuffer(frame);
+      out.writePixels(h);
+    }
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(path, std::string("cannot write EXR: ") + e.what());
+  }
+  file.Commit();
+}
+
+void WritePng(const std::string& path, const Image& image, const PngOptions& options) {
+  const int w = image.Width(), h = image.Height();
+  std::vector<uint8_t> rows(size_t(w) * h * 3);
+  const float scale = std::exp2(options.exposure);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const Vec3f v = image.Rgb(x, y) * scale;
+      for (int c = 0; c < 3; ++c) {
+        float lin = v[c];
+        if (!std::isfinite(lin)) lin = 0;
+        const float s = LinearToSrgb(Clamp(lin, 0, 1));
+        rows[(size_t(y) * w + x) * 3 + c] = uint8_t(std::lround(s * 255));
+      }
+    }
+  AtomicFile file(path);
+  FILE* fp = std::fopen(file.TempPath().c_str(), "wb");
+  if (!fp) throw InputError(path, "cannot open for writing");
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!png || !info || setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    std::fclose(fp);
+    throw InputError(path, "cannot write PNG");
+  }
+  png_init_io(png, fp);
+  png_set_IHDR(png, info, w, h, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+               PNG_FILTER_TYPE_DEFAULT);
+  png_set_sRGB(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
+  png_write_info(png, info);
+  for (int y = 0; y < h; ++y) png_write_row(png, &rows[size_t(y) * w * 3]);
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  if (std::fclose(fp) != 0) throw InputError(path, "cannot write PNG");
+  file.Commit();
+}
+
+void WriteImage(const std::string& path, const std::vector<ImageLayer>& layers, const PngOptions& options) {
+  const std::string ext = Extension(path);
+  if (ext == ".exr") WriteExr(path, layers);
+  else if (ext == ".png") WritePng(path, *layers.at(0).image, options);
+  else throw InputError(path, "unknown image format '" + ext + "' (expected .exr or .png)");
+}
+
+Image ReadExr(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) throw InputError(path, "no such file");
+  try {
+    Imf::InputFile in(path.c_str());
+    const Imath::Box2i dw = in.header().dataWindow();
+    const int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
+    Image img(w, h, 3);
+    // The RGB channels: unprefixed, else the first layer with all three (Blender writes
+    // "ViewLayer.Combined.R"), else a luminance channel Y.
+    const Imf::ChannelList& channels = in.header().channels();
+    std::string prefix;
+    bool hasRgb = channels.findChannel("R") && channels.findChannel("G") && channels.findChannel("B");
+    for (auto it = channels.begin(); !hasRgb && it != channels.end(); ++it) {
+      const std::string name = it.name();
+      if (name.size() < 2 || name.compare(name.size() - 2, 2, ".R") != 0) continue;
+      const std::string p = name.substr(0, name.size() - 1);
+      if (channels.findChannel(p + "G") && channels.findChannel(p + "B")) {
+        prefix = p;
+        hasRgb = true;
+      }
+    }
+    if (!hasRgb && !channels.findChannel("Y")) throw InputError(path, "has no RGB or Y channels");
+    Imf::FrameBuffer frame;
+    char* base = (char*)(img.Data() - (size_t(dw.min.y) * w + dw.min.x) * 3);
+    const char* names[3] = {"R", "G", "B"};
+    for (int c = 0; c < 3; ++c) {
+      const std::string name = hasRgb ? prefix + names[c] : "Y";
+      frame.insert(name, Imf::Slice(Imf::FLOAT, base + c * sizeof(float), sizeof(float) * 3, sizeof(float) * 3 * w));
+      if (!hasRgb) break;
+    }
+    in.setFrameBuffer(frame);
+    in.readPixels(dw.min.y, dw.max.y);
+    if (!hasRgb)
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) img.SetRgb(x, y, Vec3f(img.At(x, y, 0)));
+    return img;
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(path, std::string("cannot read EXR: ") + e.what());
+  }
+}
+
+}  // namespace penumbra

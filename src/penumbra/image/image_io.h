@@ -1,0 +1,27 @@
+#pragma once
+// Image files. Writes go to a temporary file that is renamed into place, so a failed
+// write never leaves a half-written image behind.
+//   .exr: linear float (half-float nothing: full 32-bit), extra layers as channels
+//   .png: 8-bit sRGB of exposure-scaled, clamped linear values (docs/images.md)
+
+#include <string>
+#include <vector>
+
+#include "penumbra/image/image.h"
+
+namespace penumbra {
+
+struct PngOptions {
+  float exposure = 0;  // stops: value * 2^exposure before clamping to [0, 1]
+};
+
+void WriteExr(const std::string& path, const std::vector<ImageLayer>& layers);
+void WritePng(const std::string& path, const Image& image, const PngOptions& options = {});
+// By extension (.exr or .png); layers other than the first are dropped for PNG.
+void WriteImage(const std::string& path, const std::vector<ImageLayer>& layers, const PngOptions& options = {});
+// Reads the RGB (or Y) channels of an EXR file.
+Image ReadExr(const std::string& path);
+// Whether the extension of 'path' is one WriteImage knows.
+bool IsSupportedImageExtension(const std::string& path);
+
+}  // namespace penumbra

@@ -1,0 +1,107 @@
+#include "penumbra/render/gbuffer.h"
+
+#include <chrono>
+#include <limits>
+
+#include "penumbra/render/camera.h"
+#include "penumbra/util/parallel.h"
+
+namespace penumbra {
+
+SurfacePoint GBuffer::Surface(size_t i) const {
+  SurfacePoint s;
+  s.position = position[i];
+  s.ng = geometricNormal[i];
+  s.shading = Frame::FromZ(shadingNormal[i]);
+  s.wo = wo[i];
+  s.bsdf = bsdf[i];
+  s.emitted = emitted[i];
+  s.albedo = albedo[i];
+  s.object = object[i];
+  s.material = material[i];
+  s.depth = depth[i];
+  return s;
+}
+
+GBuffer RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera& camera, int width, int height,
+                      RenderStats& stats) {
+  const auto start = std::chrono::steady_clock::now();
+  GBuffer g;
+  g.width = width;
+  g.height = height;
+  const size_t n = size_t(width) * height;
+  g.valid.assign(n, 0);
+  g.position.assign(n, Vec3f{0});
+  g.geometricNormal.assign(n, Vec3f{0});
+  g.shadingNormal.assign(n, Vec3f{0});
+  g.wo.assign(n, Vec3f{0});
+  g.depth.assign(n, std::numeric_limits<float>::infinity());
+  g.bsdf.assign(n, BsdfParams{});
+  g.emitted.assign(n, Vec3f{0});
+  g.albedo.assign(n, Vec3f{0});
+  g.object.assign(n, NoHit);
+  g.material.assign(n, NoHit);
+
+  const CameraRays cameraRays(camera, width, height);
+  constexpr int TileSize = 16;
+  ParallelForTiles(width, height, TileSize, [&](const Tile& tile) {
+    EnableFlushToZero();
+    Ray rays[16];
+    RayHit hits[16];
+    size_t pixels[16];
+    // 4x4 blocks: one coherent packet each.
+    for (int by = tile.y0; by < tile.y1; by += 4)
+      for (int bx = tile.x0; bx < tile.x1; bx += 4) {
+        int count = 0;
+        for (int y = by; y < std::min(by + 4, tile.y1); ++y)
+          for (int x = bx; x < std::min(bx + 4, tile.x1); ++x) {
+            rays[count] = cameraRays.Generate(x + 0.5f, y + 0.5f);
+            pixels[count++] = g.Index(x, y);
+          }
+        accel.IntersectCamera({rays, size_t(count)}, {hits, size_t(count)});
+        for (int k = 0; k < count; ++k) {
+          if (hits[k].triangle == NoHit) continue;
+          const SurfacePoint s = ResolveSurface(scene, rays[k], hits[k]);
+          const size_t i = pixels[k];
+          g.valid[i] = 1;
+          g.position[i] = s.position;
+          g.geometricNormal[i] = s.ng;
+          g.shadingNormal[i] = s.shading.z;
+          g.wo[i] = s.wo;
+          g.depth[i] = s.depth;
+          g.bsdf[i] = s.bsdf;
+          g.emitted[i] = s.emitted;
+          g.albedo[i] = s.albedo;
+          g.object[i] = s.object;
+          g.material[i] = s.material;
+        }
+      }
+  });
+  stats.cameraRays += n;
+  stats.passes.push_back(
+      {"gbuffer", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count()});
+  return g;
+}
+
+Image AlbedoImage(const GBuffer& g) {
+  Image img(g.width, g.height, 3);
+  for (int y = 0; y < g.height; ++y)
+    for (int x = 0; x < g.width; ++x) img.SetRgb(x, y, g.albedo[g.Index(x, y)]);
+  return img;
+}
+
+Image NormalImage(const GBuffer& g) {
+  Image img(g.width, g.height, 3);
+  for (int y = 0; y < g.height; ++y)
+    for (int x = 0; x < g.width; ++x) img.SetRgb(x, y, g.shadingNormal[g.Index(x, y)]);
+  return img;
+}
+
+Image DepthImage(const GBuffer& g) {
+  Image img(g.width, g.height, 1);
+  for (int y = 0; y < g.height; ++y)
+    for (int x = 0; x < g.width; ++x) img.At(x, y, 0) = g.depth[g.Index(x, y)];
+  return img;
+}
+
+}  // namespace penumbra

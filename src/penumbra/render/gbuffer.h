@@ -1,0 +1,38 @@
+#pragma once
+// The G-buffer pass: one primary ray per pixel through the pixel centre, and what it
+// sees, stored per pixel (structure of arrays). Later passes (analytic shading, shadow
+// rays, the denoiser) all read from it, so that every method shades the same points.
+
+#include <cstdint>
+#include <vector>
+
+#include "penumbra/accel/embree_scene.h"
+#include "penumbra/image/image.h"
+#include "penumbra/render/stats.h"
+#include "penumbra/render/surface.h"
+
+namespace penumbra {
+
+struct GBuffer {
+  int width = 0, height = 0;
+  std::vector<uint8_t> valid;  // 1 where the ray hit a surface
+  std::vector<Vec3f> position, geometricNormal, shadingNormal, wo;
+  std::vector<float> depth;    // distance along the ray, +inf on a miss
+  std::vector<BsdfParams> bsdf;
+  std::vector<Vec3f> emitted, albedo;
+  std::vector<uint32_t> object, material;
+
+  size_t Index(int x, int y) const { return size_t(y) * width + x; }
+  // The surface point of pixel i, with its shading frame rebuilt.
+  SurfacePoint Surface(size_t i) const;
+};
+
+GBuffer RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera& camera, int width, int height,
+                      RenderStats& stats);
+
+// AOV images from the G-buffer: base colour, shading normal (world, in [-1, 1]), and depth.
+Image AlbedoImage(const GBuffer& g);
+Image NormalImage(const GBuffer& g);
+Image DepthImage(const GBuffer& g);
+
+}  // namespace penumbra

@@ -1,0 +1,198 @@
+#include "penumbra/render/reference.h"
+
+#include <tbb/enumerable_thread_specific.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+
+#include "penumbra/math/rng.h"
+#include "penumbra/render/camera.h"
+#include "penumbra/render/light_selection.h"
+#include "penumbra/render/surface.h"
+#include "penumbra/util/parallel.h"
+#include "penumbra/util/progress.h"
+
+namespace penumbra {
+
+namespace {
+
+constexpr int TileSize = 16;
+constexpr float ShadowRayShortening = 1e-4f;  // relative: stop short of the light's own plane
+
+float MisWeight(MisHeuristic h, float pdfThis, float pdfOther) {
+  if (h == MisHeuristic::Power) {
+    const float a = pdfThis * pdfThis, b = pdfOther * pdfOther;
+    return a / (a + b);
+  }
+  return pdfThis / (pdfThis + pdfOther);
+}
+
+// Per-thread buffers for one tile and one sample index, reused from tile to tile.
+struct TileWork {
+  std::vector<Ray> cameraRays;
+  std::vector<RayHit> hits;
+  std::vector<uint32_t> pixelOf;  // pixel index (in the image) of each camera ray
+  std::vector<Ray> shadowRays;
+  std::vector<Vec3f> shadowValue;
+  std::vector<uint32_t> shadowPixel;
+  std::vector<uint8_t> occluded;
+  std::vector<float> lightWeights;
+  uint64_t cameraRayCount = 0, shadowRayCount = 0;
+  double shadowTraceMs = 0;
+};
+
+}  // namespace
+
+Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera& camera, int width, int height,
+                      const ReferenceOptions& options, RenderStats& stats, const ProgressCallback& onPass) {
+  const CameraRays cameraRays(camera, width, height);
+  std::vector<double> sum(size_t(width) * height * 3, 0.0);
+  tbb::enumerable_thread_specific<TileWork> workers;
+  const int tiles = TileCount(width, height, TileSize);
+  ProgressBar progress("reference", uint64_t(tiles) * options.spp, options.progressBar);
+  const auto start = std::chrono::steady_clock::now();
+
+  // Render one sample index s for every pixel of a tile.
+  auto renderTileSample = [&](const Tile& tile, int s, TileWork& w) {
+    w.cameraRays.clear();
+    w.pixelOf.clear();
+    w.shadowRays.clear();
+    w.shadowValue.clear();
+    w.shadowPixel.clear();
+    // Camera rays in 4x4 blocks, so that each 16-wide packet is coherent.
+    for (int by = tile.y0; by < tile.y1; by += 4)
+      for (int bx = tile.x0; bx < tile.x1; bx += 4)
+        for (int y = by; y < std::min(by + 4, tile.y1); ++y)
+          for (int x = bx; x < std::min(bx + 4, tile.x1); ++x) {
+            const uint32_t pixel = uint32_t(y) * width + x;
+            Rng rng(HashKey(options.seed, pixel, uint64_t(s)));
+            const float jx = options.pixelCenter ? 0.5f : rng.Uniform();
+            const float jy = options.pixelCenter ? 0.5f : rng.Uniform();
+            w.cameraRays.push_back(cameraRays.Generate(x + jx, y + jy));
+            w.pixelOf.push_back(pixel);
+          }
+    w.hits.resize(w.cameraRays.size());
+    accel.IntersectCamera(w.cameraRays, w.hits);
+    w.cameraRayCount += w.cameraRays.size();
+
+    for (size_t i = 0; i < w.cameraRays.size(); ++i) {
+      if (w.hits[i].triangle == NoHit) continue;
+      const uint32_t pixel = w.pixelOf[i];
+      const SurfacePoint sp = ResolveSurface(scene, w.cameraRays[i], w.hits[i]);
+      double* out = &sum[size_t(pixel) * 3];
+      out[0] += sp.emitted.x;
+      out[1] += sp.emitted.y;
+      out[2] += sp.emitted.z;
+
+      // The same stream as the camera jitter, continued: skip the two jitter numbers.
+      Rng rng(HashKey(options.seed, pixel, uint64_t(s)));
+      if (!options.pixelCenter) {
+        rng.Uniform();
+        rng.Uniform();
+      }
+      const float uLight = rng.Uniform();
+      const Vec2f uLightSample{rng.Uniform(), rng.Uniform()};
+      const float uLobe = rng.Uniform();
+      const Vec2f uBsdf{rng.Uniform(), rng.Uniform()};
+
+      const auto choice = SelectLight(scene, sp.position, sp.ng, uLight, w.lightWeights);
+      if (!choice) continue;
+      const PolygonLight& light = scene.lights[choice->light];
+      const Bsdf bsdf(sp.bsdf);
+      const Vec3f woLocal = sp.shading.ToLocal(sp.wo);
+
+      auto addShadowRay = [&](Vec3f wi, float distance, Vec3f value) {
+        Ray r;
+        r.origin = OffsetRayOrigin(sp.position, sp.ng, wi);
+        r.direction = wi;
+        r.tnear = 0;
+        r.tfar = distance * (1 - ShadowRayShortening);
+        w.shadowRays.push_back(r);
+        w.shadowValue.push_back(value);
+        w.shadowPixel.push_back(pixel);
+      };
+
+      // Strategy 1: sample the light by solid angle.
+      if (const auto ls = light.Sample(sp.position, uLightSample); ls && MaxComponent(ls->radiance) > 0) {
+        const Vec3f wiLocal = sp.shading.ToLocal(ls->wi);
+        if (Dot(ls->wi, sp.ng) > 0 && wiLocal.z > 0) {
+          const Vec3f f = bsdf.Eval(woLocal, wiLocal);
+          const float weight = MisWeight(options.heuristic, ls->pdf, bsdf.PDF(woLocal, wiLocal));
+          const Vec3f value = f * ls->radiance * (wiLocal.z * weight / (ls->pdf * choice->probability));
+          if (MaxComponent(value) > 0) addShadowRay(ls->wi, ls->distance, value);
+        }
+      }
+      // Strategy 2: sample the BSDF and keep the directions that reach the chosen light.
+      if (const auto bs = bsdf.Sample(woLocal, uLobe, uBsdf)) {
+        const Vec3f wi = sp.shading.FromLocal(bs->wi);
+        if (Dot(wi, sp.ng) > 0) {
+          if (const auto t = light.Intersect(sp.position, wi)) {
+            const Vec3f le = light.EmittedTowards(wi);
+            const float pdfLight = light.PDF(sp.position, wi);
+            if (MaxComponent(le) > 0 && pdfLight > 0) {
+              const float weight = MisWeight(options.heuristic, bs->pdf, pdfLight);
+              const Vec3f value = bs->f * le * (bs->wi.z * weight / (bs->pdf * choice->probability));
+              if (MaxComponent(value) > 0) addShadowRay(wi, *t, value);
+            }
+          }
+        }
+      }
+    }
+
+    // Trace the shadow rays of the whole tile together, then add what is visible.
+    w.occluded.assign(w.shadowRays.size(), 0);
+    if (options.shadows && !w.shadowRays.empty()) {
+      const auto t0 = std::chrono::steady_clock::now();
+      accel.Occluded(w.shadowRays, w.occluded);
+      w.shadowTraceMs += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      w.shadowRayCount += w.shadowRays.size();
+    }
+    for (size_t i = 0; i < w.shadowRays.size(); ++i) {
+      if (w.occluded[i]) continue;
+      double* out = &sum[size_t(w.shadowPixel[i]) * 3];
+      out[0] += w.shadowValue[i].x;
+      out[1] += w.shadowValue[i].y;
+      out[2] += w.shadowValue[i].z;
+    }
+  };
+
+  // Progressive passes of 1, 1, 2, 4, ... samples per pixel; every pixel adds its samples
+  // in index order, so the sums do not depend on the schedule.
+  Image mean(width, height, 3);
+  int done = 0;
+  int passSamples = 1;
+  while (done < options.spp) {
+    const int s0 = done, s1 = std::min(options.spp, done + passSamples);
+    ParallelForTiles(width, height, TileSize, [&](const Tile& tile) {
+      EnableFlushToZero();
+      TileWork& w = workers.local();
+      for (int s = s0; s < s1; ++s) renderTileSample(tile, s, w);
+      progress.Advance(uint64_t(s1 - s0));
+    });
+    done = s1;
+    if (done > 1) passSamples *= 2;
+    if (onPass || done == options.spp) {
+      const double inv = 1.0 / done;
+      for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+          const double* p = &sum[(size_t(y) * width + x) * 3];
+          mean.SetRgb(x, y, Vec3f(float(p[0] * inv), float(p[1] * inv), float(p[2] * inv)));
+        }
+      if (onPass) onPass(done, mean);
+    }
+  }
+  progress.Done();
+
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  stats.passes.push_back({"reference", ms});
+  stats.spp = options.spp;
+  for (const TileWork& w : workers) {
+    stats.cameraRays += w.cameraRayCount;
+    stats.shadowRays += w.shadowRayCount;
+    stats.shadowTraceThreadMs += w.shadowTraceMs;
+  }
+  return mean;
+}
+
+}  // namespace penumbra

@@ -1,0 +1,401 @@
+// glTF 2.0 through tinygltf: node hierarchy, triangle meshes, perspective cameras,
+// metallic-roughness materials with KHR_materials_specular and
+// KHR_materials_emissive_strength, and textures.
+
+#include <tiny_gltf.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <set>
+
+#include "penumbra/scene/loaders.h"
+#include "penumbra/scene/mesh_builder.h"
+#include "penumbra/util/error.h"
+#include "penumbra/util/log.h"
+
+namespace penumbra {
+
+namespace {
+
+const std::set<std::string> SupportedExtensions = {"KHR_materials_emissive_strength", "KHR_materials_specular"};
+
+class GltfReader {
+ public:
+  GltfReader(const tinygltf::Model& model, std::string file) : model_(model), file_(std::move(file)) {}
+
+  Scene Read();
+
+ private:
+  [[noreturn]] void Fail(const std::string& problem) const { throw InputError(file_, problem); }
+  // Reads accessor 'index' as 'components' floats per element (normalised integers allowed).
+  std::vector<float> ReadFloats(int index, int components, const std::string& what) const;
+  std::vector<uint32_t> ReadIndices(int index, size_t vertexCount, const std::string& what) const;
+  const uint8_t* ElementData(const tinygltf::Accessor& accessor, size_t& stride, size_t elementSize,
+                             const std::string& what) const;
+  void ReadTextures(Scene& scene) const;
+  void ReadMaterials(Scene& scene) const;
+  TextureRef ReadTextureRef(int textureIndex, int texCoord, const std::string& what) const;
+  void VisitNode(Scene& scene, int nodeIndex, const Transform& parent, std::vector<int>& path);
+  void AddMesh(Scene& scene, const tinygltf::Node& node, const Transform& worldFromObject);
+  void AddCamera(Scene& scene, const tinygltf::Node& node, const Transform& worldFromCamera) const;
+
+  const tinygltf::Model& model_;
+  std::string file_;
+  size_t droppedTriangles_ = 0;
+};
+
+double Number(const tinygltf::Value& v, double fallback) { return v.IsNumber() ? v.GetNumberAsDouble() : fallback; }
+
+Wrap WrapOf(int mode) {
+  switch (mode) {
+    case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE: return Wrap::ClampToEdge;
+    case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT: return Wrap::MirroredRepeat;
+    default: return Wrap::Repeat;
+  }
+}
+
+const uint8_t* GltfReader::ElementData(const tinygltf::Accessor& accessor, size_t& stride, size_t elementSize,
+                                       const std::string& what) const {
+  if (accessor.sparse.isSparse) Fail(what + ": sparse accessors are not supported");
+  if (accessor.bufferView < 0 || accessor.bufferView >= int(model_.bufferViews.size()))
+    Fail(what + ": accessor has no valid bufferView");
+  const tinygltf::BufferView& view = model_.bufferViews[accessor.bufferView];
+  if (view.buffer < 0 || view.buffer >= int(model_.buffers.size())) Fail(what + ": bufferView has no valid buffer");
+  const tinygltf::Buffer& buffer = model_.buffers[view.buffer];
+  stride = view.byteStride ? view.byteStride : elementSize;
+  if (stride < elementSize) Fail(what + ": byteStride smaller than the element size");
+  const size_t begin = size_t(view.byteOffset) + size_t(accessor.byteOffset);
+  if (accessor.count == 0) return nullptr;
+  const size_t needed = begin + stride * (accessor.count - 1) + elementSize;
+  if (accessor.byteOffset + stride * (accessor.count - 1) + elementSize > view.byteLength ||
+      needed > buffer.data.size() || view.byteOffset + view.byteLength > buffer.data.size())
+    Fail(what + ": accessor reads past the end of its buffer (buffer missing or truncated?)");
+  return buffer.data.data() + begin;
+}
+
+std::vector<float> GltfReader::ReadFloats(int index, int components, const std::string& what) const {
+  if (index < 0 || index >= int(model_.accessors.size())) Fail(what + ": accessor index out of range");
+  const tinygltf::Accessor& accessor = model_.accessors[index];
+  const int have = tinygltf::GetNumComponentsInType(accessor.type);
+  if (have != components) Fail(what + ": expected " + std::to_string(components) + " components per element");
+  const int componentSize = tinygltf::GetComponentSizeInBytes(accessor.componentType);
+  if (componentSize <= 0) Fail(what + ": unknown component type");
+  size_t stride = 0;
+  const uint8_t* data = ElementData(accessor, stride, size_t(componentSize) * components, what);
+  std::vector<float> out(accessor.count * components);
+  for (size_t i = 0; i < accessor.count; ++i) {
+    const uint8_t* element = data + i * stride;
+    for (int c = 0; c < components; ++c) {
+      const uint8_t* p = element + c * componentSize;
+      float v;
+      switch (accessor.componentType) {
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: std::memcpy(&v, p, 4); break;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: v = accessor.normalized ? *p / 255.0f : float(*p); break;
+        case TINYGLTF_COMPONENT_TYPE_BYTE: {
+          const float s = float(int8_t(*p));
+          v = accessor.normalized ? std::max(s / 127.0f, -1.0f) : s;
+          break;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+          uint16_t s;
+          std::memcpy(&s, p, 2);
+          v = accessor.normalized ? s / 65535.0f : float(s);
+          break;
+        }
+        case TINYGLTF_COMPONENT_TYPE_SHORT: {
+          int16_t s;
+          std::memcpy(&s, p, 2);
+          v = accessor.normalized ? std::max(s / 32767.0f, -1.0f) : float(s);
+          break;
+        }
+        default: Fail(what + ": unsupported component type for vertex data");
+      }
+      out[i * components + c] = v;
+    }
+  }
+  return out;
+}
+
+std::vector<uint32_t> GltfReader::ReadIndices(int index, size_t vertexCount, const std::string& what) const {
+  if (index < 0 || index >= int(model_.accessors.size())) Fail(what + ": index accessor out of range");
+  const tinygltf::Accessor& accessor = model_.accessors[index];
+  if (accessor.type != TINYGLTF_TYPE_SCALAR) Fail(what + ": indices must be scalars");
+  const int size = tinygltf::GetComponentSizeInBytes(accessor.componentType);
+  if (accessor.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+      accessor.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+      accessor.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+    Fail(what + ": indices must be unsigned integers");
+  size_t stride = 0;
+  const uint8_t* data = ElementData(accessor, stride, size_t(size), what);
+  std::vector<uint32_t> out(accessor.count);
+  for (size_t i = 0; i < accessor.count; ++i) {
+    const uint8_t* p = data + i * stride;
+    uint32_t v = 0;
+    if (size == 1) v = *p;
+    else if (size == 2) { uint16_t s; std::memcpy(&s, p, 2); v = s; }
+    else std::memcpy(&v, p, 4);
+    if (v >= vertexCount)
+      Fail(what + ": index " + std::to_string(v) + " out of range (" + std::to_string(vertexCount) + " vertices)");
+    out[i] = v;
+  }
+  return out;
+}
+
+void GltfReader::ReadTextures(Scene& scene) const {
+  for (size_t i = 0; i < model_.textures.size(); ++i) {
+    const tinygltf::Texture& t = model_.textures[i];
+    if (t.source < 0 || t.source >= int(model_.images.size()))
+      Fail("texture " + std::to_string(i) + " has no valid image source");
+    const tinygltf::Image& image = model_.images[t.source];
+    if (image.width <= 0 || image.height <= 0 || image.image.empty())
+      Fail("image " + std::to_string(t.source) + " ('" + image.uri + "') could not be decoded");
+    if (image.component < 1 || image.component > 4 || (image.bits != 8 && image.bits != 16))
+      Fail("image " + std::to_string(t.source) + " has an unsupported pixel format");
+    // Expand to 8-bit RGBA (16-bit images keep their high byte).
+    const size_t pixels = size_t(image.width) * image.height;
+    const size_t bytesPerChannel = image.bits / 8;
+    if (image.image.size() < pixels * image.component * bytesPerChannel)
+      Fail("image " + std::to_string(t.source) + " has fewer pixels than its size says");
+    std::vector<uint8_t> rgba(pixels * 4);
+    for (size_t p = 0; p < pixels; ++p) {
+      uint8_t c[4] = {0, 0, 0, 255};
+      for (int k = 0; k < image.component; ++k)
+        c[k] = image.image[(p * image.component + k) * bytesPerChannel + (bytesPerChannel - 1)];
+      if (image.component <= 2) {  // grey or grey + alpha
+        c[3] = image.component == 2 ? c[1] : 255;
+        c[1] = c[2] = c[0];
+      }
+      std::memcpy(&rgba[p * 4], c, 4);
+    }
+    Wrap wrapU = Wrap::Repeat, wrapV = Wrap::Repeat;
+    bool nearest = false;
+    if (t.sampler >= 0 && t.sampler < int(model_.samplers.size())) {
+      const tinygltf::Sampler& s = model_.samplers[t.sampler];
+      wrapU = WrapOf(s.wrapS);
+      wrapV = WrapOf(s.wrapT);
+      nearest = s.magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST;
+    }
+    scene.textures.emplace_back(image.width, image.height, std::move(rgba), wrapU, wrapV, nearest);
+  }
+}
+
+TextureRef GltfReader::ReadTextureRef(int textureIndex, int texCoord, const std::string& what) const {
+  TextureRef ref;
+  if (textureIndex < 0) return ref;
+  if (textureIndex >= int(model_.textures.size())) Fail(what + ": texture index out of range");
+  if (texCoord < 0 || texCoord > 1) Fail(what + ": only TEXCOORD_0 and TEXCOORD_1 are supported");
+  ref.texture = textureIndex;
+  ref.texCoord = texCoord;
+  return ref;
+}
+
+void GltfReader::ReadMaterials(Scene& scene) const {
+  for (size_t i = 0; i < model_.materials.size(); ++i) {
+    const tinygltf::Material& src = model_.materials[i];
+    const std::string what = "material " + std::to_string(i) + " ('" + src.name + "')";
+    Material m;
+    m.name = src.name.empty() ? "material" + std::to_string(i) : src.name;
+    const auto& pbr = src.pbrMetallicRoughness;
+    if (pbr.baseColorFactor.size() == 4)
+      m.baseColor = Vec3f(float(pbr.baseColorFactor[0]), float(pbr.baseColorFactor[1]), float(pbr.baseColorFactor[2]));
+    m.metallic = float(pbr.metallicFactor);
+    m.roughness = float(pbr.roughnessFactor);
+    if (src.emissiveFactor.size() == 3)
+      m.emission = Vec3f(float(src.emissiveFactor[0]), float(src.emissiveFactor[1]), float(src.emissiveFactor[2]));
+    m.doubleSided = src.doubleSided;
+    m.baseColorTexture = ReadTextureRef(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord, what);
+    m.metallicRoughnessTexture =
+        ReadTextureRef(pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord, what);
+    m.normalTexture = ReadTextureRef(src.normalTexture.index, src.normalTexture.texCoord, what);
+    m.normalTexture.scale = float(src.normalTexture.scale);
+    m.emissiveTexture = ReadTextureRef(src.emissiveTexture.index, src.emissiveTexture.texCoord, what);
+
+    if (auto it = src.extensions.find("KHR_materials_emissive_strength"); it != src.extensions.end())
+      m.emission = m.emission * float(Number(it->second.Get("emissiveStrength"), 1.0));
+    if (auto it = src.extensions.find("KHR_materials_specular"); it != src.extensions.end()) {
+      m.specular = float(Number(it->second.Get("specularFactor"), 1.0));
+      const tinygltf::Value& color = it->second.Get("specularColorFactor");
+      if (color.IsArray() && color.ArrayLen() == 3)
+        m.specularColor = Vec3f(float(Number(color.Get(0), 1)), float(Number(color.Get(1), 1)),
+                                float(Number(color.Get(2), 1)));
+    }
+    const float values[] = {m.baseColor.x, m.baseColor.y, m.baseColor.z, m.metallic, m.roughness, m.specular,
+                            m.specularColor.x, m.specularColor.y, m.specularColor.z, m.emission.x, m.emission.y,
+                            m.emission.z};
+    for (float v : values)
+      if (!std::isfinite(v) || v < 0) Fail(what + ": factors must be finite and non-negative");
+    if (m.metallic > 1 || m.roughness > 1) Fail(what + ": metallicFactor and roughnessFactor must be in [0, 1]");
+    scene.materials.push_back(m);
+  }
+  // Primitives without a material use the glTF default material.
+  Material fallback;
+  fallback.name = "gltf-default";
+  scene.materials.push_back(fallback);
+}
+
+void GltfReader::AddCamera(Scene& scene, const tinygltf::Node& node, const Transform& worldFromCamera) const {
+  const tinygltf::Camera& src = model_.cameras[node.camera];
+  if (src.type != "perspective") {
+    Warn(file_ + ": camera '" + src.name + "' is not perspective; skipped");
+    return;
+  }
+  Camera c;
+  c.name = src.name.empty() ? (node.name.empty() ? "camera" + std::to_string(scene.cameras.size()) : node.name) : src.name;
+  c.position = worldFromCamera.Point({0, 0, 0});
+  c.forward = Normalize(worldFromCamera.Vector({0, 0, -1}));
+  const Vec3f up = worldFromCamera.Vector({0, 1, 0});
+  c.right = Normalize(Cross(c.forward, up));
+  c.up = Cross(c.right, c.forward);
+  c.yfov = float(src.perspective.yfov);
+  if (!(c.yfov > 0 && c.yfov < 3.14159f)) Fail("camera '" + c.name + "': yfov must be in (0, pi)");
+  if (src.perspective.aspectRatio > 0) c.aspect = float(src.perspective.aspectRatio);
+  if (!IsFinite(c.position) || !IsFinite(c.forward) || !IsFinite(c.right)) Fail("camera '" + c.name + "': degenerate transform");
+  scene.cameras.push_back(c);
+}
+
+void GltfReader::AddMesh(Scene& scene, const tinygltf::Node& node, const Transform& worldFromObject) {
+  const tinygltf::Mesh& mesh = model_.meshes[node.mesh];
+  const uint32_t object = uint32_t(scene.objectNames.size());
+  scene.objectNames.push_back(node.name.empty() ? (mesh.name.empty() ? "object" + std::to_string(object) : mesh.name)
+                                                : node.name);
+  for (size_t p = 0; p < mesh.primitives.size(); ++p) {
+    const tinygltf::Primitive& prim = mesh.primitives[p];
+    const std::string what = "mesh '" + mesh.name + "' primitive " + std::to_string(p);
+    const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+    if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+      Warn(file_ + ": " + what + " is not made of triangles; skipped");
+      continue;
+    }
+    auto attribute = [&](const char* name) {
+      const auto it = prim.attributes.find(name);
+      return it == prim.attributes.end() ? -1 : it->second;
+    };
+    if (attribute("POSITION") < 0) Fail(what + ": no POSITION attribute");
+
+    PrimitiveData data;
+    auto toVec3 = [](const std::vector<float>& f) {
+      std::vector<Vec3f> v(f.size() / 3);
+      for (size_t i = 0; i < v.size(); ++i) v[i] = {f[3 * i], f[3 * i + 1], f[3 * i + 2]};
+      return v;
+    };
+    auto toVec2 = [](const std::vector<float>& f) {
+      std::vector<Vec2f> v(f.size() / 2);
+      for (size_t i = 0; i < v.size(); ++i) v[i] = {f[2 * i], f[2 * i + 1]};
+      return v;
+    };
+    data.positions = toVec3(ReadFloats(attribute("POSITION"), 3, what + " POSITION"));
+    if (attribute("NORMAL") >= 0) data.normals = toVec3(ReadFloats(attribute("NORMAL"), 3, what + " NORMAL"));
+    if (attribute("TEXCOORD_0") >= 0) data.uv0 = toVec2(ReadFloats(attribute("TEXCOORD_0"), 2, what + " TEXCOORD_0"));
+    if (attribute("TEXCOORD_1") >= 0) data.uv1 = toVec2(ReadFloats(attribute("TEXCOORD_1"), 2, what + " TEXCOORD_1"));
+    if (attribute("TANGENT") >= 0) {
+      const std::vector<float> t = ReadFloats(attribute("TANGENT"), 4, what + " TANGENT");
+      for (size_t i = 0; i + 3 < t.size(); i += 4) {
+        const Vec3f v{t[i], t[i + 1], t[i + 2]};
+        if (!IsFinite(v) || !std::isfinite(t[i + 3])) Fail(what + ": tangent is not finite");
+        data.tangents.push_back(v);
+        data.bitangentSigns.push_back(t[i + 3]);
+      }
+    }
+
+    // Indices, then strips and fans unrolled into triangle lists.
+    std::vector<uint32_t> raw;
+    if (prim.indices >= 0) raw = ReadIndices(prim.indices, data.positions.size(), what + " indices");
+    else for (uint32_t i = 0; i < data.positions.size(); ++i) raw.push_back(i);
+    if (mode == TINYGLTF_MODE_TRIANGLES) {
+      if (raw.size() % 3 != 0) Fail(what + ": triangle index count is not a multiple of 3");
+      data.indices = std::move(raw);
+    } else {
+      for (size_t i = 2; i < raw.size(); ++i) {
+        if (mode == TINYGLTF_MODE_TRIANGLE_FAN) data.indices.insert(data.indices.end(), {raw[0], raw[i - 1], raw[i]});
+        else if (i % 2 == 0) data.indices.insert(data.indices.end(), {raw[i - 2], raw[i - 1], raw[i]});
+        else data.indices.insert(data.indices.end(), {raw[i - 1], raw[i - 2], raw[i]});
+      }
+    }
+
+    if (prim.material >= int(model_.materials.size())) Fail(what + ": material index out of range");
+    const uint32_t material = prim.material < 0 ? uint32_t(scene.materials.size() - 1) : uint32_t(prim.material);
+    droppedTriangles_ += AppendPrimitive(scene, data, worldFromObject, material, object, file_, what);
+  }
+}
+
+void GltfReader::VisitNode(Scene& scene, int nodeIndex, const Transform& parent, std::vector<int>& path) {
+  if (nodeIndex < 0 || nodeIndex >= int(model_.nodes.size())) Fail("node index " + std::to_string(nodeIndex) + " out of range");
+  for (int p : path)
+    if (p == nodeIndex) Fail("node hierarchy has a cycle through node " + std::to_string(nodeIndex));
+  const tinygltf::Node& node = model_.nodes[nodeIndex];
+  Transform local;
+  if (node.matrix.size() == 16) {
+    local = Transform::FromColumnMajor(node.matrix.data());
+  } else {
+    const double t[3] = {node.translation.size() == 3 ? node.translation[0] : 0,
+                         node.translation.size() == 3 ? node.translation[1] : 0,
+                         node.translation.size() == 3 ? node.translation[2] : 0};
+    const double r[4] = {node.rotation.size() == 4 ? node.rotation[0] : 0, node.rotation.size() == 4 ? node.rotation[1] : 0,
+                         node.rotation.size() == 4 ? node.rotation[2] : 0, node.rotation.size() == 4 ? node.rotation[3] : 1};
+    const double s[3] = {node.scale.size() == 3 ? node.scale[0] : 1, node.scale.size() == 3 ? node.scale[1] : 1,
+                         node.scale.size() == 3 ? node.scale[2] : 1};
+    local = Transform::FromTRS(t, r, s);
+  }
+  if (!local.IsFinite()) Fail("node " + std::to_string(nodeIndex) + " has a non-finite transform");
+  const Transform world = parent * local;
+  if (node.mesh >= 0) {
+    if (node.mesh >= int(model_.meshes.size())) Fail("node " + std::to_string(nodeIndex) + ": mesh index out of range");
+    AddMesh(scene, node, world);
+  }
+  if (node.camera >= 0) {
+    if (node.camera >= int(model_.cameras.size())) Fail("node " + std::to_string(nodeIndex) + ": camera index out of range");
+    AddCamera(scene, node, world);
+  }
+  path.push_back(nodeIndex);
+  for (int child : node.children) VisitNode(scene, child, world, path);
+  path.pop_back();
+}
+
+Scene GltfReader::Read() {
+  for (const std::string& ext : model_.extensionsRequired)
+    if (!SupportedExtensions.count(ext)) Fail("requires the unsupported extension " + ext);
+  Scene scene;
+  scene.sourcePath = file_;
+  ReadTextures(scene);
+  ReadMaterials(scene);
+
+  std::vector<int> roots;
+  if (!model_.scenes.empty()) {
+    const int s = model_.defaultScene >= 0 ? model_.defaultScene : 0;
+    if (s >= int(model_.scenes.size())) Fail("default scene index out of range");
+    roots = model_.scenes[s].nodes;
+  } else {
+    // No scenes: every node that is nobody's child is a root.
+    std::vector<bool> isChild(model_.nodes.size(), false);
+    for (const auto& n : model_.nodes)
+      for (int c : n.children)
+        if (c >= 0 && c < int(isChild.size())) isChild[c] = true;
+    for (size_t i = 0; i < model_.nodes.size(); ++i)
+      if (!isChild[i]) roots.push_back(int(i));
+  }
+  std::vector<int> path;
+  for (int root : roots) VisitNode(scene, root, Transform{}, path);
+  if (droppedTriangles_) Warn(file_ + ": dropped " + std::to_string(droppedTriangles_) + " zero-area triangles");
+  BuildEmissiveLights(scene, file_);
+  return scene;
+}
+
+}  // namespace
+
+Scene LoadGltf(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) throw InputError(path, "no such file");
+  tinygltf::TinyGLTF loader;
+  tinygltf::Model model;
+  std::string err, warn;
+  const bool binary = std::filesystem::path(path).extension() == ".glb";
+  const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
+                         : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+  if (!ok) {
+    while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
+    throw InputError(path, "not a valid glTF file: " + (err.empty() ? std::string("unknown error") : err));
+  }
+  return GltfReader(model, path).Read();
+}
+
+}  // namespace penumbra

@@ -1,0 +1,196 @@
+// penumbra's JSON scene file (docs/scenes.md). Example:
+// {
+//   "mesh": "room.gltf",
+//   "camera": {"eye": [0, 1, 3], "target": [0, 1, 0], "up": [0, 1, 0], "yfov_deg": 40},
+//   "resolution": [640, 480],
+//   "replace_lights": false,
+//   "lights": [
+//     {"type": "quad", "center": [0, 2, 0], "edge_u": [0.5, 0, 0], "edge_v": [0, 0, 0.5], "radiance": [10, 10, 10]},
+//     {"type": "polygon", "vertices": [[0, 2, 0], [1, 2, 0], [0, 2, 1]], "radiance": [5, 5, 5], "two_sided": true}
+//   ]
+// }
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "penumbra/scene/loaders.h"
+#include "penumbra/scene/mesh_builder.h"
+#include "penumbra/util/error.h"
+
+namespace penumbra {
+
+namespace {
+
+using nlohmann::json;
+
+class JsonSceneReader {
+ public:
+  explicit JsonSceneReader(std::string file) : file_(std::move(file)) {}
+  Scene Read();
+
+ private:
+  [[noreturn]] void Fail(const std::string& problem) const { throw InputError(file_, problem); }
+  Vec3f ReadVec3(const json& j, const std::string& what) const;
+  void CheckKeys(const json& object, const std::vector<std::string>& allowed, const std::string& what) const;
+  void AddLight(Scene& scene, const json& j, size_t index) const;
+  std::string file_;
+};
+
+Vec3f JsonSceneReader::ReadVec3(const json& j, const std::string& what) const {
+  if (!j.is_array() || j.size() != 3) Fail(what + " must be an array of 3 numbers");
+  Vec3f v;
+  for (int i = 0; i < 3; ++i) {
+    if (!j[i].is_number()) Fail(what + " must be an array of 3 numbers");
+    v[i] = j[i].get<float>();
+  }
+  if (!IsFinite(v)) Fail(what + " is not finite");
+  return v;
+}
+
+void JsonSceneReader::CheckKeys(const json& object, const std::vector<std::string>& allowed,
+                                const std::string& what) const {
+  if (!object.is_object()) Fail(what + " must be an object");
+  for (const auto& [key, value] : object.items())
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) Fail(what + ": unknown key '" + key + "'");
+}
+
+void JsonSceneReader::AddLight(Scene& scene, const json& j, size_t index) const {
+  const std::string what = "lights[" + std::to_string(index) + "]";
+  CheckKeys(j, {"type", "name", "corner", "center", "edge_u", "edge_v", "vertices", "radiance", "two_sided"}, what);
+  if (!j.contains("type") || !j["type"].is_string()) Fail(what + ": needs a \"type\" (quad or polygon)");
+  const std::string type = j["type"];
+  std::vector<Vec3f> vertices;
+  if (type == "quad") {
+    if (!j.contains("edge_u") || !j.contains("edge_v")) Fail(what + ": a quad needs edge_u and edge_v");
+    const Vec3f eu = ReadVec3(j["edge_u"], what + ".edge_u"), ev = ReadVec3(j["edge_v"], what + ".edge_v");
+    Vec3f corner;
+    if (j.contains("corner") == j.contains("center")) Fail(what + ": a quad needs exactly one of corner and center");
+    if (j.contains("corner")) corner = ReadVec3(j["corner"], what + ".corner");
+    else corner = ReadVec3(j["center"], what + ".center") - (eu + ev) * 0.5f;
+    // Emits along edge_u x edge_v.
+    vertices = {corner, corner + eu, corner + eu + ev, corner + ev};
+  } else if (type == "polygon") {
+    if (!j.contains("vertices") || !j["vertices"].is_array()) Fail(what + ": a polygon needs a vertices array");
+    for (size_t i = 0; i < j["vertices"].size(); ++i)
+      vertices.push_back(ReadVec3(j["vertices"][i], what + ".vertices[" + std::to_string(i) + "]"));
+  } else {
+    Fail(what + ": unknown light type '" + type + "' (quad or polygon)");
+  }
+  if (!j.contains("radiance")) Fail(what + ": needs a radiance");
+  const Vec3f radiance = ReadVec3(j["radiance"], what + ".radiance");
+  bool twoSided = false;
+  if (j.contains("two_sided")) {
+    if (!j["two_sided"].is_boolean()) Fail(what + ".two_sided must be true or false");
+    twoSided = j["two_sided"];
+  }
+  std::string name = "json-light" + std::to_string(index);
+  if (j.contains("name")) {
+    if (!j["name"].is_string()) Fail(what + ".name must be a string");
+    name = j["name"];
+  }
+  try {
+    PolygonLight probe(vertices, radiance, twoSided, name);
+  } catch (const std::invalid_argument& e) {
+    Fail(what + ": " + e.what());
+  }
+
+  // The light is also geometry: the camera sees it and it blocks other lights.
+  Material m;
+  m.name = name;
+  m.baseColor = Vec3f(0);
+  m.metallic = 0;
+  m.specular = 0;
+  m.emission = radiance;
+  m.doubleSided = twoSided;
+  scene.materials.push_back(m);
+  PrimitiveData data;
+  data.positions = vertices;
+  for (uint32_t i = 1; i + 1 < vertices.size(); ++i) data.indices.insert(data.indices.end(), {0, i, i + 1});
+  const uint32_t object = uint32_t(scene.objectNames.size());
+  scene.objectNames.push_back(name);
+  const size_t firstTriangle = scene.mesh.TriangleCount();
+  AppendPrimitive(scene, data, Transform{}, uint32_t(scene.materials.size() - 1), object, file_, what);
+  const int lightIndex = int(scene.lights.size());
+  scene.lights.emplace_back(vertices, radiance, twoSided, name);
+  for (size_t t = firstTriangle; t < scene.mesh.TriangleCount(); ++t) scene.mesh.triangleLight[t] = lightIndex;
+}
+
+Scene JsonSceneReader::Read() {
+  std::ifstream in(file_);
+  if (!in) Fail("cannot open file");
+  json root;
+  try {
+    root = json::parse(in);
+  } catch (const json::exception& e) {
+    Fail(std::string("not valid JSON: ") + e.what());
+  }
+  CheckKeys(root, {"mesh", "camera", "resolution", "lights", "replace_lights", "comment"}, "scene");
+
+  Scene scene;
+  if (root.contains("mesh")) {
+    if (!root["mesh"].is_string()) Fail("\"mesh\" must be a file name");
+    const std::filesystem::path mesh = std::filesystem::path(file_).parent_path() / root["mesh"].get<std::string>();
+    const std::string ext = mesh.extension().string();
+    if (ext == ".json") Fail("\"mesh\" must name a glTF or OBJ file, not another JSON scene");
+    scene = LoadScene(mesh.string());
+  }
+  scene.sourcePath = file_;
+
+  if (root.contains("replace_lights")) {
+    if (!root["replace_lights"].is_boolean()) Fail("\"replace_lights\" must be true or false");
+    if (root["replace_lights"].get<bool>()) {
+      // Emissive geometry stays visible but no longer lights the scene.
+      scene.lights.clear();
+      for (auto& l : scene.mesh.triangleLight) l = -1;
+      for (auto& m : scene.materials) m.emission = Vec3f(0);
+    }
+  }
+  if (root.contains("lights")) {
+    if (!root["lights"].is_array()) Fail("\"lights\" must be an array");
+    for (size_t i = 0; i < root["lights"].size(); ++i) AddLight(scene, root["lights"][i], i);
+  }
+
+  if (root.contains("camera")) {
+    const json& c = root["camera"];
+    CheckKeys(c, {"eye", "target", "up", "yfov_deg", "yfov", "name"}, "camera");
+    if (!c.contains("eye") || !c.contains("target")) Fail("camera needs eye and target");
+    Camera cam;
+    cam.name = c.contains("name") && c["name"].is_string() ? c["name"].get<std::string>() : "json-camera";
+    cam.position = ReadVec3(c["eye"], "camera.eye");
+    const Vec3f target = ReadVec3(c["target"], "camera.target");
+    const Vec3f up = c.contains("up") ? ReadVec3(c["up"], "camera.up") : Vec3f{0, 1, 0};
+    if (!(Length(target - cam.position) > 0)) Fail("camera eye and target coincide");
+    cam.forward = Normalize(target - cam.position);
+    const Vec3f right = Cross(cam.forward, up);
+    if (!(Length(right) > 1e-6f)) Fail("camera up is parallel to the view direction");
+    cam.right = Normalize(right);
+    cam.up = Cross(cam.right, cam.forward);
+    if (c.contains("yfov_deg") && c["yfov_deg"].is_number()) cam.yfov = c["yfov_deg"].get<float>() * 3.14159265f / 180;
+    else if (c.contains("yfov") && c["yfov"].is_number()) cam.yfov = c["yfov"].get<float>();
+    else if (c.contains("yfov_deg") || c.contains("yfov")) Fail("camera yfov must be a number");
+    if (!(cam.yfov > 0 && cam.yfov < 3.14159f)) Fail("camera yfov must be between 0 and 180 degrees");
+    // The JSON camera comes first: it is the default.
+    scene.cameras.insert(scene.cameras.begin(), cam);
+  }
+  if (root.contains("resolution")) {
+    const json& r = root["resolution"];
+    if (!r.is_array() || r.size() != 2 || !r[0].is_number_integer() || !r[1].is_number_integer())
+      Fail("\"resolution\" must be [width, height]");
+    const int w = r[0], h = r[1];
+    if (w < 1 || h < 1 || w > 16384 || h > 16384) Fail("resolution must be between 1 and 16384 pixels a side");
+    scene.resolution = std::make_pair(w, h);
+  }
+  return scene;
+}
+
+}  // namespace
+
+Scene LoadJsonScene(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) throw InputError(path, "no such file");
+  return JsonSceneReader(path).Read();
+}
+
+}  // namespace penumbra
