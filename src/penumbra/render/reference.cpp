@@ -6,7 +6,7 @@
 #include <chrono>
 #include <cmath>
 
-#include "penumbra/math/rng.h"
+#include "penumbra/math/sampler.h"
 #include "penumbra/render/camera.h"
 #include "penumbra/render/light_selection.h"
 #include "penumbra/render/surface.h"
@@ -66,10 +66,9 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
         for (int y = by; y < std::min(by + 4, tile.y1); ++y)
           for (int x = bx; x < std::min(bx + 4, tile.x1); ++x) {
             const uint32_t pixel = uint32_t(y) * width + x;
-            Rng rng(HashKey(options.seed, pixel, uint64_t(s)));
-            const float jx = options.pixelCenter ? 0.5f : rng.Uniform();
-            const float jy = options.pixelCenter ? 0.5f : rng.Uniform();
-            w.cameraRays.push_back(cameraRays.Generate(x + jx, y + jy));
+            PixelSampler sampler(HashKey(options.seed, pixel, 0), uint32_t(s));
+            const Vec2f jitter = options.pixelCenter ? Vec2f{0.5f, 0.5f} : sampler.Get2D();
+            w.cameraRays.push_back(cameraRays.Generate(x + jitter.x, y + jitter.y));
             w.pixelOf.push_back(pixel);
           }
     w.hits.resize(w.cameraRays.size());
@@ -85,16 +84,13 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
       out[1] += sp.emitted.y;
       out[2] += sp.emitted.z;
 
-      // The same stream as the camera jitter, continued: skip the two jitter numbers.
-      Rng rng(HashKey(options.seed, pixel, uint64_t(s)));
-      if (!options.pixelCenter) {
-        rng.Uniform();
-        rng.Uniform();
-      }
-      const float uLight = rng.Uniform();
-      const Vec2f uLightSample{rng.Uniform(), rng.Uniform()};
-      const float uLobe = rng.Uniform();
-      const Vec2f uBsdf{rng.Uniform(), rng.Uniform()};
+      // The pixel's sample s, continued after the camera jitter (dimension pair 1).
+      PixelSampler sampler(HashKey(options.seed, pixel, 0), uint32_t(s));
+      sampler.Get2D();
+      const float uLight = sampler.Get1D();
+      const Vec2f uLightSample = sampler.Get2D();
+      const float uLobe = sampler.Get1D();
+      const Vec2f uBsdf = sampler.Get2D();
 
       const auto choice = SelectLight(scene, sp.position, sp.ng, uLight, w.lightWeights);
       if (!choice) continue;

@@ -1,0 +1,73 @@
+#pragma once
+// Per-pixel quasi-random samples: the (0,2)-sequence of Sobol's first two dimensions,
+// with hash-based Owen scrambling (Burley 2020, "Practical Hash-based Owen Scrambling")
+// of the points and of the sample index, independently for every pixel and every
+// dimension pair. Each sample is uniformly distributed (so estimators stay unbiased),
+// and the first 2^k samples of a pixel are stratified like a (0,k,2)-net in every pair.
+
+#include <cstdint>
+
+#include "penumbra/math/rng.h"
+#include "penumbra/math/vec.h"
+
+namespace penumbra {
+
+constexpr uint32_t ReverseBits32(uint32_t v) {
+  v = ((v >> 1) & 0x55555555u) | ((v & 0x55555555u) << 1);
+  v = ((v >> 2) & 0x33333333u) | ((v & 0x33333333u) << 2);
+  v = ((v >> 4) & 0x0F0F0F0Fu) | ((v & 0x0F0F0F0Fu) << 4);
+  v = ((v >> 8) & 0x00FF00FFu) | ((v & 0x00FF00FFu) << 8);
+  return (v >> 16) | (v << 16);
+}
+
+// A permutation of 32-bit integers in which each bit depends only on the bits below it
+// (Laine & Karras 2011 form, with Burley's 2020 constants).
+constexpr uint32_t LaineKarrasPermutation(uint32_t x, uint32_t seed) {
+  x += seed;
+  x ^= x * 0x6c50b47cu;
+  x ^= x * 0xb82f1e52u;
+  x ^= x * 0xc7afe638u;
+  x ^= x * 0x8d22f6e6u;
+  return x;
+}
+
+// Owen scrambling of a binary fraction (most significant bit first).
+constexpr uint32_t NestedUniformScramble(uint32_t x, uint32_t seed) {
+  return ReverseBits32(LaineKarrasPermutation(ReverseBits32(x), seed));
+}
+
+// Sobol's second dimension (generator matrix of the polynomial x + 1).
+constexpr uint32_t SobolSecondDimension(uint32_t index) {
+  uint32_t result = 0;
+  for (uint32_t v = 1u << 31; index != 0; index >>= 1, v ^= v >> 1)
+    if (index & 1u) result ^= v;
+  return result;
+}
+
+class PixelSampler {
+ public:
+  // 'pixelKey' identifies the pixel (and render seed); 'index' the sample in the pixel.
+  PixelSampler(uint64_t pixelKey, uint32_t index) : key_(pixelKey), index_(index) {}
+
+  // The next 2-D sample from a fresh dimension pair.
+  Vec2f Get2D() {
+    const uint64_t h = MixBits(key_ ^ (0x9e3779b97f4a7c15ull * ++dimension_));
+    const uint32_t shuffled = NestedUniformScramble(index_, uint32_t(h));
+    const uint32_t x = NestedUniformScramble(ReverseBits32(shuffled), uint32_t(h >> 32));
+    const uint32_t y = NestedUniformScramble(SobolSecondDimension(shuffled), uint32_t(MixBits(h)));
+    return {ToUnitFloat(x), ToUnitFloat(y)};
+  }
+  // The next 1-D sample (the first coordinate of a fresh pair).
+  float Get1D() { return Get2D().x; }
+
+ private:
+  static float ToUnitFloat(uint32_t bits) {
+    const float v = float(bits >> 8) * 0x1p-24f;
+    return v < OneMinusEpsilon ? v : OneMinusEpsilon;
+  }
+  uint64_t key_;
+  uint32_t index_;
+  uint64_t dimension_ = 0;
+};
+
+}  // namespace penumbra

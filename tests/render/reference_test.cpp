@@ -1,0 +1,198 @@
+// Whole renders of the reference renderer against closed forms, against itself, and
+// across thread counts.
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <cmath>
+
+#include "../support/test_support.h"
+#include "penumbra/math/constants.h"
+#include "penumbra/render/camera.h"
+#include "penumbra/scene/loaders.h"
+#include "penumbra/scene/mesh_builder.h"
+#include "render_helpers.h"
+
+namespace penumbra {
+namespace {
+
+const std::string CornellPath = std::string(PENUMBRA_SOURCE_DIR) + "/scenes/cornell/cornell.gltf";
+const std::string GlossyPath = std::string(PENUMBRA_SOURCE_DIR) + "/scenes/glossy/glossy.gltf";
+
+// Irradiance at p (normal n) from a uniform polygon of radiance 1 (Lambert 1760):
+// E = 1/2 sum_i acos(u_i . u_i+1) (n . normalize(u_i x u_i+1)), in double precision.
+double PolygonIrradiance(const std::vector<Vec3f>& polygon, Vec3f p, Vec3f n) {
+  double sum = 0;
+  const size_t count = polygon.size();
+  for (size_t i = 0; i < count; ++i) {
+    double a[3], b[3];
+    for (int k = 0; k < 3; ++k) {
+      a[k] = double(polygon[i][k]) - p[k];
+      b[k] = double(polygon[(i + 1) % count][k]) - p[k];
+    }
+    const double la = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+    const double lb = std::sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
+    for (int k = 0; k < 3; ++k) {
+      a[k] /= la;
+      b[k] /= lb;
+    }
+    const double c[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+    const double lc = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+    const double theta = std::acos(std::clamp(a[0] * b[0] + a[1] * b[1] + a[2] * b[2], -1.0, 1.0));
+    sum += theta * (c[0] * n.x + c[1] * n.y + c[2] * n.z) / lc;
+  }
+  return std::abs(sum) / 2;
+}
+
+// A Lambertian floor (y = 0) under a parallel, downward square light, seen from above.
+Scene PlaneUnderSquareLight(float albedo, Vec3f radiance, std::vector<Vec3f>& lightPolygon) {
+  Scene scene;
+  Material floor;
+  floor.name = "floor";
+  floor.baseColor = Vec3f(albedo);
+  floor.metallic = 0;
+  floor.specular = 0;
+  floor.doubleSided = true;
+  scene.materials.push_back(floor);
+  PrimitiveData plane;
+  plane.positions = {{-4, 0, 4}, {4, 0, 4}, {4, 0, -4}, {-4, 0, -4}};
+  plane.indices = {0, 1, 2, 0, 2, 3};
+  scene.objectNames.push_back("floor");
+  AppendPrimitive(scene, plane, Transform{}, 0, 0, "test", "floor");
+
+  // The light: side 1 at height 1, counter-clockwise seen from below (emits down).
+  lightPolygon = {{-0.5f, 1, -0.5f}, {0.5f, 1, -0.5f}, {0.5f, 1, 0.5f}, {-0.5f, 1, 0.5f}};
+  scene.lights.emplace_back(lightPolygon, radiance, false, "square");
+  Camera camera;
+  camera.position = {0, 0.9f, 0};
+  camera.forward = {0, -1, 0};
+  camera.up = {0, 0, -1};
+  camera.right = Cross(camera.forward, camera.up);
+  camera.yfov = 2.2f;  // wide: the light's penumbra-free falloff over the floor
+  scene.cameras.push_back(camera);
+  scene.ComputeBounds();
+  return scene;
+}
+
+TEST(ReferenceClosedForm, LambertPlaneUnderSquareLightMatchesFormFactor) {
+  std::vector<Vec3f> light;
+  const float albedo = 0.6f;
+  const Vec3f radiance{3, 2, 1};
+  const Scene scene = PlaneUnderSquareLight(albedo, radiance, light);
+  ReferenceOptions options;
+  options.spp = 64;
+  options.pixelCenter = true;
+  const int size = 48;
+  const Image img = test::RenderReferenceImage(scene, size, size, options);
+
+  // Outgoing radiance of a Lambertian surface: albedo / pi * E.
+  const CameraRays rays(scene.cameras[0], size, size);
+  double worst = 0, sumRender = 0, sumExact = 0;
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) {
+      const Ray r = rays.Generate(x + 0.5f, y + 0.5f);
+      const float t = -r.origin.y / r.direction.y;
+      const Vec3f p = r.origin + r.direction * t;
+      const double e = PolygonIrradiance(light, p, {0, 1, 0});
+      for (int c = 0; c < 3; ++c) {
+        const double exact = albedo * InvPi * radiance[c] * e;
+        const double rendered = img.At(x, y, c);
+        sumRender += rendered;
+        sumExact += exact;
+        worst = std::max(worst, std::abs(rendered - exact) / exact);
+      }
+    }
+  EXPECT_NEAR(sumRender / sumExact, 1.0, 2e-3);
+  EXPECT_LT(worst, 0.02) << "largest per-pixel relative error";
+}
+
+// Mean of independent renders vs a long render: per-pixel z-scores, and one z-score
+// for the whole image (which would reveal a small bias shared by all pixels).
+void ExpectUnbiased(const std::string& path, int size) {
+  const Scene scene = LoadScene(path);
+  ReferenceOptions longRun;
+  longRun.spp = 4096;
+  longRun.seed = 7;
+  longRun.pixelCenter = true;
+  const Image truth = test::RenderReferenceImage(scene, size, size, longRun);
+  ReferenceOptions shortRun;
+  shortRun.spp = 4;
+  shortRun.pixelCenter = true;
+  const int renders = 64;
+  const test::SeedStatistics s = test::RenderSeeds(scene, size, size, shortRun, renders);
+
+  int tested = 0, outliers = 0;
+  double diffSum = 0, varSum = 0;
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x)
+      for (int c = 0; c < 3; ++c) {
+        // Variance of the mean of the short renders, plus that of the long render (which
+        // has 4096 / 8 times fewer per-render variance, estimated from the same data).
+        const double var = s.variance.At(x, y, c) / renders * (1.0 + renders * 4.0 / 4096);
+        if (!(var > 0)) continue;
+        const double d = double(s.mean.At(x, y, c)) - truth.At(x, y, c);
+        ++tested;
+        if (std::abs(d) / std::sqrt(var) > 4.0) ++outliers;
+        diffSum += d;
+        varSum += var;
+      }
+  ASSERT_GT(tested, size * size);
+  // |z| > 4 has p = 6e-5 for a Gaussian; we allow more, because penumbra pixels have
+  // rare-event samples (a sliver of the light blocked) that 256 samples often miss, so
+  // their variance is underestimated. A bias would move many pixels, and the image z.
+  EXPECT_LT(double(outliers) / tested, 0.006) << outliers << " of " << tested << " pixels off by more than 4 sigma";
+  const double zImage = diffSum / std::sqrt(varSum);
+  EXPECT_LT(std::abs(zImage), 4.0) << "image mean z-score";
+  std::printf("[ figures  ] %s: %d of %d pixel channels beyond 4 sigma, image z = %.2f\n", path.c_str(), outliers, tested,
+              zImage);
+}
+
+TEST(ReferenceUnbiased, CornellMeanOfShortRendersMatchesLongRender) { ExpectUnbiased(CornellPath, 32); }
+TEST(ReferenceUnbiased, GlossyMeanOfShortRendersMatchesLongRender) { ExpectUnbiased(GlossyPath, 32); }
+
+TEST(ReferenceDeterminism, SameImageOnOneAndTwoThreads) {
+  const Scene scene = LoadScene(GlossyPath);
+  ReferenceOptions options;
+  options.spp = 8;
+  options.seed = 3;
+  Image one, two;
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    one = test::RenderReferenceImage(scene, 40, 30, options);
+  }
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+    two = test::RenderReferenceImage(scene, 40, 30, options);
+  }
+  for (int y = 0; y < 30; ++y)
+    for (int x = 0; x < 40; ++x)
+      for (int c = 0; c < 3; ++c) ASSERT_EQ(one.At(x, y, c), two.At(x, y, c)) << x << "," << y;
+  // And a different seed gives a different image.
+  options.seed = 4;
+  const Image other = test::RenderReferenceImage(scene, 40, 30, options);
+  int differing = 0;
+  for (int y = 0; y < 30; ++y)
+    for (int x = 0; x < 40; ++x) differing += other.At(x, y, 0) != one.At(x, y, 0);
+  EXPECT_GT(differing, 100);
+}
+
+TEST(ReferenceNoShadows, UnshadowedIsNeverDarkerWithTheSameSamples) {
+  const Scene scene = LoadScene(CornellPath);
+  ReferenceOptions options;
+  options.spp = 4;
+  const Image shadowed = test::RenderReferenceImage(scene, 48, 48, options);
+  options.shadows = false;
+  const Image unshadowed = test::RenderReferenceImage(scene, 48, 48, options);
+  int darker = 0, brighter = 0;
+  for (int y = 0; y < 48; ++y)
+    for (int x = 0; x < 48; ++x)
+      for (int c = 0; c < 3; ++c) {
+        darker += unshadowed.At(x, y, c) < shadowed.At(x, y, c) - 1e-6f;
+        brighter += unshadowed.At(x, y, c) > shadowed.At(x, y, c) * 1.01f + 1e-6f;
+      }
+  EXPECT_EQ(darker, 0);
+  EXPECT_GT(brighter, 200) << "the blocks' shadows must disappear";
+}
+
+}  // namespace
+}  // namespace penumbra

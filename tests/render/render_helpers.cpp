@@ -1,0 +1,50 @@
+#include "render_helpers.h"
+
+#include "penumbra/render/camera.h"
+#include "penumbra/scene/loaders.h"
+
+namespace penumbra::test {
+
+Image RenderReferenceImage(const Scene& scene, int width, int height, const ReferenceOptions& options) {
+  EmbreeDevice device;
+  const EmbreeScene accel(device, scene);
+  RenderStats stats;
+  ReferenceOptions quiet = options;
+  quiet.progressBar = false;
+  return RenderReference(scene, accel, SelectCamera(scene, -1), width, height, quiet, stats);
+}
+
+Image RenderReferenceFile(const std::string& path, int width, int height, const ReferenceOptions& options) {
+  return RenderReferenceImage(LoadScene(path), width, height, options);
+}
+
+SeedStatistics RenderSeeds(const Scene& scene, int width, int height, ReferenceOptions options, int count) {
+  EmbreeDevice device;
+  const EmbreeScene accel(device, scene);
+  const Camera camera = SelectCamera(scene, -1);
+  options.progressBar = false;
+  Image sum(width, height, 3), sumSq(width, height, 3);
+  for (int k = 0; k < count; ++k) {
+    options.seed = 1000 + k;
+    RenderStats stats;
+    const Image img = RenderReference(scene, accel, camera, width, height, options, stats);
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x)
+        for (int c = 0; c < 3; ++c) {
+          const float v = img.At(x, y, c);
+          sum.At(x, y, c) += v;
+          sumSq.At(x, y, c) += v * v;
+        }
+  }
+  SeedStatistics s{Image(width, height, 3), Image(width, height, 3)};
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x)
+      for (int c = 0; c < 3; ++c) {
+        const double m = sum.At(x, y, c) / count;
+        s.mean.At(x, y, c) = float(m);
+        s.variance.At(x, y, c) = float(std::max(0.0, (sumSq.At(x, y, c) - count * m * m) / (count - 1)));
+      }
+  return s;
+}
+
+}  // namespace penumbra::test

@@ -1,0 +1,25 @@
+#pragma once
+// Shared helpers for whole-render tests.
+
+#include <string>
+
+#include "penumbra/accel/embree_scene.h"
+#include "penumbra/image/image.h"
+#include "penumbra/render/reference.h"
+#include "penumbra/scene/scene.h"
+
+namespace penumbra::test {
+
+// Renders 'scene' with the reference renderer from its first camera.
+Image RenderReferenceImage(const Scene& scene, int width, int height, const ReferenceOptions& options);
+
+// Loads a scene file and renders it.
+Image RenderReferenceFile(const std::string& path, int width, int height, const ReferenceOptions& options);
+
+// Per-pixel mean and variance (of one render) over 'count' renders with seeds 1000 + k.
+struct SeedStatistics {
+  Image mean, variance;
+};
+SeedStatistics RenderSeeds(const Scene& scene, int width, int height, ReferenceOptions options, int count);
+
+}  // namespace penumbra::test
