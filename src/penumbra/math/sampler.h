@@ -13,11 +13,10 @@
 namespace penumbra {
 
 constexpr uint32_t ReverseBits32(uint32_t v) {
+  v = __builtin_bswap32(v);
   v = ((v >> 1) & 0x55555555u) | ((v & 0x55555555u) << 1);
   v = ((v >> 2) & 0x33333333u) | ((v & 0x33333333u) << 2);
-  v = ((v >> 4) & 0x0F0F0F0Fu) | ((v & 0x0F0F0F0Fu) << 4);
-  v = ((v >> 8) & 0x00FF00FFu) | ((v & 0x00FF00FFu) << 8);
-  return (v >> 16) | (v << 16);
+  return ((v >> 4) & 0x0F0F0F0Fu) | ((v & 0x0F0F0F0Fu) << 4);
 }
 
 // A permutation of 32-bit integers in which each bit depends only on the bits below it
@@ -36,12 +35,28 @@ constexpr uint32_t NestedUniformScramble(uint32_t x, uint32_t seed) {
   return ReverseBits32(LaineKarrasPermutation(ReverseBits32(x), seed));
 }
 
-// Sobol's second dimension (generator matrix of the polynomial x + 1).
-constexpr uint32_t SobolSecondDimension(uint32_t index) {
+// Sobol's second dimension (generator matrix of the polynomial x + 1), bit by bit.
+constexpr uint32_t SobolSecondDimensionSlow(uint32_t index) {
   uint32_t result = 0;
   for (uint32_t v = 1u << 31; index != 0; index >>= 1, v ^= v >> 1)
     if (index & 1u) result ^= v;
   return result;
+}
+
+// The same, a byte of the index at a time: the matrix product is linear over GF(2), so
+// the images of the four bytes XOR together.
+struct SobolSecondDimensionTable {
+  uint32_t bytes[4][256];
+  constexpr SobolSecondDimensionTable() : bytes{} {
+    for (int k = 0; k < 4; ++k)
+      for (uint32_t b = 0; b < 256; ++b) bytes[k][b] = SobolSecondDimensionSlow(b << (8 * k));
+  }
+};
+inline constexpr SobolSecondDimensionTable SobolSecondDimensionBytes{};
+
+inline uint32_t SobolSecondDimension(uint32_t index) {
+  const auto& t = SobolSecondDimensionBytes.bytes;
+  return t[0][index & 0xFF] ^ t[1][(index >> 8) & 0xFF] ^ t[2][(index >> 16) & 0xFF] ^ t[3][index >> 24];
 }
 
 class PixelSampler {
@@ -53,7 +68,8 @@ class PixelSampler {
   Vec2f Get2D() {
     const uint64_t h = MixBits(key_ ^ (0x9e3779b97f4a7c15ull * ++dimension_));
     const uint32_t shuffled = NestedUniformScramble(index_, uint32_t(h));
-    const uint32_t x = NestedUniformScramble(ReverseBits32(shuffled), uint32_t(h >> 32));
+    // Owen scrambling of the van der Corput point reverse(i): reverse(LK(i)).
+    const uint32_t x = ReverseBits32(LaineKarrasPermutation(shuffled, uint32_t(h >> 32)));
     const uint32_t y = NestedUniformScramble(SobolSecondDimension(shuffled), uint32_t(MixBits(h)));
     return {ToUnitFloat(x), ToUnitFloat(y)};
   }
