@@ -40,6 +40,15 @@ add_executable(penumbra apps/penumbra.cpp)
 target_link_libraries(penumbra PRIVATE penumbra_lib CLI11::CLI11)
 set_target_properties(penumbra PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
+# Google Benchmark programs (not part of the test suite: timings are reported, not asserted).
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(penumbra_bench bench/shadow_rays_bench.cpp)
+  target_link_libraries(penumbra_bench PRIVATE penumbra_lib benchmark::benchmark)
+  target_compile_definitions(penumbra_bench PRIVATE PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set_target_properties(penumbra_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+endif()
+
 if(PENUMBRA_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
