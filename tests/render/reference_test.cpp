@@ -106,6 +106,61 @@ TEST(ReferenceClosedForm, LambertPlaneUnderSquareLightMatchesFormFactor) {
   EXPECT_LT(worst, 0.02) << "largest per-pixel relative error";
 }
 
+// A thin wall standing on the floor hides the floor behind it from a light on the
+// other side: no light may leak under the wall at the contact line.
+TEST(ReferenceRobustness, NoLightLeaksUnderAWallStandingOnTheFloor) {
+  Scene scene;
+  Material white;
+  white.baseColor = Vec3f(0.8f);
+  white.metallic = 0;
+  white.specular = 0;
+  white.doubleSided = true;
+  scene.materials.push_back(white);
+  scene.objectNames = {"floor", "wall"};
+  PrimitiveData floor;
+  floor.positions = {{-2, 0, 2}, {2, 0, 2}, {2, 0, -2}, {-2, 0, -2}};
+  floor.indices = {0, 1, 2, 0, 2, 3};
+  AppendPrimitive(scene, floor, Transform{}, 0, 0, "test", "floor");
+  // The wall: the plane x = 0, from the floor up to y = 1, wider than the light.
+  PrimitiveData wall;
+  wall.positions = {{0, 0, -2}, {0, 0, 2}, {0, 1, 2}, {0, 1, -2}};
+  wall.indices = {0, 1, 2, 0, 2, 3};
+  AppendPrimitive(scene, wall, Transform{}, 0, 1, "test", "wall");
+  // A low light on the x < 0 side, facing +x and slightly down; it reaches the floor at x > 0
+  // only under or through the wall.
+  scene.lights.emplace_back(std::vector<Vec3f>{{-0.5f, 0.05f, -0.3f}, {-0.5f, 0.6f, -0.3f}, {-0.5f, 0.6f, 0.3f},
+                                               {-0.5f, 0.05f, 0.3f}},
+                            Vec3f(50), false, "low");
+  ASSERT_GT(scene.lights[0].Normal().x, 0.99f);
+  Camera camera;
+  camera.position = {0, 1.5f, 0};  // above the wall's plane: sees the floor on both sides
+  camera.forward = {0, -1, 0};
+  camera.up = {-1, 0, 0};
+  camera.right = Cross(camera.forward, camera.up);
+  camera.yfov = 0.25f;  // straight down at the floor around the wall's foot (x in [-0.19, 0.19])
+  scene.cameras.push_back(camera);
+  scene.ComputeBounds();
+  ReferenceOptions options;
+  options.spp = 64;
+  const Image img = test::RenderReferenceImage(scene, 32, 32, options);
+  int lit = 0, darkFloor = 0;
+  const CameraRays rays(camera, 32, 32);
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 32; ++x) {
+      const Ray r = rays.Generate(x + 0.5f, y + 0.5f);
+      const float px = r.origin.x + r.direction.x * (r.origin.y / -r.direction.y);
+      const float value = MaxComponent(img.Rgb(x, y));
+      if (px > 0.01f) {
+        EXPECT_EQ(value, 0.0f) << "light leaked to the floor behind the wall at pixel " << x << "," << y;
+        ++darkFloor;
+      } else if (px < -0.01f) {
+        lit += value > 0;
+      }
+    }
+  EXPECT_GT(darkFloor, 400);
+  EXPECT_GT(lit, 400) << "the light side of the wall must be lit";
+}
+
 // Mean of independent renders vs a long render: per-pixel z-scores, and one z-score
 // for the whole image (which would reveal a small bias shared by all pixels).
 void ExpectUnbiased(const std::string& path, int size) {
