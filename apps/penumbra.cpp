@@ -87,6 +87,11 @@ int RunRender(const RenderArgs& args) {
   const auto outDir = std::filesystem::path(output).parent_path();
   if (!outDir.empty() && !std::filesystem::is_directory(outDir))
     throw InputError(output, "the output folder does not exist");
+  // Fix: --stats is written after the image; a missing folder used to fail the command only
+  // after the image had been written. Check it up front like the output folder.
+  const auto statsDir = std::filesystem::path(args.statsFile).parent_path();
+  if (!args.statsFile.empty() && !statsDir.empty() && !std::filesystem::is_directory(statsDir))
+    throw InputError(args.statsFile, "the folder for --stats does not exist");
 
   std::unique_ptr<tbb::global_control> threadLimit;
   if (args.threads > 0)
@@ -99,7 +104,13 @@ int RunRender(const RenderArgs& args) {
   const Scene scene = LoadScene(args.scene);
   stats.passes.push_back({"load", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - loadStart).count()});
   if (scene.lights.empty()) Warn(args.scene + ": the scene has no area lights; the image will be black but for emitters");
-  const Camera camera = SelectCamera(scene, args.camera);
+  // Fix: name the scene file in the message, as every other error does.
+  Camera camera;
+  try {
+    camera = SelectCamera(scene, args.camera);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(args.scene, std::string("--camera: ") + e.what());
+  }
   const auto [width, height] = forcedSize ? *forcedSize : ImageSize(args, scene, camera);
   stats.width = width;
   stats.height = height;

@@ -8,6 +8,7 @@
                             KHR_materials_emissive_strength, textured material (external
                             checker.png), doubleSided true and false; base64 data: buffer
   scenes/hierarchy.glb      the same model as a GLB: BIN chunk, PNG embedded in a bufferView
+  scenes/upper_case_ext.GLB a copy of hierarchy.glb (extensions are case-insensitive)
   scenes/room.obj/.mtl      OBJ + MTL: Kd (+ map_Kd), Ke emissive quad, Pr/Pm, classic Ks/Ns
   scenes/override.json      penumbra JSON scene on hierarchy.gltf: camera, resolution,
                             quad lights (corner and center forms) and a polygon light
@@ -198,15 +199,25 @@ def hierarchy():
     return m
 
 
-def write_hierarchy():
-    m = hierarchy()
-    g = m.as_gltf()
+def hierarchy_gltf():
+    """hierarchy() as .gltf JSON: buffer as a data: URI, image as the external checker.png."""
+    g = hierarchy().as_gltf()
     g["images"] = [{"uri": "checker.png"}]
-    write(os.path.join(SCENES, "hierarchy.gltf"), dump_json(g))
-    # GLB: the PNG travels in the BIN chunk.
-    view = m.view(CHECKER_PNG)
-    m.g["images"] = [{"bufferView": view, "mimeType": "image/png"}]
-    write(os.path.join(SCENES, "hierarchy.glb"), m.as_glb())
+    return g
+
+
+def hierarchy_glb_model():
+    """hierarchy() for a GLB: the PNG travels in the BIN chunk."""
+    m = hierarchy()
+    m.g["images"] = [{"bufferView": m.view(CHECKER_PNG), "mimeType": "image/png"}]
+    return m
+
+
+def write_hierarchy():
+    write(os.path.join(SCENES, "hierarchy.gltf"), dump_json(hierarchy_gltf()))
+    write(os.path.join(SCENES, "hierarchy.glb"), hierarchy_glb_model().as_glb())
+    # The same GLB with an upper-case extension (LoadScene and LoadGltf ignore case).
+    write(os.path.join(SCENES, "upper_case_ext.GLB"), hierarchy_glb_model().as_glb())
     write(os.path.join(SCENES, "checker.png"), CHECKER_PNG)
 
 
@@ -298,13 +309,13 @@ def one_triangle(positions=((0, 0, 0), (1, 0, 0), (0, 1, 0)), indices=None, mate
 
 def write_broken():
     b = lambda name: os.path.join(BROKEN, name)
-    valid_gltf = dump_json(hierarchy().as_gltf())
+    valid_gltf = dump_json(hierarchy_gltf())
 
     # Truncated JSON: the first half of a valid file.
     write(b("truncated.gltf"), valid_gltf[: len(valid_gltf) // 2])
 
     # GLB cut in the middle of its BIN chunk (the header still gives the full length).
-    full = hierarchy().as_glb()
+    full = hierarchy_glb_model().as_glb()
     json_len = struct.unpack_from("<I", full, 12)[0]
     bin_start = 20 + json_len + 8
     bin_len = struct.unpack_from("<I", full, 20 + json_len)[0]
@@ -313,7 +324,7 @@ def write_broken():
     # GLB whose BIN chunk (and buffer byteLength) claim 8 more bytes than the file holds,
     # with the header length equal to the real file size: tinygltf 2.7.0's own bound
     # check is 8 bytes short and would read past the end of the file data.
-    m = hierarchy()
+    m = hierarchy_glb_model()
     g = copy.deepcopy(m.g)
     data = bytes(m.bin) + b"\x00" * (-len(m.bin) % 4)
     g["buffers"] = [{"byteLength": len(data) + 8}]

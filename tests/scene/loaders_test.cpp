@@ -235,6 +235,12 @@ TEST(GltfLoader, HierarchyGlbMatchesGltf) {
   EXPECT_EQ(glb.mesh.indices, gltf.mesh.indices);
 }
 
+TEST(GltfLoader, UpperCaseGlbExtension) {
+  // LoadScene lower-cases the extension; LoadGltf must then read the file as binary too.
+  const Scene scene = LoadScene(DataPath("scenes/upper_case_ext.GLB"));
+  ExpectHierarchy(scene);
+}
+
 TEST(GltfLoader, LoadSceneDispatchesAndComputesBounds) {
   const Scene scene = LoadScene(DataPath("scenes/hierarchy.gltf"));
   EXPECT_EQ(scene.mesh.TriangleCount(), 5u);
@@ -438,9 +444,11 @@ void ExpectInputError(const std::string& name, std::vector<std::string> hints,
 }
 
 TEST(BrokenGltf, TruncatedJson) { ExpectInputError("broken/truncated.gltf", {"not a valid glTF file"}); }
-TEST(BrokenGltf, TruncatedGlb) { ExpectInputError("broken/truncated.glb", {"truncated"}); }
+TEST(BrokenGltf, TruncatedGlb) {
+  ExpectInputError("broken/truncated.glb", {"not a valid GLB file", "truncated", "the header says"});
+}
 TEST(BrokenGltf, GlbChunkLongerThanFile) { ExpectInputError("broken/overlong_bin_chunk.glb", {"BIN chunk", "truncated"}); }
-TEST(BrokenGltf, MissingBin) { ExpectInputError("broken/missing_bin.gltf", {"does_not_exist.bin"}); }
+TEST(BrokenGltf, MissingBin) { ExpectInputError("broken/missing_bin.gltf", {"File not found", "does_not_exist.bin"}); }
 TEST(BrokenGltf, BufferShorterThanAccessor) {
   ExpectInputError("broken/short_buffer.gltf", {"POSITION", "past the end of its buffer"});
 }
@@ -453,18 +461,25 @@ TEST(BrokenGltf, AccessorIndexOutOfRange) {
 }
 TEST(BrokenGltf, NanPosition) { ExpectInputError("broken/nan_position.gltf", {"not finite"}); }
 TEST(BrokenGltf, InfPosition) { ExpectInputError("broken/inf_position.gltf", {"not finite"}); }
-TEST(BrokenGltf, MissingTexture) { ExpectInputError("broken/missing_texture.gltf", {"no_such_texture.png"}); }
+TEST(BrokenGltf, MissingTexture) {
+  ExpectInputError("broken/missing_texture.gltf", {"cannot read the file 'no_such_texture.png'"});
+}
 TEST(BrokenGltf, UnknownRequiredExtension) {
   ExpectInputError("broken/unknown_extension.gltf", {"unsupported extension", "EXT_penumbra_made_up"});
 }
 TEST(BrokenGltf, NodeCycle) { ExpectInputError("broken/cycle.gltf", {"cycle"}); }
 TEST(BrokenGltf, NodeWithTwoParents) { ExpectInputError("broken/shared_child.gltf", {"more than one parent"}); }
-TEST(BrokenGltf, EmptyGltf) { ExpectInputError("broken/empty.gltf", {"not a valid glTF file"}); }
-TEST(BrokenGltf, EmptyGlb) { ExpectInputError("broken/empty.glb", {"not a valid glTF file"}); }
+TEST(BrokenGltf, EmptyGltf) { ExpectInputError("broken/empty.gltf", {"not a valid glTF file", "empty"}); }
+TEST(BrokenGltf, EmptyGlb) { ExpectInputError("broken/empty.glb", {"not a valid GLB file", "truncated"}); }
 TEST(BrokenGltf, MissingFile) { ExpectInputError("broken/no_such_file.gltf", {"no such file"}); }
 
-TEST(BrokenObj, FaceIndexOutOfRange) { ExpectInputError("broken/bad_face.obj", {"vertex index out of range"}); }
-TEST(BrokenObj, QuadFaceIndexOutOfRange) { ExpectInputError("broken/bad_quad_face.obj", {"vertex index out of range"}); }
+TEST(BrokenObj, FaceIndexOutOfRange) {
+  ExpectInputError("broken/bad_face.obj", {"vertex index out of range", "4 vertices"});
+}
+TEST(BrokenObj, QuadFaceIndexOutOfRange) {
+  // tinyobjloader itself drops such a quad with only a warning; the loader must not.
+  ExpectInputError("broken/bad_quad_face.obj", {"vertex index out of range", "4 vertices"});
+}
 TEST(BrokenObj, MissingMtlTexture) { ExpectInputError("broken/missing_texture.obj", {"no_such_texture.png", "missing"}); }
 TEST(BrokenObj, EmptyObj) { ExpectInputError("broken/empty.obj", {"no triangles"}); }
 
@@ -480,7 +495,7 @@ TEST(BrokenJson, QuadWithCornerAndCenter) {
 }
 TEST(BrokenJson, MissingMesh) {
   // Names both the scene file and the mesh it could not find.
-  ExpectInputError("broken/missing_mesh.json", {"no_such_mesh.gltf", "no such file"});
+  ExpectInputError("broken/missing_mesh.json", {"\"mesh\"", DataPath("broken/no_such_mesh.gltf") + ": no such file"});
 }
 TEST(BrokenJson, ResolutionOutOfRange) {
   ExpectInputError("broken/huge_resolution.json", {"resolution must be between 1 and 16384"});

@@ -4,9 +4,11 @@
 
 #include <tiny_gltf.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <set>
 
 #include "penumbra/scene/loaders.h"
@@ -22,7 +24,8 @@ const std::set<std::string> SupportedExtensions = {"KHR_materials_emissive_stren
 
 class GltfReader {
  public:
-  GltfReader(const tinygltf::Model& model, std::string file) : model_(model), file_(std::move(file)) {}
+  GltfReader(const tinygltf::Model& model, std::string file, std::string warnings)
+      : model_(model), file_(std::move(file)), warnings_(std::move(warnings)) {}
 
   Scene Read();
 
@@ -42,6 +45,7 @@ class GltfReader {
 
   const tinygltf::Model& model_;
   std::string file_;
+  std::string warnings_;  // tinygltf's
   size_t droppedTriangles_ = 0;
 };
 
@@ -65,13 +69,17 @@ const uint8_t* GltfReader::ElementData(const tinygltf::Accessor& accessor, size_
   const tinygltf::Buffer& buffer = model_.buffers[view.buffer];
   stride = view.byteStride ? view.byteStride : elementSize;
   if (stride < elementSize) Fail(what + ": byteStride smaller than the element size");
-  const size_t begin = size_t(view.byteOffset) + size_t(accessor.byteOffset);
   if (accessor.count == 0) return nullptr;
-  const size_t needed = begin + stride * (accessor.count - 1) + elementSize;
-  if (accessor.byteOffset + stride * (accessor.count - 1) + elementSize > view.byteLength ||
-      needed > buffer.data.size() || view.byteOffset + view.byteLength > buffer.data.size())
-    Fail(what + ": accessor reads past the end of its buffer (buffer missing or truncated?)");
-  return buffer.data.data() + begin;
+  // Fix: counts and offsets come from the file as 64-bit values, and the sums and products
+  // this check used to form could wrap around (count 2^62 + 1 passed it and then threw
+  // std::length_error). Compare by subtraction and division instead, which cannot overflow.
+  const size_t bufferSize = buffer.data.size();
+  const bool inBounds = view.byteLength <= bufferSize && view.byteOffset <= bufferSize - view.byteLength &&
+                        accessor.byteOffset <= view.byteLength &&
+                        elementSize <= view.byteLength - accessor.byteOffset &&
+                        accessor.count - 1 <= (view.byteLength - accessor.byteOffset - elementSize) / stride;
+  if (!inBounds) Fail(what + ": accessor reads past the end of its buffer (buffer missing or truncated?)");
+  return buffer.data.data() + view.byteOffset + accessor.byteOffset;
 }
 
 std::vector<float> GltfReader::ReadFloats(int index, int components, const std::string& what) const {
@@ -148,6 +156,11 @@ void GltfReader::ReadTextures(Scene& scene) const {
     if (t.source < 0 || t.source >= int(model_.images.size()))
       Fail("texture " + std::to_string(i) + " has no valid image source");
     const tinygltf::Image& image = model_.images[t.source];
+    // Fix: tinygltf only warns when an image file cannot be read; say so rather than
+    // "could not be decoded", which suggests a corrupt file.
+    if (image.image.empty() &&
+        warnings_.find("Failed to load external 'uri' for image[" + std::to_string(t.source) + "]") != std::string::npos)
+      Fail("image " + std::to_string(t.source) + ": cannot read the file '" + image.uri + "' (missing?)");
     if (image.width <= 0 || image.height <= 0 || image.image.empty())
       Fail("image " + std::to_string(t.source) + " ('" + image.uri + "') could not be decoded");
     if (image.component < 1 || image.component > 4 || (image.bits != 8 && image.bits != 16))
@@ -374,11 +387,50 @@ Scene GltfReader::Read() {
     for (size_t i = 0; i < model_.nodes.size(); ++i)
       if (!isChild[i]) roots.push_back(int(i));
   }
+  // Fix: glTF gives a node at most one parent. Without this check a chain of n nodes that
+  // each list the next one twice as a child is visited 2^n times and the loader hangs
+  // (VisitNode's cycle check does not see it: there is no cycle).
+  std::vector<int> parents(model_.nodes.size(), 0);
+  for (const auto& n : model_.nodes)
+    for (int c : n.children)
+      if (c >= 0 && c < int(parents.size()) && ++parents[c] > 1)
+        Fail("node " + std::to_string(c) + " has more than one parent (glTF allows one)");
   std::vector<int> path;
   for (int root : roots) VisitNode(scene, root, Transform{}, path);
   if (droppedTriangles_) Warn(file_ + ": dropped " + std::to_string(droppedTriangles_) + " zero-area triangles");
   BuildEmissiveLights(scene, file_);
   return scene;
+}
+
+// Fix: checks the GLB container before tinygltf reads it. tinygltf 2.7.0 checks the BIN
+// chunk's length against the file without its 8-byte chunk header, so a BIN chunk that
+// claims up to 8 bytes more than the file holds is read past the end of the file data;
+// and its message for a truncated file is only "Invalid glTF binary.".
+void CheckGlbContainer(const std::string& path) {
+  auto fail = [&](const std::string& problem) { throw InputError(path, "not a valid GLB file: " + problem); };
+  std::ifstream in(path, std::ios::binary);
+  const uint64_t fileSize = std::filesystem::file_size(path);
+  auto u32 = [](const unsigned char* b) {  // little-endian, as GLB stores it
+    return uint32_t(b[0]) | uint32_t(b[1]) << 8 | uint32_t(b[2]) << 16 | uint32_t(b[3]) << 24;
+  };
+  unsigned char header[12];
+  if (fileSize < 12 || !in.read(reinterpret_cast<char*>(header), 12)) fail("truncated: shorter than the 12-byte header");
+  if (u32(header) != 0x46546C67) fail("it does not start with 'glTF'");
+  const uint64_t length = u32(header + 8);
+  if (length > fileSize)
+    fail("truncated: the header says " + std::to_string(length) + " bytes, the file has " + std::to_string(fileSize));
+  for (uint64_t offset = 12; offset < length;) {
+    unsigned char chunk[8];
+    if (offset + 8 > length || !in.seekg(std::streamoff(offset)) || !in.read(reinterpret_cast<char*>(chunk), 8))
+      fail("truncated chunk header at byte " + std::to_string(offset));
+    const uint64_t chunkLength = u32(chunk);
+    const uint32_t type = u32(chunk + 4);
+    const std::string name = type == 0x4E4F534A ? "JSON chunk" : (type == 0x004E4942 ? "BIN chunk" : "chunk");
+    if (offset + 8 + chunkLength > length)
+      fail(name + " of " + std::to_string(chunkLength) + " bytes at byte " + std::to_string(offset) +
+           " runs past the end of the file (truncated?)");
+    offset += 8 + chunkLength;
+  }
 }
 
 }  // namespace
@@ -388,14 +440,19 @@ Scene LoadGltf(const std::string& path) {
   tinygltf::TinyGLTF loader;
   tinygltf::Model model;
   std::string err, warn;
-  const bool binary = std::filesystem::path(path).extension() == ".glb";
+  // Fix: the extension is compared case-insensitively, like LoadScene does (a .GLB file
+  // used to be parsed as JSON).
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  const bool binary = ext == ".glb";
+  if (binary) CheckGlbContainer(path);
   const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
                          : loader.LoadASCIIFromFile(&model, &err, &warn, path);
   if (!ok) {
     while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
     throw InputError(path, "not a valid glTF file: " + (err.empty() ? std::string("unknown error") : err));
   }
-  return GltfReader(model, path).Read();
+  return GltfReader(model, path, warn).Read();
 }
 
 }  // namespace penumbra

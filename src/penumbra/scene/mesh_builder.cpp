@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "penumbra/util/error.h"
+#include "penumbra/util/log.h"
 
 namespace penumbra {
 
@@ -183,6 +184,8 @@ void BuildEmissiveLights(Scene& scene, const std::string& file) {
   }
 
   std::vector<bool> used(triangles, false);
+  size_t rejected = 0;
+  std::string firstRejection;
   for (size_t t = 0; t < triangles; ++t) {
     if (!emissive[t] || used[t]) continue;
     used[t] = true;
@@ -226,7 +229,11 @@ void BuildEmissiveLights(Scene& scene, const std::string& file) {
       const std::string name = material.name + "#" + std::to_string(lightIndex);
       scene.lights.emplace_back(polygon, radiance[t], material.doubleSided, name);
     } catch (const std::invalid_argument& e) {
-      throw InputError(file, "emissive triangle of material '" + material.name + "': " + e.what());
+      // Fix: a triangle AppendPrimitive kept (non-zero area) can still be too thin for
+      // PolygonLight (area below 1e-12 of its extent squared); that used to fail the whole
+      // load. Such a sliver emits nothing measurable: keep it as plain geometry, warn once.
+      if (rejected++ == 0) firstRejection = "material '" + material.name + "': " + e.what();
+      continue;
     }
     mesh.triangleLight[t] = lightIndex;
     if (partner) {
@@ -234,6 +241,9 @@ void BuildEmissiveLights(Scene& scene, const std::string& file) {
       mesh.triangleLight[*partner] = lightIndex;
     }
   }
+  if (rejected)
+    Warn(file + ": " + std::to_string(rejected) + " degenerate emissive triangle(s) not made a light (" +
+         firstRejection + ")");
 }
 
 }  // namespace penumbra

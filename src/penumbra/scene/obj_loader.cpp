@@ -53,12 +53,19 @@ Scene LoadObj(const std::string& path) {
     while (!err.empty() && err.back() == '\n') err.pop_back();
     throw InputError(path, "not a valid OBJ file: " + (err.empty() ? std::string("unknown error") : err));
   }
+  const tinyobj::attrib_t& attrib = reader.GetAttrib();
+  // Fix: tinyobjloader only warns about faces that name vertices past the end of the file
+  // and drops such quads and polygons, so the scene loaded without them (a triangle got the
+  // error below). Make every out-of-range vertex index an error.
+  if (reader.Warning().find("Vertex indices out of bounds") != std::string::npos ||
+      reader.Warning().find("Face with invalid vertex index") != std::string::npos)
+    throw InputError(path, "a face has a vertex index out of range (the file has " +
+                               std::to_string(attrib.vertices.size() / 3) + " vertices)");
   if (!reader.Warning().empty()) {
     std::string w = reader.Warning();
     while (!w.empty() && w.back() == '\n') w.pop_back();
     Warn(path + ": " + w);
   }
-  const tinyobj::attrib_t& attrib = reader.GetAttrib();
 
   Scene scene;
   scene.sourcePath = path;

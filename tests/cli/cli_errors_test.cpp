@@ -1,0 +1,253 @@
+// The command-line renderer on broken scenes and impossible options: a non-zero exit, one
+// "penumbra: error:" line (or CLI11's own message for option errors) that names the
+// problem, and no output file. Plus a tiny render that writes a .png and an .exr.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "../support/test_support.h"
+#include "penumbra/image/image_io.h"
+
+namespace penumbra {
+namespace {
+
+namespace fs = std::filesystem;
+using test::DataPath;
+
+struct CliResult {
+  bool exited = false;  // false: killed by a signal
+  int status = -1;
+  std::string out, err;
+  std::vector<std::string> errLines;
+};
+
+std::string ReadAll(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string Quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    root_ = fs::temp_directory_path() /
+            ("penumbra_cli_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(root_);
+    fs::create_directories(work());
+    fs::create_directories(root_ / "logs");
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(root_, ec);
+  }
+
+  // The folder the CLI runs in, and writes its outputs to; nothing else goes there.
+  fs::path work() const { return root_ / "work"; }
+
+  CliResult Run(const std::vector<std::string>& args) const {
+    std::string cmd = "cd ";
+    cmd += Quote(work().string());
+    cmd += " && ";
+    cmd += Quote(PENUMBRA_CLI);
+    for (const std::string& a : args) (cmd += ' ') += Quote(a);
+    (cmd += " >") += Quote((root_ / "logs/out").string());
+    (cmd += " 2>") += Quote((root_ / "logs/err").string());
+    const int raw = std::system(cmd.c_str());
+    CliResult r;
+    r.exited = raw != -1 && WIFEXITED(raw);
+    r.status = r.exited ? WEXITSTATUS(raw) : -1;
+    r.out = ReadAll(root_ / "logs/out");
+    r.err = ReadAll(root_ / "logs/err");
+    std::istringstream lines(r.err);
+    for (std::string line; std::getline(lines, line);)
+      if (!line.empty()) r.errLines.push_back(line);
+    return r;
+  }
+
+  // Files the CLI left in its folder (outputs and any temporaries).
+  std::vector<std::string> WorkFiles() const {
+    std::vector<std::string> names;
+    for (const auto& e : fs::recursive_directory_iterator(work())) names.push_back(e.path().lexically_relative(work()).string());
+    return names;
+  }
+
+  // A failure reported by penumbra itself: exactly one "penumbra: error:" line, which
+  // contains every hint, and nothing written.
+  void ExpectPenumbraError(const std::vector<std::string>& args, const std::vector<std::string>& hints) const {
+    const CliResult r = Run(args);
+    ASSERT_TRUE(r.exited) << "killed by a signal; stderr: " << r.err;
+    EXPECT_NE(r.status, 0) << r.err;
+    int errorLines = 0;
+    for (const std::string& line : r.errLines) {
+      if (line.rfind("penumbra: error:", 0) != 0) continue;
+      ++errorLines;
+      for (const std::string& hint : hints) EXPECT_NE(line.find(hint), std::string::npos) << "no '" << hint << "' in: " << line;
+    }
+    EXPECT_EQ(errorLines, 1) << "stderr: " << r.err;
+    EXPECT_TRUE(WorkFiles().empty()) << "the CLI left files behind: " << ::testing::PrintToString(WorkFiles());
+  }
+
+  // A failure reported by CLI11 while parsing the options: its message names the option.
+  void ExpectOptionError(const std::vector<std::string>& args, const std::vector<std::string>& hints) const {
+    const CliResult r = Run(args);
+    ASSERT_TRUE(r.exited) << "killed by a signal; stderr: " << r.err;
+    EXPECT_NE(r.status, 0) << r.err;
+    ASSERT_FALSE(r.errLines.empty());
+    for (const std::string& hint : hints)
+      EXPECT_NE(r.errLines[0].find(hint), std::string::npos) << "no '" << hint << "' in: " << r.errLines[0];
+    EXPECT_TRUE(WorkFiles().empty()) << "the CLI left files behind: " << ::testing::PrintToString(WorkFiles());
+  }
+
+  fs::path root_;
+};
+
+const std::string kScene = DataPath("scenes/hierarchy.gltf");  // one camera
+
+// ------------------------------------------------------------------------------ broken scenes
+
+TEST_F(CliTest, TruncatedGltf) {
+  const std::string scene = DataPath("broken/truncated.gltf");
+  ExpectPenumbraError({"render", scene, "-o", "out.png"}, {scene, "not a valid glTF file"});
+}
+
+TEST_F(CliTest, TruncatedGlb) {
+  const std::string scene = DataPath("broken/truncated.glb");
+  ExpectPenumbraError({"render", scene, "-o", "out.exr"}, {scene, "truncated"});
+}
+
+TEST_F(CliTest, MissingMeshInJsonScene) {
+  const std::string scene = DataPath("broken/missing_mesh.json");
+  ExpectPenumbraError({"render", scene, "-o", "out.png"}, {scene, "no_such_mesh.gltf", "no such file"});
+}
+
+TEST_F(CliTest, SelfReferencingJsonSceneDoesNotCrash) {
+  const std::string scene = DataPath("broken/self_reference.JSON");
+  ExpectPenumbraError({"render", scene, "-o", "out.png"}, {scene, "not another JSON scene"});
+}
+
+TEST_F(CliTest, ObjQuadWithBadIndex) {
+  const std::string scene = DataPath("broken/bad_quad_face.obj");
+  ExpectPenumbraError({"render", scene, "-o", "out.png"}, {scene, "vertex index out of range"});
+}
+
+TEST_F(CliTest, NegativeRadiance) {
+  const std::string scene = DataPath("broken/negative_radiance.json");
+  ExpectPenumbraError({"render", scene, "-o", "out.png"}, {scene, "lights[0]", "non-negative"});
+}
+
+TEST_F(CliTest, UnknownSceneFormat) {
+  const std::string scene = DataPath("broken/scene.fbx");
+  ExpectPenumbraError({"render", scene, "-o", "out.png"}, {scene, "unknown scene format"});
+}
+
+TEST_F(CliTest, MissingSceneFile) {
+  const std::string scene = DataPath("broken/no_such_scene.gltf");
+  ExpectPenumbraError({"render", scene, "-o", "out.png"}, {scene, "no such file"});
+}
+
+TEST_F(CliTest, EmptyObj) {
+  const std::string scene = DataPath("broken/empty.obj");
+  ExpectPenumbraError({"render", scene, "-o", "out.png"}, {scene, "no triangles"});
+}
+
+// ------------------------------------------------------------------------------ impossible options
+
+TEST_F(CliTest, ZeroSpp) { ExpectOptionError({"render", kScene, "-o", "out.png", "--spp", "0"}, {"--spp", "0"}); }
+
+TEST_F(CliTest, ZeroWidthResolution) {
+  ExpectPenumbraError({"render", kScene, "-o", "out.png", "--resolution", "0x10"}, {"--resolution", "between 1x1"});
+}
+
+TEST_F(CliTest, MalformedResolution) {
+  ExpectPenumbraError({"render", kScene, "-o", "out.png", "--resolution", "abc"}, {"--resolution", "'abc'"});
+}
+
+TEST_F(CliTest, JpegOutput) {
+  ExpectPenumbraError({"render", kScene, "-o", "x.jpg", "-r", "4x4", "--spp", "1"}, {"--output", ".exr or .png", "x.jpg"});
+}
+
+TEST_F(CliTest, CameraIndexOutOfRange) {
+  ExpectPenumbraError({"render", kScene, "-o", "out.png", "-r", "4x4", "--spp", "1", "--camera", "7"},
+                      {kScene, "camera 7 does not exist", "has 1"});
+}
+
+TEST_F(CliTest, NegativeCamera) {
+  ExpectOptionError({"render", kScene, "-o", "out.png", "--camera", "-1"}, {"--camera"});
+}
+
+TEST_F(CliTest, OutputIntoMissingFolder) {
+  ExpectPenumbraError({"render", kScene, "-o", "no_such_folder/out.png", "-r", "4x4", "--spp", "1"},
+                      {"no_such_folder/out.png", "output folder does not exist"});
+}
+
+TEST_F(CliTest, StatsIntoMissingFolder) {
+  // Checked before rendering: the image must not be written either.
+  ExpectPenumbraError({"render", kScene, "-o", "out.png", "-r", "4x4", "--spp", "1", "--stats", "nowhere/stats.json"},
+                      {"nowhere/stats.json", "does not exist"});
+}
+
+TEST_F(CliTest, UnknownOption) { ExpectOptionError({"render", kScene, "-o", "out.png", "--bogus"}, {"--bogus"}); }
+
+TEST_F(CliTest, NoSubcommand) { ExpectOptionError({}, {"subcommand"}); }
+
+// ------------------------------------------------------------------------------ success
+
+TEST_F(CliTest, TinyRenderWritesPngAndExr) {
+  const std::string scene = DataPath("scenes/override.json");
+  for (const std::string name : {"tiny.png", "tiny.exr"}) {
+    const CliResult r = Run({"render", scene, "-o", name, "-r", "16x16", "--spp", "1", "-q", "--threads", "2"});
+    ASSERT_TRUE(r.exited);
+    EXPECT_EQ(r.status, 0) << r.err;
+    for (const std::string& line : r.errLines) EXPECT_EQ(line.rfind("penumbra: error:", 0), std::string::npos) << line;
+    ASSERT_TRUE(fs::is_regular_file(work() / name)) << name;
+    EXPECT_GT(fs::file_size(work() / name), 0u);
+  }
+  // Exactly the two images: no temporaries left next to them.
+  std::vector<std::string> files = WorkFiles();
+  std::sort(files.begin(), files.end());
+  EXPECT_EQ(files, (std::vector<std::string>{"tiny.exr", "tiny.png"}));
+
+  const std::string png = ReadAll(work() / "tiny.png");
+  ASSERT_GE(png.size(), 24u);
+  EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  // IHDR width and height, big-endian.
+  auto be32 = [&](size_t at) {
+    return uint32_t(uint8_t(png[at])) << 24 | uint32_t(uint8_t(png[at + 1])) << 16 | uint32_t(uint8_t(png[at + 2])) << 8 |
+           uint32_t(uint8_t(png[at + 3]));
+  };
+  EXPECT_EQ(be32(16), 16u);
+  EXPECT_EQ(be32(20), 16u);
+
+  const Image exr = ReadExr((work() / "tiny.exr").string());
+  ASSERT_EQ(exr.Width(), 16);
+  ASSERT_EQ(exr.Height(), 16);
+  float sum = 0;
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 16; ++x) {
+      const Vec3f v = exr.Rgb(x, y);
+      EXPECT_TRUE(IsFinite(v));
+      EXPECT_GE(std::min(v.x, std::min(v.y, v.z)), 0.0f);
+      sum += v.x + v.y + v.z;
+    }
+  EXPECT_GT(sum, 0.0f);  // the lights and lit surfaces are in view
+}
+
+}  // namespace
+}  // namespace penumbra
