@@ -144,7 +144,7 @@ int RunRender(const RenderArgs& args) {
   png.exposure = args.exposure;
   if (args.aovs && std::filesystem::path(output).extension() == ".exr") {
     layers.push_back({"albedo", &albedo});
-    layers.push_back({"normal", &normal});
+    layers.push_back({"normal", &normal, true});
     layers.push_back({"depth", &depth});
     WriteImage(output, layers, png);
   } else {
@@ -201,7 +201,7 @@ int main(int argc, char** argv) {
   render->add_option("--resolution,-r", args.resolution, "Image size WxH (default: the scene's, else 512 wide)")
       ->group("Camera");
   render->add_option("--camera,-c", args.camera, "Index of the scene camera to use (default: the first)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(CLI::Range(0, 1 << 20))
       ->group("Camera");
   render->add_option("--output,-o", args.output, "Output image, .exr (linear float) or .png (sRGB, clamped)")
       ->group("Output");

@@ -15,6 +15,11 @@
 #include <vector>
 
 #include "../support/test_support.h"
+#include <ImfChannelList.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+#include <nlohmann/json.hpp>
+
 #include "penumbra/image/image_io.h"
 
 namespace penumbra {
@@ -247,6 +252,41 @@ TEST_F(CliTest, TinyRenderWritesPngAndExr) {
       sum += v.x + v.y + v.z;
     }
   EXPECT_GT(sum, 0.0f);  // the lights and lit surfaces are in view
+}
+
+}  // namespace
+}  // namespace penumbra
+
+namespace penumbra {
+namespace {
+
+// --aov: EXR layers albedo/normal/depth in the same file; side files next to a PNG.
+// --stats: JSON with per-pass times and ray counts.
+TEST_F(CliTest, AovsAndStats) {
+  const std::string scene = std::string(PENUMBRA_SOURCE_DIR) + "/scenes/cornell/cornell.gltf";
+  CliResult r = Run({"render", scene, "-o", "aov.exr", "-r", "16x16", "--spp", "2", "-q", "--aov", "--stats", "s.json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  {
+    Imf::InputFile in((work() / "aov.exr").c_str());
+    for (const char* name : {"R", "G", "B", "albedo.R", "albedo.G", "albedo.B", "normal.X", "normal.Y", "normal.Z",
+                             "depth.Z"})
+      EXPECT_NE(in.header().channels().findChannel(name), nullptr) << name;
+  }
+  const nlohmann::json stats = nlohmann::json::parse(ReadAll(work() / "s.json"));
+  EXPECT_EQ(stats["method"], "reference");
+  EXPECT_EQ(stats["width"], 16);
+  EXPECT_EQ(stats["spp"], 2);
+  EXPECT_EQ(stats["rays"]["camera"].get<uint64_t>(), 16u * 16u * 2u + 16u * 16u);  // samples + G-buffer
+  EXPECT_GT(stats["rays"]["shadow"].get<uint64_t>(), 0u);
+  EXPECT_GT(stats["passes"]["reference_ms"].get<double>(), 0.0);
+
+  r = Run({"render", scene, "-o", "aov.png", "-r", "16x16", "--spp", "1", "-q", "--aov"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* name : {"aov.png", "aov.albedo.exr", "aov.normal.exr", "aov.depth.exr"})
+    EXPECT_TRUE(fs::is_regular_file(work() / name)) << name;
+  // The Cornell box's floor, seen at the bottom of the image, faces up.
+  const Image normal = ReadExr((work() / "aov.normal.exr").string());
+  EXPECT_NEAR(normal.At(8, 15, 1), 1.0f, 1e-4f);
 }
 
 }  // namespace

@@ -41,10 +41,11 @@ class Image {
 };
 
 // A named layer for multi-layer EXR output: "" is the main RGB, others become
-// "name.R", "name.G", ... (or "name.Z" for one channel).
+// "name.R", "name.G", ... (or "name.Z" for one channel, "name.X/Y/Z" for vectors).
 struct ImageLayer {
   std::string name;
   const Image* image;
+  bool vector = false;  // channels X, Y, Z instead of R, G, B
 };
 
 }  // namespace penumbra

@@ -48,11 +48,11 @@ class AtomicFile {
   bool committed_ = false;
 };
 
-const char* ChannelSuffix(int channels, int c) {
+const char* ChannelSuffix(int channels, int c, bool vector) {
   static const char* rgb[] = {"R", "G", "B", "A"};
-  static const char* xyz[] = {"X", "Y", "Z"};
+  static const char* xyz[] = {"X", "Y", "Z", "W"};
   if (channels == 1) return "Z";
-  return channels == 3 ? rgb[c] : (channels == 4 ? rgb[c] : xyz[c % 3]);
+  return vector ? xyz[c % 4] : rgb[c % 4];
 }
 
 }  // namespace
@@ -73,7 +73,7 @@ void WriteExr(const std::string& path, const std::vector<ImageLayer>& layers) {
       const Image& img = *layer.image;
       if (img.Width() != w || img.Height() != h) throw InputError(path, "layers differ in size");
       for (int c = 0; c < img.Channels(); ++c) {
-        std::string name = ChannelSuffix(img.Channels(), c);
+        std::string name = ChannelSuffix(img.Channels(), c, layer.vector);
         if (!layer.name.empty()) name = layer.name + "." + name;
         header.channels().insert(name, Imf::Channel(Imf::FLOAT));
         frame.insert(name, Imf::Slice(Imf::FLOAT, (char*)(img.Data() + c), sizeof(float) * img.Channels(),
