@@ -1,0 +1,48 @@
+#pragma once
+// Integrals of the clamped cosine D_o(w) = max(0, w.z) / pi over spherical polygons, the
+// core of LTC shading (Heitz, Dupuy, Hill & Neubelt 2016, "Real-time polygonal-light shading
+// with linearly transformed cosines", Sec. 4 and Appendix): the polygon is clipped to the
+// upper hemisphere and the integral is a sum over its edges (Lambert 1760 / Arvo 1995):
+//
+//   I = 1/(2 pi) sum_i acos(v_i . v_i+1) (v_i x v_i+1).z / |v_i x v_i+1|     (v unit)
+//
+// The vertices are given relative to the shading point, in the frame whose +z is the
+// normal (or, for LTC, after the transform by M^-1). Orientation: penumbra's lights wind
+// counter-clockwise about their emitting normal, so a light that faces the origin winds
+// counter-clockwise seen from it; such a polygon integrates to a positive value here (the
+// edge sum above is then negative: we return its negation).
+
+#include <array>
+
+#include "penumbra/lights/polygon_light.h"
+#include "penumbra/math/vec.h"
+
+namespace penumbra {
+
+// A polygon of at most MaxPolygonVertices + 1 vertices (clipping adds one).
+struct ClippedPolygon {
+  std::array<Vec3f, MaxPolygonVertices + 1> v;
+  int count = 0;
+};
+
+// Clips a convex polygon (vertices relative to the origin) against the plane z = 0,
+// keeping z >= 0 (Sutherland-Hodgman).
+ClippedPolygon ClipToUpperHemisphere(const Vec3f* vertices, int count);
+
+// The edge term acos(a.b) (a x b).z / |a x b| for unit vectors a, b: exact form.
+float EdgeIntegral(Vec3f a, Vec3f b);
+// The same with the rational fit of Hill & Heitz (2017 "Real-time area lighting: a
+// journey from research to production"), measured against the exact form in the tests.
+float EdgeIntegralFast(Vec3f a, Vec3f b);
+
+// Signed integral of max(0, z)/pi over the polygon (vertices relative to the origin, not
+// necessarily unit, already above the horizon): positive when it winds counter-clockwise
+// seen from the origin.
+float SignedClampedCosineIntegral(const Vec3f* vertices, int count);
+
+// The form factor of a polygonal emitter (vertices relative to the point, in the frame
+// whose +z is the normal): the integral of max(0, z)/pi over the part of the polygon above
+// the horizon; 0 from behind a one-sided emitter.
+float ClampedCosineIntegral(const Vec3f* vertices, int count, bool twoSided);
+
+}  // namespace penumbra
