@@ -91,9 +91,8 @@ std::optional<float> PolygonLight::Intersect(Vec3f p, Vec3f wi) const {
   return t;
 }
 
-std::optional<LightSample> PolygonLight::Sample(Vec3f p, Vec2f u) const {
+std::optional<LightSample> PolygonLight::Sample(Vec3f p, Vec2f u, float omega) const {
   if (!Faces(p)) return std::nullopt;
-  const float omega = SolidAngle(p);
   if (!(omega > 0)) return std::nullopt;
   const size_t triangles = vertices_.size() - 2;
 
@@ -149,11 +148,10 @@ std::optional<LightSample> PolygonLight::Sample(Vec3f p, Vec2f u) const {
   return LightSample{point, wi, dist, EmittedTowards(wi), pdf};
 }
 
-float PolygonLight::PDF(Vec3f p, Vec3f wi) const {
+float PolygonLight::PDF(Vec3f p, Vec3f wi, float omega) const {
   if (!Faces(p)) return 0;
   const auto t = Intersect(p, wi);
   if (!t) return 0;
-  const float omega = SolidAngle(p);
   if (!(omega > 0)) return 0;
   if (UseAreaSampling(omega)) {
     const float cosLight = std::abs(Dot(normal_, wi));

@@ -45,9 +45,12 @@ class PolygonLight {
   // Solid angle the polygon subtends at p.
   float SolidAngle(Vec3f p) const;
   // A direction towards the light, uniform in solid angle where possible.
-  std::optional<LightSample> Sample(Vec3f p, Vec2f u) const;
+  std::optional<LightSample> Sample(Vec3f p, Vec2f u) const { return Sample(p, u, SolidAngle(p)); }
+  // The same, given solidAngle = SolidAngle(p) (computed once per shading point).
+  std::optional<LightSample> Sample(Vec3f p, Vec2f u, float solidAngle) const;
   // Pdf (solid angle at p) with which Sample() returns the direction wi; 0 if wi misses.
-  float PDF(Vec3f p, Vec3f wi) const;
+  float PDF(Vec3f p, Vec3f wi) const { return PDF(p, wi, SolidAngle(p)); }
+  float PDF(Vec3f p, Vec3f wi, float solidAngle) const;
   // Distance along the ray (p, wi) to the polygon, if it hits it.
   std::optional<float> Intersect(Vec3f p, Vec3f wi) const;
   // Radiance the light sends along -wi, towards p.

@@ -14,9 +14,15 @@ namespace penumbra {
 struct LightChoice {
   int light = -1;
   float probability = 0;
+  float solidAngle = 0;  // of the chosen light at the shading point
 };
 
-// 'weights' is scratch space (resized to the light count; reuse it to avoid allocation).
-std::optional<LightChoice> SelectLight(const Scene& scene, Vec3f p, Vec3f ng, float u, std::vector<float>& weights);
+// Scratch space for SelectLight, reused from call to call so that it never allocates
+// once it has grown to the light count.
+struct LightSelectionScratch {
+  std::vector<float> weights, solidAngles;
+};
+
+std::optional<LightChoice> SelectLight(const Scene& scene, Vec3f p, Vec3f ng, float u, LightSelectionScratch& scratch);
 
 }  // namespace penumbra

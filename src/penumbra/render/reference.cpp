@@ -37,7 +37,7 @@ struct TileWork {
   std::vector<Vec3f> shadowValue;
   std::vector<uint32_t> shadowPixel;
   std::vector<uint8_t> occluded;
-  std::vector<float> lightWeights;
+  LightSelectionScratch lightScratch;
   uint64_t cameraRayCount = 0, shadowRayCount = 0;
   double shadowTraceMs = 0;
 };
@@ -92,7 +92,7 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
       const float uLobe = sampler.Get1D();
       const Vec2f uBsdf = sampler.Get2D();
 
-      const auto choice = SelectLight(scene, sp.position, sp.ng, uLight, w.lightWeights);
+      const auto choice = SelectLight(scene, sp.position, sp.ng, uLight, w.lightScratch);
       if (!choice) continue;
       const PolygonLight& light = scene.lights[choice->light];
       const Bsdf bsdf(sp.bsdf);
@@ -110,7 +110,7 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
       };
 
       // Strategy 1: sample the light by solid angle.
-      if (const auto ls = light.Sample(sp.position, uLightSample); ls && MaxComponent(ls->radiance) > 0) {
+      if (const auto ls = light.Sample(sp.position, uLightSample, choice->solidAngle); ls && MaxComponent(ls->radiance) > 0) {
         const Vec3f wiLocal = sp.shading.ToLocal(ls->wi);
         if (Dot(ls->wi, sp.ng) > 0 && wiLocal.z > 0) {
           const Vec3f f = bsdf.Eval(woLocal, wiLocal);
@@ -125,7 +125,7 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
         if (Dot(wi, sp.ng) > 0) {
           if (const auto t = light.Intersect(sp.position, wi)) {
             const Vec3f le = light.EmittedTowards(wi);
-            const float pdfLight = light.PDF(sp.position, wi);
+            const float pdfLight = light.PDF(sp.position, wi, choice->solidAngle);
             if (MaxComponent(le) > 0 && pdfLight > 0) {
               const float weight = MisWeight(options.heuristic, bs->pdf, pdfLight);
               const Vec3f value = bs->f * le * (bs->wi.z * weight / (bs->pdf * choice->probability));
