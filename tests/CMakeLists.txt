@@ -1,6 +1,6 @@
 find_package(GTest REQUIRED)
 file(GLOB_RECURSE PENUMBRA_TEST_SOURCES CONFIGURE_DEPENDS *_test.cpp)
-add_executable(penumbra_tests ${PENUMBRA_TEST_SOURCES} support/test_support.cpp render/render_helpers.cpp)
+add_executable(penumbra_tests ${PENUMBRA_TEST_SOURCES} support/test_support.cpp render/render_helpers.cpp math/chi2.cpp)
 target_link_libraries(penumbra_tests PRIVATE penumbra_lib GTest::gtest_main)
 target_compile_definitions(penumbra_tests PRIVATE
   PENUMBRA_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"

@@ -40,14 +40,15 @@ std::optional<SphericalSample> SampleSphericalTriangle(Vec3f p, Vec3f a, Vec3f b
 class SphericalRectangle {
  public:
   SphericalRectangle(Vec3f p, Vec3f corner, Vec3f edgeU, Vec3f edgeV);
-  float SolidAngle() const { return solidAngle_; }
+  float SolidAngle() const { return float(solidAngle_); }
   // Point on the rectangle, uniform in solid angle (pdf = 1 / SolidAngle()).
   Vec3f Sample(Vec2f u) const;
 
  private:
   Vec3f o_, x_, y_, z_;
-  float z0_, x0_, y0_, x1_, y1_;
-  float b0_, b1_, k_, solidAngle_;
+  // In double: the solid angle is a difference of angles near 2 pi (see the constructor).
+  double z0_, x0_, y0_, x1_, y1_;
+  double b0_, b1_, k_, solidAngle_;
 };
 
 }  // namespace penumbra
