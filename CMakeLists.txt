@@ -40,6 +40,11 @@ add_executable(penumbra apps/penumbra.cpp)
 target_link_libraries(penumbra PRIVATE penumbra_lib CLI11::CLI11)
 set_target_properties(penumbra PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
+# The LTC fitter: writes src/penumbra/ltc/ltc_table_data.inc (see apps/ltc_fit.cpp).
+add_executable(ltc-fit apps/ltc_fit.cpp)
+target_link_libraries(ltc-fit PRIVATE penumbra_lib CLI11::CLI11)
+set_target_properties(ltc-fit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
 # Google Benchmark programs (not part of the test suite: timings are reported, not asserted).
 find_package(benchmark QUIET)
 if(benchmark_FOUND)

@@ -13,6 +13,7 @@
 #include "penumbra/accel/embree_scene.h"
 #include "penumbra/image/image_io.h"
 #include "penumbra/image/metrics.h"
+#include "penumbra/render/analytic.h"
 #include "penumbra/render/camera.h"
 #include "penumbra/render/gbuffer.h"
 #include "penumbra/render/reference.h"
@@ -122,19 +123,28 @@ int RunRender(const RenderArgs& args) {
   const EmbreeScene accel(device, scene);
   stats.bvhBuildMs = accel.BuildMilliseconds();
 
-  ReferenceOptions ref;
-  ref.spp = args.spp;
-  ref.seed = args.seed;
-  ref.pixelCenter = args.pixelCenter;
-  ref.shadows = !args.noShadows;
-  ref.heuristic = args.mis == "balance" ? MisHeuristic::Balance : MisHeuristic::Power;
-  ref.progressBar = !args.quiet;
-  const Image color = RenderReference(scene, accel, camera, width, height, ref, stats);
+  // The G-buffer pass, for the methods that shade it and for the AOVs.
+  std::optional<GBuffer> gbuffer;
+  if (args.method != "reference" || args.aovs) gbuffer = RenderGBuffer(scene, accel, camera, width, height, stats);
+
+  Image color;
+  if (args.method == "analytic") {
+    color = RenderAnalytic(scene, *gbuffer, stats);
+  } else {
+    ReferenceOptions ref;
+    ref.spp = args.spp;
+    ref.seed = args.seed;
+    ref.pixelCenter = args.pixelCenter;
+    ref.shadows = !args.noShadows;
+    ref.heuristic = args.mis == "balance" ? MisHeuristic::Balance : MisHeuristic::Power;
+    ref.progressBar = !args.quiet;
+    color = RenderReference(scene, accel, camera, width, height, ref, stats);
+  }
 
   std::vector<ImageLayer> layers = {{"", &color}};
   Image albedo, normal, depth;
   if (args.aovs) {
-    const GBuffer g = RenderGBuffer(scene, accel, camera, width, height, stats);
+    const GBuffer& g = *gbuffer;
     albedo = AlbedoImage(g);
     normal = NormalImage(g);
     depth = DepthImage(g);
@@ -187,8 +197,9 @@ int main(int argc, char** argv) {
   RenderArgs args;
   CLI::App* render = app.add_subcommand("render", "Render a scene (glTF, OBJ or penumbra JSON) to an EXR or PNG image");
   render->add_option("scene", args.scene, "Scene file: .gltf, .glb, .obj or .json")->required();
-  render->add_option("--method,-m", args.method, "Rendering method")
-      ->check(CLI::IsMember({"reference"}))
+  render->add_option("--method,-m", args.method,
+                     "reference: Monte Carlo shadowed direct light (ground truth); analytic: unshadowed LTC shading U")
+      ->check(CLI::IsMember({"reference", "analytic"}))
       ->group("Method");
   render->add_flag("--no-shadows", args.noShadows, "Reference without visibility: the unshadowed truth U")->group("Method");
   render->add_option("--mis", args.mis, "MIS heuristic of the reference renderer")

@@ -45,8 +45,10 @@ std::string RenderStats::Summary() const {
   const double seconds = TotalMs() / 1000;
   const double rays = double(cameraRays + shadowRays);
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%s %dx%d, %d spp: %.2f s, %.1f M rays (%.1f M shadow), %.1f M rays/s", method.c_str(),
-                width, height, spp, seconds, rays / 1e6, double(shadowRays) / 1e6, seconds > 0 ? rays / seconds / 1e6 : 0);
+  const std::string samples = spp > 0 ? ", " + std::to_string(spp) + " spp" : "";
+  std::snprintf(buf, sizeof buf, "%s %dx%d%s: %.3f s, %.1f M rays (%.1f M shadow), %.1f M rays/s", method.c_str(), width,
+                height, samples.c_str(), seconds, rays / 1e6, double(shadowRays) / 1e6,
+                seconds > 0 ? rays / seconds / 1e6 : 0);
   return buf;
 }
 

@@ -1,0 +1,105 @@
+#include "penumbra/ltc/ltc.h"
+
+#include <array>
+#include <cmath>
+
+#include "penumbra/lights/polygon_light.h"
+#include "penumbra/ltc/polygon_integral.h"
+#include "penumbra/math/constants.h"
+#include "penumbra/math/sampling.h"
+
+namespace penumbra {
+
+LtcMatrix LtcMatrix::Inverse() const {
+  // Block inverse: the x-z block [[m11, m13], [m31, m33]] and the middle element apart.
+  const float det2 = m11 * m33 - m13 * m31;
+  const float inv = 1 / det2;
+  return {m33 * inv, -m13 * inv, 1 / m22, -m31 * inv, m11 * inv};
+}
+
+Ltc Ltc::FromParameters(float m11, float m22, float m13) { return FromLocalFromCosine(LtcMatrix{m11, m13, m22, 0, 1}); }
+
+Ltc Ltc::FromLocalFromCosine(const LtcMatrix& m) {
+  Ltc ltc;
+  ltc.localFromCosine_ = m;
+  ltc.cosineFromLocal_ = m.Inverse();
+  ltc.absDetCosineFromLocal_ = std::abs(ltc.cosineFromLocal_.Determinant());
+  return ltc;
+}
+
+Ltc Ltc::FromCosineFromLocal(const LtcMatrix& inverse) {
+  Ltc ltc;
+  ltc.cosineFromLocal_ = inverse;
+  ltc.localFromCosine_ = inverse.Inverse();
+  ltc.absDetCosineFromLocal_ = std::abs(inverse.Determinant());
+  return ltc;
+}
+
+float Ltc::Evaluate(Vec3f w) const {
+  // LTC 2016, Eq. 3: D(w) = D_o(w_o) |det M^-1| / |M^-1 w|^3 with w_o = M^-1 w / |M^-1 w|,
+  // so D_o(w_o) = max(0, (M^-1 w).z) / (pi |M^-1 w|).
+  const Vec3f wCosine = cosineFromLocal_ * w;
+  if (wCosine.z <= 0) return 0;
+  const float len2 = LengthSquared(wCosine);
+  return wCosine.z * InvPi * absDetCosineFromLocal_ / (len2 * len2);
+}
+
+LtcSample Ltc::Sample(Vec2f u) const {
+  const Vec3f wCosine = SampleCosineHemisphere(u);
+  const Vec3f wLocal = localFromCosine_ * wCosine;
+  const float len = Length(wLocal);
+  // Jacobian of w_o -> M w_o / |M w_o| (LTC 2016, Eq. 18 inverted): |M w_o|^3 / |det M|,
+  // and |det M| = 1 / |det M^-1|.
+  const float pdf = CosineHemispherePDF(wCosine.z) * (len * len * len) * absDetCosineFromLocal_;
+  return {wLocal / len, pdf};
+}
+
+namespace {
+
+// Clips a convex polygon against the half-space dot(normal, v) >= 0 (Sutherland-Hodgman);
+// 'out' holds count + 1 vertices.
+int ClipToHalfSpace(const Vec3f* in, int count, Vec3f normal, Vec3f* out) {
+  int n = 0;
+  for (int i = 0; i < count; ++i) {
+    const Vec3f a = in[i], b = in[(i + 1) % count];
+    const float da = Dot(normal, a), db = Dot(normal, b);
+    if (da >= 0) out[n++] = a;
+    if ((da >= 0) != (db >= 0)) out[n++] = a + (b - a) * (da / (da - db));
+  }
+  return n;
+}
+
+}  // namespace
+
+float Ltc::PolygonIntegral(const Vec3f* vertices, int count, bool twoSided) const {
+  // LTC 2016, Sec. 3.3: the integral of D over P is that of D_o over M^-1 P.
+  if (count < 3 || count > MaxPolygonVertices) return 0;
+  std::array<Vec3f, MaxPolygonVertices + 2> a, b, c;
+  const bool flip = cosineFromLocal_.Determinant() < 0;  // a reflection reverses the winding
+  for (int i = 0; i < count; ++i) a[i] = cosineFromLocal_ * vertices[flip ? count - 1 - i : i];
+  // Clip to the surface's horizon (the BRDF is zero below it, where an LTC with m31 != 0 still
+  // has some mass): the local plane w.z = 0 is, in the cosine frame, (M^T e_z) . v = 0.
+  const Vec3f horizonCosine{localFromCosine_.m31, 0, localFromCosine_.m33};
+  const int nb = ClipToHalfSpace(a.data(), count, horizonCosine, b.data());
+  if (nb < 3) return 0;
+  // Clip to the support of the clamped cosine, z >= 0, and integrate its edges.
+  const int nc = ClipToHalfSpace(b.data(), nb, Vec3f{0, 0, 1}, c.data());
+  const float signedIntegral = SignedClampedCosineIntegral(c.data(), nc);
+  return twoSided ? std::abs(signedIntegral) : std::max(signedIntegral, 0.0f);
+}
+
+Frame LtcShadingFrame(Vec3f n, Vec3f wo) {
+  Vec3f tangential = wo - n * Dot(n, wo);
+  // At normal incidence the lobe is rotationally symmetric: any tangent will do.
+  if (LengthSquared(tangential) < 1e-12f) return Frame::FromZ(n);
+  // Orthogonalise once more: near normal incidence the difference above has lost the bits
+  // that made it orthogonal to n.
+  tangential -= n * Dot(n, tangential);
+  Frame frame;
+  frame.z = n;
+  frame.x = Normalize(tangential);
+  frame.y = Cross(n, frame.x);
+  return frame;
+}
+
+}  // namespace penumbra

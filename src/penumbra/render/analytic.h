@@ -1,0 +1,45 @@
+#pragma once
+// Unshadowed direct illumination U from polygonal lights in closed form (Heitz et al. 2016,
+// "Real-time polygonal-light shading with linearly transformed cosines"): per light,
+//   U_l = L_l (diffuse * I_D + specularAlbedo * I_S),
+// I_D the clamped-cosine integral of the light polygon (exact: Lambert's formula) and I_S the
+// integral of the fitted LTC of the GGX lobe, both horizon-clipped, in the shading frame.
+
+#include "penumbra/image/image.h"
+#include "penumbra/ltc/ltc.h"
+#include "penumbra/render/gbuffer.h"
+#include "penumbra/render/stats.h"
+#include "penumbra/render/surface.h"
+
+namespace penumbra {
+
+// The analytic terms of one light at one shading point. The normalised integrals
+// I_D, I_S in [0, 1] are the probabilities that a diffuse or specular lobe sample hits
+// the light (the U_D, U_S of DESIGN.md's sampling section); E_D, E_S the lobes' albedos.
+struct AnalyticLightTerms {
+  Vec3f unshadowed;               // U_l
+  float diffuseIntegral = 0;      // I_D = U_D
+  float specularIntegral = 0;     // I_S = U_S
+  Vec3f diffuseAlbedo, specularAlbedo;  // E_D, E_S (RGB)
+};
+
+// The shading-point part shared by all lights: frames and the LTC lookup.
+class AnalyticShader {
+ public:
+  explicit AnalyticShader(const SurfacePoint& surface);
+  AnalyticLightTerms Shade(const PolygonLight& light) const;
+  // U summed over all lights, plus what the surface emits towards the viewer.
+  Vec3f ShadeAll(const Scene& scene) const;
+
+ private:
+  Vec3f position_, emitted_;
+  Frame ltcFrame_;  // (T1, T2, N) with wo in the T1-N plane
+  Ltc specularLtc_;
+  Vec3f diffuseAlbedo_, specularAlbedo_;
+  bool hasSpecular_ = false;
+};
+
+// --method analytic: U for every pixel of the G-buffer (pixel centres), tile-parallel.
+Image RenderAnalytic(const Scene& scene, const GBuffer& gbuffer, RenderStats& stats);
+
+}  // namespace penumbra
