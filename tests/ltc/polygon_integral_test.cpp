@@ -48,23 +48,33 @@ std::vector<Vec3f> Square(Vec3f centre, Vec3f u, Vec3f v) {
   return {centre - u - v, centre + u - v, centre + u + v, centre - u + v};
 }
 
+// The midpoint rule's error is O(h^2) with an h^4 next term: Richardson extrapolation of
+// n and 2n subdivisions leaves O(h^4).
+double BruteForceExtrapolated(const std::vector<Vec3f>& poly, int n) {
+  return (4 * BruteForce(poly, 2 * n) - BruteForce(poly, n)) / 3;
+}
+
 void ExpectMatches(const std::vector<Vec3f>& poly, double tolerance, const char* what) {
-  const double exact = BruteForce(poly);
-  const float twoSided = ClampedCosineIntegral(poly.data(), int(poly.size()), true);
-  EXPECT_NEAR(twoSided, exact, tolerance * std::max(exact, 1e-6)) << what;
+  const double exact = BruteForceExtrapolated(poly, 300);
+  for (EdgeForm form : {EdgeForm::Exact, EdgeForm::Fast}) {
+    const float twoSided = ClampedCosineIntegral(poly.data(), int(poly.size()), true, form);
+    EXPECT_NEAR(twoSided, exact, tolerance * std::max(exact, 1e-6)) << what << (form == EdgeForm::Fast ? " (fast)" : "");
+  }
 }
 
 TEST(PolygonIntegral, MatchesNumericalIntegration) {
   // Parallel square overhead, facing down (counter-clockwise seen from below).
-  ExpectMatches({{-0.5f, -0.5f, 1}, {-0.5f, 0.5f, 1}, {0.5f, 0.5f, 1}, {0.5f, -0.5f, 1}}, 2e-4, "overhead");
+  ExpectMatches({{-0.5f, -0.5f, 1}, {-0.5f, 0.5f, 1}, {0.5f, 0.5f, 1}, {0.5f, -0.5f, 1}}, 1e-5, "overhead");
   // Tilted, off to the side.
-  ExpectMatches(Square({1.5f, 0.3f, 0.8f}, {0.2f, 0.3f, 0.1f}, {-0.1f, 0.1f, 0.4f}), 2e-4, "tilted");
-  // Crossing the horizon.
-  ExpectMatches(Square({0.8f, 0, 0.1f}, {0, 0.4f, 0}, {0.1f, 0, 0.5f}), 2e-4, "crossing the horizon");
+  ExpectMatches(Square({1.5f, 0.3f, 0.8f}, {0.2f, 0.3f, 0.1f}, {-0.1f, 0.1f, 0.4f}), 1e-5, "tilted");
+  // Crossing the horizon: only the part above it counts (the brute force clamps cos).
+  ExpectMatches(Square({0.8f, 0, 0.1f}, {0, 0.4f, 0}, {0.1f, 0, 0.5f}), 1e-5, "crossing the horizon");
   // Huge (ceiling-sized) and close.
-  ExpectMatches(Square({0, 0, 0.3f}, {5, 0, 0}, {0, 5, 0}), 5e-4, "huge");
+  ExpectMatches(Square({0, 0, 0.3f}, {5, 0, 0}, {0, 5, 0}), 1e-5, "huge");
+  // Small and far.
+  ExpectMatches(Square({0.3f, -0.2f, 3}, {0.01f, 0, 0}, {0, 0.01f, 0.002f}), 1e-5, "small");
   // A pentagon.
-  ExpectMatches({{0, 0.5f, 1}, {-0.45f, 0.15f, 1}, {-0.3f, -0.4f, 1}, {0.3f, -0.4f, 1}, {0.45f, 0.15f, 1}}, 2e-4,
+  ExpectMatches({{0, 0.5f, 1}, {-0.45f, 0.15f, 1}, {-0.3f, -0.4f, 1}, {0.3f, -0.4f, 1}, {0.45f, 0.15f, 1}}, 1e-5,
                 "pentagon");
 }
 

@@ -1,5 +1,6 @@
 #include "penumbra/ltc/ltc.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -59,6 +60,12 @@ namespace {
 // Clips a convex polygon against the half-space dot(normal, v) >= 0 (Sutherland-Hodgman);
 // 'out' holds count + 1 vertices.
 int ClipToHalfSpace(const Vec3f* in, int count, Vec3f normal, Vec3f* out) {
+  bool inside = true;
+  for (int i = 0; i < count; ++i) inside = inside && Dot(normal, in[i]) >= 0;
+  if (inside) {
+    std::copy(in, in + count, out);
+    return count;
+  }
   int n = 0;
   for (int i = 0; i < count; ++i) {
     const Vec3f a = in[i], b = in[(i + 1) % count];
@@ -71,7 +78,7 @@ int ClipToHalfSpace(const Vec3f* in, int count, Vec3f normal, Vec3f* out) {
 
 }  // namespace
 
-float Ltc::PolygonIntegral(const Vec3f* vertices, int count, bool twoSided) const {
+float Ltc::PolygonIntegral(const Vec3f* vertices, int count, bool twoSided, EdgeForm form) const {
   // LTC 2016, Sec. 3.3: the integral of D over P is that of D_o over M^-1 P.
   if (count < 3 || count > MaxPolygonVertices) return 0;
   std::array<Vec3f, MaxPolygonVertices + 2> a, b, c;
@@ -84,7 +91,7 @@ float Ltc::PolygonIntegral(const Vec3f* vertices, int count, bool twoSided) cons
   if (nb < 3) return 0;
   // Clip to the support of the clamped cosine, z >= 0, and integrate its edges.
   const int nc = ClipToHalfSpace(b.data(), nb, Vec3f{0, 0, 1}, c.data());
-  const float signedIntegral = SignedClampedCosineIntegral(c.data(), nc);
+  const float signedIntegral = SignedClampedCosineIntegral(c.data(), nc, form);
   return twoSided ? std::abs(signedIntegral) : std::max(signedIntegral, 0.0f);
 }
 

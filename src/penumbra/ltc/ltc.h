@@ -17,6 +17,7 @@
 // the fitter (ltc_fit.h) parameterises M = R(phi) [[m11, 0, m13], [0, m22, 0], [0, 0, 1]].
 // Where m31 != 0, part of D lies below the horizon; PolygonIntegral() clips it away.
 
+#include "penumbra/ltc/polygon_integral.h"
 #include "penumbra/math/vec.h"
 
 namespace penumbra {
@@ -68,7 +69,7 @@ class Ltc {
   // below the horizon, where the BRDF it models is zero. One-sided polygons count only when
   // they wind counter-clockwise seen from the point (they face it); a matrix with det M < 0
   // would reverse the winding, and the order is flipped back for it.
-  float PolygonIntegral(const Vec3f* vertices, int count, bool twoSided) const;
+  float PolygonIntegral(const Vec3f* vertices, int count, bool twoSided, EdgeForm form = EdgeForm::Fast) const;
 
  private:
   LtcMatrix localFromCosine_, cosineFromLocal_;

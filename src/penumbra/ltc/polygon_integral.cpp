@@ -42,22 +42,43 @@ float EdgeIntegralFast(Vec3f a, Vec3f b) {
   return Cross(a, b).z * (thetaOverSin * TwoPi);
 }
 
-float SignedClampedCosineIntegral(const Vec3f* vertices, int count) {
-  if (count < 3) return 0;
+namespace {
+
+// The edge sum, with the edge form inlined (a function pointer here cost a third of the time).
+template <EdgeForm Form>
+float EdgeSum(const Vec3f* vertices, int count) {
+  auto edge = [](Vec3f a, Vec3f b) { return Form == EdgeForm::Exact ? EdgeIntegral(a, b) : EdgeIntegralFast(a, b); };
   float sum = 0;
-  Vec3f first = Normalize(vertices[0]), prev = first;
+  const Vec3f first = Normalize(vertices[0]);
+  Vec3f prev = first;
   for (int i = 1; i < count; ++i) {
     const Vec3f cur = Normalize(vertices[i]);
-    sum += EdgeIntegral(prev, cur);
+    sum += edge(prev, cur);
     prev = cur;
   }
-  sum += EdgeIntegral(prev, first);
+  return sum + edge(prev, first);
+}
+
+}  // namespace
+
+float SignedClampedCosineIntegral(const Vec3f* vertices, int count, EdgeForm form) {
+  if (count < 3) return 0;
+  const float sum = form == EdgeForm::Exact ? EdgeSum<EdgeForm::Exact>(vertices, count)
+                                            : EdgeSum<EdgeForm::Fast>(vertices, count);
   return -sum * Inv2Pi;
 }
 
-float ClampedCosineIntegral(const Vec3f* vertices, int count, bool twoSided) {
-  const ClippedPolygon clipped = ClipToUpperHemisphere(vertices, count);
-  const float signedIntegral = SignedClampedCosineIntegral(clipped.v.data(), clipped.count);
+float ClampedCosineIntegral(const Vec3f* vertices, int count, bool twoSided, EdgeForm form) {
+  // Most lights lie wholly above the horizon: integrate them without copying.
+  bool above = true;
+  for (int i = 0; i < count; ++i) above = above && vertices[i].z >= 0;
+  float signedIntegral;
+  if (above) {
+    signedIntegral = SignedClampedCosineIntegral(vertices, count, form);
+  } else {
+    const ClippedPolygon clipped = ClipToUpperHemisphere(vertices, count);
+    signedIntegral = SignedClampedCosineIntegral(clipped.v.data(), clipped.count, form);
+  }
   return twoSided ? std::abs(signedIntegral) : std::max(signedIntegral, 0.0f);
 }
 

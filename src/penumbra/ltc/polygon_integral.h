@@ -35,14 +35,18 @@ float EdgeIntegral(Vec3f a, Vec3f b);
 // journey from research to production"), measured against the exact form in the tests.
 float EdgeIntegralFast(Vec3f a, Vec3f b);
 
+// Which edge form the polygon integrals use (measured in bench/analytic_bench.cpp and
+// tests/ltc/polygon_integral_test.cpp).
+enum class EdgeForm { Exact, Fast };
+
 // Signed integral of max(0, z)/pi over the polygon (vertices relative to the origin, not
 // necessarily unit, already above the horizon): positive when it winds counter-clockwise
 // seen from the origin.
-float SignedClampedCosineIntegral(const Vec3f* vertices, int count);
+float SignedClampedCosineIntegral(const Vec3f* vertices, int count, EdgeForm form = EdgeForm::Fast);
 
 // The form factor of a polygonal emitter (vertices relative to the point, in the frame
 // whose +z is the normal): the integral of max(0, z)/pi over the part of the polygon above
 // the horizon; 0 from behind a one-sided emitter.
-float ClampedCosineIntegral(const Vec3f* vertices, int count, bool twoSided);
+float ClampedCosineIntegral(const Vec3f* vertices, int count, bool twoSided, EdgeForm form = EdgeForm::Fast);
 
 }  // namespace penumbra

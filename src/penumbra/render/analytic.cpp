@@ -9,7 +9,8 @@
 
 namespace penumbra {
 
-AnalyticShader::AnalyticShader(const SurfacePoint& s) : position_(s.position), emitted_(s.emitted) {
+AnalyticShader::AnalyticShader(const SurfacePoint& s, EdgeForm edgeForm)
+    : position_(s.position), emitted_(s.emitted), edgeForm_(edgeForm) {
   const Vec3f n = s.shading.z;
   ltcFrame_ = LtcShadingFrame(n, s.wo);
   const float cosThetaO = Clamp(Dot(n, s.wo), 0, 1);
@@ -32,8 +33,8 @@ AnalyticLightTerms AnalyticShader::Shade(const PolygonLight& light) const {
   const auto& vertices = light.Vertices();
   const int count = int(vertices.size());
   for (int i = 0; i < count; ++i) local[i] = ltcFrame_.ToLocal(vertices[i] - position_);
-  t.diffuseIntegral = ClampedCosineIntegral(local, count, light.TwoSided());
-  if (hasSpecular_) t.specularIntegral = specularLtc_.PolygonIntegral(local, count, light.TwoSided());
+  t.diffuseIntegral = ClampedCosineIntegral(local, count, light.TwoSided(), edgeForm_);
+  if (hasSpecular_) t.specularIntegral = specularLtc_.PolygonIntegral(local, count, light.TwoSided(), edgeForm_);
   t.unshadowed = light.Radiance() * (diffuseAlbedo_ * t.diffuseIntegral + specularAlbedo_ * t.specularIntegral);
   return t;
 }

@@ -26,7 +26,7 @@ struct AnalyticLightTerms {
 // The shading-point part shared by all lights: frames and the LTC lookup.
 class AnalyticShader {
  public:
-  explicit AnalyticShader(const SurfacePoint& surface);
+  explicit AnalyticShader(const SurfacePoint& surface, EdgeForm edgeForm = EdgeForm::Fast);
   AnalyticLightTerms Shade(const PolygonLight& light) const;
   // U summed over all lights, plus what the surface emits towards the viewer.
   Vec3f ShadeAll(const Scene& scene) const;
@@ -37,6 +37,7 @@ class AnalyticShader {
   Ltc specularLtc_;
   Vec3f diffuseAlbedo_, specularAlbedo_;
   bool hasSpecular_ = false;
+  EdgeForm edgeForm_;
 };
 
 // --method analytic: U for every pixel of the G-buffer (pixel centres), tile-parallel.
