@@ -16,28 +16,9 @@
 
 #include "penumbra/util/log.h"
 #include "penumbra/util/progress.h"
+#include "penumbra/util/text_file.h"
 
 using namespace penumbra;
-
-namespace {
-
-// Writes through a temporary file, so that a failed run leaves no partial table.
-void WriteTextFile(const std::string& path, const std::string& text) {
-  const std::string temp = path + ".tmp";
-  {
-    std::ofstream out(temp);
-    out << text;
-    if (!out) {
-      std::remove(temp.c_str());
-      throw std::runtime_error(path + ": cannot write");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(temp, path, ec);
-  if (ec) throw std::runtime_error(path + ": cannot write: " + ec.message());
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   LtcFitOptions options;
@@ -109,7 +90,7 @@ int main(int argc, char** argv) {
       bar.Done();
     }
     const std::vector<float> sphere = ComputeSphereTable(options.size);
-    WriteTextFile(output, LtcTableSource(table, sphere, options, command));
+    WriteTextFileAtomically(output, LtcTableSource(table, sphere, options, command));
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
     // Summarise: total Nelder-Mead effort and the time.

@@ -20,6 +20,7 @@
 #include "penumbra/scene/loaders.h"
 #include "penumbra/util/error.h"
 #include "penumbra/util/log.h"
+#include "penumbra/util/text_file.h"
 
 using namespace penumbra;
 
@@ -59,21 +60,6 @@ std::pair<int, int> ImageSize(const RenderArgs& args, const Scene& scene, const 
   if (scene.resolution) return *scene.resolution;
   const float aspect = camera.aspect.value_or(1.0f);
   return {512, std::max(1, int(std::lround(512 / aspect)))};
-}
-
-void WriteTextFile(const std::string& path, const std::string& text) {
-  const std::string temp = path + ".tmp";
-  {
-    std::ofstream out(temp);
-    out << text;
-    if (!out) {
-      std::remove(temp.c_str());
-      throw InputError(path, "cannot write");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(temp, path, ec);
-  if (ec) throw InputError(path, "cannot write: " + ec.message());
 }
 
 int RunRender(const RenderArgs& args) {
@@ -167,7 +153,7 @@ int RunRender(const RenderArgs& args) {
     }
   }
   stats.passes.push_back({"write", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - writeStart).count()});
-  if (!args.statsFile.empty()) WriteTextFile(args.statsFile, stats.ToJson());
+  if (!args.statsFile.empty()) WriteTextFileAtomically(args.statsFile, stats.ToJson());
   Info(stats.Summary());
   Info("wrote " + output);
   return 0;
