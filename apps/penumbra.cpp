@@ -138,7 +138,9 @@ int RunRender(const RenderArgs& args) {
   const auto writeStart = std::chrono::steady_clock::now();
   PngOptions png;
   png.exposure = args.exposure;
-  if (args.aovs && std::filesystem::path(output).extension() == ".exr") {
+  std::string extension = std::filesystem::path(output).extension().string();
+  for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (args.aovs && extension == ".exr") {
     layers.push_back({"albedo", &albedo});
     layers.push_back({"normal", &normal, true});
     layers.push_back({"depth", &depth});

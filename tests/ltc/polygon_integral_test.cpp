@@ -120,3 +120,25 @@ TEST(PolygonIntegral, FastEdgeIntegralIsClose) {
 
 }  // namespace
 }  // namespace penumbra
+
+namespace penumbra {
+namespace {
+
+// A 16-gon whose plane passes through the point: the signs of z are rounding noise, and the
+// clipped polygon may have more vertices than the input. The integral must stay finite.
+TEST(PolygonIntegral, PointInThePlaneOfASixteenGon) {
+  Rng rng(11);
+  for (int trial = 0; trial < 1000; ++trial) {
+    std::vector<Vec3f> poly;
+    for (int i = 0; i < MaxPolygonVertices; ++i) {
+      const float phi = TwoPi * i / MaxPolygonVertices;
+      poly.push_back({2 + std::cos(phi), std::sin(phi), (rng.Uniform() - 0.5f) * 1e-7f});
+    }
+    const float v = ClampedCosineIntegral(poly.data(), int(poly.size()), true);
+    ASSERT_TRUE(std::isfinite(v));
+    EXPECT_LT(v, 1e-3f);
+  }
+}
+
+}  // namespace
+}  // namespace penumbra

@@ -7,6 +7,7 @@
 #include "penumbra/render/analytic.h"
 #include "penumbra/render/camera.h"
 #include "penumbra/scene/loaders.h"
+#include "penumbra/scene/mesh_builder.h"
 #include "render_helpers.h"
 
 namespace penumbra {
@@ -51,6 +52,51 @@ TEST(AnalyticVsReference, GlossyScenesWithinTheLtcError) {
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(c.meanRatio[k], 1.0, 0.03) << name;
     EXPECT_LT(c.relMse, 5e-3) << name;
   }
+}
+
+}  // namespace
+}  // namespace penumbra
+
+namespace penumbra {
+namespace {
+
+// A white, two-sided emitter seen head-on shows its radiance and nothing more: a planar
+// emitter cannot light itself (neither method may add albedo x radiance).
+TEST(AnalyticVsReference, EmittersDoNotLightThemselves) {
+  Scene scene;
+  Material m;
+  m.baseColor = Vec3f(1);
+  m.metallic = 0;
+  m.emission = Vec3f(2);
+  m.doubleSided = true;
+  scene.materials.push_back(m);
+  scene.objectNames.push_back("panel");
+  const std::vector<Vec3f> quad = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
+  PrimitiveData data;
+  data.positions = quad;
+  data.indices = {0, 1, 2, 0, 2, 3};
+  AppendPrimitive(scene, data, Transform{}, 0, 0, "test", "panel");
+  BuildEmissiveLights(scene, "test");
+  ASSERT_EQ(scene.lights.size(), 1u);
+  Camera camera;
+  camera.position = {0.1f, 0.05f, 2};
+  camera.yfov = 0.4f;
+  scene.cameras.push_back(camera);
+  scene.ComputeBounds();
+
+  EmbreeDevice device;
+  const EmbreeScene accel(device, scene);
+  RenderStats stats;
+  const GBuffer g = RenderGBuffer(scene, accel, camera, 16, 16, stats);
+  const Image analytic = RenderAnalytic(scene, g, stats);
+  ReferenceOptions options;
+  options.spp = 16;
+  const Image reference = test::RenderReferenceImage(scene, 16, 16, options);
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 16; ++x) {
+      EXPECT_FLOAT_EQ(analytic.At(x, y, 0), 2.0f) << x << "," << y;
+      EXPECT_FLOAT_EQ(reference.At(x, y, 0), 2.0f) << x << "," << y;
+    }
 }
 
 }  // namespace

@@ -21,7 +21,7 @@ namespace {
 
 std::string Extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = char(std::tolower(c));
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   return ext;
 }
 

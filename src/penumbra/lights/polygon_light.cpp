@@ -40,6 +40,8 @@ PolygonLight::PolygonLight(std::vector<Vec3f> vertices, Vec3f radiance, bool two
     throw std::invalid_argument("light polygon has zero area");
   normal_ = sum / twiceArea;
   area_ = twiceArea / 2;
+  // Float rounding of positions on the light's plane, relative to its size and place.
+  planeTolerance_ = 1e-6f * (extent + Length(vertices_[0]));
 
   // Planar and convex, counter-clockwise about the normal.
   for (size_t i = 0; i < n; ++i) {
@@ -69,7 +71,10 @@ PolygonLight::PolygonLight(std::vector<Vec3f> vertices, Vec3f radiance, bool two
   }
 }
 
-bool PolygonLight::Faces(Vec3f p) const { return twoSided_ || Dot(normal_, p - vertices_[0]) > 0; }
+bool PolygonLight::Faces(Vec3f p) const {
+  const float d = Dot(normal_, p - vertices_[0]);
+  return twoSided_ ? std::abs(d) > planeTolerance_ : d > planeTolerance_;
+}
 
 float PolygonLight::SolidAngle(Vec3f p) const {
   float sum = 0;

@@ -40,7 +40,9 @@ class PolygonLight {
   const std::string& Name() const { return name_; }
   Vec3f Centroid() const { return centroid_; }
 
-  // Whether the light can send light to p at all (p in front of its plane, or two-sided).
+  // Whether the light can send light to p at all: p in front of its plane (either side
+  // for two-sided lights), by more than a rounding tolerance, so that points on the light
+  // itself never see it (a planar emitter cannot light itself).
   bool Faces(Vec3f p) const;
   // Solid angle the polygon subtends at p.
   float SolidAngle(Vec3f p) const;
@@ -60,7 +62,7 @@ class PolygonLight {
   bool UseAreaSampling(float solidAngle) const;
   std::vector<Vec3f> vertices_;
   Vec3f normal_, radiance_, centroid_;
-  float area_ = 0;
+  float area_ = 0, planeTolerance_ = 0;
   bool twoSided_ = false, rectangle_ = false;
   std::string name_;
 };

@@ -81,7 +81,10 @@ int ClipToHalfSpace(const Vec3f* in, int count, Vec3f normal, Vec3f* out) {
 float Ltc::PolygonIntegral(const Vec3f* vertices, int count, bool twoSided, EdgeForm form) const {
   // LTC 2016, Sec. 3.3: the integral of D over P is that of D_o over M^-1 P.
   if (count < 3 || count > MaxPolygonVertices) return 0;
-  std::array<Vec3f, MaxPolygonVertices + 2> a, b, c;
+  // Each clip can at most double the count (see ClippedPolygon).
+  std::array<Vec3f, MaxPolygonVertices> a;
+  std::array<Vec3f, 2 * MaxPolygonVertices> b;
+  std::array<Vec3f, 4 * MaxPolygonVertices> c;
   const bool flip = cosineFromLocal_.Determinant() < 0;  // a reflection reverses the winding
   for (int i = 0; i < count; ++i) a[i] = cosineFromLocal_ * vertices[flip ? count - 1 - i : i];
   // Clip to the surface's horizon (the BRDF is zero below it, where an LTC with m31 != 0 still

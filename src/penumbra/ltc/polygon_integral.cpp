@@ -1,5 +1,6 @@
 #include "penumbra/ltc/polygon_integral.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "penumbra/math/constants.h"
@@ -8,6 +9,7 @@ namespace penumbra {
 
 ClippedPolygon ClipToUpperHemisphere(const Vec3f* vertices, int count) {
   ClippedPolygon out;
+  count = std::min(count, MaxPolygonVertices);
   for (int i = 0; i < count; ++i) {
     const Vec3f a = vertices[i], b = vertices[(i + 1) % count];
     const bool aIn = a.z >= 0, bIn = b.z >= 0;

@@ -19,14 +19,16 @@
 
 namespace penumbra {
 
-// A polygon of at most MaxPolygonVertices + 1 vertices (clipping adds one).
+// A clipped polygon. Geometrically clipping a convex polygon adds at most one vertex, but
+// for points (nearly) in its plane the signs of z are rounding noise: each input vertex
+// can then emit two, so the buffer holds twice the input.
 struct ClippedPolygon {
-  std::array<Vec3f, MaxPolygonVertices + 1> v;
+  std::array<Vec3f, 2 * MaxPolygonVertices> v;
   int count = 0;
 };
 
 // Clips a convex polygon (vertices relative to the origin) against the plane z = 0,
-// keeping z >= 0 (Sutherland-Hodgman).
+// keeping z >= 0 (Sutherland-Hodgman). count <= MaxPolygonVertices.
 ClippedPolygon ClipToUpperHemisphere(const Vec3f* vertices, int count);
 
 // The edge term acos(a.b) (a x b).z / |a x b| for unit vectors a, b: exact form.

@@ -14,7 +14,8 @@ AnalyticShader::AnalyticShader(const SurfacePoint& s, EdgeForm edgeForm)
   const Vec3f n = s.shading.z;
   ltcFrame_ = LtcShadingFrame(n, s.wo);
   const float cosThetaO = Clamp(Dot(n, s.wo), 0, 1);
-  diffuseAlbedo_ = s.bsdf.diffuse;
+  // Like Bsdf::EvalDiffuse: nothing when the viewer is below the shading horizon.
+  diffuseAlbedo_ = cosThetaO > 0 ? s.bsdf.diffuse : Vec3f{0};
   hasSpecular_ = s.bsdf.HasSpecular() && cosThetaO > 0;
   if (hasSpecular_) {
     // The table's roughness axis is glTF roughness = sqrt(alpha).
@@ -28,6 +29,7 @@ AnalyticLightTerms AnalyticShader::Shade(const PolygonLight& light) const {
   AnalyticLightTerms t;
   t.diffuseAlbedo = diffuseAlbedo_;
   t.specularAlbedo = specularAlbedo_;
+  if (!light.Faces(position_)) return t;  // behind it, or on it
   // The light's vertices relative to the shading point, in the LTC frame.
   Vec3f local[MaxPolygonVertices];
   const auto& vertices = light.Vertices();
@@ -49,6 +51,7 @@ Image RenderAnalytic(const Scene& scene, const GBuffer& g, RenderStats& stats) {
   const auto start = std::chrono::steady_clock::now();
   Image image(g.width, g.height, 3);
   ParallelForTiles(g.width, g.height, 16, [&](const Tile& tile) {
+    EnableFlushToZero();
     for (int y = tile.y0; y < tile.y1; ++y)
       for (int x = tile.x0; x < tile.x1; ++x) {
         const size_t i = g.Index(x, y);

@@ -21,11 +21,10 @@ constexpr int TileSize = 16;
 constexpr float ShadowRayShortening = 1e-4f;  // relative: stop short of the light's own plane
 
 float MisWeight(MisHeuristic h, float pdfThis, float pdfOther) {
-  if (h == MisHeuristic::Power) {
-    const float a = pdfThis * pdfThis, b = pdfOther * pdfOther;
-    return a / (a + b);
-  }
-  return pdfThis / (pdfThis + pdfOther);
+  // Written with the ratio, so that huge pdfs (area-sampled lights at grazing angles)
+  // cannot overflow to inf / inf.
+  const float r = pdfOther / pdfThis;
+  return h == MisHeuristic::Power ? 1 / (1 + r * r) : 1 / (1 + r);
 }
 
 // Per-thread buffers for one tile and one sample index, reused from tile to tile.

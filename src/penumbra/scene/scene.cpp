@@ -21,7 +21,7 @@ void Scene::ComputeBounds() {
 
 Scene LoadScene(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = char(std::tolower(c));
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   Scene scene;
   if (ext == ".gltf" || ext == ".glb") scene = LoadGltf(path);
   else if (ext == ".obj") scene = LoadObj(path);
