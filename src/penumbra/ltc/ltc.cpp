@@ -55,46 +55,24 @@ LtcSample Ltc::Sample(Vec2f u) const {
   return {wLocal / len, pdf};
 }
 
-namespace {
-
-// Clips a convex polygon against the half-space dot(normal, v) >= 0 (Sutherland-Hodgman);
-// 'out' holds count + 1 vertices.
-int ClipToHalfSpace(const Vec3f* in, int count, Vec3f normal, Vec3f* out) {
-  bool inside = true;
-  for (int i = 0; i < count; ++i) inside = inside && Dot(normal, in[i]) >= 0;
-  if (inside) {
-    std::copy(in, in + count, out);
-    return count;
-  }
-  int n = 0;
-  for (int i = 0; i < count; ++i) {
-    const Vec3f a = in[i], b = in[(i + 1) % count];
-    const float da = Dot(normal, a), db = Dot(normal, b);
-    if (da >= 0) out[n++] = a;
-    if ((da >= 0) != (db >= 0)) out[n++] = a + (b - a) * (da / (da - db));
-  }
-  return n;
-}
-
-}  // namespace
-
 float Ltc::PolygonIntegral(const Vec3f* vertices, int count, bool twoSided, EdgeForm form) const {
   // LTC 2016, Sec. 3.3: the integral of D over P is that of D_o over M^-1 P.
-  if (count < 3 || count > MaxPolygonVertices) return 0;
-  // Each clip can at most double the count (see ClippedPolygon).
-  std::array<Vec3f, MaxPolygonVertices> a;
-  std::array<Vec3f, 2 * MaxPolygonVertices> b;
-  std::array<Vec3f, 4 * MaxPolygonVertices> c;
+  if (count < 3 || count > 2 * MaxPolygonVertices) return 0;
+  // Each clip can at most double the count (see ClipToHalfSpace).
+  std::array<Vec3f, 2 * MaxPolygonVertices> a;
+  std::array<Vec3f, 4 * MaxPolygonVertices> b;
+  std::array<Vec3f, 8 * MaxPolygonVertices> c;
   const bool flip = cosineFromLocal_.Determinant() < 0;  // a reflection reverses the winding
   for (int i = 0; i < count; ++i) a[i] = cosineFromLocal_ * vertices[flip ? count - 1 - i : i];
   // Clip to the surface's horizon (the BRDF is zero below it, where an LTC with m31 != 0 still
   // has some mass): the local plane w.z = 0 is, in the cosine frame, (M^T e_z) . v = 0.
   const Vec3f horizonCosine{localFromCosine_.m31, 0, localFromCosine_.m33};
-  const int nb = ClipToHalfSpace(a.data(), count, horizonCosine, b.data());
-  if (nb < 3) return 0;
+  int n = count;
+  const Vec3f* above = ClipToHalfSpace(a.data(), n, horizonCosine, b.data());
+  if (n < 3) return 0;
   // Clip to the support of the clamped cosine, z >= 0, and integrate its edges.
-  const int nc = ClipToHalfSpace(b.data(), nb, Vec3f{0, 0, 1}, c.data());
-  const float signedIntegral = SignedClampedCosineIntegral(c.data(), nc, form);
+  const Vec3f* clipped = ClipToHalfSpace(above, n, Vec3f{0, 0, 1}, c.data());
+  const float signedIntegral = SignedClampedCosineIntegral(clipped, n, form);
   return twoSided ? std::abs(signedIntegral) : std::max(signedIntegral, 0.0f);
 }
 

@@ -7,21 +7,19 @@
 
 namespace penumbra {
 
-ClippedPolygon ClipToUpperHemisphere(const Vec3f* vertices, int count) {
-  ClippedPolygon out;
-  count = std::min(count, MaxPolygonVertices);
+const Vec3f* ClipToHalfSpace(const Vec3f* in, int& count, Vec3f normal, Vec3f* out) {
+  bool inside = true;
+  for (int i = 0; i < count; ++i) inside = inside && Dot(normal, in[i]) >= 0;
+  if (inside) return in;
+  int n = 0;
   for (int i = 0; i < count; ++i) {
-    const Vec3f a = vertices[i], b = vertices[(i + 1) % count];
-    const bool aIn = a.z >= 0, bIn = b.z >= 0;
-    if (aIn) out.v[out.count++] = a;
-    // The edge crosses the horizon: add the crossing point (with z exactly 0).
-    if (aIn != bIn) {
-      const float t = a.z / (a.z - b.z);
-      Vec3f x = a + (b - a) * t;
-      x.z = 0;
-      out.v[out.count++] = x;
-    }
+    const Vec3f a = in[i], b = in[(i + 1) % count];
+    const float da = Dot(normal, a), db = Dot(normal, b);
+    if (da >= 0) out[n++] = a;
+    // The edge crosses the plane: add the crossing point.
+    if ((da >= 0) != (db >= 0)) out[n++] = a + (b - a) * (da / (da - db));
   }
+  count = n;
   return out;
 }
 
@@ -71,16 +69,10 @@ float SignedClampedCosineIntegral(const Vec3f* vertices, int count, EdgeForm for
 }
 
 float ClampedCosineIntegral(const Vec3f* vertices, int count, bool twoSided, EdgeForm form) {
-  // Most lights lie wholly above the horizon: integrate them without copying.
-  bool above = true;
-  for (int i = 0; i < count; ++i) above = above && vertices[i].z >= 0;
-  float signedIntegral;
-  if (above) {
-    signedIntegral = SignedClampedCosineIntegral(vertices, count, form);
-  } else {
-    const ClippedPolygon clipped = ClipToUpperHemisphere(vertices, count);
-    signedIntegral = SignedClampedCosineIntegral(clipped.v.data(), clipped.count, form);
-  }
+  Vec3f scratch[4 * MaxPolygonVertices];
+  int n = std::min(count, 2 * MaxPolygonVertices);
+  const Vec3f* clipped = ClipToHalfSpace(vertices, n, Vec3f{0, 0, 1}, scratch);
+  const float signedIntegral = SignedClampedCosineIntegral(clipped, n, form);
   return twoSided ? std::abs(signedIntegral) : std::max(signedIntegral, 0.0f);
 }
 

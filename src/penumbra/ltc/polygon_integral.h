@@ -12,24 +12,17 @@
 // counter-clockwise seen from it; such a polygon integrates to a positive value here (the
 // edge sum above is then negative: we return its negation).
 
-#include <array>
-
 #include "penumbra/lights/polygon_light.h"
 #include "penumbra/math/vec.h"
 
 namespace penumbra {
 
-// A clipped polygon. Geometrically clipping a convex polygon adds at most one vertex, but
-// for points (nearly) in its plane the signs of z are rounding noise: each input vertex
-// can then emit two, so the buffer holds twice the input.
-struct ClippedPolygon {
-  std::array<Vec3f, 2 * MaxPolygonVertices> v;
-  int count = 0;
-};
-
-// Clips a convex polygon (vertices relative to the origin) against the plane z = 0,
-// keeping z >= 0 (Sutherland-Hodgman). count <= MaxPolygonVertices.
-ClippedPolygon ClipToUpperHemisphere(const Vec3f* vertices, int count);
+// Clips a convex polygon (vertices relative to the origin) to the half-space
+// Dot(normal, v) >= 0 (Sutherland-Hodgman). Returns 'in' itself when nothing is clipped,
+// else 'scratch' holding the clipped polygon; 'count' is updated. Geometrically clipping
+// adds at most one vertex, but for points (nearly) in the polygon's plane the signs are
+// rounding noise and each input vertex can emit two: 'scratch' must hold 2 * count.
+const Vec3f* ClipToHalfSpace(const Vec3f* in, int& count, Vec3f normal, Vec3f* scratch);
 
 // The edge term acos(a.b) (a x b).z / |a x b| for unit vectors a, b: exact form.
 float EdgeIntegral(Vec3f a, Vec3f b);
@@ -47,8 +40,8 @@ enum class EdgeForm { Exact, Fast };
 float SignedClampedCosineIntegral(const Vec3f* vertices, int count, EdgeForm form = EdgeForm::Fast);
 
 // The form factor of a polygonal emitter (vertices relative to the point, in the frame
-// whose +z is the normal): the integral of max(0, z)/pi over the part of the polygon above
-// the horizon; 0 from behind a one-sided emitter.
+// whose +z is the normal, count <= 2 * MaxPolygonVertices): the integral of max(0, z)/pi
+// over the part of the polygon above the horizon; 0 from behind a one-sided emitter.
 float ClampedCosineIntegral(const Vec3f* vertices, int count, bool twoSided, EdgeForm form = EdgeForm::Fast);
 
 }  // namespace penumbra

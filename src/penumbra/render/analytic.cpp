@@ -13,6 +13,7 @@ AnalyticShader::AnalyticShader(const SurfacePoint& s, EdgeForm edgeForm)
     : position_(s.position), emitted_(s.emitted), edgeForm_(edgeForm) {
   const Vec3f n = s.shading.z;
   ltcFrame_ = LtcShadingFrame(n, s.wo);
+  geometricNormalLtc_ = ltcFrame_.ToLocal(s.ng);
   const float cosThetaO = Clamp(Dot(n, s.wo), 0, 1);
   // Like Bsdf::EvalDiffuse: nothing when the viewer is below the shading horizon.
   diffuseAlbedo_ = cosThetaO > 0 ? s.bsdf.diffuse : Vec3f{0};
@@ -30,11 +31,14 @@ AnalyticLightTerms AnalyticShader::Shade(const PolygonLight& light) const {
   t.diffuseAlbedo = diffuseAlbedo_;
   t.specularAlbedo = specularAlbedo_;
   if (!light.Faces(position_)) return t;  // behind it, or on it
-  // The light's vertices relative to the shading point, in the LTC frame.
-  Vec3f local[MaxPolygonVertices];
+  // The light's vertices relative to the shading point, in the LTC frame, on the
+  // geometric normal's side.
+  Vec3f relative[MaxPolygonVertices], scratch[2 * MaxPolygonVertices];
   const auto& vertices = light.Vertices();
-  const int count = int(vertices.size());
-  for (int i = 0; i < count; ++i) local[i] = ltcFrame_.ToLocal(vertices[i] - position_);
+  int count = int(vertices.size());
+  for (int i = 0; i < count; ++i) relative[i] = ltcFrame_.ToLocal(vertices[i] - position_);
+  const Vec3f* local = ClipToHalfSpace(relative, count, geometricNormalLtc_, scratch);
+  if (count < 3) return t;
   t.diffuseIntegral = ClampedCosineIntegral(local, count, light.TwoSided(), edgeForm_);
   if (hasSpecular_) t.specularIntegral = specularLtc_.PolygonIntegral(local, count, light.TwoSided(), edgeForm_);
   t.unshadowed = light.Radiance() * (diffuseAlbedo_ * t.diffuseIntegral + specularAlbedo_ * t.specularIntegral);

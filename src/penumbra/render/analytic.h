@@ -4,6 +4,9 @@
 //   U_l = L_l (diffuse * I_D + specularAlbedo * I_S),
 // I_D the clamped-cosine integral of the light polygon (exact: Lambert's formula) and I_S the
 // integral of the fitted LTC of the GGX lobe, both horizon-clipped, in the shading frame.
+// Like the reference renderer (which needs wi.ng > 0 and wi.ns > 0), the light is also
+// clipped to the geometric normal's hemisphere, which matters for smooth or normal-mapped
+// shading normals.
 
 #include "penumbra/image/image.h"
 #include "penumbra/ltc/ltc.h"
@@ -34,6 +37,7 @@ class AnalyticShader {
  private:
   Vec3f position_, emitted_;
   Frame ltcFrame_;  // (T1, T2, N) with wo in the T1-N plane
+  Vec3f geometricNormalLtc_;  // the geometric normal in that frame
   Ltc specularLtc_;
   Vec3f diffuseAlbedo_, specularAlbedo_;
   bool hasSpecular_ = false;
