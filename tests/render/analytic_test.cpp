@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "penumbra/image/metrics.h"
+#include "penumbra/math/constants.h"
 #include "penumbra/render/analytic.h"
 #include "penumbra/render/camera.h"
 #include "penumbra/scene/loaders.h"
@@ -97,6 +98,64 @@ TEST(AnalyticVsReference, EmittersDoNotLightThemselves) {
       EXPECT_FLOAT_EQ(analytic.At(x, y, 0), 2.0f) << x << "," << y;
       EXPECT_FLOAT_EQ(reference.At(x, y, 0), 2.0f) << x << "," << y;
     }
+}
+
+}  // namespace
+}  // namespace penumbra
+
+namespace penumbra {
+namespace {
+
+// Smooth normals on a coarse sphere differ from the geometric ones by up to ~20 degrees:
+// the analytic integral must use the reference's domain (wi above both normals) to match it.
+TEST(AnalyticVsReference, SmoothNormalsOnACoarseSphereMatch) {
+  Scene scene;
+  Material m;
+  m.baseColor = Vec3f(0.8f);
+  m.metallic = 0;
+  m.specular = 0;
+  m.doubleSided = true;
+  scene.materials.push_back(m);
+  scene.objectNames.push_back("sphere");
+  PrimitiveData sphere;
+  const int rings = 6, segments = 8;
+  for (int i = 0; i <= rings; ++i)
+    for (int j = 0; j <= segments; ++j) {
+      const float th = Pi * i / rings, ph = TwoPi * j / segments;
+      const Vec3f n{std::sin(th) * std::cos(ph), std::cos(th), -std::sin(th) * std::sin(ph)};
+      sphere.positions.push_back(n);
+      sphere.normals.push_back(n);
+    }
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      const uint32_t a = i * (segments + 1) + j, b = a + segments + 1;
+      sphere.indices.insert(sphere.indices.end(), {a, b, a + 1, a + 1, b, b + 1});
+    }
+  AppendPrimitive(scene, sphere, Transform{}, 0, 0, "test", "sphere");
+  // A light beside and above the sphere, so that the terminator crosses it.
+  scene.lights.emplace_back(std::vector<Vec3f>{{1.5f, 1.5f, -0.5f}, {1.5f, 1.5f, 0.5f}, {2.5f, 1.0f, 0.5f}, {2.5f, 1.0f, -0.5f}},
+                            Vec3f(4), true, "side");
+  Camera camera;
+  camera.position = {0, 0, 4};
+  camera.yfov = 0.6f;
+  scene.cameras.push_back(camera);
+  scene.ComputeBounds();
+
+  EmbreeDevice device;
+  const EmbreeScene accel(device, scene);
+  RenderStats stats;
+  const GBuffer g = RenderGBuffer(scene, accel, camera, 48, 48, stats);
+  const Image analytic = RenderAnalytic(scene, g, stats);
+  ReferenceOptions options;
+  options.spp = 256;
+  options.pixelCenter = true;
+  options.shadows = false;
+  const Image reference = test::RenderReferenceImage(scene, 48, 48, options);
+  const double relMse = RelativeMse(analytic, reference, {});
+  const Vec3f ratio = MaskedMean(analytic, {}) / MaskedMean(reference, {});
+  std::printf("[ figures  ] coarse smooth sphere: analytic / reference mean %.5f, relMSE %.3g\n", ratio.x, relMse);
+  EXPECT_NEAR(ratio.x, 1.0, 2e-3);
+  EXPECT_LT(relMse, 1e-5);
 }
 
 }  // namespace
