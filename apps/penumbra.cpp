@@ -188,13 +188,17 @@ int main(int argc, char** argv) {
   render->add_option("--method,-m", args.method,
                      "reference: Monte Carlo shadowed direct light (ground truth); analytic: unshadowed LTC shading U")
       ->check(CLI::IsMember({"reference", "analytic"}))
+      ->capture_default_str()
       ->group("Method");
   render->add_flag("--no-shadows", args.noShadows, "Reference without visibility: the unshadowed truth U")->group("Method");
   render->add_option("--mis", args.mis, "MIS heuristic of the reference renderer")
       ->check(CLI::IsMember({"power", "balance"}))
+      ->capture_default_str()
       ->group("Method");
-  render->add_option("--spp,-s", args.spp, "Samples per pixel")->check(CLI::Range(1, 1 << 20))->group("Sampling");
-  render->add_option("--seed", args.seed, "Random seed (same seed, same image, any thread count)")->group("Sampling");
+  render->add_option("--spp,-s", args.spp, "Samples per pixel")->check(CLI::Range(1, 1 << 20))->capture_default_str()->group("Sampling");
+  render->add_option("--seed", args.seed, "Random seed (same seed, same image, any thread count)")
+      ->capture_default_str()
+      ->group("Sampling");
   render->add_flag("--pixel-center", args.pixelCenter, "Trace every sample through the pixel centre (no box filter)")
       ->group("Sampling");
   render->add_option("--resolution,-r", args.resolution, "Image size WxH (default: the scene's, else 512 wide)")
@@ -204,7 +208,9 @@ int main(int argc, char** argv) {
       ->group("Camera");
   render->add_option("--output,-o", args.output, "Output image, .exr (linear float) or .png (sRGB, clamped)")
       ->group("Output");
-  render->add_option("--exposure", args.exposure, "PNG exposure in stops (linear x 2^EV before clamping)")->group("Output");
+  render->add_option("--exposure", args.exposure, "PNG exposure in stops (linear x 2^EV before clamping)")
+      ->capture_default_str()
+      ->group("Output");
   render->add_flag("--aov", args.aovs, "Also write albedo, normal and depth (EXR layers, or .albedo/.normal/.depth.exr)")
       ->group("Output");
   render->add_option("--stats", args.statsFile, "Write timings and ray counts as JSON to this file")->group("Output");
