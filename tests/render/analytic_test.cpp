@@ -22,11 +22,7 @@ struct Comparison {
 Comparison CompareWithReference(const std::string& name, int spp) {
   const Scene scene = LoadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/" + name);
   const int w = 96, h = 64;
-  EmbreeDevice device;
-  const EmbreeScene accel(device, scene);
-  RenderStats stats;
-  const GBuffer g = RenderGBuffer(scene, accel, SelectCamera(scene, -1), w, h, stats);
-  const Image analytic = RenderAnalytic(scene, g, stats);
+  const Image analytic = test::RenderAnalyticImage(scene, w, h);
   ReferenceOptions options;
   options.spp = spp;
   options.pixelCenter = true;
@@ -85,11 +81,7 @@ TEST(AnalyticVsReference, EmittersDoNotLightThemselves) {
   scene.cameras.push_back(camera);
   scene.ComputeBounds();
 
-  EmbreeDevice device;
-  const EmbreeScene accel(device, scene);
-  RenderStats stats;
-  const GBuffer g = RenderGBuffer(scene, accel, camera, 16, 16, stats);
-  const Image analytic = RenderAnalytic(scene, g, stats);
+  const Image analytic = test::RenderAnalyticImage(scene, 16, 16);
   ReferenceOptions options;
   options.spp = 16;
   const Image reference = test::RenderReferenceImage(scene, 16, 16, options);
@@ -110,12 +102,7 @@ namespace {
 // the analytic integral must use the reference's domain (wi above both normals) to match it.
 TEST(AnalyticVsReference, SmoothNormalsOnACoarseSphereMatch) {
   Scene scene;
-  Material m;
-  m.baseColor = Vec3f(0.8f);
-  m.metallic = 0;
-  m.specular = 0;
-  m.doubleSided = true;
-  scene.materials.push_back(m);
+  scene.materials.push_back(test::LambertMaterial(Vec3f(0.8f)));
   scene.objectNames.push_back("sphere");
   PrimitiveData sphere;
   const int rings = 6, segments = 8;
@@ -141,11 +128,7 @@ TEST(AnalyticVsReference, SmoothNormalsOnACoarseSphereMatch) {
   scene.cameras.push_back(camera);
   scene.ComputeBounds();
 
-  EmbreeDevice device;
-  const EmbreeScene accel(device, scene);
-  RenderStats stats;
-  const GBuffer g = RenderGBuffer(scene, accel, camera, 48, 48, stats);
-  const Image analytic = RenderAnalytic(scene, g, stats);
+  const Image analytic = test::RenderAnalyticImage(scene, 48, 48);
   ReferenceOptions options;
   options.spp = 256;
   options.pixelCenter = true;

@@ -47,13 +47,7 @@ double PolygonIrradiance(const std::vector<Vec3f>& polygon, Vec3f p, Vec3f n) {
 // A Lambertian floor (y = 0) under a parallel, downward square light, seen from above.
 Scene PlaneUnderSquareLight(float albedo, Vec3f radiance, std::vector<Vec3f>& lightPolygon) {
   Scene scene;
-  Material floor;
-  floor.name = "floor";
-  floor.baseColor = Vec3f(albedo);
-  floor.metallic = 0;
-  floor.specular = 0;
-  floor.doubleSided = true;
-  scene.materials.push_back(floor);
+  scene.materials.push_back(test::LambertMaterial(Vec3f(albedo), "floor"));
   PrimitiveData plane;
   plane.positions = {{-4, 0, 4}, {4, 0, 4}, {4, 0, -4}, {-4, 0, -4}};
   plane.indices = {0, 1, 2, 0, 2, 3};
@@ -110,12 +104,7 @@ TEST(ReferenceClosedForm, LambertPlaneUnderSquareLightMatchesFormFactor) {
 // other side: no light may leak under the wall at the contact line.
 TEST(ReferenceRobustness, NoLightLeaksUnderAWallStandingOnTheFloor) {
   Scene scene;
-  Material white;
-  white.baseColor = Vec3f(0.8f);
-  white.metallic = 0;
-  white.specular = 0;
-  white.doubleSided = true;
-  scene.materials.push_back(white);
+  scene.materials.push_back(test::LambertMaterial(Vec3f(0.8f), "white"));
   scene.objectNames = {"floor", "wall"};
   PrimitiveData floor;
   floor.positions = {{-2, 0, 2}, {2, 0, 2}, {2, 0, -2}, {-2, 0, -2}};

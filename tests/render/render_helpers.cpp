@@ -1,9 +1,28 @@
 #include "render_helpers.h"
 
+#include "penumbra/render/analytic.h"
 #include "penumbra/render/camera.h"
 #include "penumbra/scene/loaders.h"
 
 namespace penumbra::test {
+
+Material LambertMaterial(Vec3f albedo, const std::string& name) {
+  Material m;
+  m.name = name;
+  m.baseColor = albedo;
+  m.metallic = 0;
+  m.specular = 0;
+  m.doubleSided = true;
+  return m;
+}
+
+Image RenderAnalyticImage(const Scene& scene, int width, int height) {
+  EmbreeDevice device;
+  const EmbreeScene accel(device, scene);
+  RenderStats stats;
+  const GBuffer g = RenderGBuffer(scene, accel, SelectCamera(scene, -1), width, height, stats);
+  return RenderAnalytic(scene, g, stats);
+}
 
 Image RenderReferenceImage(const Scene& scene, int width, int height, const ReferenceOptions& options) {
   EmbreeDevice device;

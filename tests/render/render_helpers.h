@@ -10,6 +10,12 @@
 
 namespace penumbra::test {
 
+// A double-sided Lambertian material (metallic 0, specular 0).
+Material LambertMaterial(Vec3f albedo, const std::string& name = "lambert");
+
+// Renders 'scene' with --method analytic (G-buffer + LTC) from its first camera.
+Image RenderAnalyticImage(const Scene& scene, int width, int height);
+
 // Renders 'scene' with the reference renderer from its first camera.
 Image RenderReferenceImage(const Scene& scene, int width, int height, const ReferenceOptions& options);
 
