@@ -5,6 +5,7 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -26,8 +27,12 @@
 #include "penumbra/render/reference.h"
 #include "penumbra/scene/loaders.h"
 #include "penumbra/study/study.h"
+#include "penumbra/temporal/camera_path.h"
+#include "penumbra/temporal/frame_pattern.h"
+#include "penumbra/temporal/temporal_renderer.h"
 #include "penumbra/util/error.h"
 #include "penumbra/util/log.h"
+#include "penumbra/util/progress.h"
 #include "penumbra/util/text_file.h"
 
 using namespace penumbra;
@@ -58,6 +63,10 @@ struct RenderArgs {
   std::string denoiseOptionsFile;
   std::optional<int> denoiseRadius, denoiseNoiseRadius, denoiseLines;
   std::optional<float> denoiseDepthWeight, denoiseNormalWeight, denoisePlaneWeight, denoiseAnalyticWeight;
+  int frames = 0;  // 0: one frame, without the temporal path
+  std::string cameraPath;
+  std::optional<int> historyLimit;
+  bool noJitter = false;
 };
 
 // Denoiser parameters: the defaults, then --denoise-options FILE.json, then the flags.
@@ -103,6 +112,55 @@ std::pair<int, int> ImageSize(const RenderArgs& args, const Scene& scene, const 
   return {512, std::max(1, int(std::lround(512 / aspect)))};
 }
 
+// The lighting-pass options of a render from the command line.
+FrameOptions MakeFrameOptions(const RenderArgs& args, Method method, LightRatio lightRatio, int spp,
+                              const DenoiseOptions& denoiseOptions) {
+  FrameOptions frame;
+  frame.method = method;
+  frame.lightRatio = lightRatio;
+  frame.denoise = method == Method::Ratio ? !args.noDenoise : args.denoise;
+  frame.denoiser = denoiseOptions;
+  frame.aovs = args.aovs;
+  LightingOptions& options = frame.lighting;
+  options.spp = spp;
+  options.seed = args.seed;
+  options.sampler = ParseSamplerKind(args.sampler);
+  options.shadowSampling = ParseShadowSampling(args.shadowSampling);
+  options.hardShadows = method == Method::HardShadow;
+  options.tileCulling = !args.noTileCulling;
+  options.progressBar = !args.quiet;
+  return frame;
+}
+
+// The G-buffer's AOVs (albedo, normal, depth) followed by a renderer's.
+std::vector<std::pair<std::string, Image>> GBufferAovs(const GBuffer& g,
+                                                       std::vector<std::pair<std::string, Image>> rendererAovs) {
+  std::vector<std::pair<std::string, Image>> aovs;
+  aovs.emplace_back("albedo", AlbedoImage(g));
+  aovs.emplace_back("normal", NormalImage(g));
+  aovs.emplace_back("depth", DepthImage(g));
+  for (auto& aov : rendererAovs) aovs.push_back(std::move(aov));
+  return aovs;
+}
+
+// The image and its AOVs: EXR layers, or NAME.<aov>.exr files beside a PNG.
+void WriteRenderOutput(const std::string& output, const Image& color,
+                       const std::vector<std::pair<std::string, Image>>& aovs, float exposure) {
+  std::vector<ImageLayer> layers = {{"", &color}};
+  PngOptions png;
+  png.exposure = exposure;
+  std::string extension = std::filesystem::path(output).extension().string();
+  for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (extension == ".exr") {
+    for (const auto& [name, image] : aovs) layers.push_back({name, &image, name == "normal"});
+    WriteImage(output, layers, png);
+  } else {
+    WriteImage(output, layers, png);
+    const std::string stem = (std::filesystem::path(output).parent_path() / std::filesystem::path(output).stem()).string();
+    for (const auto& [name, image] : aovs) WriteExr(stem + "." + name + ".exr", {{"", &image}});
+  }
+}
+
 int RunRender(const RenderArgs& args) {
   SetQuiet(args.quiet);
   // Check everything the user typed before the (possibly long) render.
@@ -119,6 +177,19 @@ int RunRender(const RenderArgs& args) {
   if (args.denoise && method != Method::Stochastic)
     throw std::invalid_argument("--denoise is an option of --method stochastic (ratio is denoised by default)");
   const DenoiseOptions denoiseOptions = ResolveDenoiseOptions(args);
+  const bool temporal = args.frames > 0;
+  if (temporal && method != Method::Ratio && method != Method::Stochastic && method != Method::AverageVisibility &&
+      method != Method::HardShadow)
+    throw std::invalid_argument("--frames is an option of --method ratio, stochastic, average-visibility and hard-shadow");
+  if (temporal && method == Method::Ratio && lightRatio == LightRatio::PerLight)
+    throw std::invalid_argument("--frames accumulates the summed ratio: leave out --light-ratio per-light");
+  if (!temporal && (!args.cameraPath.empty() || args.historyLimit || args.noJitter))
+    throw std::invalid_argument("--camera-path, --history-limit and --no-jitter are options of --frames K");
+  if (IsFramePattern(args.output) && !temporal)
+    throw std::invalid_argument("--output '" + args.output + "' names one file per frame: it needs --frames K");
+  if (IsFramePattern(args.output)) CheckFramePattern(args.output);
+  if (!args.cameraPath.empty() && !IsFramePattern(args.output))
+    throw std::invalid_argument("--camera-path renders a sequence: give --output a frame number, e.g. frame_%04d.exr");
   std::optional<std::pair<int, int>> forcedSize;
   if (!args.resolution.empty()) forcedSize = ParseResolution(args.resolution);
   const std::string output =
@@ -159,34 +230,61 @@ int RunRender(const RenderArgs& args) {
        std::to_string(scene.lights.size()) + " lights, camera '" + camera.name + "', " + std::to_string(width) + "x" +
        std::to_string(height));
 
+  // --camera-path: every frame's camera is checked before the render.
+  std::optional<CameraPath> path;
+  if (!args.cameraPath.empty()) {
+    path = CameraPath::Load(args.cameraPath, camera.yfov);
+    for (int f = 0; f < args.frames; ++f) try {
+        path->At(f, args.frames);
+      } catch (const std::invalid_argument& e) {
+        throw InputError(args.cameraPath, "frame " + std::to_string(f) + ": " + e.what());
+      }
+  }
+
   EmbreeDevice device;
   const EmbreeScene accel(device, scene);
   stats.bvhBuildMs = accel.BuildMilliseconds();
 
   // The G-buffer pass, for the methods that shade it and for the AOVs.
   std::optional<GBuffer> gbuffer;
-  if (method != Method::Reference || args.aovs) gbuffer = RenderGBuffer(scene, accel, camera, width, height, stats);
+  if (!temporal && (method != Method::Reference || args.aovs))
+    gbuffer = RenderGBuffer(scene, accel, camera, width, height, stats);
+
+  // --frames: the temporal path (docs/temporal.md), one camera per frame.
+  if (temporal) {
+    TemporalOptions options;
+    options.frame = MakeFrameOptions(args, method, lightRatio, spp, denoiseOptions);
+    options.frame.lighting.progressBar = false;
+    options.jitter = !args.noJitter;
+    options.historyLimit = args.historyLimit.value_or(0);
+    TemporalRenderer renderer(options);
+    stats.frames = args.frames;
+    const bool sequence = IsFramePattern(output);
+    ProgressBar progress("frames", uint64_t(args.frames), !args.quiet);
+    for (int f = 0; f < args.frames; ++f) {
+      const Image& color = renderer.Render(scene, accel, path ? path->At(f, args.frames) : camera, width, height, stats);
+      progress.Advance(1);
+      if (!sequence && f + 1 < args.frames) continue;
+      const auto writeStart = std::chrono::steady_clock::now();
+      std::vector<std::pair<std::string, Image>> aovs;
+      if (args.aovs) aovs = GBufferAovs(renderer.CurrentGBuffer(), renderer.Aovs());
+      const std::string file = sequence ? FramePath(output, f) : output;
+      WriteRenderOutput(file, color, aovs, args.exposure);
+      stats.AddPass("write", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - writeStart).count());
+    }
+    progress.Done();
+    if (!args.statsFile.empty()) WriteTextFileAtomically(args.statsFile, stats.ToJson());
+    Info(stats.Summary());
+    Info("wrote " + (sequence ? std::to_string(args.frames) + " frames " + output : output));
+    return 0;
+  }
 
   Image color;
   std::optional<FrameRenderer> frameRenderer;
   if (method == Method::Analytic) {
     color = RenderAnalytic(scene, *gbuffer, stats);
   } else if (UsesLightingPass(method)) {
-    FrameOptions frame;
-    frame.method = method;
-    frame.lightRatio = lightRatio;
-    frame.denoise = method == Method::Ratio ? !args.noDenoise : args.denoise;
-    frame.denoiser = denoiseOptions;
-    frame.aovs = args.aovs;
-    LightingOptions& options = frame.lighting;
-    options.spp = spp;
-    options.seed = args.seed;
-    options.sampler = ParseSamplerKind(args.sampler);
-    options.shadowSampling = ParseShadowSampling(args.shadowSampling);
-    options.hardShadows = method == Method::HardShadow;
-    options.tileCulling = !args.noTileCulling;
-    options.progressBar = !args.quiet;
-    frameRenderer.emplace(frame);
+    frameRenderer.emplace(MakeFrameOptions(args, method, lightRatio, spp, denoiseOptions));
     color = frameRenderer->Render(scene, accel, *gbuffer, stats);
   } else {
     ReferenceOptions ref;
@@ -199,30 +297,11 @@ int RunRender(const RenderArgs& args) {
     color = RenderReference(scene, accel, camera, width, height, ref, stats);
   }
 
-  std::vector<ImageLayer> layers = {{"", &color}};
   // AOVs: the G-buffer's, and the lighting pass's buffers (EXR layers, or files beside a PNG).
   std::vector<std::pair<std::string, Image>> aovs;
-  if (args.aovs) {
-    const GBuffer& g = *gbuffer;
-    aovs.emplace_back("albedo", AlbedoImage(g));
-    aovs.emplace_back("normal", NormalImage(g));
-    aovs.emplace_back("depth", DepthImage(g));
-    if (frameRenderer)
-      for (auto& aov : frameRenderer->Aovs()) aovs.push_back(std::move(aov));
-  }
+  if (args.aovs) aovs = GBufferAovs(*gbuffer, frameRenderer ? frameRenderer->Aovs() : decltype(aovs){});
   const auto writeStart = std::chrono::steady_clock::now();
-  PngOptions png;
-  png.exposure = args.exposure;
-  std::string extension = std::filesystem::path(output).extension().string();
-  for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
-  if (extension == ".exr") {
-    for (const auto& [name, image] : aovs) layers.push_back({name, &image, name == "normal"});
-    WriteImage(output, layers, png);
-  } else {
-    WriteImage(output, layers, png);
-    const std::string stem = (std::filesystem::path(output).parent_path() / std::filesystem::path(output).stem()).string();
-    for (const auto& [name, image] : aovs) WriteExr(stem + "." + name + ".exr", {{"", &image}});
-  }
+  WriteRenderOutput(output, color, aovs, args.exposure);
   stats.passes.push_back({"write", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - writeStart).count()});
   if (!args.statsFile.empty()) WriteTextFileAtomically(args.statsFile, stats.ToJson());
   Info(stats.Summary());
@@ -492,6 +571,21 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1024))
       ->group("Performance");
   render->add_flag("--quiet,-q", args.quiet, "No progress bar or summary")->group("Output");
+  render->add_option("--frames,-k", args.frames,
+                     "Render K jittered frames through the temporal accumulation (ratio, stochastic, "
+                     "average-visibility, hard-shadow) and write the last, or every frame for an --output "
+                     "pattern like frame_%04d.exr (docs/temporal.md)")
+      ->check(CLI::Range(1, 65536))
+      ->group("Temporal");
+  render->add_option("--camera-path", args.cameraPath,
+                     "JSON camera keys interpolated over the --frames (docs/temporal.md); needs an --output pattern")
+      ->group("Temporal");
+  render->add_option("--history-limit", args.historyLimit,
+                     "Longest history in frames (default: unlimited, a still converges; e.g. 16 for motion)")
+      ->check(CLI::Range(1, 65536))
+      ->group("Temporal");
+  render->add_flag("--no-jitter", args.noJitter, "Every frame through the pixel centres (no temporal anti-aliasing)")
+      ->group("Temporal");
 
   BenchArgs benchArgs;
   CLI::App* bench = app.add_subcommand(

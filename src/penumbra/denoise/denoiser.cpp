@@ -3,6 +3,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -157,18 +158,20 @@ std::vector<PassTiming> DenoiseTimings::Passes(const std::string& prefix) const 
 ShadowDenoiser::ShadowDenoiser(const DenoiseOptions& options) : options_(options) { options_.Validate(); }
 
 void ShadowDenoiser::Denoise(const GBuffer& g, const Image& unshadowed, const Image& shadowed, const Image& estimate,
-                             uint64_t seed, DenoisedShadows& out, const DenoiseOutputs& wanted) {
-  Run(g, unshadowed, shadowed, estimate, seed, true, out, wanted);
+                             uint64_t seed, DenoisedShadows& out, const DenoiseOutputs& wanted,
+                             const float* historyLength) {
+  Run(g, unshadowed, shadowed, estimate, seed, true, out, wanted, historyLength);
 }
 
 void ShadowDenoiser::DenoiseShadowedOnly(const GBuffer& g, const Image& unshadowed, const Image& shadowed,
                                          const Image& estimate, uint64_t seed, DenoisedShadows& out,
-                                         const DenoiseOutputs& wanted) {
-  Run(g, unshadowed, shadowed, estimate, seed, false, out, wanted);
+                                         const DenoiseOutputs& wanted, const float* historyLength) {
+  Run(g, unshadowed, shadowed, estimate, seed, false, out, wanted, historyLength);
 }
 
 void ShadowDenoiser::Run(const GBuffer& g, const Image& unshadowed, const Image& shadowed, const Image& estimate,
-                         uint64_t seed, bool withEstimate, DenoisedShadows& out, const DenoiseOutputs& wanted) {
+                         uint64_t seed, bool withEstimate, DenoisedShadows& out, const DenoiseOutputs& wanted,
+                         const float* historyLength) {
   const int width = g.width, height = g.height;
   const size_t n = size_t(width) * height;
   if (width < 1 || height < 1 || g.valid.size() != n || g.position.size() != n || g.geometricNormal.size() != n ||
@@ -198,8 +201,9 @@ void ShadowDenoiser::Run(const GBuffer& g, const Image& unshadowed, const Image&
   noiseEstimator_.Estimate(ratio_, options_.noiseRadius, options_.lineCount, seed, rawNoise_);
   timings.noise = MsSince(start);
 
-  // Pass 2: 3×3 box blur of the estimate, then each pixel's σ = saturate(1.5·noise)·R,
-  // 0 where it passes through (σ <= 0.5: no shadow noise there).
+  // Pass 2: 3×3 box blur of the estimate, then each pixel's σ = saturate(1.5·noise)·R
+  // (/ sqrt(history length) for accumulated inputs), 0 where it passes through (σ <= 0.5:
+  // no shadow noise there).
   start = Clock::now();
   BoxBlur3x3(rawNoise_, valid_, width, height, noise_);
   const float R = float(options_.radius);
@@ -207,9 +211,11 @@ void ShadowDenoiser::Run(const GBuffer& g, const Image& unshadowed, const Image&
     const float* __restrict noise = noise_.data() + size_t(y) * width;
     const uint8_t* __restrict valid = valid_.data() + size_t(y) * width;
     float* __restrict sigma = sigma_.data() + size_t(y) * width;
+    const float* __restrict history = historyLength ? historyLength + size_t(y) * width : nullptr;
     for (int x = 0; x < width; ++x) {
       const float scaled = 1.5f * noise[x];
-      const float s = SelectBits(LaneMask(scaled < 1.0f), scaled, 1.0f) * R;
+      float s = SelectBits(LaneMask(scaled < 1.0f), scaled, 1.0f) * R;
+      if (history) s /= std::sqrt(std::max(history[x], 1.0f));
       sigma[x] = KeepBits(LaneMask((valid[x] != 0) & (s > 0.5f)), s);
     }
   });

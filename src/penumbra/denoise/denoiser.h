@@ -71,17 +71,24 @@ class ShadowDenoiser {
   // U); composite = U · S_den/U_den. All images RGB at the G-buffer's pixel centres.
   // Background (invalid) pixels pass through. seed keys the noise lines' random angles:
   // the same inputs and seed give the same bits on any thread count.
+  //
+  // historyLength (optional, one value per pixel, >= 1): how many frames the inputs of each
+  // pixel have accumulated (the temporal renderer). The filter steps back as the estimate
+  // converges: σ = saturate(1.5·noise)·R / sqrt(historyLength), the standard error of a mean
+  // of that many frames relative to one frame, so that a converged pixel passes through
+  // (σ <= 0.5) and the limit is the unfiltered ratio, not the filter's bias.
   void Denoise(const GBuffer& g, const Image& unshadowed, const Image& shadowed, const Image& estimate, uint64_t seed,
-               DenoisedShadows& out, const DenoiseOutputs& wanted = {});
+               DenoisedShadows& out, const DenoiseOutputs& wanted = {}, const float* historyLength = nullptr);
 
   // "Go fully stochastic + denoise" (the talk's second straw man): the very weights of
   // Denoise (noise still from S_N/U_N) applied to S_N alone; composite = denoise(S_N).
   void DenoiseShadowedOnly(const GBuffer& g, const Image& unshadowed, const Image& shadowed, const Image& estimate,
-                           uint64_t seed, DenoisedShadows& out, const DenoiseOutputs& wanted = {});
+                           uint64_t seed, DenoisedShadows& out, const DenoiseOutputs& wanted = {},
+                           const float* historyLength = nullptr);
 
  private:
   void Run(const GBuffer& g, const Image& unshadowed, const Image& shadowed, const Image& estimate, uint64_t seed,
-           bool withEstimate, DenoisedShadows& out, const DenoiseOutputs& wanted);
+           bool withEstimate, DenoisedShadows& out, const DenoiseOutputs& wanted, const float* historyLength);
 
   // One per thread: the tile filter's scratch and the thread's time in each stage.
   struct TileWorker {

@@ -26,27 +26,27 @@ SurfacePoint GBuffer::Surface(size_t i) const {
 }
 
 void TileCameraRays(const CameraRays& camera, const Tile& tile, int width, std::vector<Ray>& rays,
-                    std::vector<size_t>& pixels) {
+                    std::vector<size_t>& pixels, Vec2f subpixel) {
   rays.clear();
   pixels.clear();
   for (int by = tile.y0; by < tile.y1; by += 4)
     for (int bx = tile.x0; bx < tile.x1; bx += 4)
       for (int y = by; y < std::min(by + 4, tile.y1); ++y)
         for (int x = bx; x < std::min(bx + 4, tile.x1); ++x) {
-          rays.push_back(camera.Generate(x + 0.5f, y + 0.5f));
+          rays.push_back(camera.Generate(float(x) + subpixel.x, float(y) + subpixel.y));
           pixels.push_back(size_t(y) * width + x);
         }
 }
 
 GBuffer RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera& camera, int width, int height,
-                      RenderStats& stats) {
+                      RenderStats& stats, Vec2f subpixel) {
   GBuffer g;
-  RenderGBuffer(scene, accel, camera, width, height, g, stats);
+  RenderGBuffer(scene, accel, camera, width, height, g, stats, subpixel);
   return g;
 }
 
 void RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera& camera, int width, int height,
-                   GBuffer& g, RenderStats& stats) {
+                   GBuffer& g, RenderStats& stats, Vec2f subpixel) {
   const auto start = std::chrono::steady_clock::now();
   g.width = width;
   g.height = height;
@@ -75,7 +75,7 @@ void RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera& c
   ParallelForTiles(width, height, TileSize, [&](const Tile& tile) {
     EnableFlushToZero();
     TileRays& w = workers.local();
-    TileCameraRays(cameraRays, tile, width, w.rays, w.pixels);
+    TileCameraRays(cameraRays, tile, width, w.rays, w.pixels, subpixel);
     w.hits.resize(w.rays.size());
     accel.IntersectCamera(w.rays, w.hits);
     for (size_t k = 0; k < w.rays.size(); ++k) {
@@ -96,8 +96,7 @@ void RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera& c
     }
   });
   stats.cameraRays += n;
-  stats.passes.push_back(
-      {"gbuffer", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count()});
+  stats.AddPass("gbuffer", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
 }
 
 Image AlbedoImage(const GBuffer& g) {

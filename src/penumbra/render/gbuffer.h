@@ -1,6 +1,6 @@
 #pragma once
-// The G-buffer pass: one primary ray per pixel through the pixel centre, and what it
-// sees, stored per pixel (structure of arrays). Later passes (analytic shading, shadow
+// The G-buffer pass: one primary ray per pixel, through the pixel centre or a given
+// sub-pixel position (the temporal renderer's jitter), and what it sees, stored per pixel (structure of arrays). Later passes (analytic shading, shadow
 // rays, the denoiser) all read from it, so that every method shades the same points.
 
 #include <cstdint>
@@ -29,17 +29,19 @@ struct GBuffer {
   SurfacePoint Surface(size_t i) const;
 };
 
+// subpixel: where in every pixel the ray goes, in [0, 1)^2 ((0.5, 0.5): the centre).
 GBuffer RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera& camera, int width, int height,
-                      RenderStats& stats);
+                      RenderStats& stats, Vec2f subpixel = {0.5f, 0.5f});
 // The same into an existing G-buffer, reusing its memory when the size is unchanged (a
 // frame loop allocates nothing).
 void RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera& camera, int width, int height,
-                   GBuffer& g, RenderStats& stats);
+                   GBuffer& g, RenderStats& stats, Vec2f subpixel = {0.5f, 0.5f});
 
-// The camera rays of one tile of a width-wide image through the pixel centres, in 4x4
-// blocks (each a coherent 16-ray packet when the tile is whole), with their pixel indices.
+// The camera rays of one tile of a width-wide image through the same sub-pixel position of
+// every pixel, in 4x4 blocks (each a coherent 16-ray packet when the tile is whole), with
+// their pixel indices.
 void TileCameraRays(const CameraRays& camera, const Tile& tile, int width, std::vector<Ray>& rays,
-                    std::vector<size_t>& pixels);
+                    std::vector<size_t>& pixels, Vec2f subpixel = {0.5f, 0.5f});
 
 // AOV images from the G-buffer: base colour, shading normal (world, in [-1, 1]), and depth.
 Image AlbedoImage(const GBuffer& g);

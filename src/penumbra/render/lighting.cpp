@@ -216,10 +216,11 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
         w.weightSum[k] += weight;
         const int x = int(w.pixel[k] % uint32_t(width)), y = int(w.pixel[k] / uint32_t(width));
         for (int j = 0; j < spp; ++j) {
-          const float uStrategy = sampler.Get1D(x, y, l, uint32_t(j), 0);
-          const Vec2f u = sampler.Get2D(x, y, l, uint32_t(j), 1);
+          const uint32_t index = options.firstSample + uint32_t(j);
+          const float uStrategy = sampler.Get1D(x, y, l, index, 0);
+          const Vec2f u = sampler.Get2D(x, y, l, index, 1);
           ++w.raysCast[k];
-          const auto sample = mis.Sample(uStrategy, u, HashKey(options.seed, w.pixel[k], (uint64_t(l) << 32) | uint32_t(j)));
+          const auto sample = mis.Sample(uStrategy, u, HashKey(options.seed, w.pixel[k], (uint64_t(l) << 32) | index));
           if (!sample || !sample->hitsLight) continue;
           ++w.raysHit[k];
           w.unshadowedEstimate[k] += sample->value;

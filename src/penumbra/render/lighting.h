@@ -31,6 +31,9 @@ ShadowSampling ParseShadowSampling(const std::string& name);  // "paper", "condi
 
 struct LightingOptions {
   int spp = 1;  // shadow rays per light per pixel (N)
+  // The index of the first of the N samples in each pixel's sequence: frame f of a temporal
+  // sequence takes samples f N .. f N + N - 1, so that K frames draw one K N-sample sequence.
+  uint32_t firstSample = 0;
   uint64_t seed = 0;
   SamplerKind sampler = SamplerKind::BlueNoise;
   ShadowSampling shadowSampling = ShadowSampling::Paper;

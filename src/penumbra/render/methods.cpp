@@ -19,8 +19,6 @@ constexpr MethodEntry MethodNames[] = {
     {Method::HardShadow, "hard-shadow"},
 };
 
-float RatioChannel(float shadowed, float estimate) { return estimate > 0 ? shadowed / estimate : 1; }
-
 }  // namespace
 
 Method ParseMethod(const std::string& name) {

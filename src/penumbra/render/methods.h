@@ -31,6 +31,9 @@ std::string MethodName(Method method);
 LightRatio ParseLightRatio(const std::string& name);  // "summed", "per-light"
 bool UsesLightingPass(Method method);
 
+// One channel of S_N / U_N, 1 where U_N = 0 (no sample reached a light).
+inline float RatioChannel(float shadowed, float estimate) { return estimate > 0 ? shadowed / estimate : 1; }
+
 // S_N / U_N per channel, 1 where U_N = 0 (no sample reached a light): the "correct soft
 // shadow" image of the talk, raw.
 Image ShadowRatio(const LightingBuffers& buffers);

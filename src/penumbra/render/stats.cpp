@@ -34,6 +34,7 @@ std::string RenderStats::ToJson() const {
   j["height"] = height;
   j["spp"] = spp;
   j["threads"] = threads;
+  j["frames"] = frames;
   nlohmann::json passesJson = nlohmann::json::object();
   for (const auto& p : passes) passesJson[p.name + "_ms"] = p.milliseconds;
   j["passes"] = passesJson;
@@ -55,7 +56,8 @@ std::string RenderStats::Summary() const {
   const double seconds = TotalMs() / 1000;
   const double rays = double(cameraRays + shadowRays);
   char buf[256];
-  const std::string samples = spp > 0 ? ", " + std::to_string(spp) + " spp" : "";
+  std::string samples = spp > 0 ? ", " + std::to_string(spp) + " spp" : "";
+  if (frames > 1) samples += " x " + std::to_string(frames) + " frames";
   std::snprintf(buf, sizeof buf, "%s %dx%d%s: %.3f s, %.1f M rays (%.1f M shadow), %.1f M rays/s", method.c_str(), width,
                 height, samples.c_str(), seconds, rays / 1e6, double(shadowRays) / 1e6,
                 seconds > 0 ? rays / seconds / 1e6 : 0);

@@ -15,6 +15,7 @@ struct PassTiming {
 struct RenderStats {
   std::string method;
   int width = 0, height = 0, spp = 0, threads = 0;
+  int frames = 1;  // frames rendered (--frames); the passes and rays are their sums
   uint64_t cameraRays = 0, shadowRays = 0;
   // Sum over threads of the time spent inside Embree's occlusion calls.
   double shadowTraceThreadMs = 0;
