@@ -79,6 +79,7 @@ class TemporalRenderer {
   // After Render: per pixel the history length n, and the accumulated images.
   const std::vector<float>& HistoryLength() const { return length_; }
   const Image& AccumulatedUnshadowed() const { return history_.unshadowed; }
+  const Image& AccumulatedEmission() const { return history_.emitted; }
   const Image& AccumulatedShadowedEstimate() const { return history_.shadowedEstimate; }
   const Image& AccumulatedUnshadowedEstimate() const { return history_.unshadowedEstimate; }
   // After Render: AOV images (accumulated U, U_N, S_N, the denoised ratio, the history length).
