@@ -17,7 +17,7 @@
 #include "penumbra/math/blue_noise.h"
 #include "penumbra/math/power_spectrum.h"
 #include "penumbra/util/log.h"
-#include "penumbra/util/text_file.h"
+#include "penumbra/util/output_file.h"
 
 using namespace penumbra;
 

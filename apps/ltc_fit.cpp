@@ -16,7 +16,7 @@
 
 #include "penumbra/util/log.h"
 #include "penumbra/util/progress.h"
-#include "penumbra/util/text_file.h"
+#include "penumbra/util/output_file.h"
 
 using namespace penumbra;
 

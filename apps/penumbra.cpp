@@ -5,10 +5,13 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
+#include <cfloat>
 #include <chrono>
+#include <climits>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -31,13 +34,49 @@
 #include "penumbra/temporal/frame_pattern.h"
 #include "penumbra/temporal/temporal_renderer.h"
 #include "penumbra/util/error.h"
+#include "penumbra/util/input_file.h"
 #include "penumbra/util/log.h"
+#include "penumbra/util/output_file.h"
+#include "penumbra/util/parse_number.h"
 #include "penumbra/util/progress.h"
-#include "penumbra/util/text_file.h"
 
 using namespace penumbra;
 
 namespace {
+
+// Runs 'check' on what the user typed: a std::invalid_argument it throws (the library's
+// parsers and validators) is a usage error.
+template <typename Check>
+auto UsageCheck(Check check) {
+  try {
+    return check();
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+}
+
+// CLI11 validators for strict numbers (util/parse_number.h): CLI11 itself wraps
+// 4294967312 to 16 in an int, reads -1 as 2^64-1 and accepts "nan".
+template <typename T>
+CLI::Validator Integer(T min, T max) {
+  return CLI::Validator(
+      [min, max](std::string& text) -> std::string {
+        const std::optional<T> v = ParseInteger<T>(text);
+        if (v && *v >= min && *v <= max) return "";
+        return "must be an integer from " + std::to_string(min) + " to " + std::to_string(max) + ", not '" + text + "'";
+      },
+      "INT in [" + std::to_string(min) + " - " + std::to_string(max) + "]");
+}
+
+const CLI::Validator Finite(
+    [](std::string& text) -> std::string {
+      // Every such option is a float: 1e39 would become infinity.
+      const std::optional<double> v = ParseFiniteNumber(text);
+      return v && std::abs(*v) <= FLT_MAX ? "" : "must be a finite number, not '" + text + "'";
+    },
+    "NUMBER");
 
 struct RenderArgs {
   std::string scene;
@@ -73,11 +112,10 @@ struct RenderArgs {
 DenoiseOptions ResolveDenoiseOptions(const RenderArgs& args) {
   DenoiseOptions o;
   if (!args.denoiseOptionsFile.empty()) {
-    std::ifstream in(args.denoiseOptionsFile);
-    if (!in) throw InputError(args.denoiseOptionsFile, "cannot open the denoiser options file");
+    const std::string text = ReadInputText(args.denoiseOptionsFile);
     nlohmann::json j;
     try {
-      j = nlohmann::json::parse(in);
+      j = nlohmann::json::parse(text);
     } catch (const nlohmann::json::exception& e) {
       throw InputError(args.denoiseOptionsFile, std::string("not valid JSON: ") + e.what());
     }
@@ -90,18 +128,26 @@ DenoiseOptions ResolveDenoiseOptions(const RenderArgs& args) {
   if (args.denoiseNormalWeight) o.normalWeight = *args.denoiseNormalWeight;
   if (args.denoisePlaneWeight) o.planeWeight = *args.denoisePlaneWeight;
   if (args.denoiseAnalyticWeight) o.analyticWeight = *args.denoiseAnalyticWeight;
-  o.Validate();
+  UsageCheck([&] { o.Validate(); });
   return o;
 }
 
 std::pair<int, int> ParseResolution(const std::string& text) {
-  int w = 0, h = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X'))
-    throw std::invalid_argument("--resolution must look like 1920x1080, not '" + text + "'");
-  if (w < 1 || h < 1 || w > 16384 || h > 16384)
-    throw std::invalid_argument("--resolution must be between 1x1 and 16384x16384");
-  return {w, h};
+  const size_t x = text.find_first_of("xX");
+  const std::string_view all(text);
+  const std::optional<long long> w = x == std::string::npos ? std::nullopt : ParseInteger<long long>(all.substr(0, x));
+  const std::optional<long long> h = x == std::string::npos ? std::nullopt : ParseInteger<long long>(all.substr(x + 1));
+  if (!w || !h) throw UsageError("--resolution must look like 1920x1080, not '" + text + "'");
+  if (*w < 1 || *h < 1 || *w > 16384 || *h > 16384)
+    throw UsageError("--resolution must be between 1x1 and 16384x16384, not '" + text + "'");
+  return {int(*w), int(*h)};
+}
+
+// The inputs named on the command line, remembered before any output is checked
+// (input_file.h); the files they name are added as they are read.
+void TrackCommandLineInputs(const std::vector<std::string>& paths) {
+  for (const std::string& path : paths)
+    if (!path.empty()) AddTrackedInput(path);
 }
 
 // The image size: --resolution, else the scene file's, else 512 wide at the camera's aspect.
@@ -168,42 +214,50 @@ int RunRender(const RenderArgs& args) {
   const LightRatio lightRatio = ParseLightRatio(args.lightRatio);
   const int spp = args.spp > 0 ? args.spp : (method == Method::Reference ? 64 : 1);
   if (method != Method::Reference && (args.noShadows || args.pixelCenter))
-    throw std::invalid_argument("--no-shadows and --pixel-center are options of --method reference (the G-buffer "
+    throw UsageError("--no-shadows and --pixel-center are options of --method reference (the G-buffer "
                                 "methods always shade pixel centres; --method analytic is the unshadowed one)");
   if (method == Method::Analytic && args.spp > 0)
-    throw std::invalid_argument("--method analytic takes no samples: leave out --spp");
+    throw UsageError("--method analytic takes no samples: leave out --spp");
   if (args.noDenoise && method != Method::Ratio)
-    throw std::invalid_argument("--no-denoise is an option of --method ratio (denoised by default)");
+    throw UsageError("--no-denoise is an option of --method ratio (denoised by default)");
   if (args.denoise && method != Method::Stochastic)
-    throw std::invalid_argument("--denoise is an option of --method stochastic (ratio is denoised by default)");
+    throw UsageError("--denoise is an option of --method stochastic (ratio is denoised by default)");
   const DenoiseOptions denoiseOptions = ResolveDenoiseOptions(args);
   const bool temporal = args.frames > 0;
   if (temporal && method != Method::Ratio && method != Method::Stochastic && method != Method::AverageVisibility &&
       method != Method::HardShadow)
-    throw std::invalid_argument("--frames is an option of --method ratio, stochastic, average-visibility and hard-shadow");
+    throw UsageError("--frames is an option of --method ratio, stochastic, average-visibility and hard-shadow");
   if (temporal && method == Method::Ratio && lightRatio == LightRatio::PerLight)
-    throw std::invalid_argument("--frames accumulates the summed ratio: leave out --light-ratio per-light");
+    throw UsageError("--frames accumulates the summed ratio: leave out --light-ratio per-light");
   if (!temporal && (!args.cameraPath.empty() || args.historyLimit || args.noJitter))
-    throw std::invalid_argument("--camera-path, --history-limit and --no-jitter are options of --frames K");
+    throw UsageError("--camera-path, --history-limit and --no-jitter are options of --frames K");
   if (IsFramePattern(args.output) && !temporal)
-    throw std::invalid_argument("--output '" + args.output + "' names one file per frame: it needs --frames K");
-  if (IsFramePattern(args.output)) CheckFramePattern(args.output);
+    throw UsageError("--output '" + args.output + "' names one file per frame: it needs --frames K");
+  if (IsFramePattern(args.output)) UsageCheck([&] { CheckFramePattern(args.output); });
   if (!args.cameraPath.empty() && !IsFramePattern(args.output))
-    throw std::invalid_argument("--camera-path renders a sequence: give --output a frame number, e.g. frame_%04d.exr");
+    throw UsageError("--camera-path renders a sequence: give --output a frame number, e.g. frame_%04d.exr");
   std::optional<std::pair<int, int>> forcedSize;
   if (!args.resolution.empty()) forcedSize = ParseResolution(args.resolution);
   const std::string output =
       args.output.empty() ? std::filesystem::path(args.scene).stem().string() + "_" + args.method + ".png" : args.output;
   if (!IsSupportedImageExtension(output))
-    throw std::invalid_argument("--output must end in .exr or .png: '" + output + "'");
-  const auto outDir = std::filesystem::path(output).parent_path();
-  if (!outDir.empty() && !std::filesystem::is_directory(outDir))
-    throw InputError(output, "the output folder does not exist");
-  // Fix: --stats is written after the image; a missing folder used to fail the command only
-  // after the image had been written. Check it up front like the output folder.
-  const auto statsDir = std::filesystem::path(args.statsFile).parent_path();
-  if (!args.statsFile.empty() && !statsDir.empty() && !std::filesystem::is_directory(statsDir))
-    throw InputError(args.statsFile, "the folder for --stats does not exist");
+    throw UsageError("--output must end in .exr or .png: '" + output + "'");
+  // Every output is checked before the (possibly long) render, and again once the scene's
+  // files are known: none may replace an input or a special file.
+  std::string extension = std::filesystem::path(output).extension().string();
+  for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
+  std::vector<std::string> outputs = {args.statsFile};
+  for (int f = 0; f < (IsFramePattern(output) ? args.frames : 1); ++f) {
+    const std::string file = IsFramePattern(output) ? FramePath(output, f) : output;
+    const std::filesystem::path p(file);
+    outputs.push_back(file);
+    if (args.aovs && extension != ".exr")
+      for (const char* name : {"albedo", "normal", "depth"})
+        outputs.push_back((p.parent_path() / p.stem()).string() + "." + name + ".exr");
+  }
+  TrackCommandLineInputs({args.cameraPath});
+  TrackCommandLineInputs({args.scene, args.denoiseOptionsFile});
+  CheckOutputPaths(outputs);
 
   std::unique_ptr<tbb::global_control> threadLimit;
   if (args.threads > 0)
@@ -214,6 +268,7 @@ int RunRender(const RenderArgs& args) {
   stats.threads = args.threads > 0 ? args.threads : tbb::info::default_concurrency();
   const auto loadStart = std::chrono::steady_clock::now();
   const Scene scene = LoadScene(args.scene);
+  CheckOutputPaths(outputs);
   stats.passes.push_back({"load", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - loadStart).count()});
   if (scene.lights.empty()) Warn(args.scene + ": the scene has no area lights; the image will be black but for emitters");
   // Fix: name the scene file in the message, as every other error does.
@@ -347,7 +402,7 @@ int RunBench(const BenchArgs& args) {
     char* end = nullptr;
     const long count = std::strtol(k.c_str(), &end, 10);
     if (k.empty() || *end != 0 || count < 1 || count > 4096)
-      throw std::invalid_argument("--lights must be a comma-separated list of counts from 1 to 4096, not '" + args.lights + "'");
+      throw UsageError("--lights must be a comma-separated list of counts from 1 to 4096, not '" + args.lights + "'");
     options.lightCounts.push_back(int(count));
   }
   options.spp = args.spp;
@@ -357,15 +412,15 @@ int RunBench(const BenchArgs& args) {
   options.sampler = ParseSamplerKind(args.sampler);
   options.shadowSampling = ParseShadowSampling(args.shadowSampling);
   options.denoise = !args.noDenoise;
-  const auto jsonDir = std::filesystem::path(args.json).parent_path();
-  if (!args.json.empty() && !jsonDir.empty() && !std::filesystem::is_directory(jsonDir))
-    throw InputError(args.json, "the folder for --json does not exist");
+  TrackCommandLineInputs({args.scene});
+  CheckOutputPaths({args.json});
 
   std::unique_ptr<tbb::global_control> threadLimit;
   if (args.threads > 0)
     threadLimit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, args.threads);
   const int threads = args.threads > 0 ? args.threads : tbb::info::default_concurrency();
   const Scene scene = LoadScene(args.scene);
+  CheckOutputPaths({args.json});
   if (scene.lights.empty()) throw InputError(args.scene, "the scene has no area lights to benchmark");
   try {
     options.camera = SelectCamera(scene, args.camera);
@@ -404,8 +459,8 @@ int RunStudyCommand(const StudyArgs& args) {
   StudyOptions options;
   options.scene = args.scene;
   options.output = args.output;
-  options.spp = ParseSppList(args.spp, "--spp");
-  options.monteCarloSpp = ParseSppList(args.monteCarloSpp, "--mc-spp");
+  options.spp = UsageCheck([&] { return ParseSppList(args.spp, "--spp"); });
+  options.monteCarloSpp = UsageCheck([&] { return ParseSppList(args.monteCarloSpp, "--mc-spp"); });
   options.referenceFile = args.reference;
   options.referenceSpp = args.referenceSpp;
   if (!args.resolution.empty()) options.resolution = ParseResolution(args.resolution);
@@ -416,6 +471,9 @@ int RunStudyCommand(const StudyArgs& args) {
   options.quiet = args.quiet;
   return RunStudy(options);
 }
+
+// Exit status of compare when --threshold fails (README, "Errors and exit status").
+constexpr int kThresholdFailed = 3;
 
 struct CompareArgs {
   std::string test, reference, emission;  // test: the candidate
@@ -429,21 +487,18 @@ struct CompareArgs {
 // Exit status: 0, or 2 when --threshold is given and the metric fails it.
 int RunCompare(const CompareArgs& args) {
   // Check every option and output folder before reading or writing anything.
-  const Metric metric = ParseMetric(args.metric.empty() ? "flip" : args.metric);
-  if (!args.metric.empty() && !args.threshold) throw std::invalid_argument("--metric needs a --threshold to test");
-  if (args.threshold) CheckThreshold(metric, *args.threshold);
+  const Metric metric = UsageCheck([&] { return ParseMetric(args.metric.empty() ? "flip" : args.metric); });
+  if (!args.metric.empty() && !args.threshold) throw UsageError("--metric needs a --threshold to test");
+  if (args.threshold) UsageCheck([&] { CheckThreshold(metric, *args.threshold); });
   if (args.flip != "auto" && args.flip != "ldr" && args.flip != "hdr")
-    throw std::invalid_argument("--flip must be auto, ldr or hdr, not '" + args.flip + "'");
-  if (!(args.ppd > 0 && args.ppd <= 1000)) throw std::invalid_argument("--ppd must be in (0, 1000]");
-  for (const auto& [option, file] : {std::pair{"--json", args.json}, std::pair{"--error-image", args.errorImage}}) {
-    const auto dir = std::filesystem::path(file).parent_path();
-    if (!file.empty() && !dir.empty() && !std::filesystem::is_directory(dir))
-      throw InputError(file, std::string("the folder for ") + option + " does not exist");
-  }
+    throw UsageError("--flip must be auto, ldr or hdr, not '" + args.flip + "'");
+  if (!(args.ppd > 0 && args.ppd <= 1000)) throw UsageError("--ppd must be in (0, 1000]");
   std::string errorExtension = std::filesystem::path(args.errorImage).extension().string();
   for (char& c : errorExtension) c = char(std::tolower(static_cast<unsigned char>(c)));
   if (!args.errorImage.empty() && errorExtension != ".png")
-    throw InputError(args.errorImage, "--error-image must be a .png file");
+    throw UsageError("--error-image must be a .png file, not '" + args.errorImage + "'");
+  TrackCommandLineInputs({args.test, args.reference, args.emission});
+  CheckOutputPaths({args.json, args.errorImage});
 
   const Image test = ReadImage(args.test), reference = ReadImage(args.reference);
   CheckComparable(test, args.test, reference, args.reference);
@@ -464,7 +519,7 @@ int RunCompare(const CompareArgs& args) {
   std::fputs(ComparisonTable(report, args.test, args.reference, threshold).c_str(), stdout);
   if (!args.errorImage.empty()) WritePng(args.errorImage, ComparisonErrorImage(report, mask));
   if (!args.json.empty()) WriteTextFileAtomically(args.json, ComparisonJson(report, args.test, args.reference, threshold));
-  return threshold && !threshold->pass ? 2 : 0;
+  return threshold && !threshold->pass ? kThresholdFailed : 0;
 }
 
 }  // namespace
@@ -490,7 +545,7 @@ int main(int argc, char** argv) {
   render->add_option("--spp,-s", args.spp,
                      "Samples per pixel (reference, default 64), or shadow rays per light per pixel (the "
                      "lighting-pass methods, default 1)")
-      ->check(CLI::Range(1, 1 << 20))
+      ->check(Integer<int>(1, 1 << 20))
       ->group("Sampling");
   render->add_option("--sampler", args.sampler,
                      "Random numbers of the lighting pass: blue-noise (Sobol, decorrelated across pixels by a "
@@ -520,12 +575,15 @@ int main(int argc, char** argv) {
   const DenoiseOptions defaults;
   render->add_option("--denoise-radius", args.denoiseRadius,
                      "Largest filter radius R in pixels (default " + std::to_string(defaults.radius) + ")")
+      ->check(Integer<int>(INT_MIN, INT_MAX))
       ->group("Denoiser");
   render->add_option("--denoise-noise-radius", args.denoiseNoiseRadius,
                      "Half length of the noise-estimate lines (default " + std::to_string(defaults.noiseRadius) + ")")
+      ->check(Integer<int>(INT_MIN, INT_MAX))
       ->group("Denoiser");
   render->add_option("--denoise-lines", args.denoiseLines,
                      "Lines of the noise estimate (default " + std::to_string(defaults.lineCount) + ")")
+      ->check(Integer<int>(INT_MIN, INT_MAX))
       ->group("Denoiser");
   auto number = [](float v) {
     std::ostringstream text;
@@ -534,20 +592,25 @@ int main(int argc, char** argv) {
   };
   render->add_option("--denoise-depth-weight", args.denoiseDepthWeight,
                      "Edge stop on depth (default " + number(defaults.depthWeight) + ")")
+      ->check(Finite)
       ->group("Denoiser");
   render->add_option("--denoise-normal-weight", args.denoiseNormalWeight,
                      "Edge stop on normals (default " + number(defaults.normalWeight) + ")")
+      ->check(Finite)
       ->group("Denoiser");
   render->add_option("--denoise-plane-weight", args.denoisePlaneWeight,
                      "Edge stop on plane distance (default " + number(defaults.planeWeight) + ")")
+      ->check(Finite)
       ->group("Denoiser");
   render->add_option("--denoise-analytic-weight", args.denoiseAnalyticWeight,
                      "Edge stop on the analytic shading U (default " + number(defaults.analyticWeight) + ")")
+      ->check(Finite)
       ->group("Denoiser");
   render->add_flag("--no-tile-culling", args.noTileCulling,
                    "Shade every light in every tile (for measuring what tile light culling saves)")
       ->group("Performance");
   render->add_option("--seed", args.seed, "Random seed (same seed, same image, any thread count)")
+      ->check(Integer<uint64_t>(0, UINT64_MAX))
       ->capture_default_str()
       ->group("Sampling");
   render->add_flag("--pixel-center", args.pixelCenter, "Trace every sample through the pixel centre (no box filter)")
@@ -555,11 +618,12 @@ int main(int argc, char** argv) {
   render->add_option("--resolution,-r", args.resolution, "Image size WxH (default: the scene's, else 512 wide)")
       ->group("Camera");
   render->add_option("--camera,-c", args.camera, "Index of the scene camera to use (default: the first)")
-      ->check(CLI::Range(0, 1 << 20))
+      ->check(Integer<int>(0, 1 << 20))
       ->group("Camera");
   render->add_option("--output,-o", args.output, "Output image, .exr (linear float) or .png (sRGB, clamped)")
       ->group("Output");
   render->add_option("--exposure", args.exposure, "PNG exposure in stops (linear x 2^EV before clamping)")
+      ->check(Finite)
       ->capture_default_str()
       ->group("Output");
   render->add_flag("--aov", args.aovs, "Also write albedo, normal, depth and, for the lighting-pass methods, unshadowed (U), "
@@ -568,7 +632,7 @@ int main(int argc, char** argv) {
       ->group("Output");
   render->add_option("--stats", args.statsFile, "Write timings and ray counts as JSON to this file")->group("Output");
   render->add_option("--threads,-t", args.threads, "Worker threads (default: all cores)")
-      ->check(CLI::Range(1, 1024))
+      ->check(Integer<int>(1, 1024))
       ->group("Performance");
   render->add_flag("--quiet,-q", args.quiet, "No progress bar or summary")->group("Output");
   render->add_option("--frames,-k", args.frames,
@@ -595,12 +659,13 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   bench->add_option("--lights", benchArgs.lights, "Light counts: the scene's first k lights, comma-separated")
       ->capture_default_str();
-  bench->add_option("--spp,-s", benchArgs.spp, "Shadow rays per light per pixel")->check(CLI::Range(1, 1024))->capture_default_str();
+  bench->add_option("--spp,-s", benchArgs.spp, "Shadow rays per light per pixel")->check(Integer<int>(1, 1024))->capture_default_str();
   bench->add_option("--repeats", benchArgs.repeats, "Timed frames per row (medians are reported)")
-      ->check(CLI::Range(1, 1000))
+      ->check(Integer<int>(1, 1000))
       ->capture_default_str();
-  bench->add_option("--warmup", benchArgs.warmup, "Untimed frames before them")->check(CLI::Range(0, 1000))->capture_default_str();
-  bench->add_option("--seed", benchArgs.seed, "Random seed")->capture_default_str();
+  bench->add_option("--warmup", benchArgs.warmup, "Untimed frames before them")->check(Integer<int>(0, 1000))->capture_default_str();
+  bench->add_option("--seed", benchArgs.seed, "Random seed")
+      ->check(Integer<uint64_t>(0, UINT64_MAX))->capture_default_str();
   bench->add_option("--sampler", benchArgs.sampler, "blue-noise, sobol or white")
       ->check(CLI::IsMember({"blue-noise", "sobol", "white"}))
       ->capture_default_str();
@@ -608,8 +673,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"paper", "conditioned"}))
       ->capture_default_str();
   bench->add_flag("--no-denoise", benchArgs.noDenoise, "Time the raw ratio, without the shadow denoiser");
-  bench->add_option("--camera,-c", benchArgs.camera, "Index of the scene camera")->check(CLI::Range(0, 1 << 20));
-  bench->add_option("--threads,-t", benchArgs.threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  bench->add_option("--camera,-c", benchArgs.camera, "Index of the scene camera")->check(Integer<int>(0, 1 << 20));
+  bench->add_option("--threads,-t", benchArgs.threads, "Worker threads (default: all cores)")->check(Integer<int>(1, 1024));
   bench->add_option("--json", benchArgs.json, "Also write the table as JSON to this file");
   bench->add_flag("--quiet,-q", benchArgs.quiet, "No progress bar");
 
@@ -628,18 +693,20 @@ int main(int argc, char** argv) {
   study->add_option("--reference", studyArgs.reference, "Reference EXR of the same size (default: render one)")
       ->group("Reference");
   study->add_option("--reference-spp", studyArgs.referenceSpp, "Samples per pixel of the rendered reference")
-      ->check(CLI::Range(1, 1 << 20))
+      ->check(Integer<int>(1, 1 << 20))
       ->capture_default_str()
       ->group("Reference");
   study->add_option("--resolution,-r", studyArgs.resolution, "Image size WxH (default: the scene's, else 512 wide)")
       ->group("Camera");
-  study->add_option("--camera,-c", studyArgs.camera, "Index of the scene camera")->check(CLI::Range(0, 1 << 20))->group("Camera");
-  study->add_option("--seed", studyArgs.seed, "Random seed")->capture_default_str()->group("Sampling");
+  study->add_option("--camera,-c", studyArgs.camera, "Index of the scene camera")->check(Integer<int>(0, 1 << 20))->group("Camera");
+  study->add_option("--seed", studyArgs.seed, "Random seed")
+      ->check(Integer<uint64_t>(0, UINT64_MAX))->capture_default_str()->group("Sampling");
   study->add_option("--exposure", studyArgs.exposure,
                     "PNG exposure in stops, the same for every image (default: the reference's 99th percentile is white)")
+      ->check(Finite)
       ->group("Output");
   study->add_option("--threads,-t", studyArgs.threads, "Worker threads (default: all cores)")
-      ->check(CLI::Range(1, 1024))
+      ->check(Integer<int>(1, 1024))
       ->group("Performance");
   study->add_flag("--quiet,-q", studyArgs.quiet, "No progress bar or summary")->group("Output");
 
@@ -655,6 +722,7 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->group("Metrics");
   compare->add_option("--ppd", compareArgs.ppd, "FLIP's pixels per degree of visual angle (67: 0.7 m from a 0.7 m 4K monitor)")
+      ->check(Finite)
       ->capture_default_str()
       ->group("Metrics");
   compare->add_option("--json", compareArgs.json, "Also write every metric as JSON to this file")->group("Output");
@@ -668,12 +736,28 @@ int main(int argc, char** argv) {
   compare->add_option("--threshold", compareArgs.threshold, "Exit with status 2 when the metric fails this threshold")
       ->group("Pass/fail");
 
-  CLI11_PARSE(app, argc, argv);
+  // One error format for every user error (README, "Errors and exit status"): one
+  // "penumbra: error:" line; status 2 for usage errors, 1 for bad input or failed I/O.
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {  // --help
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "penumbra: error: %s\nRun with --help for the options.\n", e.what());
+    return 2;
+  }
+  TrackInputFiles(true);
   try {
     if (render->parsed()) return RunRender(args);
     if (compare->parsed()) return RunCompare(compareArgs);
     if (bench->parsed()) return RunBench(benchArgs);
     if (study->parsed()) return RunStudyCommand(studyArgs);
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "penumbra: error: %s\n", e.what());
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "penumbra: error: out of memory\n");
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "penumbra: error: %s\n", e.what());
     return 1;

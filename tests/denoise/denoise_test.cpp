@@ -3,7 +3,6 @@
 // and determinism. All on synthetic G-buffers built here, a few thousand pixels each.
 
 #include <gtest/gtest.h>
-#include <tbb/global_control.h>
 
 #include <nlohmann/json.hpp>
 
@@ -17,6 +16,7 @@
 #include "penumbra/denoise/noise_estimate.h"
 #include "penumbra/math/rng.h"
 #include "penumbra/render/gbuffer.h"
+#include "../support/threads.h"
 #include "penumbra/util/error.h"
 
 namespace penumbra {
@@ -477,26 +477,26 @@ TEST(DenoiseComposite, GuardsTheRatioWhereTheEstimateIsDark) {
     }
 }
 
-TEST(Denoiser, DeterministicOnOneAndTwoThreads) {
+TEST(Denoiser, DeterministicOnAnyThreadCount) {
   const int w = 160, h = 90;
   const GBuffer g = MakeGBuffer(w, h, [&](int x, int y) {
     return SurfaceSample{y > 4, PlanePoint(w, h, x, y, x < 100 ? 3.0f : 5.0f), {0, 0, 1}};
   });
   const Inputs in = MakeInputs(w, h, [](int x, int y) { return Visible(Clamp((x - 40) / 80.0f, 0, 1), x, y); });
   ShadowDenoiser denoiser(DenoiseOptions{});
-  DenoisedShadows one, two;
-  {
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
-    denoiser.Denoise(g, in.unshadowed, in.shadowed, in.estimate, 5, one, DenoiseOutputs::All());
+  DenoisedShadows one;
+  test::RunOnThreads(1, [&] { denoiser.Denoise(g, in.unshadowed, in.shadowed, in.estimate, 5, one, DenoiseOutputs::All()); });
+  for (const int threads : test::kThreadCounts) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    DenoisedShadows two;
+    test::RunOnThreads(threads, [&] {
+      denoiser.Denoise(g, in.unshadowed, in.shadowed, in.estimate, 5, two, DenoiseOutputs::All());
+    });
+    EXPECT_TRUE(SameBits(one.shadowed, two.shadowed));
+    EXPECT_TRUE(SameBits(one.estimate, two.estimate));
+    EXPECT_TRUE(SameBits(one.composite, two.composite));
+    EXPECT_TRUE(SameBits(one.noise, two.noise));
   }
-  {
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
-    denoiser.Denoise(g, in.unshadowed, in.shadowed, in.estimate, 5, two, DenoiseOutputs::All());
-  }
-  EXPECT_TRUE(SameBits(one.shadowed, two.shadowed));
-  EXPECT_TRUE(SameBits(one.estimate, two.estimate));
-  EXPECT_TRUE(SameBits(one.composite, two.composite));
-  EXPECT_TRUE(SameBits(one.noise, two.noise));
   // And a reused denoiser gives what a fresh one gives.
   ShadowDenoiser fresh(DenoiseOptions{});
   DenoisedShadows three;

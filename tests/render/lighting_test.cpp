@@ -4,7 +4,6 @@
 // that tile light culling and light subsets change nothing.
 
 #include <gtest/gtest.h>
-#include <tbb/global_control.h>
 
 #include <cmath>
 
@@ -13,6 +12,7 @@
 #include "penumbra/render/methods.h"
 #include "penumbra/scene/loaders.h"
 #include "penumbra/scene/mesh_builder.h"
+#include "../support/threads.h"
 #include "render_helpers.h"
 
 namespace penumbra {
@@ -247,13 +247,16 @@ TEST(Lighting, RatioBeatsStochasticOnGlossyReceivers) {
 TEST(Lighting, SameSeedSameImageOnAnyThreadCount) {
   const Scene scene = LoadBundled("two-lights/two_lights.gltf");
   auto render = [&](int threads, uint64_t seed) {
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-    return test::RenderLightingPass(scene, 48, 32, Options(2, seed));
+    return test::RunOnThreads(threads, [&] { return test::RenderLightingPass(scene, 48, 32, Options(2, seed)); });
   };
-  const test::LightingRender a = render(1, 3), b = render(2, 3), c = render(2, 4);
-  ExpectIdentical(a.buffers.shadowedEstimate, b.buffers.shadowedEstimate, "S_N");
-  ExpectIdentical(a.buffers.unshadowedEstimate, b.buffers.unshadowedEstimate, "U_N");
-  ExpectIdentical(a.buffers.perLightRatio, b.buffers.perLightRatio, "per-light ratio");
+  const test::LightingRender a = render(1, 3), c = render(2, 4);
+  for (const int threads : test::kThreadCounts) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    const test::LightingRender b = render(threads, 3);
+    ExpectIdentical(a.buffers.shadowedEstimate, b.buffers.shadowedEstimate, "S_N");
+    ExpectIdentical(a.buffers.unshadowedEstimate, b.buffers.unshadowedEstimate, "U_N");
+    ExpectIdentical(a.buffers.perLightRatio, b.buffers.perLightRatio, "per-light ratio");
+  }
   size_t differ = 0;
   for (size_t i = 0; i < a.buffers.shadowedEstimate.PixelCount() * 3; ++i)
     differ += a.buffers.shadowedEstimate.Data()[i] != c.buffers.shadowedEstimate.Data()[i];

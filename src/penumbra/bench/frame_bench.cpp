@@ -61,7 +61,9 @@ std::vector<BenchRow> RunFrameBench(const Scene& scene, const EmbreeScene& accel
   std::vector<BenchRow> rows;
   GBuffer g;
   std::vector<std::vector<Ray>> shadowRays, cameraRays;
-  for (const auto& [width, height] : options.resolutions) {
+  for (const std::pair<int, int>& size : options.resolutions) {
+    // Plain variables: clang 14 cannot capture structured bindings in the lambdas below.
+    const int width = size.first, height = size.second;
     // The G-buffer's camera rays, tile by tile, as RenderGBuffer casts them.
     const CameraRays camera(options.camera, width, height);
     cameraRays.assign(size_t(TileCount(width, height, 16)), {});

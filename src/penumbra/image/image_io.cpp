@@ -10,10 +10,11 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <random>
 
 #include "penumbra/scene/texture.h"
 #include "penumbra/util/error.h"
+#include "penumbra/util/input_file.h"
+#include "penumbra/util/output_file.h"
 
 namespace penumbra {
 
@@ -25,28 +26,12 @@ std::string Extension(const std::string& path) {
   return ext;
 }
 
-// A temporary name next to 'path' and a rename onto it when the write succeeded.
-class AtomicFile {
- public:
-  explicit AtomicFile(std::string path) : path_(std::move(path)) {
-    std::random_device rd;
-    temp_ = path_ + ".tmp" + std::to_string(rd() % 1000000);
-  }
-  ~AtomicFile() {
-    if (!committed_) std::remove(temp_.c_str());
-  }
-  const std::string& TempPath() const { return temp_; }
-  void Commit() {
-    std::error_code ec;
-    std::filesystem::rename(temp_, path_, ec);
-    if (ec) throw InputError(path_, "cannot write: " + ec.message());
-    committed_ = true;
-  }
+// Images beyond this are refused rather than allocated (as big as the largest render).
+constexpr uint64_t kMaxImagePixels = uint64_t(16384) * 16384;
 
- private:
-  std::string path_, temp_;
-  bool committed_ = false;
-};
+std::string TooManyPixels(int64_t w, int64_t h) {
+  return "is " + std::to_string(w) + "x" + std::to_string(h) + " pixels, more than the 16384x16384 penumbra reads";
+}
 
 const char* ChannelSuffix(int channels, int c, bool vector) {
   static const char* rgb[] = {"R", "G", "B", "A"};
@@ -65,7 +50,7 @@ bool IsSupportedImageExtension(const std::string& path) {
 void WriteExr(const std::string& path, const std::vector<ImageLayer>& layers) {
   if (layers.empty() || !layers[0].image) throw InputError(path, "no image to write");
   const int w = layers[0].image->Width(), h = layers[0].image->Height();
-  AtomicFile file(path);
+  OutputFile file(path);
   try {
     Imf::Header header(w, h);
     Imf::FrameBuffer frame;
@@ -108,7 +93,7 @@ void WritePng(const std::string& path, const Image& image, const PngOptions& opt
         rows[(size_t(y) * w + x) * 3 + c] = uint8_t(std::lround(s * 255));
       }
     }
-  AtomicFile file(path);
+  OutputFile file(path);
   FILE* fp = std::fopen(file.TempPath().c_str(), "wb");
   if (!fp) throw InputError(path, "cannot open for writing");
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
@@ -138,12 +123,14 @@ void WriteImage(const std::string& path, const std::vector<ImageLayer>& layers, 
 }
 
 Image ReadExr(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) throw InputError(path, "no such file");
+  CheckInputFile(path);  // OpenEXR opens it by name: not a FIFO, not over the size cap
   try {
     Imf::InputFile in(path.c_str());
     const Imath::Box2i dw = in.header().dataWindow();
-    const int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
-    Image img(w, h, 3);
+    const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
+    if (w < 1 || h < 1) throw InputError(path, "has an empty data window");
+    if (uint64_t(w) * uint64_t(h) > kMaxImagePixels) throw InputError(path, TooManyPixels(w, h));
+    Image img(int(w), int(h), 3);
     // The RGB channels: unprefixed, else the first layer with all three (Blender writes
     // "ViewLayer.Combined.R"), else a luminance channel Y.
     const Imf::ChannelList& channels = in.header().channels();
@@ -202,9 +189,13 @@ void PngWarning(png_structp, png_const_charp) {}  // ancillary-chunk complaints:
 }  // namespace
 
 Image ReadPng(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) throw InputError(path, "no such file");
-  FILE* fp = std::fopen(path.c_str(), "rb");
-  if (!fp) throw InputError(path, "cannot open for reading");
+  FILE* fp = nullptr;
+  {
+    InputFile file(path);
+    fp = ::fdopen(file.Descriptor(), "rb");
+    if (!fp) throw InputError(path, "cannot open for reading");
+    file.Release();
+  }
   png_byte signature[8] = {};
   if (std::fread(signature, 1, 8, fp) != 8 || png_sig_cmp(signature, 0, 8) != 0) {
     std::fclose(fp);
@@ -236,6 +227,11 @@ Image ReadPng(const std::string& path) {
   png_read_update_info(png, info);
 
   const int w = int(png_get_image_width(png, info)), h = int(png_get_image_height(png, info));
+  if (uint64_t(w) * uint64_t(h) > kMaxImagePixels) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    std::fclose(fp);
+    throw InputError(path, TooManyPixels(w, h));
+  }
   const int bitDepth = png_get_bit_depth(png, info);
   const size_t rowBytes = png_get_rowbytes(png, info);
   pixels.resize(rowBytes * h);

@@ -8,12 +8,15 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
+#include <optional>
 #include <set>
+
+#include <sys/stat.h>
 
 #include "penumbra/scene/loaders.h"
 #include "penumbra/scene/mesh_builder.h"
 #include "penumbra/util/error.h"
+#include "penumbra/util/input_file.h"
 #include "penumbra/util/log.h"
 
 namespace penumbra {
@@ -406,23 +409,21 @@ Scene GltfReader::Read() {
 // chunk's length against the file without its 8-byte chunk header, so a BIN chunk that
 // claims up to 8 bytes more than the file holds is read past the end of the file data;
 // and its message for a truncated file is only "Invalid glTF binary.".
-void CheckGlbContainer(const std::string& path) {
+void CheckGlbContainer(const std::string& path, const std::vector<unsigned char>& file) {
   auto fail = [&](const std::string& problem) { throw InputError(path, "not a valid GLB file: " + problem); };
-  std::ifstream in(path, std::ios::binary);
-  const uint64_t fileSize = std::filesystem::file_size(path);
+  const uint64_t fileSize = file.size();
   auto u32 = [](const unsigned char* b) {  // little-endian, as GLB stores it
     return uint32_t(b[0]) | uint32_t(b[1]) << 8 | uint32_t(b[2]) << 16 | uint32_t(b[3]) << 24;
   };
-  unsigned char header[12];
-  if (fileSize < 12 || !in.read(reinterpret_cast<char*>(header), 12)) fail("truncated: shorter than the 12-byte header");
+  if (fileSize < 12) fail("truncated: shorter than the 12-byte header");
+  const unsigned char* header = file.data();
   if (u32(header) != 0x46546C67) fail("it does not start with 'glTF'");
   const uint64_t length = u32(header + 8);
   if (length > fileSize)
     fail("truncated: the header says " + std::to_string(length) + " bytes, the file has " + std::to_string(fileSize));
   for (uint64_t offset = 12; offset < length;) {
-    unsigned char chunk[8];
-    if (offset + 8 > length || !in.seekg(std::streamoff(offset)) || !in.read(reinterpret_cast<char*>(chunk), 8))
-      fail("truncated chunk header at byte " + std::to_string(offset));
+    if (offset + 8 > length) fail("truncated chunk header at byte " + std::to_string(offset));
+    const unsigned char* chunk = file.data() + offset;
     const uint64_t chunkLength = u32(chunk);
     const uint32_t type = u32(chunk + 4);
     const std::string name = type == 0x4E4F534A ? "JSON chunk" : (type == 0x004E4942 ? "BIN chunk" : "chunk");
@@ -433,11 +434,42 @@ void CheckGlbContainer(const std::string& path) {
   }
 }
 
+// tinygltf's file access for the buffers and images a glTF file names: through
+// ReadInputFile, so that a FIFO, folder or device is refused (tinygltf's own FileExists
+// fopen()s the path, which blocks on a FIFO) and no file beyond the size cap is read. The
+// first such error is kept and reported by LoadGltf, naming the file.
+struct GltfFiles {
+  std::optional<InputError> error;
+
+  static bool Exists(const std::string& path, void*) {
+    struct stat st {};
+    return ::stat(path.c_str(), &st) == 0;
+  }
+  static std::string Expand(const std::string& path, void*) { return path; }
+  static bool Read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* self) {
+    try {
+      *out = ReadInputFile(path);
+      return true;
+    } catch (const InputError& e) {
+      auto& files = *static_cast<GltfFiles*>(self);
+      if (!files.error) files.error = e;
+      *err = e.what();
+      return false;
+    }
+  }
+  static bool Write(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+    *err = "penumbra writes no glTF files";
+    return false;
+  }
+};
+
 }  // namespace
 
 Scene LoadGltf(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) throw InputError(path, "no such file");
+  const std::vector<unsigned char> file = ReadInputFile(path);
   tinygltf::TinyGLTF loader;
+  GltfFiles files;
+  loader.SetFsCallbacks({GltfFiles::Exists, GltfFiles::Expand, GltfFiles::Read, GltfFiles::Write, &files});
   tinygltf::Model model;
   std::string err, warn;
   // Fix: the extension is compared case-insensitively, like LoadScene does (a .GLB file
@@ -445,9 +477,14 @@ Scene LoadGltf(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   const bool binary = ext == ".glb";
-  if (binary) CheckGlbContainer(path);
-  const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
-                         : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+  if (binary) CheckGlbContainer(path, file);
+  const std::string baseDir = std::filesystem::path(path).parent_path().string();
+  // kMaxInputFileBytes (2 GiB) fits tinygltf's unsigned int length.
+  const bool ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, file.data(), unsigned(file.size()), baseDir)
+                         : loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(file.data()),
+                                                      unsigned(file.size()), baseDir);
+  // A buffer or image that is not a readable regular file: the error names it.
+  if (files.error) throw InputError(path, files.error->what());
   if (!ok) {
     while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
     throw InputError(path, "not a valid glTF file: " + (err.empty() ? std::string("unknown error") : err));

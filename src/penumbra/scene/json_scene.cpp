@@ -16,11 +16,11 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 
 #include "penumbra/scene/loaders.h"
 #include "penumbra/scene/mesh_builder.h"
 #include "penumbra/util/error.h"
+#include "penumbra/util/input_file.h"
 
 namespace penumbra {
 
@@ -121,11 +121,10 @@ void JsonSceneReader::AddLight(Scene& scene, const json& j, size_t index) const 
 }
 
 Scene JsonSceneReader::Read() {
-  std::ifstream in(file_);
-  if (!in) Fail("cannot open file");
+  const std::string text = ReadInputText(file_);
   json root;
   try {
-    root = json::parse(in);
+    root = json::parse(text);
   } catch (const json::exception& e) {
     Fail(std::string("not valid JSON: ") + e.what());
   }

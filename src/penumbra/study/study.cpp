@@ -28,7 +28,7 @@
 #include "penumbra/util/error.h"
 #include "penumbra/util/log.h"
 #include "penumbra/util/progress.h"
-#include "penumbra/util/text_file.h"
+#include "penumbra/util/output_file.h"
 
 namespace penumbra {
 

@@ -3,11 +3,11 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
-#include <fstream>
 #include <numbers>
 #include <stdexcept>
 
 #include "penumbra/util/error.h"
+#include "penumbra/util/input_file.h"
 
 namespace penumbra {
 
@@ -52,11 +52,10 @@ CameraPath::CameraPath(std::vector<CameraKey> keys) : keys_(std::move(keys)) {
 }
 
 CameraPath CameraPath::Load(const std::string& file, float defaultYfov) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file, "cannot open the camera path");
+  const std::string text = ReadInputText(file);
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(in);
+    j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
     throw InputError(file, std::string("the camera path is not valid JSON: ") + e.what());
   }
