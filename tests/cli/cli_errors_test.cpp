@@ -87,18 +87,18 @@ TEST_F(CliTest, EmptyObj) {
 
 // ------------------------------------------------------------------------------ impossible options
 
-TEST_F(CliTest, ZeroSpp) { ExpectOptionError({"render", kScene, "-o", "out.png", "--spp", "0"}, {"--spp", "0"}); }
+TEST_F(CliTest, ZeroSpp) { ExpectUsageError({"render", kScene, "-o", "out.png", "--spp", "0"}, {"--spp", "0"}); }
 
 TEST_F(CliTest, ZeroWidthResolution) {
-  ExpectPenumbraError({"render", kScene, "-o", "out.png", "--resolution", "0x10"}, {"--resolution", "between 1x1"});
+  ExpectUsageError({"render", kScene, "-o", "out.png", "--resolution", "0x10"}, {"--resolution", "between 1x1"});
 }
 
 TEST_F(CliTest, MalformedResolution) {
-  ExpectPenumbraError({"render", kScene, "-o", "out.png", "--resolution", "abc"}, {"--resolution", "'abc'"});
+  ExpectUsageError({"render", kScene, "-o", "out.png", "--resolution", "abc"}, {"--resolution", "'abc'"});
 }
 
 TEST_F(CliTest, JpegOutput) {
-  ExpectPenumbraError({"render", kScene, "-o", "x.jpg", "-r", "4x4", "--spp", "1"}, {"--output", ".exr or .png", "x.jpg"});
+  ExpectUsageError({"render", kScene, "-o", "x.jpg", "-r", "4x4", "--spp", "1"}, {"--output", ".exr or .png", "x.jpg"});
 }
 
 TEST_F(CliTest, CameraIndexOutOfRange) {
@@ -107,7 +107,7 @@ TEST_F(CliTest, CameraIndexOutOfRange) {
 }
 
 TEST_F(CliTest, NegativeCamera) {
-  ExpectOptionError({"render", kScene, "-o", "out.png", "--camera", "-1"}, {"--camera"});
+  ExpectUsageError({"render", kScene, "-o", "out.png", "--camera", "-1"}, {"--camera"});
 }
 
 TEST_F(CliTest, OutputIntoMissingFolder) {
@@ -121,9 +121,9 @@ TEST_F(CliTest, StatsIntoMissingFolder) {
                       {"nowhere/stats.json", "does not exist"});
 }
 
-TEST_F(CliTest, UnknownOption) { ExpectOptionError({"render", kScene, "-o", "out.png", "--bogus"}, {"--bogus"}); }
+TEST_F(CliTest, UnknownOption) { ExpectUsageError({"render", kScene, "-o", "out.png", "--bogus"}, {"--bogus"}); }
 
-TEST_F(CliTest, NoSubcommand) { ExpectOptionError({}, {"subcommand"}); }
+TEST_F(CliTest, NoSubcommand) { ExpectUsageError({}, {"subcommand"}); }
 
 // ------------------------------------------------------------------------------ success
 
@@ -254,13 +254,13 @@ TEST_F(CliTest, LightingPassMethodsAndTheirAovs) {
   }
   fs::remove_all(work());
   fs::create_directories(work());
-  ExpectPenumbraError({"render", scene, "-m", "ratio", "--no-shadows", "-o", "x.png"}, {"--no-shadows"});
-  ExpectPenumbraError({"render", scene, "-m", "analytic", "--spp", "4", "-o", "x.png"}, {"--spp"});
-  ExpectOptionError({"render", scene, "-m", "ratio", "--sampler", "grey", "-o", "x.png"}, {"--sampler"});
-  ExpectOptionError({"render", scene, "-m", "ratio", "--light-ratio", "some", "-o", "x.png"}, {"--light-ratio"});
-  ExpectPenumbraError({"bench", scene, "--lights", "1,x"}, {"--lights"});
+  ExpectUsageError({"render", scene, "-m", "ratio", "--no-shadows", "-o", "x.png"}, {"--no-shadows"});
+  ExpectUsageError({"render", scene, "-m", "analytic", "--spp", "4", "-o", "x.png"}, {"--spp"});
+  ExpectUsageError({"render", scene, "-m", "ratio", "--sampler", "grey", "-o", "x.png"}, {"--sampler"});
+  ExpectUsageError({"render", scene, "-m", "ratio", "--light-ratio", "some", "-o", "x.png"}, {"--light-ratio"});
+  ExpectUsageError({"bench", scene, "--lights", "1,x"}, {"--lights"});
   ExpectPenumbraError({"bench", scene, "--lights", "3"}, {"glossy.gltf", "fewer than"});
-  ExpectPenumbraError({"bench", scene, "-r", "10"}, {"--resolution"});
+  ExpectUsageError({"bench", scene, "-r", "10"}, {"--resolution"});
 }
 
 }  // namespace
@@ -301,10 +301,10 @@ TEST_F(CliTest, DenoiserOptionsAndAovs) {
 
   fs::remove_all(work());
   fs::create_directories(work());
-  ExpectPenumbraError({"render", scene, "-m", "ratio", "--denoise-radius", "0", "-o", "x.png"}, {"radius"});
-  ExpectPenumbraError({"render", scene, "-m", "ratio", "--denoise-depth-weight", "-1", "-o", "x.png"}, {"depth"});
-  ExpectPenumbraError({"render", scene, "-m", "analytic", "--no-denoise", "-o", "x.png"}, {"--no-denoise"});
-  ExpectPenumbraError({"render", scene, "-m", "ratio", "--denoise", "-o", "x.png"}, {"--denoise"});
+  ExpectUsageError({"render", scene, "-m", "ratio", "--denoise-radius", "0", "-o", "x.png"}, {"radius"});
+  ExpectUsageError({"render", scene, "-m", "ratio", "--denoise-depth-weight", "-1", "-o", "x.png"}, {"depth"});
+  ExpectUsageError({"render", scene, "-m", "analytic", "--no-denoise", "-o", "x.png"}, {"--no-denoise"});
+  ExpectUsageError({"render", scene, "-m", "ratio", "--denoise", "-o", "x.png"}, {"--denoise"});
   ExpectPenumbraError({"render", scene, "-m", "ratio", "--denoise-options", "missing.json", "-o", "x.png"},
                       {"missing.json"});
   std::ofstream(root_ / "bad.json") << R"({"radius": 4, "sharpness": 2})";

@@ -88,14 +88,14 @@ TEST_F(CompareCliTest, ThresholdDecidesTheExitStatus) {
   EXPECT_EQ(Run({c, ref, "--threshold", "1"}).status, 0);                          // flip <= 1 always
   EXPECT_EQ(Run({c, ref, "--metric", "rmse", "--threshold", "0.2"}).status, 0);   // 0.1 <= 0.2
   const CliResult fail = Run({c, ref, "--metric", "rmse", "--threshold", "0.05", "--json", "t.json"});
-  EXPECT_EQ(fail.status, 2) << fail.err;
+  EXPECT_EQ(fail.status, 3) << fail.err;  // 3: the threshold failed (2 is a usage error)
   EXPECT_NE(fail.out.find("FAIL"), std::string::npos) << fail.out;
   const nlohmann::json j = nlohmann::json::parse(ReadAll(work() / "t.json"));
   EXPECT_EQ(j["threshold"]["metric"], "rmse");
   EXPECT_EQ(j["threshold"]["pass"], false);
   EXPECT_NEAR(j["threshold"]["value"].get<double>(), 0.1, 1e-6);
   EXPECT_EQ(Run({ref, ref, "--metric", "ssim", "--threshold", "0.999"}).status, 0);  // ssim passes when >=
-  EXPECT_EQ(Run({c, ref, "--metric", "ssim", "--threshold", "1"}).status, 2);
+  EXPECT_EQ(Run({c, ref, "--metric", "ssim", "--threshold", "1"}).status, 3);
   EXPECT_EQ(Run({ref, ref, "--metric", "flip", "--threshold", "0"}).status, 0);
 }
 
@@ -119,14 +119,14 @@ TEST_F(CompareCliTest, BadInputIsOneErrorAndNoOutput) {
   ExpectPenumbraError(with({input("missing.exr"), ref}), {input("missing.exr"), "no such file"});
   ExpectPenumbraError(with({c, input("missing.png")}), {input("missing.png"), "no such file"});
   ExpectPenumbraError(with({c, input("nan.exr")}), {input("nan.exr"), "pixel (3, 5)", "NaN"});
-  ExpectPenumbraError(with({c, ref, "--metric", "psnr", "--threshold", "1"}), {"--metric", "unknown metric 'psnr'"});
-  ExpectPenumbraError(with({c, ref, "--metric", "flip", "--threshold", "2"}), {"--threshold", "impossible", "[0, 1]"});
-  ExpectPenumbraError(with({c, ref, "--metric", "rmse", "--threshold", "-1"}), {"--threshold", "never negative"});
-  ExpectPenumbraError(with({c, ref, "--threshold", "nan"}), {"--threshold", "NaN"});
-  ExpectPenumbraError(with({c, ref, "--metric", "rmse"}), {"--metric", "--threshold"});
-  ExpectPenumbraError(with({c, ref, "--flip", "maybe"}), {"--flip", "maybe"});
+  ExpectUsageError(with({c, ref, "--metric", "psnr", "--threshold", "1"}), {"--metric", "unknown metric 'psnr'"});
+  ExpectUsageError(with({c, ref, "--metric", "flip", "--threshold", "2"}), {"--threshold", "impossible", "[0, 1]"});
+  ExpectUsageError(with({c, ref, "--metric", "rmse", "--threshold", "-1"}), {"--threshold", "never negative"});
+  ExpectUsageError(with({c, ref, "--threshold", "nan"}), {"--threshold", "NaN"});
+  ExpectUsageError(with({c, ref, "--metric", "rmse"}), {"--metric", "--threshold"});
+  ExpectUsageError(with({c, ref, "--flip", "maybe"}), {"--flip", "maybe"});
   ExpectPenumbraError(with({c, ref, "--mask-emission", input("small.exr")}), {input("small.exr"), "differs in size"});
-  ExpectPenumbraError({c, ref, "--error-image", "e.jpg"}, {"e.jpg", ".png"});
+  ExpectUsageError({c, ref, "--error-image", "e.jpg"}, {"e.jpg", ".png"});
   ExpectPenumbraError({c, ref, "--json", "nowhere/m.json"}, {"nowhere/m.json", "does not exist"});
 }
 

@@ -482,6 +482,22 @@ TEST(BrokenObj, QuadFaceIndexOutOfRange) {
 }
 TEST(BrokenObj, MissingMtlTexture) { ExpectInputError("broken/missing_texture.obj", {"no_such_texture.png", "missing"}); }
 TEST(BrokenObj, EmptyObj) { ExpectInputError("broken/empty.obj", {"no triangles"}); }
+// tinyobjloader reads "nan" and "inf" as 0 and wraps indices beyond int: each is an error
+// naming the file and line.
+TEST(BrokenObj, NanVertex) { ExpectInputError("broken/nan_vertex.obj", {"line 3", "'nan' is not a finite number"}); }
+TEST(BrokenObj, InfVertex) { ExpectInputError("broken/inf_vertex.obj", {"line 3", "'inf' is not a finite number"}); }
+TEST(BrokenObj, HugeFaceIndex) {
+  ExpectInputError("broken/huge_face_index.obj", {"line 5", "100000000000000000000", "not an integer"});
+}
+TEST(BrokenObj, TexcoordIndexOutOfRangeIsAnErrorLikeNormals) {
+  ExpectInputError("broken/bad_texcoord_index.obj", {"texture coordinate index out of range"});
+}
+TEST(BrokenObj, NanEmissionInMtl) {
+  ExpectInputError("broken/nan_emission.obj", {"nan_emission.mtl", "line 3", "'nan' is not a finite number"});
+}
+TEST(BrokenObj, NanDiffuseInMtl) {
+  ExpectInputError("broken/nan_diffuse.obj", {"nan_diffuse.mtl", "line 2", "'nan' is not a finite number"});
+}
 
 TEST(BrokenJson, NotJson) { ExpectInputError("broken/not_json.json", {"not valid JSON"}); }
 TEST(BrokenJson, UnknownKey) { ExpectInputError("broken/unknown_key.json", {"unknown key 'lihgts'"}); }

@@ -35,9 +35,9 @@ class CliFixture : public ::testing::Test {
   // The folder the CLI runs in, and writes its outputs to; nothing else goes there.
   std::filesystem::path work() const { return root_ / "work"; }
 
-  CliResult Run(std::vector<std::string> args) const {
+  CliResult Run(std::vector<std::string> args, const std::string& shellSetup = "") const {
     if (!subcommand_.empty()) args.insert(args.begin(), subcommand_);
-    return RunCli(work(), args, root_ / "logs");
+    return RunCli(work(), args, root_ / "logs", shellSetup);
   }
 
   // Files the CLI left in its folder (outputs and any temporaries).
@@ -48,12 +48,14 @@ class CliFixture : public ::testing::Test {
     return names;
   }
 
-  // A failure reported by penumbra itself: exit status 1, exactly one "penumbra: error:"
-  // line, which contains every hint, and nothing written.
-  void ExpectPenumbraError(const std::vector<std::string>& args, const std::vector<std::string>& hints) const {
-    const CliResult r = Run(args);
+  // A failure as penumbra reports every user error (README, "Errors and exit status"):
+  // exit status 'status', exactly one "penumbra: error:" line, which contains every hint,
+  // and nothing written.
+  void ExpectError(int status, const std::vector<std::string>& args, const std::vector<std::string>& hints,
+                   const std::string& shellSetup = "") const {
+    const CliResult r = Run(args, shellSetup);
     ASSERT_TRUE(r.exited) << "killed by a signal; stderr: " << r.err;
-    EXPECT_EQ(r.status, 1) << r.err;
+    EXPECT_EQ(r.status, status) << r.err;
     int errorLines = 0;
     for (const std::string& line : r.errLines) {
       if (line.rfind("penumbra: error:", 0) != 0) continue;
@@ -63,16 +65,14 @@ class CliFixture : public ::testing::Test {
     EXPECT_EQ(errorLines, 1) << "stderr: " << r.err;
     EXPECT_TRUE(WorkFiles().empty()) << "the CLI left files behind: " << ::testing::PrintToString(WorkFiles());
   }
-
-  // A failure reported by CLI11 while parsing the options: its message names the option.
-  void ExpectOptionError(const std::vector<std::string>& args, const std::vector<std::string>& hints) const {
-    const CliResult r = Run(args);
-    ASSERT_TRUE(r.exited) << "killed by a signal; stderr: " << r.err;
-    EXPECT_NE(r.status, 0) << r.err;
-    ASSERT_FALSE(r.errLines.empty());
-    for (const std::string& hint : hints)
-      EXPECT_NE(r.errLines[0].find(hint), std::string::npos) << "no '" << hint << "' in: " << r.errLines[0];
-    EXPECT_TRUE(WorkFiles().empty()) << "the CLI left files behind: " << ::testing::PrintToString(WorkFiles());
+  // Bad input or failed I/O: exit status 1.
+  void ExpectPenumbraError(const std::vector<std::string>& args, const std::vector<std::string>& hints) const {
+    ExpectError(1, args, hints);
+  }
+  // A command line that cannot work (an option CLI11 cannot parse, an impossible value or
+  // combination): exit status 2.
+  void ExpectUsageError(const std::vector<std::string>& args, const std::vector<std::string>& hints) const {
+    ExpectError(2, args, hints);
   }
 
   std::filesystem::path root_;

@@ -31,8 +31,10 @@ std::string ShellQuote(const std::string& s) {
 }
 
 CliResult RunCli(const std::filesystem::path& workDir, const std::vector<std::string>& args,
-                 const std::filesystem::path& logDir) {
-  std::string cmd = "cd " + ShellQuote(workDir.string()) + " && " + ShellQuote(PENUMBRA_CLI);
+                 const std::filesystem::path& logDir, const std::string& shellSetup, int timeLimitSeconds) {
+  std::string cmd = "cd " + ShellQuote(workDir.string()) + " && ";
+  if (!shellSetup.empty()) cmd += shellSetup + "; ";
+  cmd += "exec timeout -s KILL " + std::to_string(timeLimitSeconds) + " " + ShellQuote(PENUMBRA_CLI);
   for (const std::string& a : args) (cmd += ' ') += ShellQuote(a);
   (cmd += " >") += ShellQuote((logDir / "out").string());
   (cmd += " 2>") += ShellQuote((logDir / "err").string());

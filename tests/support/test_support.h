@@ -30,8 +30,9 @@ struct CliResult {
 };
 
 // Runs PENUMBRA_CLI with 'args' in folder 'workDir', its stdout and stderr going through
-// files in 'logDir'.
+// files in 'logDir', killed after 'timeLimitSeconds' (a hang fails the test rather than the
+// suite). 'shellSetup' runs in the same /bin/sh first (e.g. "ulimit -f 0").
 CliResult RunCli(const std::filesystem::path& workDir, const std::vector<std::string>& args,
-                 const std::filesystem::path& logDir);
+                 const std::filesystem::path& logDir, const std::string& shellSetup = "", int timeLimitSeconds = 300);
 
 }  // namespace penumbra::test

@@ -3,10 +3,12 @@
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
+#include <ImfIO.h>
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
 #include <png.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -32,6 +34,26 @@ constexpr uint64_t kMaxImagePixels = uint64_t(16384) * 16384;
 std::string TooManyPixels(int64_t w, int64_t h) {
   return "is " + std::to_string(w) + "x" + std::to_string(h) + " pixels, more than the 16384x16384 penumbra reads";
 }
+
+// An EXR file assembled in memory, so that every byte goes through OutputFile::Write,
+// which reports a full disk: OpenEXR's own file stream loses the error of its final flush
+// (a 0-byte file and no exception).
+class MemoryOStream : public Imf::OStream {
+ public:
+  MemoryOStream() : Imf::OStream("memory") {}
+  void write(const char c[], int n) override {
+    if (position_ + size_t(n) > bytes_.size()) bytes_.resize(position_ + size_t(n));
+    std::copy(c, c + n, bytes_.begin() + std::ptrdiff_t(position_));
+    position_ += size_t(n);
+  }
+  uint64_t tellp() override { return position_; }
+  void seekp(uint64_t pos) override { position_ = size_t(pos); }
+  const std::vector<char>& Bytes() const { return bytes_; }
+
+ private:
+  std::vector<char> bytes_;
+  size_t position_ = 0;
+};
 
 const char* ChannelSuffix(int channels, int c, bool vector) {
   static const char* rgb[] = {"R", "G", "B", "A"};
@@ -66,11 +88,13 @@ void WriteExr(const std::string& path, const std::vector<ImageLayer>& layers) {
       }
     }
     header.compression() = Imf::ZIP_COMPRESSION;
+    MemoryOStream stream;
     {
-      Imf::OutputFile out(file.TempPath().c_str(), header);
+      Imf::OutputFile out(stream, header);
       out.setFrameBuffer(frame);
       out.writePixels(h);
     }
+    file.Write(stream.Bytes().data(), stream.Bytes().size());
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {

@@ -47,7 +47,7 @@ void CheckOutputPath(const std::string& path) {
   const std::string folder = Folder(path);
   struct stat dir {};
   if (::stat(folder.c_str(), &dir) != 0 || !S_ISDIR(dir.st_mode))
-    throw InputError(path, "the output folder '" + folder + "' does not exist");
+    throw InputError(path, "the output folder does not exist (" + folder + ")");
   if (::access(folder.c_str(), W_OK | X_OK) != 0)
     throw InputError(path, "cannot write into the folder '" + folder + "': " + std::strerror(errno));
 }
