@@ -639,14 +639,14 @@ int main(int argc, char** argv) {
                      "Render K jittered frames through the temporal accumulation (ratio, stochastic, "
                      "average-visibility, hard-shadow) and write the last, or every frame for an --output "
                      "pattern like frame_%04d.exr (docs/temporal.md)")
-      ->check(CLI::Range(1, 65536))
+      ->check(Integer<int>(1, 65536))
       ->group("Temporal");
   render->add_option("--camera-path", args.cameraPath,
                      "JSON camera keys interpolated over the --frames (docs/temporal.md); needs an --output pattern")
       ->group("Temporal");
   render->add_option("--history-limit", args.historyLimit,
                      "Longest history in frames (default: unlimited, a still converges; e.g. 16 for motion)")
-      ->check(CLI::Range(1, 65536))
+      ->check(Integer<int>(1, 65536))
       ->group("Temporal");
   render->add_flag("--no-jitter", args.noJitter, "Every frame through the pixel centres (no temporal anti-aliasing)")
       ->group("Temporal");
