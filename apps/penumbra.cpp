@@ -311,7 +311,9 @@ int RunRender(const RenderArgs& args) {
     options.frame = MakeFrameOptions(args, method, lightRatio, spp, denoiseOptions);
     options.frame.lighting.progressBar = false;
     options.jitter = !args.noJitter;
-    options.historyLimit = args.historyLimit.value_or(0);
+    // A still converges (no limit); a moving camera keeps 16 frames, bounding the lag of
+    // view-dependent shading (docs/temporal.md).
+    options.historyLimit = args.historyLimit.value_or(path ? 16 : 0);
     TemporalRenderer renderer(options);
     stats.frames = args.frames;
     const bool sequence = IsFramePattern(output);
@@ -645,7 +647,7 @@ int main(int argc, char** argv) {
                      "JSON camera keys interpolated over the --frames (docs/temporal.md); needs an --output pattern")
       ->group("Temporal");
   render->add_option("--history-limit", args.historyLimit,
-                     "Longest history in frames (default: unlimited, a still converges; e.g. 16 for motion)")
+                     "Longest history in frames (default: unlimited for a still, which converges; 16 with --camera-path)")
       ->check(Integer<int>(1, 65536))
       ->group("Temporal");
   render->add_flag("--no-jitter", args.noJitter, "Every frame through the pixel centres (no temporal anti-aliasing)")

@@ -1,5 +1,6 @@
 // `penumbra render --frames K`: the progressive still and camera-path sequences, their
-// --stats, and one clear error (no output) for impossible frame counts and bad paths.
+// --stats, and one clear error (no output) for impossible frame counts and options (usage
+// errors, status 2) and bad camera paths (bad input, status 1).
 
 #include <gtest/gtest.h>
 
@@ -62,22 +63,22 @@ TEST_F(TemporalCliTest, CameraPathWritesEveryFrame) {
 
 TEST_F(TemporalCliTest, ImpossibleFrameCounts) {
   for (const std::string frames : {"0", "-1", "65537", "99999999999", "two", "1.5"})
-    ExpectOptionError({kScene, "-m", "ratio", "--frames", frames, "-o", "out.exr"}, {"--frames"});
+    ExpectUsageError({kScene, "-m", "ratio", "--frames", frames, "-o", "out.exr"}, {"--frames"});
 }
 
 TEST_F(TemporalCliTest, FramesNeedATemporalMethod) {
-  ExpectPenumbraError({kScene, "--frames", "4", "-o", "out.exr"}, {"--frames", "ratio"});
-  ExpectPenumbraError({kScene, "-m", "analytic", "--frames", "4", "-o", "out.exr"}, {"--frames"});
-  ExpectPenumbraError({kScene, "-m", "ratio", "--light-ratio", "per-light", "--frames", "4", "-o", "out.exr"},
+  ExpectUsageError({kScene, "--frames", "4", "-o", "out.exr"}, {"--frames", "ratio"});
+  ExpectUsageError({kScene, "-m", "analytic", "--frames", "4", "-o", "out.exr"}, {"--frames"});
+  ExpectUsageError({kScene, "-m", "ratio", "--light-ratio", "per-light", "--frames", "4", "-o", "out.exr"},
                       {"per-light"});
-  ExpectPenumbraError({kScene, "-m", "ratio", "--history-limit", "4", "-o", "out.exr"}, {"--frames"});
-  ExpectPenumbraError({kScene, "-m", "ratio", "-o", "frame_%04d.exr"}, {"--frames"});
+  ExpectUsageError({kScene, "-m", "ratio", "--history-limit", "4", "-o", "out.exr"}, {"--frames"});
+  ExpectUsageError({kScene, "-m", "ratio", "-o", "frame_%04d.exr"}, {"--frames"});
 }
 
 TEST_F(TemporalCliTest, BadOutputPatterns) {
-  ExpectPenumbraError({kScene, "-m", "ratio", "--frames", "2", "-o", "f_%d_%d.exr"}, {"exactly one"});
-  ExpectPenumbraError({kScene, "-m", "ratio", "--frames", "2", "-o", "f_%s.exr"}, {"%d"});
-  ExpectPenumbraError({kScene, "-m", "ratio", "--frames", "2", "--camera-path", WritePath(kPath), "-o", "still.exr"},
+  ExpectUsageError({kScene, "-m", "ratio", "--frames", "2", "-o", "f_%d_%d.exr"}, {"exactly one"});
+  ExpectUsageError({kScene, "-m", "ratio", "--frames", "2", "-o", "f_%s.exr"}, {"%d"});
+  ExpectUsageError({kScene, "-m", "ratio", "--frames", "2", "--camera-path", WritePath(kPath), "-o", "still.exr"},
                       {"--camera-path", "%04d"});
 }
 
