@@ -130,7 +130,7 @@ TEST(Temporal, StillAccumulationIsExact) {
 // error (no bias floor: not the pixel centres' aliasing, not the denoiser's blur).
 TEST(Temporal, ConvergesToBoxFilteredReference) {
   const Scene scene = LoadScene(test::DataPath("validation/cornell/scene.gltf"));
-  const int w = 32, h = 32, frames = 256;
+  const int w = 64, h = 64, frames = 256;
   EmbreeDevice device;
   const EmbreeScene accel(device, scene);
   const Camera camera = SelectCamera(scene, -1);
@@ -155,7 +155,7 @@ TEST(Temporal, ConvergesToBoxFilteredReference) {
   // samples has variance 16 v, and against a it measures 16 v + v.
   const double v = RelativeMse(a, b, mask) / 2, error = RelativeMse(ratio, a, mask);
   EXPECT_LT(error, 1.5 * (16 * v + v)) << "4096-sample reference variance " << v;
-  EXPECT_GT(RelativeMse(first, a, mask), 20 * error);  // measured: 1.4e-5 after 256 frames, 8e-4 after 1
+  EXPECT_GT(RelativeMse(first, a, mask), 20 * error);
 }
 
 // A camera dollying sideways over an unoccluded floor: every frame reprojects the history.
@@ -314,8 +314,8 @@ TEST(Temporal, OtherMethodsAccumulate) {
   }
 }
 
-// The denoiser steps back as samples accumulate: with a history of n frames its radius is
-// divided by sqrt(n), so that beyond 4 R^2 frames every pixel passes through unfiltered.
+// The denoiser steps back as samples accumulate: with a history of n >= 16 frames its radius
+// is multiplied by 2/sqrt(n), so that beyond (4 R)^2 frames every pixel passes through.
 TEST(Temporal, DenoiserPassesConvergedPixelsThrough) {
   const Scene scene = FloorScene(true);
   const int w = 48, h = 36;
@@ -324,7 +324,7 @@ TEST(Temporal, DenoiserPassesConvergedPixelsThrough) {
   const test::LightingRender r = test::RenderLightingPass(scene, w, h, lighting);
   const LightingBuffers& b = r.buffers;
   ShadowDenoiser denoiser(DenoiseOptions{});
-  const float converged = 4.0f * float(DenoiseOptions{}.radius * DenoiseOptions{}.radius) + 1;
+  const float converged = std::pow(4.0f * float(DenoiseOptions{}.radius), 2.0f) * 1.01f;
   const std::vector<float> history(size_t(w) * h, converged);
   DenoisedShadows filtered, passed;
   denoiser.Denoise(r.gbuffer, b.unshadowed, b.shadowedEstimate, b.unshadowedEstimate, 1, filtered);

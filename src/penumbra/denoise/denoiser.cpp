@@ -148,6 +148,12 @@ PENUMBRA_COMPOSITE_CLONES void Composite(const CompositeRow& row, bool withEstim
   CompositeBody(row, withEstimate);
 }
 
+// How much of the filter a pixel accumulated over n frames keeps (denoiser.h, Denoise).
+float HistoryFactor(float n) {
+  n = std::max(n, 1.0f);
+  return std::min(std::pow(n, -0.25f), 2 / std::sqrt(n));
+}
+
 }  // namespace
 
 std::vector<PassTiming> DenoiseTimings::Passes(const std::string& prefix) const {
@@ -202,7 +208,7 @@ void ShadowDenoiser::Run(const GBuffer& g, const Image& unshadowed, const Image&
   timings.noise = MsSince(start);
 
   // Pass 2: 3×3 box blur of the estimate, then each pixel's σ = saturate(1.5·noise)·R
-  // (/ sqrt(history length) for accumulated inputs), 0 where it passes through (σ <= 0.5:
+  // (· HistoryFactor(n) for inputs accumulated over n frames), 0 where it passes through (σ <= 0.5:
   // no shadow noise there).
   start = Clock::now();
   BoxBlur3x3(rawNoise_, valid_, width, height, noise_);
@@ -215,7 +221,7 @@ void ShadowDenoiser::Run(const GBuffer& g, const Image& unshadowed, const Image&
     for (int x = 0; x < width; ++x) {
       const float scaled = 1.5f * noise[x];
       float s = SelectBits(LaneMask(scaled < 1.0f), scaled, 1.0f) * R;
-      if (history) s /= std::sqrt(std::max(history[x], 1.0f));
+      if (history) s *= HistoryFactor(history[x]);
       sigma[x] = KeepBits(LaneMask((valid[x] != 0) & (s > 0.5f)), s);
     }
   });

@@ -72,11 +72,17 @@ class ShadowDenoiser {
   // Background (invalid) pixels pass through. seed keys the noise lines' random angles:
   // the same inputs and seed give the same bits on any thread count.
   //
-  // historyLength (optional, one value per pixel, >= 1): how many frames the inputs of each
+  // historyLength (optional, one value per pixel, >= 1): how many frames n the inputs of each
   // pixel have accumulated (the temporal renderer). The filter steps back as the estimate
-  // converges: σ = saturate(1.5·noise)·R / sqrt(historyLength), the standard error of a mean
-  // of that many frames relative to one frame, so that a converged pixel passes through
-  // (σ <= 0.5) and the limit is the unfiltered ratio, not the filter's bias.
+  // converges: σ = saturate(1.5·noise)·R · min(n^(-1/4), 2/√n). The noise estimate falls by
+  // itself where it reads the ratio's noise right; the factor bounds the bias where it does
+  // not. For the first 16 frames it follows n^(-1/4), the MSE-optimal bandwidth of a smoother
+  // whose bias grows like σ (a shadow's edges and kinks) and whose variance like 1/(n σ²);
+  // then the standard error 1/√n of a mean of n frames, so that from (4R)² frames (256 for
+  // R = 4) every pixel passes through and the limit is the unfiltered ratio of converged
+  // estimates, not the filter's bias. Measured on docs/temporal.md's scenes: 1/√n from the
+  // first frame leaves glossy floors 2.5x noisier at 16 frames; n^(-1/4) throughout keeps a
+  // bias (2.8x Monte Carlo's error at 256 frames of a 64x64 Cornell box).
   void Denoise(const GBuffer& g, const Image& unshadowed, const Image& shadowed, const Image& estimate, uint64_t seed,
                DenoisedShadows& out, const DenoiseOutputs& wanted = {}, const float* historyLength = nullptr);
 
