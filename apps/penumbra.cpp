@@ -449,7 +449,7 @@ int RunBench(const BenchArgs& args) {
 
 struct StudyArgs {
   std::string scene, output, reference, resolution;
-  std::string spp = "1,2,4,8", monteCarloSpp = "1,4,16,64,256";
+  std::string spp = "1,2,4,8", monteCarloSpp = "1,4,16,64,256", frames = "1,2,4,8,16,32,64";
   int referenceSpp = 1024;
   int camera = -1, threads = 0;
   uint64_t seed = 0;
@@ -463,6 +463,7 @@ int RunStudyCommand(const StudyArgs& args) {
   options.output = args.output;
   options.spp = UsageCheck([&] { return ParseSppList(args.spp, "--spp"); });
   options.monteCarloSpp = UsageCheck([&] { return ParseSppList(args.monteCarloSpp, "--mc-spp"); });
+  options.frames = UsageCheck([&] { return ParseFrameList(args.frames, "--frames"); });
   options.referenceFile = args.reference;
   options.referenceSpp = args.referenceSpp;
   if (!args.resolution.empty()) options.resolution = ParseResolution(args.resolution);
@@ -690,6 +691,10 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->group("Sampling");
   study->add_option("--mc-spp", studyArgs.monteCarloSpp, "Samples per pixel of the plain Monte Carlo curve")
+      ->capture_default_str()
+      ->group("Sampling");
+  study->add_option("--frames,-k", studyArgs.frames,
+                    "Frame counts K of the temporally accumulated ratio (a still camera, the smallest --spp per frame)")
       ->capture_default_str()
       ->group("Sampling");
   study->add_option("--reference", studyArgs.reference, "Reference EXR of the same size (default: render one)")

@@ -1,7 +1,9 @@
-// `penumbra study`: the helpers (sample-count lists, the equal-error speed-up, the log
-// axis ticks, the crop regions), and the command end to end on a tiny Cornell box: every
-// file the report references exists, the CSV has a row per method and sample count, the
-// SVG plot is there, and the report opens in headless Chromium with a non-blank screenshot.
+// `penumbra study`: the helpers (sample-count and frame-count lists, the equal-error
+// speed-up, the log axis ticks, the crop regions, the temporal deviation, the dolly), and
+// the command end to end on a tiny Cornell box: every file the report references exists,
+// the CSV has a row per method and sample count, the SVG plot is there, the report opens in
+// headless Chromium with a non-blank screenshot; the accumulated ratio's error falls with
+// the frames and accumulation steadies a moving camera.
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -24,6 +26,7 @@
 #include "penumbra/study/regions.h"
 #include "penumbra/study/study.h"
 #include "penumbra/study/svg_plot.h"
+#include "penumbra/study/temporal_study.h"
 
 namespace penumbra {
 namespace {
@@ -37,6 +40,52 @@ TEST(Study, ParsesSppLists) {
   EXPECT_EQ(ParseSppList("16", "--spp"), (std::vector<int>{16}));
   for (const char* bad : {"", "1,,2", "0", "-1", "1,x", "2,2", "1.5", "100000"})
     EXPECT_THROW(ParseSppList(bad, "--spp"), std::invalid_argument) << bad;
+}
+
+TEST(Study, ParsesFrameLists) {
+  EXPECT_EQ(ParseFrameList("1,2,4,8,16,32,64", "--frames"), (std::vector<int>{1, 2, 4, 8, 16, 32, 64}));
+  EXPECT_EQ(ParseFrameList("8,1", "--frames"), (std::vector<int>{1, 8}));
+  for (const char* bad : {"", "1,,4", "0", "-2", "4,x", "8,8", "2.5", "5000", "1,"}) {
+    try {
+      ParseFrameList(bad, "--frames");
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("--frames"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("frame counts"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(Study, TemporalDeviationIsTheMeanPerPixelStd) {
+  // Pixel 0 alternates between 0 and 2 (std 1), pixel 1 is constant (std 0): mean 0.5.
+  TemporalDeviation d;
+  for (int f = 0; f < 4; ++f) {
+    Image frame(2, 1);
+    frame.SetRgb(0, 0, Vec3f(f % 2 ? 2.0f : 0.0f));
+    frame.SetRgb(1, 0, Vec3f(3.0f));
+    d.Add(frame);
+  }
+  EXPECT_EQ(d.Frames(), 4);
+  EXPECT_NEAR(d.MeanStd(), 0.5, 1e-9);  // grey: luminance = the value
+  EXPECT_NEAR(d.MeanLuminance(), 2.0, 1e-6);
+  EXPECT_THROW(d.Add(Image(3, 1)), std::invalid_argument);
+}
+
+TEST(Study, SidewaysDollyTranslatesAlongTheRightAxis) {
+  Camera c;
+  c.position = {1, 2, 3};
+  c.yfov = 0.8f;
+  const std::vector<Camera> path = SidewaysDolly(c, 0.5f, 3);
+  ASSERT_EQ(path.size(), 3u);
+  for (int f = 0; f < 3; ++f) {
+    EXPECT_NEAR(Length(path[f].position - (c.position + c.right * (0.5f * f))), 0, 1e-6) << f;
+    EXPECT_NEAR(Dot(path[f].forward, c.forward), 1, 1e-6) << f;
+    EXPECT_NEAR(Dot(path[f].up, c.up), 1, 1e-6) << f;
+    EXPECT_EQ(path[f].yfov, c.yfov);
+  }
+  // A surface 10 units away in a 100-pixel-high image moves 'pixels' per step.
+  const float step = DollyStep(c, 100, 10, 0.25f);
+  EXPECT_NEAR(step * (50 / std::tan(0.4f)) / 10, 0.25f, 1e-6);
 }
 
 TEST(Study, EqualErrorSpeedupInterpolatesInLogLog) {
@@ -121,6 +170,7 @@ class StudyCli : public ::testing::Test {
 };
 
 const std::string kCornell = std::string(PENUMBRA_SOURCE_DIR) + "/scenes/cornell/cornell.gltf";
+const std::string kGlossy = std::string(PENUMBRA_SOURCE_DIR) + "/scenes/glossy/glossy.gltf";
 
 // The path of Chromium, or "" when it is not installed.
 std::string FindChromium() {
@@ -134,7 +184,7 @@ std::string FindChromium() {
 TEST_F(StudyCli, TinyCornellReportEndToEnd) {
   std::string err;
   const int status = Run({"study", kCornell, "-o", "study", "-r", "32x32", "--spp", "1,2", "--mc-spp", "1,4",
-                          "--reference-spp", "16", "-q"},
+                          "--frames", "1,4", "--reference-spp", "16", "-q"},
                          &err);
   ASSERT_EQ(status, 0) << err;
   const fs::path dir = root_ / "work/study";
@@ -157,20 +207,20 @@ TEST_F(StudyCli, TinyCornellReportEndToEnd) {
   std::ifstream csv(dir / "results.csv");
   std::string line;
   std::getline(csv, line);
-  EXPECT_EQ(line.rfind("method,label,spp,time_ms,rmse,relmse", 0), 0u) << line;
+  EXPECT_EQ(line.rfind("method,label,spp,frames,time_ms,rmse,relmse", 0), 0u) << line;
   std::map<std::string, std::set<int>> rows;
   const Image reference = ReadExr((dir / "reference.exr").string());
   while (std::getline(csv, line)) {
     std::vector<std::string> cells;
     std::stringstream ss(line);
     for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
-    ASSERT_EQ(cells.size(), 12u) << line;
-    rows[cells[0]].insert(std::stoi(cells[2]));
-    const double time = std::stod(cells[3]), relMse = std::stod(cells[5]), flip = std::stod(cells[8]);
+    ASSERT_EQ(cells.size(), 13u) << line;
+    rows[cells[0]].insert(std::stoi(cells[cells[0] == "ratio-frames" ? 3 : 2]));
+    const double time = std::stod(cells[4]), relMse = std::stod(cells[6]), flip = std::stod(cells[9]);
     EXPECT_GT(time, 0) << line;
     EXPECT_TRUE(std::isfinite(relMse) && relMse >= 0) << line;
     // The figures are those `penumbra compare IMAGE.exr reference.exr` gives.
-    const ComparisonReport c = CompareImages(ReadExr((dir / cells[10]).string()), reference, {}, {});
+    const ComparisonReport c = CompareImages(ReadExr((dir / cells[11]).string()), reference, {}, {});
     EXPECT_NEAR(c.errors.relMse.overall, relMse, 1e-6 * relMse + 1e-12) << line;
     EXPECT_NEAR(c.flip.mean, flip, 1e-6) << line;
   }
@@ -178,6 +228,8 @@ TEST_F(StudyCli, TinyCornellReportEndToEnd) {
     EXPECT_EQ(rows[m], (std::set<int>{1, 2})) << m;
   EXPECT_EQ(rows["analytic"], (std::set<int>{0}));
   EXPECT_EQ(rows["monte-carlo"], (std::set<int>{1, 4}));
+  EXPECT_EQ(rows["ratio-frames"], (std::set<int>{1, 4}));  // by frames
+  EXPECT_NE(html.find("Temporal stability"), std::string::npos);
 
   const std::string svg = ReadAll(dir / "convergence.svg");
   EXPECT_EQ(svg.rfind("<svg", 0), 0u);
@@ -210,6 +262,63 @@ TEST_F(StudyCli, TinyCornellReportEndToEnd) {
     }
   const double mean = sum / n, variance = sum2 / n - mean * mean;
   EXPECT_GT(variance, 1e-3) << "the screenshot is blank (mean " << mean << ")";
+}
+
+// Reads DIR/FILE.csv into rows of cells, the header left out.
+std::vector<std::vector<std::string>> ReadCsv(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+TEST_F(StudyCli, AccumulatedRatioConverges) {
+  // Against a box-filtered reference, 16 accumulated frames (anti-aliased edges, 16 times
+  // the shadow rays) must beat one frame by both measures.
+  std::string err;
+  ASSERT_EQ(Run({"study", kCornell, "-o", "s", "-r", "32x32", "--spp", "1", "--mc-spp", "1,4", "--frames", "1,16",
+                 "--reference-spp", "256", "-q"},
+                &err),
+            0)
+      << err;
+  std::map<int, std::pair<double, double>> errors;  // frames -> (relMSE, FLIP)
+  for (const auto& cells : ReadCsv(root_ / "work/s/results.csv"))
+    if (cells[0] == "ratio-frames") errors[std::stoi(cells[3])] = {std::stod(cells[6]), std::stod(cells[9])};
+  ASSERT_EQ(errors.size(), 2u);
+  EXPECT_LT(errors[16].first, errors[1].first);
+  EXPECT_LT(errors[16].second, errors[1].second);
+}
+
+TEST_F(StudyCli, StabilityFigureIsFiniteAndAccumulationSteadiesTheStill) {
+  // The glossy scene, whose 1-spp denoised penumbrae flicker: on the still camera,
+  // accumulation must flicker less than every frame on its own. (On a moving camera the
+  // image's motion dominates; the figures are only checked to be finite there.)
+  std::string err;
+  ASSERT_EQ(Run({"study", kGlossy, "-o", "s", "-r", "48x32", "--spp", "1", "--mc-spp", "1,2", "--frames", "1",
+                 "--reference-spp", "4", "-q"},
+                &err),
+            0)
+      << err;
+  std::map<std::string, std::pair<double, double>> deviation;  // configuration -> (still, dolly)
+  for (const auto& cells : ReadCsv(root_ / "work/s/stability.csv")) {
+    ASSERT_EQ(cells.size(), 5u);
+    const double still = std::stod(cells[2]), dolly = std::stod(cells[3]), luminance = std::stod(cells[4]);
+    EXPECT_TRUE(std::isfinite(still) && still >= 0) << cells[0];
+    EXPECT_TRUE(std::isfinite(dolly) && dolly > 0) << cells[0];
+    EXPECT_TRUE(std::isfinite(luminance) && luminance > 0) << cells[0];
+    deviation[cells[0]] = {still, dolly};
+  }
+  ASSERT_EQ(deviation.size(), 4u);
+  EXPECT_LT(deviation["ratio-accumulated"].first, deviation["ratio-single-frame"].first);
+  EXPECT_GT(deviation["ratio-single-frame"].first, 0);
+  EXPECT_EQ(deviation["analytic"].first, 0);  // noise-free and still
 }
 
 TEST_F(StudyCli, TakesAReferenceFile) {
@@ -247,6 +356,9 @@ TEST_F(StudyCli, BadInputFailsWithOneMessageAndWritesNothing) {
       {{"study", kCornell, "-o", "s", "-r", "32x32", "--reference", smallRef}, smallRef},
       {{"study", kCornell, "-o", "s", "--reference", (root_ / "missing.exr").string()}, "missing.exr"},
       {{"study", kCornell, "-o", "s", "--mc-spp", "4,4"}, "--mc-spp"},
+      {{"study", kCornell, "-o", "s", "--frames", "0,4"}, "--frames"},
+      {{"study", kCornell, "-o", "s", "--frames", "1,1"}, "--frames"},
+      {{"study", kCornell, "-o", "s", "--frames", "4,"}, "--frames"},
   };
   for (const Case& c : cases) {
     std::string err;

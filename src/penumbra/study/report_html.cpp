@@ -38,9 +38,14 @@ also blurs the shading detail (highlights, textures) that the ratio keeps exact.
 <dt>average-visibility</dt><dd>"Just ray trace soft shadows": U times the light's average visibility. Right on matte
 surfaces, wrong on glossy ones, where the visible part of the light matters, not only how much of it is visible.</dd>
 <dt>hard-shadow</dt><dd>U times the visibility of the light's centre: one ray, hard shadow edges.</dd>
+<dt>ratio --frames K</dt><dd>The ratio estimator accumulated over K frames of the still camera
+(<code>penumbra render --method ratio --frames K</code>): every frame's camera rays go through another point of the
+pixel (jitter), and S<sub>N</sub>, U<sub>N</sub> and U are averaged over the frames, so the image converges to the
+box-filtered truth (edges anti-aliased, penumbrae from K times the shadow rays) while the denoiser steps back. Its
+time is that of all K frames.</dd>
 <dt>analytic</dt><dd>U alone: exact unshadowed shading, no shadows at all. The speed limit of the G-buffer methods.</dd>
-<dt>plain Monte Carlo</dt><dd>The reference renderer at few samples per pixel, through the pixel centres like the
-other methods: the curve the equal-error speed-up is measured on.</dd>
+<dt>plain Monte Carlo</dt><dd>The reference renderer at few samples per pixel, box-filtered like the reference: the
+curve the equal-error speed-up is measured on.</dd>
 </dl>
 )";
 
@@ -68,7 +73,8 @@ std::string StudyReportHtml(const StudyReport& r) {
     << ". All images are shown with the same exposure (" << Number(r.exposure, 3) << " stops"
     << (r.autoExposure ? ", chosen so that the reference's 99th-percentile brightness is white; --exposure sets it" : "")
     << "). "
-    << "Every time is the wall-clock time of one frame, G-buffer included.</p>\n";
+    << "Every time is the wall-clock time of one frame, G-buffer included; that of <b>ratio --frames K</b> is the sum "
+       "of its K frames' passes.</p>\n";
 
   h << "<h2>Equal-error speed-up over plain Monte Carlo</h2>\n<div class=\"box\">\n";
   auto speedup = [&](const Speedup& s, const std::string& metric) {
@@ -84,6 +90,26 @@ std::string StudyReportHtml(const StudyReport& r) {
   };
   speedup(r.speedup, "relative MSE");
   speedup(r.speedupFlip, "mean FLIP");
+  if (!r.framesSpeedups.empty()) {
+    h << "<p>The ratio accumulated over K frames of the still camera (<b>ratio --frames K</b>, " << r.shownSpp
+      << " shadow ray" << (r.shownSpp == 1 ? "" : "s") << " per light per pixel and frame), each K at its own error "
+         "and the time of all its frames (* = extrapolated beyond Monte Carlo's measured curve):</p>\n<table>\n"
+         "<tr><th>K</th><th>time (ms)</th><th>relMSE</th><th>Monte Carlo (ms)</th><th>speed-up by relMSE</th>"
+         "<th>FLIP</th><th>Monte Carlo (ms)</th><th>speed-up by FLIP</th></tr>\n";
+    auto cells = [&](const Speedup& s) {
+      h << "<td>" << Number(s.error) << "</td>";
+      if (!s.valid) h << "<td>&ndash;</td><td>&ndash;</td>";
+      else h << "<td>" << Number(s.monteCarloTime, 3) << "</td><td><b>" << Number(s.factor, 3) << "&times;</b>"
+             << (s.extrapolated ? "*" : "") << "</td>";
+    };
+    for (const FramesSpeedup& f : r.framesSpeedups) {
+      h << "<tr><td>" << f.frames << "</td><td>" << Number(f.relMse.time, 4) << "</td>";
+      cells(f.relMse);
+      cells(f.flip);
+      h << "</tr>\n";
+    }
+    h << "</table>\n";
+  }
   h << "<p>The ratio estimator is consistent but not unbiased (the LTC fit and the denoiser), so its error stops "
        "falling at some point while Monte Carlo's keeps falling: the speed-up holds at the error level named.</p>\n</div>\n";
 
@@ -140,11 +166,11 @@ std::string StudyReportHtml(const StudyReport& r) {
        "MRAE = mean |a&minus;b|/(|b|+0.01); SSIM: 1 = identical; FLIP: 0 = identical. The same figures come from "
        "<code>penumbra compare images/NAME.exr reference.exr</code>. Also in <a href=\""
     << r.csv << "\">" << r.csv << "</a>.</p>\n";
-  h << "<table>\n<tr><th>method</th><th>spp</th><th>time (ms)</th><th>relMSE</th><th>RMSE</th><th>MRAE</th>"
+  h << "<table>\n<tr><th>method</th><th>spp</th><th>frames</th><th>time (ms)</th><th>relMSE</th><th>RMSE</th><th>MRAE</th>"
        "<th>SSIM</th><th>FLIP</th><th>image</th></tr>\n";
   for (const StudyRun& run : r.runs)
     h << "<tr><td class=\"l\">" << Escape(run.label) << "</td><td>" << (run.spp > 0 ? std::to_string(run.spp) : "&ndash;")
-      << "</td><td>" << Number(run.milliseconds, 4) << "</td><td>" << Number(run.relMse) << "</td><td>"
+      << "</td><td>" << run.frames << "</td><td>" << Number(run.milliseconds, 4) << "</td><td>" << Number(run.relMse) << "</td><td>"
       << Number(run.rmse) << "</td><td>" << Number(run.mrae) << "</td><td>" << Number(run.ssim) << "</td><td>"
       << Number(run.flipMean) << "</td><td class=\"l\"><a href=\"" << run.image << "\">png</a> <a href=\"" << run.exr
       << "\">exr</a> <a href=\"" << run.errorImage << "\">error</a></td></tr>\n";
@@ -157,6 +183,25 @@ std::string StudyReportHtml(const StudyReport& r) {
   h << "<img src=\"" << r.plot << "\" alt=\"convergence plot\">\n";
   h << "<p>The same with mean FLIP, which weighs visible structure (blotches, blur) more than relative MSE:</p>\n";
   h << "<img src=\"" << r.plotFlip << "\" alt=\"convergence plot, FLIP\">\n";
+
+  // The temporal-stability figure.
+  if (!r.stability.empty()) {
+    h << "<h2>Temporal stability</h2>\n<p>" << Escape(r.stabilityDescription)
+      << ". The figure is the mean over pixels of each pixel's standard deviation of luminance over those frames, "
+         "in screen space (pixel (x, y) of every frame as rendered, whatever it sees; pixels that see an emitter are "
+         "left out). On the still camera it is the flicker alone; on the dolly the image's own motion adds to it, as "
+         "the noise-free analytic U shows. Lower is steadier; relative: to the mean luminance. Also in <a href=\""
+      << r.stabilityCsv << "\">" << r.stabilityCsv << "</a>.</p>\n<table>\n"
+      << "<tr><th>configuration</th><th>still camera</th><th>relative</th><th>dolly</th><th>relative</th></tr>\n";
+    auto relative = [&](double std, double luminance) {
+      return luminance > 0 ? Number(100 * std / luminance, 3) + "%" : std::string("&ndash;");
+    };
+    for (const StudyStability& t : r.stability)
+      h << "<tr><td class=\"l\">" << Escape(t.label) << "</td><td>" << Number(t.stillStd) << "</td><td>"
+        << relative(t.stillStd, t.meanLuminance) << "</td><td>" << Number(t.dollyStd) << "</td><td>"
+        << relative(t.dollyStd, t.meanLuminance) << "</td></tr>\n";
+    h << "</table>\n";
+  }
   h << "<p style=\"font-size:12px;color:#666\">Written by <code>penumbra study</code>.</p>\n</body>\n</html>\n";
   return h.str();
 }

@@ -17,6 +17,12 @@ struct GalleryEntry {
   std::vector<std::string> crops;  // one per region, relative paths
 };
 
+// The equal-error speed-up of the accumulated ratio at K frames.
+struct FramesSpeedup {
+  int frames = 0;
+  Speedup relMse, flip;
+};
+
 struct StudyReport {
   std::string scene, camera;
   int width = 0, height = 0, lights = 0, threads = 0;
@@ -31,6 +37,9 @@ struct StudyReport {
   std::vector<StudyRun> runs;
   std::string plot, plotFlip, csv;   // relative paths (plots: relMSE and FLIP against time)
   Speedup speedup, speedupFlip;      // by relMSE and by mean FLIP
+  std::vector<FramesSpeedup> framesSpeedups;  // of ratio --frames K, for every K
+  std::vector<StudyStability> stability;      // the temporal-stability figure
+  std::string stabilityDescription, stabilityCsv;  // its camera path, in words; its CSV
 };
 
 std::string StudyReportHtml(const StudyReport& report);

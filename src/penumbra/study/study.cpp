@@ -11,6 +11,7 @@
 #include <memory>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include "penumbra/accel/embree_scene.h"
 #include "penumbra/image/comparison.h"
@@ -25,6 +26,7 @@
 #include "penumbra/study/regions.h"
 #include "penumbra/study/report_html.h"
 #include "penumbra/study/svg_plot.h"
+#include "penumbra/study/temporal_study.h"
 #include "penumbra/util/error.h"
 #include "penumbra/util/log.h"
 #include "penumbra/util/progress.h"
@@ -34,25 +36,39 @@ namespace penumbra {
 
 namespace fs = std::filesystem;
 
-std::vector<int> ParseSppList(const std::string& text, const std::string& option) {
+namespace {
+
+// "1,2,4" -> {1, 2, 4}, sorted; throws unless every item is an integer in [1, max], and the
+// list is non-empty and free of repeats. 'what': the items, for the message.
+std::vector<int> ParseCountList(const std::string& text, const std::string& option, const std::string& what, long max) {
   std::vector<int> values;
   size_t start = 0;
   auto fail = [&] {
-    throw std::invalid_argument(option + " must be a comma-separated list of distinct sample counts from 1 to 65536, not '" +
-                                text + "'");
+    throw std::invalid_argument(option + " must be a comma-separated list of distinct " + what + " from 1 to " +
+                                std::to_string(max) + ", not '" + text + "'");
   };
   while (start <= text.size()) {
     const size_t comma = std::min(text.find(',', start), text.size());
     const std::string item = text.substr(start, comma - start);
     char* end = nullptr;
     const long v = std::strtol(item.c_str(), &end, 10);
-    if (item.empty() || *end != 0 || v < 1 || v > 65536) fail();
+    if (item.empty() || *end != 0 || v < 1 || v > max) fail();
     if (std::find(values.begin(), values.end(), int(v)) != values.end()) fail();
     values.push_back(int(v));
     start = comma + 1;
   }
   std::sort(values.begin(), values.end());
   return values;
+}
+
+}  // namespace
+
+std::vector<int> ParseSppList(const std::string& text, const std::string& option) {
+  return ParseCountList(text, option, "sample counts", 65536);
+}
+
+std::vector<int> ParseFrameList(const std::string& text, const std::string& option) {
+  return ParseCountList(text, option, "frame counts", 4096);
 }
 
 Speedup EqualErrorSpeedup(std::vector<std::pair<double, double>> curve, double error, double time) {
@@ -126,7 +142,40 @@ double MedianMs(Frame&& frame) {
   return ms[ms.size() / 2];
 }
 
-std::string Name(const std::string& key, int spp) { return spp > 0 ? key + "_spp" + std::to_string(spp) : key; }
+// The file stem of a run: METHOD_sppN, METHOD_sppN_framesK (ratio-frames), or METHOD.
+std::string Name(const std::string& key, int spp, int frames) {
+  std::string name = spp > 0 ? key + "_spp" + std::to_string(spp) : key;
+  return key == "ratio-frames" ? name + "_frames" + std::to_string(frames) : name;
+}
+
+// A temporal method of the study: denoised ratio or stochastic at 'spp' shadow rays per light
+// per pixel and frame, jittered, with a history of at most 'historyLimit' frames (0: all).
+TemporalOptions TemporalMethod(Method method, int spp, uint64_t seed, int historyLimit) {
+  TemporalOptions t;
+  t.frame.method = method;
+  t.frame.denoise = true;
+  t.frame.lighting.spp = spp;
+  t.frame.lighting.seed = seed;
+  t.frame.lighting.progressBar = false;
+  t.historyLimit = historyLimit;
+  return t;
+}
+
+// The camera path of the temporal-stability figure (docs/study.md): a sideways dolly of
+// the study's camera over kStabilityFrames frames that moves a surface at the G-buffer's
+// median depth by kStabilityPixels pixels per frame; frames before kStabilitySkip are
+// left out (the histories filling), histories are at most kStabilityHistory frames long.
+constexpr int kStabilityFrames = 24, kStabilitySkip = 8, kStabilityHistory = 16;
+constexpr float kStabilityPixels = 0.25f;
+
+float MedianDepth(const GBuffer& g) {
+  std::vector<float> depth;
+  for (size_t i = 0; i < g.valid.size(); ++i)
+    if (g.valid[i]) depth.push_back(g.depth[i]);
+  if (depth.empty()) return 1;
+  std::nth_element(depth.begin(), depth.begin() + depth.size() / 2, depth.end());
+  return depth[depth.size() / 2];
+}
 
 }  // namespace
 
@@ -135,6 +184,8 @@ int RunStudy(const StudyOptions& o) {
   // Check every input before writing anything.
   if (o.spp.empty() || o.monteCarloSpp.empty()) throw std::invalid_argument("the --spp lists must not be empty");
   if (o.referenceSpp < 1) throw std::invalid_argument("--reference-spp must be at least 1");
+  for (int k : o.frames)
+    if (k < 1 || k > 4096) throw std::invalid_argument("--frames: every frame count must be from 1 to 4096");
   const fs::path out = o.output.empty() ? fs::path(fs::path(o.scene).stem().string() + "_study") : fs::path(o.output);
   if (fs::exists(out) && !fs::is_directory(out)) throw InputError(out.string(), "exists and is not a folder (--output)");
   if (!out.parent_path().empty() && !fs::is_directory(out.parent_path()))
@@ -189,6 +240,8 @@ int RunStudy(const StudyOptions& o) {
   uint64_t work = o.referenceFile.empty() ? uint64_t(o.referenceSpp) : 0;
   for (int s : o.monteCarloSpp) work += uint64_t(s);
   for (int s : o.spp) work += 4 * uint64_t(s) * LightingMethods().size();
+  for (int k : o.frames) work += 3 * uint64_t(k) * uint64_t(o.spp.front());
+  work += uint64_t(8 * kStabilityFrames) * uint64_t(o.spp.front());
   work += 1;  // analytic
   ProgressBar progress("study", work, !o.quiet);
 
@@ -198,22 +251,22 @@ int RunStudy(const StudyOptions& o) {
   GBuffer gbuffer;
   RenderGBuffer(scene, accel, camera, width, height, gbuffer, stats);  // untimed warm-up, and for the crops
 
-  // Render the reference, with the samples through the pixel centres (the G-buffer's points),
-  // and a seed apart from the Monte Carlo curve's.
+  // Render the reference with box-filtered pixels (what the eye integrates over a pixel, and
+  // what a jittered, accumulated frame converges to), with a seed apart from Monte Carlo's.
   std::string referenceDescription;
   if (o.referenceFile.empty()) {
     ReferenceOptions ref;
     ref.spp = o.referenceSpp;
     ref.seed = o.seed ^ 0x9e3779b97f4a7c15ull;
-    ref.pixelCenter = true;
+    ref.pixelCenter = false;
     ref.progressBar = false;
     int done = 0;
     reference = RenderReference(scene, accel, camera, width, height, ref, stats, [&](int samples, const Image&) {
       progress.Advance(uint64_t(samples - done));
       done = samples;
     });
-    referenceDescription = "Monte Carlo (penumbra render --method reference --pixel-center), " +
-                           std::to_string(o.referenceSpp) + " samples per pixel through the pixel centres";
+    referenceDescription = "Monte Carlo (penumbra render --method reference), " + std::to_string(o.referenceSpp) +
+                           " samples per pixel spread over the pixel (box-filtered)";
   } else {
     referenceDescription = "the file " + o.referenceFile;
   }
@@ -221,9 +274,7 @@ int RunStudy(const StudyOptions& o) {
   if (o.exposure) {
     png.exposure = *o.exposure;
   } else {
-    std::vector<uint8_t> emitter(gbuffer.valid.size(), 0);
-    for (size_t i = 0; i < emitter.size(); ++i) emitter[i] = gbuffer.valid[i] && MaxComponent(gbuffer.emitted[i]) > 0;
-    png.exposure = AutoExposure(reference, emitter);
+    png.exposure = AutoExposure(reference, EmitterMask(gbuffer));
   }
   WriteExr((out / "reference.exr").string(), {{"", &reference}});
   WritePng((out / "reference.png").string(), reference, png);
@@ -231,13 +282,14 @@ int RunStudy(const StudyOptions& o) {
   // Measure one image against the reference and write it, its EXR and its error map.
   std::vector<StudyRun> runs;
   std::vector<Image> shown;  // the images of the gallery, for the crops
-  auto record = [&](const std::string& key, const std::string& label, int spp, double ms, const Image& image) {
+  auto record = [&](const std::string& key, const std::string& label, int spp, double ms, const Image& image,
+                    int frames = 1) {
     StudyRun run;
-    run.method = key, run.label = label, run.spp = spp, run.milliseconds = ms;
+    run.method = key, run.label = label, run.spp = spp, run.frames = frames, run.milliseconds = ms;
     const ComparisonReport c = CompareImages(image, reference, {}, {});
     run.rmse = c.errors.rmse.overall, run.relMse = c.errors.relMse.overall, run.mrae = c.errors.mrae.overall;
     run.ssim = c.ssim.overall, run.flipMean = c.flip.mean;
-    const std::string name = Name(key, spp);
+    const std::string name = Name(key, spp, frames);
     run.image = "images/" + name + ".png", run.exr = "images/" + name + ".exr", run.errorImage = "errors/" + name + ".png";
     WritePng((out / run.image).string(), image, png);
     WriteExr((out / run.exr).string(), {{"", &image}});
@@ -280,12 +332,12 @@ int RunStudy(const StudyOptions& o) {
     }
   }
 
-  // Plain Monte Carlo through the pixel centres: the curve the speed-up is measured on.
+  // Plain Monte Carlo, box-filtered like the reference: the curve the speed-up is measured on.
   for (int spp : o.monteCarloSpp) {
     ReferenceOptions ref;
     ref.spp = spp;
     ref.seed = o.seed;
-    ref.pixelCenter = true;
+    ref.pixelCenter = false;
     ref.progressBar = false;
     Image image;
     const double ms = MedianMs([&] { image = RenderReference(scene, accel, camera, width, height, ref, stats); });
@@ -293,9 +345,47 @@ int RunStudy(const StudyOptions& o) {
     progress.Advance(uint64_t(spp));
   }
 
+  // The temporally accumulated ratio (temporal_renderer.h) from the still camera: K jittered
+  // frames at the smallest sample count, timed by the sum of their passes.
+  const int shownSpp = o.spp.front();
+  for (int k : o.frames) {
+    const AccumulatedStill still = RenderAccumulatedStill(scene, accel, camera, width, height,
+                                                          TemporalMethod(Method::Ratio, shownSpp, o.seed, 0), k);
+    record("ratio-frames", "ratio --frames " + std::to_string(k), shownSpp, still.milliseconds, still.image, k);
+    progress.Advance(3 * uint64_t(k) * uint64_t(shownSpp));
+  }
+
+  // Temporal stability on the still camera and on a sideways dolly: the ratio with and
+  // without accumulation (a history of one frame: each frame its own single-frame ratio, with
+  // new samples, through the pixel centres), stochastic + denoise with accumulation, and U.
+  std::vector<StudyStability> stability;
+  const float dollyStep = DollyStep(camera, height, MedianDepth(gbuffer), kStabilityPixels);
+  const std::vector<Camera> still = SidewaysDolly(camera, 0, kStabilityFrames);
+  const std::vector<Camera> dolly = SidewaysDolly(camera, dollyStep, kStabilityFrames);
+  {
+    TemporalOptions single = TemporalMethod(Method::Ratio, shownSpp, o.seed, 1);
+    single.jitter = false;
+    const std::tuple<std::string, std::string, TemporalOptions> configurations[] = {
+        {"ratio-accumulated", "ratio with accumulation",
+         TemporalMethod(Method::Ratio, shownSpp, o.seed, kStabilityHistory)},
+        {"ratio-single-frame", "ratio without accumulation (every frame its own)", single},
+        {"stochastic-denoise-accumulated", "stochastic --denoise with accumulation",
+         TemporalMethod(Method::Stochastic, shownSpp, o.seed, kStabilityHistory)},
+    };
+    for (const auto& [key, label, options] : configurations) {
+      const TemporalStability a = MeasureTemporalStability(scene, accel, still, width, height, options, kStabilitySkip);
+      const TemporalStability b = MeasureTemporalStability(scene, accel, dolly, width, height, options, kStabilitySkip);
+      stability.push_back({key, label, a.meanStd, b.meanStd, a.meanLuminance});
+      progress.Advance(2 * uint64_t(kStabilityFrames) * uint64_t(shownSpp));
+    }
+    const TemporalStability a = MeasureAnalyticStability(scene, accel, still, width, height, kStabilitySkip);
+    const TemporalStability b = MeasureAnalyticStability(scene, accel, dolly, width, height, kStabilitySkip);
+    stability.push_back({"analytic", "analytic U (noise-free: the motion alone)", a.meanStd, b.meanStd, a.meanLuminance});
+    progress.Advance(2 * uint64_t(kStabilityFrames) * uint64_t(shownSpp));
+  }
+
   // The "correct soft shadow" S/U of the ratio estimator at the smallest sample count
   // (an untimed extra render that keeps its AOVs).
-  const int shownSpp = o.spp.front();
   {
     FrameOptions frame;
     frame.method = Method::Ratio;
@@ -323,6 +413,14 @@ int RunStudy(const StudyOptions& o) {
   StudyReport report;
   report.speedup = EqualErrorSpeedup(mcRelMse, ratio->relMse, ratio->milliseconds);
   report.speedupFlip = EqualErrorSpeedup(mcFlip, ratio->flipMean, ratio->milliseconds);
+  // And of the accumulated ratio at every K, each at its own error and summed time.
+  const StudyRun* longest = nullptr;  // the accumulated ratio at the largest K
+  for (const StudyRun& r : runs)
+    if (r.method == "ratio-frames") {
+      report.framesSpeedups.push_back({r.frames, EqualErrorSpeedup(mcRelMse, r.relMse, r.milliseconds),
+                                       EqualErrorSpeedup(mcFlip, r.flipMean, r.milliseconds)});
+      longest = &r;
+    }
 
   // The gallery: the reference, analytic, each method at the smallest count, and Monte
   // Carlo at the count whose time is nearest the ratio's (equal time).
@@ -335,11 +433,13 @@ int RunStudy(const StudyOptions& o) {
   std::vector<std::pair<GalleryEntry, std::string>> gallery;  // entry, EXR to crop
   gallery.push_back({{"reference", referenceDescription, "reference.png", "", {}}, "reference.exr"});
   for (const StudyRun& r : runs) {
-    const bool show = r.method == "analytic" || (r.method != "monte-carlo" && r.spp == shownSpp) || &r == equalTime;
+    const bool show = r.method == "analytic" || &r == equalTime || &r == longest ||
+                      (r.method != "monte-carlo" && r.method != "ratio-frames" && r.spp == shownSpp);
     if (!show) continue;
     std::ostringstream caption;
     caption << std::fixed << std::setprecision(1) << r.milliseconds << " ms";
     if (r.spp > 0) caption << ", " << r.spp << (r.method == "monte-carlo" ? " spp" : " shadow rays per light per pixel");
+    if (r.method == "ratio-frames") caption << " per frame, " << r.frames << " frames accumulated (time summed)";
     if (&r == equalTime) caption << " (about the ratio's time)";
     caption << std::setprecision(4) << "; relMSE " << r.relMse << ", FLIP " << r.flipMean;
     gallery.push_back({{r.label + (r.spp > 0 && r.method == "monte-carlo" ? " " + std::to_string(r.spp) + " spp" : ""),
@@ -371,18 +471,24 @@ int RunStudy(const StudyOptions& o) {
 
   // The CSV, the plot and, last, the report.
   std::ostringstream csv;
-  csv << "method,label,spp,time_ms,rmse,relmse,mrae,ssim,flip_mean,image,exr,error_image\n";
+  csv << "method,label,spp,frames,time_ms,rmse,relmse,mrae,ssim,flip_mean,image,exr,error_image\n";
   csv << std::setprecision(8);
   for (const StudyRun& r : runs)
-    csv << r.method << ',' << r.label << ',' << r.spp << ',' << r.milliseconds << ',' << r.rmse << ',' << r.relMse << ','
+    csv << r.method << ',' << r.label << ',' << r.spp << ',' << r.frames << ',' << r.milliseconds << ',' << r.rmse << ',' << r.relMse << ','
         << r.mrae << ',' << r.ssim << ',' << r.flipMean << ',' << r.image << ',' << r.exr << ',' << r.errorImage << '\n';
   WriteTextFileAtomically((out / "results.csv").string(), csv.str());
+  std::ostringstream stabilityCsv;
+  stabilityCsv << "configuration,label,still_std,dolly_std,mean_luminance\n" << std::setprecision(8);
+  for (const StudyStability& t : stability)
+    stabilityCsv << t.key << ',' << t.label << ',' << t.stillStd << ',' << t.dollyStd << ',' << t.meanLuminance << '\n';
+  WriteTextFileAtomically((out / "stability.csv").string(), stabilityCsv.str());
 
   // One plot per error measure: relative MSE and mean FLIP.
   auto writePlot = [&](const std::string& file, const std::string& yLabel, double StudyRun::*metric) {
     LogLogPlot plot;
     plot.title = "Error against render time (log-log; lower left is better)";
-    plot.xLabel = "time per frame, ms (G-buffer included, " + std::to_string(threads) + " threads)";
+    plot.xLabel = "time per image, ms (G-buffer included; --frames K: K frames summed; " + std::to_string(threads) +
+                  " threads)";
     plot.yLabel = yLabel;
     for (const StudyMethod& m : LightingMethods()) {
       PlotSeries s{m.label, m.color, {}, false};
@@ -395,6 +501,10 @@ int RunStudy(const StudyOptions& o) {
       if (r.method == "analytic") analytic.points.push_back({r.milliseconds, r.*metric});
       if (r.method == "monte-carlo") mc.points.push_back({r.milliseconds, r.*metric});
     }
+    PlotSeries frames{"ratio --frames K (" + std::to_string(shownSpp) + " spp per frame)", "#7b0000", {}, false};
+    for (const StudyRun& r : runs)
+      if (r.method == "ratio-frames") frames.points.push_back({r.milliseconds, r.*metric});
+    if (!frames.points.empty()) plot.series.push_back(frames);
     plot.series.push_back(analytic);
     plot.series.push_back(mc);
     WriteTextFileAtomically((out / file).string(), LogLogPlotSvg(plot));
@@ -418,6 +528,17 @@ int RunStudy(const StudyOptions& o) {
   report.plot = "convergence.svg";
   report.plotFlip = "convergence_flip.svg";
   report.csv = "results.csv";
+  report.stability = stability;
+  report.stabilityCsv = "stability.csv";
+  {
+    std::ostringstream d;
+    d << std::setprecision(3) << kStabilityFrames << " frames of the still camera, and of a sideways dolly of it that "
+      << "moves a surface at the median depth by " << kStabilityPixels << " pixel per frame (" << dollyStep
+      << " scene units per frame); histories of at most " << kStabilityHistory << " frames, "
+      << shownSpp << " shadow ray" << (shownSpp == 1 ? "" : "s") << " per light per pixel and frame; measured on frames "
+      << kStabilitySkip << " to " << kStabilityFrames - 1;
+    report.stabilityDescription = d.str();
+  }
   WriteTextFileAtomically((out / "report.html").string(), StudyReportHtml(report));
   Info("wrote " + (out / "report.html").string());
   if (report.speedup.valid) {

@@ -18,8 +18,11 @@ struct StudyOptions {
   std::string output;                   // the report's folder; empty: SCENE-stem_study
   std::vector<int> spp = {1, 2, 4, 8};  // shadow rays per light per pixel, G-buffer methods
   std::vector<int> monteCarloSpp = {1, 4, 16, 64, 256};  // the plain Monte Carlo curve
+  // Frame counts K of the temporally accumulated ratio (a still camera, the smallest spp per
+  // frame); empty: none.
+  std::vector<int> frames = {1, 2, 4, 8, 16, 32, 64};
   std::string referenceFile;            // an EXR; empty: render the reference
-  int referenceSpp = 1024;              // when rendering it (pixel centres, like the G-buffer)
+  int referenceSpp = 1024;              // when rendering it (box-filtered pixels)
   std::optional<std::pair<int, int>> resolution;  // else the scene's, else 512 wide
   int camera = -1;
   uint64_t seed = 0;
@@ -32,17 +35,28 @@ struct StudyOptions {
 // "1,2,4" -> {1, 2, 4}; throws std::invalid_argument naming 'option' unless every item is
 // an integer in [1, 65536], and the list is non-empty and free of repeats.
 std::vector<int> ParseSppList(const std::string& text, const std::string& option);
+// The same for a list of frame counts ("1,2,4,...,64"), items in [1, 4096].
+std::vector<int> ParseFrameList(const std::string& text, const std::string& option);
 
 // One measured render.
 struct StudyRun {
   std::string method;  // key: ratio, ratio-raw, stochastic, stochastic-denoise, average-visibility,
-                       //   hard-shadow, analytic, monte-carlo
+                       //   hard-shadow, analytic, monte-carlo, ratio-frames
   std::string label;   // as a user would type it: "ratio --no-denoise"
-  int spp = 0;         // 0 for analytic
+  int spp = 0;         // 0 for analytic; per frame for ratio-frames
+  int frames = 1;      // ratio-frames: the K frames accumulated (the time is theirs, summed)
   double milliseconds = 0;
   double rmse = 0, relMse = 0, mrae = 0, ssim = 0, flipMean = 0;
   std::string image;   // relative paths in the output folder: PNG and EXR of the image,
   std::string exr, errorImage;  // and its FLIP error map
+};
+
+// The temporal-stability figure: the mean per-pixel temporal standard deviation of one
+// configuration (temporal_study.h) on the still camera and on the study's dolly.
+struct StudyStability {
+  std::string key, label;  // key: ratio-accumulated, ratio-single-frame, stochastic-denoise-accumulated, analytic
+  double stillStd = 0, dollyStd = 0;
+  double meanLuminance = 0;  // of the still camera's frames
 };
 
 // The equal-error speed-up: the time plain Monte Carlo needs for the error 'error'
