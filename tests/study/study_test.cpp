@@ -315,9 +315,10 @@ TEST_F(StudyCli, StabilityFigureIsFiniteAndAccumulationSteadiesTheStill) {
     EXPECT_TRUE(std::isfinite(luminance) && luminance > 0) << cells[0];
     deviation[cells[0]] = {still, dolly};
   }
-  ASSERT_EQ(deviation.size(), 4u);
+  ASSERT_EQ(deviation.size(), 5u);
   EXPECT_LT(deviation["ratio-accumulated"].first, deviation["ratio-single-frame"].first);
   EXPECT_GT(deviation["ratio-single-frame"].first, 0);
+  EXPECT_LT(deviation["ratio-accumulated"].first, deviation["ratio-single-frame-jittered"].first);
   EXPECT_EQ(deviation["analytic"].first, 0);  // noise-free and still
 }
 

@@ -241,7 +241,7 @@ int RunStudy(const StudyOptions& o) {
   for (int s : o.monteCarloSpp) work += uint64_t(s);
   for (int s : o.spp) work += 4 * uint64_t(s) * LightingMethods().size();
   for (int k : o.frames) work += 3 * uint64_t(k) * uint64_t(o.spp.front());
-  work += uint64_t(8 * kStabilityFrames) * uint64_t(o.spp.front());
+  work += uint64_t(10 * kStabilityFrames) * uint64_t(o.spp.front());
   work += 1;  // analytic
   ProgressBar progress("study", work, !o.quiet);
 
@@ -357,7 +357,8 @@ int RunStudy(const StudyOptions& o) {
 
   // Temporal stability on the still camera and on a sideways dolly: the ratio with and
   // without accumulation (a history of one frame: each frame its own single-frame ratio, with
-  // new samples, through the pixel centres), stochastic + denoise with accumulation, and U.
+  // new samples, through the pixel centres, or jittered as `render --history-limit 1` does),
+  // stochastic + denoise with accumulation, and U.
   std::vector<StudyStability> stability;
   const float dollyStep = DollyStep(camera, height, MedianDepth(gbuffer), kStabilityPixels);
   const std::vector<Camera> still = SidewaysDolly(camera, 0, kStabilityFrames);
@@ -369,6 +370,8 @@ int RunStudy(const StudyOptions& o) {
         {"ratio-accumulated", "ratio with accumulation",
          TemporalMethod(Method::Ratio, shownSpp, o.seed, kStabilityHistory)},
         {"ratio-single-frame", "ratio without accumulation (every frame its own)", single},
+        {"ratio-single-frame-jittered", "ratio without accumulation but jittered (--history-limit 1)",
+         TemporalMethod(Method::Ratio, shownSpp, o.seed, 1)},
         {"stochastic-denoise-accumulated", "stochastic --denoise with accumulation",
          TemporalMethod(Method::Stochastic, shownSpp, o.seed, kStabilityHistory)},
     };

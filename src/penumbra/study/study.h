@@ -54,7 +54,8 @@ struct StudyRun {
 // The temporal-stability figure: the mean per-pixel temporal standard deviation of one
 // configuration (temporal_study.h) on the still camera and on the study's dolly.
 struct StudyStability {
-  std::string key, label;  // key: ratio-accumulated, ratio-single-frame, stochastic-denoise-accumulated, analytic
+  std::string key, label;  // key: ratio-accumulated, ratio-single-frame, ratio-single-frame-jittered,
+                           //   stochastic-denoise-accumulated, analytic
   double stillStd = 0, dollyStd = 0;
   double meanLuminance = 0;  // of the still camera's frames
 };
