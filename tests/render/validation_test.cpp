@@ -1,6 +1,8 @@
 // The reference renderer against Blender Cycles (tests/data/validation, from
 // shared/validation): per-channel means within 1%, and a relative MSE no larger than
-// both renderers' Monte Carlo noise explain.
+// both renderers' Monte Carlo noise explain. On the Lambertian Cornell box, where the LTC is
+// exact, also the ratio estimator accumulated over jittered frames (TemporalRenderer): no
+// further from Cycles than Monte Carlo with as many samples per pixel.
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -10,12 +12,16 @@
 #include "../support/test_support.h"
 #include "penumbra/image/image_io.h"
 #include "penumbra/image/metrics.h"
+#include "penumbra/render/camera.h"
+#include "penumbra/scene/loaders.h"
+#include "penumbra/temporal/temporal_renderer.h"
 #include "render_helpers.h"
 
 namespace penumbra {
 namespace {
 
-void ExpectMatchesCycles(const std::string& name, int spp) {
+// ratioFrames > 0: also the denoised ratio at 1 shadow ray per frame over that many frames.
+void ExpectMatchesCycles(const std::string& name, int spp, int ratioFrames = 0) {
   const std::string dir = test::DataPath("validation/" + name + "/");
   const Image reference = ReadExr(dir + "reference_256.exr");
   const PixelMask mask = MaskOutEmitters(ReadExr(dir + "emission_256.exr"));
@@ -41,9 +47,29 @@ void ExpectMatchesCycles(const std::string& name, int spp) {
   std::printf("[ figures  ] %s %d spp: mean ratio %.5f %.5f %.5f, relMSE %.3g (own noise %.3g + Cycles %.3g)\n",
               name.c_str(), spp, meanA.x / meanRef.x, meanA.y / meanRef.y, meanA.z / meanRef.z, error, ownVariance,
               referenceVariance);
+  if (ratioFrames == 0) return;
+
+  const Scene scene = LoadScene(dir + "scene.gltf");
+  EmbreeDevice device;
+  const EmbreeScene accel(device, scene);
+  TemporalOptions temporal;
+  temporal.frame.method = Method::Ratio;
+  TemporalRenderer renderer(temporal);
+  RenderStats stats;
+  Image ratio;
+  for (int f = 0; f < ratioFrames; ++f) ratio = renderer.Render(scene, accel, SelectCamera(scene, -1), 256, 256, stats);
+  const Vec3f meanRatio = MaskedMean(ratio, mask);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(meanRatio[c] / meanRef[c], 1.0, 0.01) << name << " ratio, channel " << c;
+  // Monte Carlo at ratioFrames samples: variance ownVariance * spp / ratioFrames.
+  const double monteCarlo = ownVariance * spp / ratioFrames + referenceVariance;
+  const double ratioError = RelativeMse(ratio, reference, mask);
+  EXPECT_LT(ratioError, 1.5 * monteCarlo) << name << ": ratio --frames " << ratioFrames << " relMSE " << ratioError;
+  std::printf("[ figures  ] %s ratio --frames %d: mean ratio %.5f %.5f %.5f, relMSE %.3g (Monte Carlo at %d spp: %.3g)\n",
+              name.c_str(), ratioFrames, meanRatio.x / meanRef.x, meanRatio.y / meanRef.y, meanRatio.z / meanRef.z,
+              ratioError, ratioFrames, monteCarlo);
 }
 
-TEST(ValidationCycles, CornellBox) { ExpectMatchesCycles("cornell", 64); }
+TEST(ValidationCycles, CornellBox) { ExpectMatchesCycles("cornell", 64, 64); }
 TEST(ValidationCycles, GlossyFloorWithOccluders) { ExpectMatchesCycles("glossy", 64); }
 
 }  // namespace
