@@ -23,6 +23,7 @@
 #include "penumbra/image/metrics.h"
 #include "penumbra/render/analytic.h"
 #include "penumbra/render/camera.h"
+#include "penumbra/render/cost_estimate.h"
 #include "penumbra/render/frame.h"
 #include "penumbra/render/gbuffer.h"
 #include "penumbra/render/lighting.h"
@@ -281,6 +282,15 @@ int RunRender(const RenderArgs& args) {
   const auto [width, height] = forcedSize ? *forcedSize : ImageSize(args, scene, camera);
   stats.width = width;
   stats.height = height;
+  // A scene whose light count makes the render explode: say so before the wait.
+  const double forecast = EstimatedRenderSeconds(method, width, height, spp, scene.lights.size(),
+                                                 std::max(args.frames, 1), stats.threads);
+  if (scene.lights.size() > 64 && forecast > 60) {
+    char text[160];
+    std::snprintf(text, sizeof text, ": %zu lights at %dx%d: this render will take about %.0f s on %d threads",
+                  scene.lights.size(), width, height, forecast, stats.threads);
+    Warn(args.scene + text + " (its cost grows with pixels x lights; docs/methods.md, \"Cost\")");
+  }
   Info("penumbra: " + args.scene + ": " + std::to_string(scene.mesh.TriangleCount()) + " triangles, " +
        std::to_string(scene.lights.size()) + " lights, camera '" + camera.name + "', " + std::to_string(width) + "x" +
        std::to_string(height));
