@@ -461,9 +461,6 @@ TEST(BrokenGltf, AccessorIndexOutOfRange) {
 }
 TEST(BrokenGltf, NanPosition) { ExpectInputError("broken/nan_position.gltf", {"not finite"}); }
 TEST(BrokenGltf, InfPosition) { ExpectInputError("broken/inf_position.gltf", {"not finite"}); }
-TEST(BrokenGltf, MissingTexture) {
-  ExpectInputError("broken/missing_texture.gltf", {"cannot read the file 'no_such_texture.png'"});
-}
 TEST(BrokenGltf, UnknownRequiredExtension) {
   ExpectInputError("broken/unknown_extension.gltf", {"unsupported extension", "EXT_penumbra_made_up"});
 }

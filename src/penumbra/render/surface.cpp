@@ -23,7 +23,7 @@ SurfacePoint ResolveSurface(const Scene& scene, const Ray& ray, const RayHit& hi
   ns = LengthSquared(ns) > 0 ? Normalize(ns) : ng;
   const Vec2f uv0 = mesh.uv0[idx[0]] * w0 + mesh.uv0[idx[1]] * w1 + mesh.uv0[idx[2]] * w2;
   const Vec2f uv1 = mesh.uv1[idx[0]] * w0 + mesh.uv1[idx[1]] * w1 + mesh.uv1[idx[2]] * w2;
-  auto uvOf = [&](const TextureRef& ref) { return ref.texCoord == 1 ? uv1 : uv0; };
+  auto uvOf = [&](const TextureRef& ref) { return ref.transform.Apply(ref.texCoord == 1 ? uv1 : uv0); };
 
   // Emission: the light's uniform radiance, from its emitting side only.
   const int light = mesh.triangleLight[hit.triangle];

@@ -1,6 +1,9 @@
 // glTF 2.0 through tinygltf: node hierarchy, triangle meshes, perspective cameras,
 // metallic-roughness materials with KHR_materials_specular and
-// KHR_materials_emissive_strength, and textures.
+// KHR_materials_emissive_strength, and textures (with KHR_texture_transform, and
+// EXT_texture_webp's fallback image). Vertex data may be quantized (KHR_mesh_quantization),
+// sparse or without a bufferView. What a renderer can do without (an image that cannot be
+// decoded, an unknown optional extension) is ignored with one warning each.
 
 #include <tiny_gltf.h>
 
@@ -8,6 +11,8 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <functional>
+#include <map>
 #include <optional>
 #include <set>
 
@@ -23,25 +28,68 @@ namespace penumbra {
 
 namespace {
 
-const std::set<std::string> SupportedExtensions = {"KHR_materials_emissive_strength", "KHR_materials_specular"};
+// EXT_texture_webp counts as supported: its fallback image is used (without one the
+// texture is ignored with a warning; penumbra decodes no WebP).
+const std::set<std::string> SupportedExtensions = {"KHR_materials_emissive_strength", "KHR_materials_specular",
+                                                   "KHR_texture_transform", "KHR_mesh_quantization",
+                                                   "EXT_texture_webp"};
+
+// The most elements penumbra makes up for an accessor without a bufferView (zeros), so that a
+// few bytes of JSON cannot ask for gigabytes.
+constexpr size_t kMaxZeroFilledElements = size_t(1) << 24;
+
+// tinygltf's image decoder (stb_image), made tolerant: an image that cannot be decoded (a
+// WebP, a corrupt or unknown format) is left empty and its error kept, instead of failing the
+// whole file; GltfReader::ReadTextures then warns and the materials use their factors alone.
+struct ImageDecoder {
+  const tinygltf::Model* model = nullptr;  // the model being loaded, for bounds checks
+  std::map<int, std::string> failures;     // image index -> why it was not decoded
+
+  static bool Decode(tinygltf::Image* image, int index, std::string* err, std::string* warn, int, int,
+                     const unsigned char* bytes, int size, void* self) {
+    ImageDecoder& decoder = *static_cast<ImageDecoder*>(self);
+    // tinygltf 2.7.0 hands over an image's bufferView without checking it against its buffer.
+    bool inBuffer = image->bufferView < 0;
+    for (const tinygltf::Buffer& b : decoder.model->buffers)
+      inBuffer = inBuffer || (!b.data.empty() && bytes >= b.data.data() && size >= 0 &&
+                              size_t(size) <= size_t(b.data.data() + b.data.size() - bytes));
+    if (!inBuffer) {
+      *err += "image[" + std::to_string(index) + "]: its bufferView reads past the end of its buffer\n";
+      return false;
+    }
+    // Width and height in the JSON are no glTF 2.0 properties: pass 0 so none is required.
+    // No options: tinygltf's default, every image expanded to RGBA.
+    std::string why;
+    if (tinygltf::LoadImageData(image, index, &why, warn, 0, 0, bytes, size, nullptr)) return true;
+    while (!why.empty() && (why.back() == '\n' || why.back() == ' ')) why.pop_back();
+    decoder.failures[index] = why;
+    image->image.clear();
+    return true;
+  }
+};
 
 class GltfReader {
  public:
-  GltfReader(const tinygltf::Model& model, std::string file, std::string warnings)
-      : model_(model), file_(std::move(file)), warnings_(std::move(warnings)) {}
+  GltfReader(const tinygltf::Model& model, std::string file, std::string warnings,
+             std::map<int, std::string> undecodedImages)
+      : model_(model), file_(std::move(file)), warnings_(std::move(warnings)),
+        undecodedImages_(std::move(undecodedImages)) {}
 
   Scene Read();
 
  private:
   [[noreturn]] void Fail(const std::string& problem) const { throw InputError(file_, problem); }
+  void CheckExtensions() const;
   // Reads accessor 'index' as 'components' floats per element (normalised integers allowed).
   std::vector<float> ReadFloats(int index, int components, const std::string& what) const;
   std::vector<uint32_t> ReadIndices(int index, size_t vertexCount, const std::string& what) const;
-  const uint8_t* ElementData(const tinygltf::Accessor& accessor, size_t& stride, size_t elementSize,
-                             const std::string& what) const;
-  void ReadTextures(Scene& scene) const;
+  std::vector<uint8_t> Elements(const tinygltf::Accessor& accessor, size_t elementSize, const std::string& what) const;
+  const uint8_t* ViewData(int viewIndex, size_t byteOffset, size_t count, size_t elementSize, bool strided,
+                          size_t& stride, const std::string& what) const;
+  void ReadTextures(Scene& scene);
   void ReadMaterials(Scene& scene) const;
-  TextureRef ReadTextureRef(int textureIndex, int texCoord, const std::string& what) const;
+  TextureRef ReadTextureRef(int textureIndex, int texCoord, const tinygltf::ExtensionMap& extensions,
+                            const std::string& what) const;
   void VisitNode(Scene& scene, int nodeIndex, const Transform& parent, std::vector<int>& path);
   void AddMesh(Scene& scene, const tinygltf::Node& node, const Transform& worldFromObject);
   void AddCamera(Scene& scene, const tinygltf::Node& node, const Transform& worldFromCamera) const;
@@ -49,6 +97,8 @@ class GltfReader {
   const tinygltf::Model& model_;
   std::string file_;
   std::string warnings_;  // tinygltf's
+  std::map<int, std::string> undecodedImages_;  // from ImageDecoder
+  std::vector<int> sceneTexture_;  // glTF texture index -> Scene::textures index, -1 = ignored
   size_t droppedTriangles_ = 0;
 };
 
@@ -62,27 +112,119 @@ Wrap WrapOf(int mode) {
   }
 }
 
-const uint8_t* GltfReader::ElementData(const tinygltf::Accessor& accessor, size_t& stride, size_t elementSize,
-                                       const std::string& what) const {
-  if (accessor.sparse.isSparse) Fail(what + ": sparse accessors are not supported");
-  if (accessor.bufferView < 0 || accessor.bufferView >= int(model_.bufferViews.size()))
-    Fail(what + ": accessor has no valid bufferView");
-  const tinygltf::BufferView& view = model_.bufferViews[accessor.bufferView];
+// Little-endian unsigned integer of 1, 2 or 4 bytes (glTF 2.0 sec. 3.6.2.2: data is little-endian).
+uint32_t ReadUnsigned(const uint8_t* p, int size) {
+  if (size == 1) return *p;
+  if (size == 2) {
+    uint16_t s;
+    std::memcpy(&s, p, 2);
+    return s;
+  }
+  uint32_t v;
+  std::memcpy(&v, p, 4);
+  return v;
+}
+
+// Size of an index component type (UNSIGNED_BYTE, _SHORT, _INT), 0 for any other.
+int IndexSize(int componentType) {
+  switch (componentType) {
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return 4;
+    default: return 0;
+  }
+}
+
+// One vertex component as float: floats as they are, integers converted directly or, if the
+// accessor is normalized, by glTF 2.0 sec. 3.11's rules (signed: max(c / (2^(n-1) - 1), -1);
+// unsigned: c / (2^n - 1)). KHR_mesh_quantization allows all of these for positions, normals,
+// tangents and texture coordinates. Returns false for another component type.
+bool DecodeComponent(const uint8_t* p, int componentType, bool normalized, float& v) {
+  switch (componentType) {
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: std::memcpy(&v, p, 4); return true;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: v = normalized ? *p / 255.0f : float(*p); return true;
+    case TINYGLTF_COMPONENT_TYPE_BYTE: {
+      const float s = float(int8_t(*p));
+      v = normalized ? std::max(s / 127.0f, -1.0f) : s;
+      return true;
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+      uint16_t s;
+      std::memcpy(&s, p, 2);
+      v = normalized ? s / 65535.0f : float(s);
+      return true;
+    }
+    case TINYGLTF_COMPONENT_TYPE_SHORT: {
+      int16_t s;
+      std::memcpy(&s, p, 2);
+      v = normalized ? std::max(s / 32767.0f, -1.0f) : float(s);
+      return true;
+    }
+    default: return false;
+  }
+}
+
+const uint8_t* GltfReader::ViewData(int viewIndex, size_t byteOffset, size_t count, size_t elementSize,
+                                    bool strided, size_t& stride, const std::string& what) const {
+  if (viewIndex < 0 || viewIndex >= int(model_.bufferViews.size())) Fail(what + ": no valid bufferView");
+  const tinygltf::BufferView& view = model_.bufferViews[viewIndex];
   if (view.buffer < 0 || view.buffer >= int(model_.buffers.size())) Fail(what + ": bufferView has no valid buffer");
   const tinygltf::Buffer& buffer = model_.buffers[view.buffer];
-  stride = view.byteStride ? view.byteStride : elementSize;
+  stride = strided && view.byteStride ? view.byteStride : elementSize;
   if (stride < elementSize) Fail(what + ": byteStride smaller than the element size");
-  if (accessor.count == 0) return nullptr;
+  if (count == 0) return nullptr;
   // Fix: counts and offsets come from the file as 64-bit values, and the sums and products
   // this check used to form could wrap around (count 2^62 + 1 passed it and then threw
   // std::length_error). Compare by subtraction and division instead, which cannot overflow.
   const size_t bufferSize = buffer.data.size();
   const bool inBounds = view.byteLength <= bufferSize && view.byteOffset <= bufferSize - view.byteLength &&
-                        accessor.byteOffset <= view.byteLength &&
-                        elementSize <= view.byteLength - accessor.byteOffset &&
-                        accessor.count - 1 <= (view.byteLength - accessor.byteOffset - elementSize) / stride;
+                        byteOffset <= view.byteLength && elementSize <= view.byteLength - byteOffset &&
+                        count - 1 <= (view.byteLength - byteOffset - elementSize) / stride;
   if (!inBounds) Fail(what + ": accessor reads past the end of its buffer (buffer missing or truncated?)");
-  return buffer.data.data() + view.byteOffset + accessor.byteOffset;
+  return buffer.data.data() + view.byteOffset + byteOffset;
+}
+
+// The accessor's elements tightly packed, count x elementSize bytes, as glTF 2.0 sec. 3.6.2
+// defines them: from the bufferView, or zeros without one (sec. 3.6.2.1), then with the
+// sparse substitutions applied (sec. 3.6.2.3).
+std::vector<uint8_t> GltfReader::Elements(const tinygltf::Accessor& accessor, size_t elementSize,
+                                          const std::string& what) const {
+  std::vector<uint8_t> out;
+  if (accessor.bufferView >= 0) {
+    size_t stride = 0;
+    const uint8_t* data =
+        ViewData(accessor.bufferView, accessor.byteOffset, accessor.count, elementSize, true, stride, what);
+    out.resize(accessor.count * elementSize);  // no overflow: ViewData bounded it by the buffer
+    for (size_t i = 0; i < accessor.count; ++i) std::memcpy(&out[i * elementSize], data + i * stride, elementSize);
+  } else {
+    if (accessor.count > kMaxZeroFilledElements)
+      Fail(what + ": an accessor without a bufferView of " + std::to_string(accessor.count) +
+           " elements, more than the " + std::to_string(kMaxZeroFilledElements) + " penumbra reads");
+    out.assign(accessor.count * elementSize, 0);
+  }
+  if (!accessor.sparse.isSparse) return out;
+
+  // Sparse: 'count' indices into the accessor and as many elements to put there, both
+  // tightly packed (sparse bufferViews have no byteStride).
+  const auto& sparse = accessor.sparse;
+  if (sparse.count < 1 || uint64_t(sparse.count) > accessor.count)
+    Fail(what + ": sparse count " + std::to_string(sparse.count) + " is not between 1 and the accessor's count");
+  if (sparse.indices.byteOffset < 0 || sparse.values.byteOffset < 0) Fail(what + ": negative sparse byteOffset");
+  const int indexSize = IndexSize(sparse.indices.componentType);
+  if (indexSize == 0) Fail(what + ": sparse indices must be unsigned integers");
+  size_t stride = 0;
+  const uint8_t* indices = ViewData(sparse.indices.bufferView, size_t(sparse.indices.byteOffset), size_t(sparse.count),
+                                    size_t(indexSize), false, stride, what + " sparse indices");
+  const uint8_t* values = ViewData(sparse.values.bufferView, size_t(sparse.values.byteOffset), size_t(sparse.count),
+                                   elementSize, false, stride, what + " sparse values");
+  for (size_t i = 0; i < size_t(sparse.count); ++i) {
+    const uint32_t target = ReadUnsigned(indices + i * indexSize, indexSize);
+    if (target >= accessor.count)
+      Fail(what + ": sparse index " + std::to_string(target) + " out of range (" + std::to_string(accessor.count) +
+           " elements)");
+    std::memcpy(&out[size_t(target) * elementSize], values + i * elementSize, elementSize);
+  }
+  return out;
 }
 
 std::vector<float> GltfReader::ReadFloats(int index, int components, const std::string& what) const {
@@ -92,39 +234,12 @@ std::vector<float> GltfReader::ReadFloats(int index, int components, const std::
   if (have != components) Fail(what + ": expected " + std::to_string(components) + " components per element");
   const int componentSize = tinygltf::GetComponentSizeInBytes(accessor.componentType);
   if (componentSize <= 0) Fail(what + ": unknown component type");
-  size_t stride = 0;
-  const uint8_t* data = ElementData(accessor, stride, size_t(componentSize) * components, what);
+  const size_t elementSize = size_t(componentSize) * components;
+  const std::vector<uint8_t> data = Elements(accessor, elementSize, what);
   std::vector<float> out(accessor.count * components);
-  for (size_t i = 0; i < accessor.count; ++i) {
-    const uint8_t* element = data + i * stride;
-    for (int c = 0; c < components; ++c) {
-      const uint8_t* p = element + c * componentSize;
-      float v;
-      switch (accessor.componentType) {
-        case TINYGLTF_COMPONENT_TYPE_FLOAT: std::memcpy(&v, p, 4); break;
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: v = accessor.normalized ? *p / 255.0f : float(*p); break;
-        case TINYGLTF_COMPONENT_TYPE_BYTE: {
-          const float s = float(int8_t(*p));
-          v = accessor.normalized ? std::max(s / 127.0f, -1.0f) : s;
-          break;
-        }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-          uint16_t s;
-          std::memcpy(&s, p, 2);
-          v = accessor.normalized ? s / 65535.0f : float(s);
-          break;
-        }
-        case TINYGLTF_COMPONENT_TYPE_SHORT: {
-          int16_t s;
-          std::memcpy(&s, p, 2);
-          v = accessor.normalized ? std::max(s / 32767.0f, -1.0f) : float(s);
-          break;
-        }
-        default: Fail(what + ": unsupported component type for vertex data");
-      }
-      out[i * components + c] = v;
-    }
-  }
+  for (size_t i = 0; i < out.size(); ++i)
+    if (!DecodeComponent(&data[i * componentSize], accessor.componentType, accessor.normalized, out[i]))
+      Fail(what + ": unsupported component type for vertex data");
   return out;
 }
 
@@ -132,20 +247,12 @@ std::vector<uint32_t> GltfReader::ReadIndices(int index, size_t vertexCount, con
   if (index < 0 || index >= int(model_.accessors.size())) Fail(what + ": index accessor out of range");
   const tinygltf::Accessor& accessor = model_.accessors[index];
   if (accessor.type != TINYGLTF_TYPE_SCALAR) Fail(what + ": indices must be scalars");
-  const int size = tinygltf::GetComponentSizeInBytes(accessor.componentType);
-  if (accessor.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
-      accessor.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
-      accessor.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
-    Fail(what + ": indices must be unsigned integers");
-  size_t stride = 0;
-  const uint8_t* data = ElementData(accessor, stride, size_t(size), what);
+  const int size = IndexSize(accessor.componentType);
+  if (size == 0) Fail(what + ": indices must be unsigned integers");
+  const std::vector<uint8_t> data = Elements(accessor, size_t(size), what);
   std::vector<uint32_t> out(accessor.count);
   for (size_t i = 0; i < accessor.count; ++i) {
-    const uint8_t* p = data + i * stride;
-    uint32_t v = 0;
-    if (size == 1) v = *p;
-    else if (size == 2) { uint16_t s; std::memcpy(&s, p, 2); v = s; }
-    else std::memcpy(&v, p, 4);
+    const uint32_t v = ReadUnsigned(&data[i * size], size);
     if (v >= vertexCount)
       Fail(what + ": index " + std::to_string(v) + " out of range (" + std::to_string(vertexCount) + " vertices)");
     out[i] = v;
@@ -153,26 +260,46 @@ std::vector<uint32_t> GltfReader::ReadIndices(int index, size_t vertexCount, con
   return out;
 }
 
-void GltfReader::ReadTextures(Scene& scene) const {
+void GltfReader::ReadTextures(Scene& scene) {
   for (size_t i = 0; i < model_.textures.size(); ++i) {
     const tinygltf::Texture& t = model_.textures[i];
-    if (t.source < 0 || t.source >= int(model_.images.size()))
-      Fail("texture " + std::to_string(i) + " has no valid image source");
+    // A texture penumbra cannot use is ignored: the materials keep their factors alone.
+    auto ignore = [&](const std::string& why) {
+      Warn(file_ + ": texture " + std::to_string(i) + " ignored (" + why + "); its materials use their factors alone");
+      sceneTexture_.push_back(-1);
+    };
+    // EXT_texture_webp: 'source' is the fallback image; without one there is only the WebP.
+    if (t.source < 0) {
+      ignore(t.extensions.count("EXT_texture_webp") ? "only an EXT_texture_webp image, which penumbra cannot decode"
+                                                    : "no image source");
+      continue;
+    }
+    if (t.source >= int(model_.images.size())) Fail("texture " + std::to_string(i) + " has no valid image source");
     const tinygltf::Image& image = model_.images[t.source];
+    const std::string name = "image " + std::to_string(t.source) + (image.uri.empty() ? "" : " ('" + image.uri + "')");
     // Fix: tinygltf only warns when an image file cannot be read; say so rather than
     // "could not be decoded", which suggests a corrupt file.
     if (image.image.empty() &&
-        warnings_.find("Failed to load external 'uri' for image[" + std::to_string(t.source) + "]") != std::string::npos)
-      Fail("image " + std::to_string(t.source) + ": cannot read the file '" + image.uri + "' (missing?)");
-    if (image.width <= 0 || image.height <= 0 || image.image.empty())
-      Fail("image " + std::to_string(t.source) + " ('" + image.uri + "') could not be decoded");
-    if (image.component < 1 || image.component > 4 || (image.bits != 8 && image.bits != 16))
-      Fail("image " + std::to_string(t.source) + " has an unsupported pixel format");
-    // Expand to 8-bit RGBA (16-bit images keep their high byte).
+        warnings_.find("Failed to load external 'uri' for image[" + std::to_string(t.source) + "]") != std::string::npos) {
+      ignore("cannot read the file '" + image.uri + "' (missing?)");
+      continue;
+    }
+    if (auto it = undecodedImages_.find(t.source); it != undecodedImages_.end()) {
+      ignore(name + " could not be decoded: " + it->second);
+      continue;
+    }
+    if (image.width <= 0 || image.height <= 0 || image.image.empty()) {
+      ignore(name + " could not be decoded");
+      continue;
+    }
     const size_t pixels = size_t(image.width) * image.height;
     const size_t bytesPerChannel = image.bits / 8;
-    if (image.image.size() < pixels * image.component * bytesPerChannel)
-      Fail("image " + std::to_string(t.source) + " has fewer pixels than its size says");
+    if (image.component < 1 || image.component > 4 || (image.bits != 8 && image.bits != 16) ||
+        image.image.size() < pixels * image.component * bytesPerChannel) {
+      ignore(name + " has an unsupported pixel format");
+      continue;
+    }
+    // Expand to 8-bit RGBA (16-bit images keep their high byte).
     std::vector<uint8_t> rgba(pixels * 4);
     for (size_t p = 0; p < pixels; ++p) {
       uint8_t c[4] = {0, 0, 0, 255};
@@ -192,16 +319,59 @@ void GltfReader::ReadTextures(Scene& scene) const {
       wrapV = WrapOf(s.wrapT);
       nearest = s.magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST;
     }
+    sceneTexture_.push_back(int(scene.textures.size()));
     scene.textures.emplace_back(image.width, image.height, std::move(rgba), wrapU, wrapV, nearest);
   }
 }
 
-TextureRef GltfReader::ReadTextureRef(int textureIndex, int texCoord, const std::string& what) const {
+// KHR_texture_transform (its README, "Overview"): uv' = T * R * S * (u, v, 1) with
+//   T = [1 0 offset.x; 0 1 offset.y],  R = [cos r  sin r; -sin r  cos r],  S = diag(scale),
+// so u' = offset.x + cos r * scale.x * u + sin r * scale.y * v,
+//    v' = offset.y - sin r * scale.x * u + cos r * scale.y * v
+// (the sign the README's example needs: offset [0, 1], rotation pi/2, scale 0.5 maps the
+// unit square onto the image's lower-left quadrant). Its texCoord replaces the textureInfo's.
+UvTransform ReadTextureTransform(const tinygltf::Value& ext, int& texCoord, const std::function<void(const std::string&)>& fail) {
+  auto vec2 = [&](const char* key, Vec2f fallback) {
+    if (!ext.Has(key)) return fallback;
+    const tinygltf::Value& v = ext.Get(key);
+    if (!v.IsArray() || v.ArrayLen() != 2 || !v.Get(0).IsNumber() || !v.Get(1).IsNumber())
+      fail(std::string("KHR_texture_transform ") + key + " must be two numbers");
+    return Vec2f{float(v.Get(0).GetNumberAsDouble()), float(v.Get(1).GetNumberAsDouble())};
+  };
+  const Vec2f offset = vec2("offset", {0, 0}), scale = vec2("scale", {1, 1});
+  float rotation = 0;
+  if (ext.Has("rotation")) {
+    if (!ext.Get("rotation").IsNumber()) fail("KHR_texture_transform rotation must be a number");
+    rotation = float(ext.Get("rotation").GetNumberAsDouble());
+  }
+  if (ext.Has("texCoord")) {
+    if (!ext.Get("texCoord").IsInt()) fail("KHR_texture_transform texCoord must be an integer");
+    texCoord = ext.Get("texCoord").GetNumberAsInt();
+  }
+  const float c = std::cos(rotation), s = std::sin(rotation);
+  UvTransform f;
+  f.x = {c * scale.x, -s * scale.x};  // the image of (1, 0): column 0 of R * S
+  f.y = {s * scale.y, c * scale.y};   // the image of (0, 1): column 1
+  f.offset = offset;
+  if (!std::isfinite(f.x.x) || !std::isfinite(f.x.y) || !std::isfinite(f.y.x) || !std::isfinite(f.y.y) ||
+      !std::isfinite(offset.x) || !std::isfinite(offset.y))
+    fail("KHR_texture_transform is not finite");
+  return f;
+}
+
+TextureRef GltfReader::ReadTextureRef(int textureIndex, int texCoord, const tinygltf::ExtensionMap& extensions,
+                                      const std::string& what) const {
   TextureRef ref;
   if (textureIndex < 0) return ref;
   if (textureIndex >= int(model_.textures.size())) Fail(what + ": texture index out of range");
-  if (texCoord < 0 || texCoord > 1) Fail(what + ": only TEXCOORD_0 and TEXCOORD_1 are supported");
-  ref.texture = textureIndex;
+  if (auto it = extensions.find("KHR_texture_transform"); it != extensions.end())
+    ref.transform = ReadTextureTransform(it->second, texCoord, [&](const std::string& p) { Fail(what + ": " + p); });
+  if (texCoord < 0 || texCoord > 1) {
+    Warn(file_ + ": " + what + ": texture " + std::to_string(textureIndex) + " ignored (it reads TEXCOORD_" +
+         std::to_string(texCoord) + "; penumbra reads TEXCOORD_0 and TEXCOORD_1); the factor is used alone");
+    return ref;
+  }
+  ref.texture = sceneTexture_[textureIndex];  // -1 if the texture was ignored
   ref.texCoord = texCoord;
   return ref;
 }
@@ -220,12 +390,12 @@ void GltfReader::ReadMaterials(Scene& scene) const {
     if (src.emissiveFactor.size() == 3)
       m.emission = Vec3f(float(src.emissiveFactor[0]), float(src.emissiveFactor[1]), float(src.emissiveFactor[2]));
     m.doubleSided = src.doubleSided;
-    m.baseColorTexture = ReadTextureRef(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord, what);
-    m.metallicRoughnessTexture =
-        ReadTextureRef(pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord, what);
-    m.normalTexture = ReadTextureRef(src.normalTexture.index, src.normalTexture.texCoord, what);
+    auto textureRef = [&](const auto& info) { return ReadTextureRef(info.index, info.texCoord, info.extensions, what); };
+    m.baseColorTexture = textureRef(pbr.baseColorTexture);
+    m.metallicRoughnessTexture = textureRef(pbr.metallicRoughnessTexture);
+    m.normalTexture = textureRef(src.normalTexture);
     m.normalTexture.scale = float(src.normalTexture.scale);
-    m.emissiveTexture = ReadTextureRef(src.emissiveTexture.index, src.emissiveTexture.texCoord, what);
+    m.emissiveTexture = textureRef(src.emissiveTexture);
 
     if (auto it = src.extensions.find("KHR_materials_emissive_strength"); it != src.extensions.end())
       m.emission = m.emission * float(Number(it->second.Get("emissiveStrength"), 1.0));
@@ -368,9 +538,36 @@ void GltfReader::VisitNode(Scene& scene, int nodeIndex, const Transform& parent,
   path.pop_back();
 }
 
-Scene GltfReader::Read() {
+// glTF 2.0 sec. 3.12: a file that requires an extension the loader does not support must
+// not be loaded; an extension it merely uses can be ignored (one warning for each).
+void GltfReader::CheckExtensions() const {
   for (const std::string& ext : model_.extensionsRequired)
     if (!SupportedExtensions.count(ext)) Fail("requires the unsupported extension " + ext);
+  // extensionsUsed should list them all; the objects penumbra reads are searched as well.
+  std::set<std::string> used(model_.extensionsUsed.begin(), model_.extensionsUsed.end());
+  auto add = [&](const tinygltf::ExtensionMap& extensions) {
+    for (const auto& entry : extensions) used.insert(entry.first);
+  };
+  for (const tinygltf::Material& m : model_.materials) {
+    add(m.extensions);
+    add(m.pbrMetallicRoughness.extensions);
+    add(m.pbrMetallicRoughness.baseColorTexture.extensions);
+    add(m.pbrMetallicRoughness.metallicRoughnessTexture.extensions);
+    add(m.normalTexture.extensions);
+    add(m.occlusionTexture.extensions);
+    add(m.emissiveTexture.extensions);
+  }
+  for (const tinygltf::Texture& t : model_.textures) add(t.extensions);
+  for (const tinygltf::Mesh& mesh : model_.meshes) {
+    add(mesh.extensions);
+    for (const tinygltf::Primitive& p : mesh.primitives) add(p.extensions);
+  }
+  for (const std::string& ext : used)
+    if (!SupportedExtensions.count(ext)) Warn(file_ + ": ignoring the extension " + ext + " (not supported)");
+}
+
+Scene GltfReader::Read() {
+  CheckExtensions();
   Scene scene;
   scene.sourcePath = file_;
   ReadTextures(scene);
@@ -471,6 +668,9 @@ Scene LoadGltf(const std::string& path) {
   GltfFiles files;
   loader.SetFsCallbacks({GltfFiles::Exists, GltfFiles::Expand, GltfFiles::Read, GltfFiles::Write, &files});
   tinygltf::Model model;
+  ImageDecoder images;
+  images.model = &model;
+  loader.SetImageLoader(ImageDecoder::Decode, &images);
   std::string err, warn;
   // Fix: the extension is compared case-insensitively, like LoadScene does (a .GLB file
   // used to be parsed as JSON).
@@ -489,7 +689,7 @@ Scene LoadGltf(const std::string& path) {
     while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
     throw InputError(path, "not a valid glTF file: " + (err.empty() ? std::string("unknown error") : err));
   }
-  return GltfReader(model, path, warn).Read();
+  return GltfReader(model, path, warn, std::move(images.failures)).Read();
 }
 
 }  // namespace penumbra

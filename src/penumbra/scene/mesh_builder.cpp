@@ -155,8 +155,9 @@ void BuildEmissiveLights(Scene& scene, const std::string& file) {
       // Textured emitters become uniform lights of the texture's mean over the triangle.
       const Texture& tex = scene.textures[m.emissiveTexture.texture];
       const auto& uv = m.emissiveTexture.texCoord == 1 ? mesh.uv1 : mesh.uv0;
+      const UvTransform& f = m.emissiveTexture.transform;
       const uint32_t* idx = &mesh.indices[3 * t];
-      const Texel mean = tex.MeanOverTriangle(uv[idx[0]], uv[idx[1]], uv[idx[2]], true);
+      const Texel mean = tex.MeanOverTriangle(f.Apply(uv[idx[0]]), f.Apply(uv[idx[1]]), f.Apply(uv[idx[2]]), true);
       radiance = radiance * Vec3f{mean.r, mean.g, mean.b};
     }
     return radiance;

@@ -14,10 +14,19 @@
 
 namespace penumbra {
 
+// An affine map of texture coordinates, uv' = x * u + y * v + offset: KHR_texture_transform's
+// T * R * S (identity without the extension). Affine, so it commutes with barycentric
+// interpolation: applying it to the interpolated uv equals interpolating transformed corners.
+struct UvTransform {
+  Vec2f x{1, 0}, y{0, 1}, offset{0, 0};
+  Vec2f Apply(Vec2f uv) const { return x * uv.x + y * uv.y + offset; }
+};
+
 struct TextureRef {
-  int texture = -1;  // index into Scene::textures, -1 = none
-  int texCoord = 0;  // TEXCOORD_n set (0 or 1)
-  float scale = 1;   // normal map scale
+  int texture = -1;       // index into Scene::textures, -1 = none
+  int texCoord = 0;       // TEXCOORD_n set (0 or 1)
+  float scale = 1;        // normal map scale
+  UvTransform transform;  // applied to TEXCOORD_n before the lookup
   bool Valid() const { return texture >= 0; }
 };
 
