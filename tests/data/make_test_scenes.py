@@ -372,7 +372,7 @@ def write_broken():
         m.g["scenes"] = [{"nodes": [0, 1]}]
         write(b(name), dump_json(m.as_gltf()))
 
-    # Texture image file that does not exist.
+    # Texture image file that does not exist (loads with a warning: the factor is used alone).
     m = one_triangle(material=0).as_gltf()
     m["materials"] = [{"name": "tex", "pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}]
     m["textures"] = [{"source": 0}]

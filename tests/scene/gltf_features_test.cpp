@@ -136,6 +136,18 @@ SurfacePoint SeenAt(const Scene& scene, uint32_t t, float u, float v) {
   return ResolveSurface(scene, ray, hit);
 }
 
+// 'file' must fail to load with an InputError naming it and containing 'hint'.
+void ExpectError(const std::string& file, const std::string& hint) {
+  try {
+    const Scene scene = LoadGltf(file);
+    ADD_FAILURE() << file << ": loaded " << scene.mesh.TriangleCount() << " triangles instead of failing";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(file), std::string::npos) << what;
+    EXPECT_NE(what.find(hint), std::string::npos) << what;
+  }
+}
+
 class GltfFeatures : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -223,6 +235,18 @@ TEST_F(GltfFeatures, WebpWithFallbackUsesTheFallbackSilently) {
   EXPECT_TRUE(Near(SeenAt(scene, 0, 0.75f, 0.25f).albedo, kTopRight * 0.5f, 1e-6f));
 }
 
+TEST_F(GltfFeatures, DataUriOfAnUnknownTypeWarnsWithoutQuotingIt) {
+  GltfFile f = TexturedTriangle(json::object(), true);
+  f.doc["images"] = {{{"uri", "data:image/ktx2;base64," + std::string(4000, 'A')}}};
+  f.Write(Path("ktx2.gltf"));
+  Scene scene;
+  const auto lines = StderrLines([&] { scene = LoadGltf(Path("ktx2.gltf")); });
+  ASSERT_EQ(lines.size(), 1u) << ::testing::PrintToString(lines);
+  EXPECT_NE(lines[0].find("image 0 is a data: URI of a type penumbra cannot decode"), std::string::npos) << lines[0];
+  EXPECT_LT(lines[0].size(), 400u);
+  EXPECT_FALSE(scene.materials[0].baseColorTexture.Valid());
+}
+
 TEST_F(GltfFeatures, WebpOnlyWarnsOnceAndUsesTheFactor) {
   GltfFile f = TexturedTriangle(json::object(), true);
   f.doc["images"] = {{{"uri", "texture.webp"}, {"mimeType", "image/webp"}}};
@@ -249,6 +273,16 @@ TEST_F(GltfFeatures, TexCoordBeyondOneWarnsAndUsesTheFactor) {
   ASSERT_EQ(lines.size(), 1u) << ::testing::PrintToString(lines);
   EXPECT_NE(lines[0].find("TEXCOORD_2"), std::string::npos) << lines[0];
   EXPECT_FALSE(scene.materials[0].baseColorTexture.Valid());
+}
+
+TEST_F(GltfFeatures, EmbeddedImagePastItsBufferIsAnError) {
+  // tinygltf 2.7.0 hands an image's bufferView to the decoder unchecked: penumbra checks it.
+  GltfFile f = TexturedTriangle(json::object(), true);
+  const int view = f.View(std::vector<uint8_t>{1, 2, 3, 4});
+  f.doc["bufferViews"][view]["byteLength"] = 4000;
+  f.doc["images"] = {{{"bufferView", view}, {"mimeType", "image/png"}}};
+  f.Write(Path("image_past_buffer.gltf"));
+  ExpectError(Path("image_past_buffer.gltf"), "bufferView reads past the end of its buffer");
 }
 
 // ------------------------------------------------------------------------------ KHR_texture_transform
@@ -471,18 +505,6 @@ TEST_F(GltfFeatures, AccessorWithoutBufferViewIsZerosAndSparseOverridesIt) {
   }
 }
 
-// 'file' must fail to load with an InputError naming it and containing 'hint'.
-void ExpectError(const std::string& file, const std::string& hint) {
-  try {
-    const Scene scene = LoadGltf(file);
-    ADD_FAILURE() << file << ": loaded " << scene.mesh.TriangleCount() << " triangles instead of failing";
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find(file), std::string::npos) << what;
-    EXPECT_NE(what.find(hint), std::string::npos) << what;
-  }
-}
-
 TEST_F(GltfFeatures, BrokenSparseAccessorsAreErrors) {
   auto write = [&](const std::string& name, int sparseCount, uint16_t index, size_t count) {
     GltfFile f;
@@ -501,6 +523,17 @@ TEST_F(GltfFeatures, BrokenSparseAccessorsAreErrors) {
   ExpectError(write("values.gltf", 2, 0, 3), "sparse values: accessor reads past the end of its buffer");
   // Without a bufferView, a count in the JSON must not become gigabytes of zeros.
   ExpectError(write("huge.gltf", 1, 0, size_t(1) << 40), "without a bufferView");
+}
+
+TEST_F(GltfFeatures, PrimitiveWithoutPositionsIsSkippedWithAWarning) {
+  GltfFile f = TexturedTriangle(json::object(), true);
+  f.AddMesh({{"attributes", {{"TEXCOORD_0", 1}}}});
+  f.Write(Path("no_position.gltf"));
+  Scene scene;
+  const auto lines = StderrLines([&] { scene = LoadGltf(Path("no_position.gltf")); });
+  ASSERT_EQ(lines.size(), 1u) << ::testing::PrintToString(lines);
+  EXPECT_NE(lines[0].find("mesh 'mesh1' primitive 0 has no POSITION attribute; skipped"), std::string::npos) << lines[0];
+  EXPECT_EQ(scene.mesh.TriangleCount(), 1u);
 }
 
 // ------------------------------------------------------------------------------ extensions

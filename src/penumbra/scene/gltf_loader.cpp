@@ -50,9 +50,11 @@ struct ImageDecoder {
     ImageDecoder& decoder = *static_cast<ImageDecoder*>(self);
     // tinygltf 2.7.0 hands over an image's bufferView without checking it against its buffer.
     bool inBuffer = image->bufferView < 0;
-    for (const tinygltf::Buffer& b : decoder.model->buffers)
-      inBuffer = inBuffer || (!b.data.empty() && bytes >= b.data.data() && size >= 0 &&
-                              size_t(size) <= size_t(b.data.data() + b.data.size() - bytes));
+    const uintptr_t first = reinterpret_cast<uintptr_t>(bytes);
+    for (const tinygltf::Buffer& b : decoder.model->buffers) {
+      const uintptr_t begin = reinterpret_cast<uintptr_t>(b.data.data()), end = begin + b.data.size();
+      inBuffer = inBuffer || (size >= 0 && first >= begin && first <= end && size_t(size) <= end - first);
+    }
     if (!inBuffer) {
       *err += "image[" + std::to_string(index) + "]: its bufferView reads past the end of its buffer\n";
       return false;
@@ -278,10 +280,13 @@ void GltfReader::ReadTextures(Scene& scene) {
     const tinygltf::Image& image = model_.images[t.source];
     const std::string name = "image " + std::to_string(t.source) + (image.uri.empty() ? "" : " ('" + image.uri + "')");
     // Fix: tinygltf only warns when an image file cannot be read; say so rather than
-    // "could not be decoded", which suggests a corrupt file.
+    // "could not be decoded", which suggests a corrupt file. tinygltf takes a data: URI of a
+    // type it does not know (image/webp, image/ktx2) for a file name: do not quote it whole.
     if (image.image.empty() &&
         warnings_.find("Failed to load external 'uri' for image[" + std::to_string(t.source) + "]") != std::string::npos) {
-      ignore("cannot read the file '" + image.uri + "' (missing?)");
+      ignore(image.uri.rfind("data:", 0) == 0
+                 ? "image " + std::to_string(t.source) + " is a data: URI of a type penumbra cannot decode"
+                 : "cannot read the file '" + image.uri + "' (missing?)");
       continue;
     }
     if (auto it = undecodedImages_.find(t.source); it != undecodedImages_.end()) {
@@ -457,7 +462,10 @@ void GltfReader::AddMesh(Scene& scene, const tinygltf::Node& node, const Transfo
       const auto it = prim.attributes.find(name);
       return it == prim.attributes.end() ? -1 : it->second;
     };
-    if (attribute("POSITION") < 0) Fail(what + ": no POSITION attribute");
+    if (attribute("POSITION") < 0) {  // valid glTF (an extension may supply the positions)
+      Warn(file_ + ": " + what + " has no POSITION attribute; skipped");
+      continue;
+    }
 
     PrimitiveData data;
     auto toVec3 = [](const std::vector<float>& f) {
