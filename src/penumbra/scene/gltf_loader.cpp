@@ -18,6 +18,7 @@
 
 #include <sys/stat.h>
 
+#include "penumbra/scene/gltf_accessors.h"
 #include "penumbra/scene/loaders.h"
 #include "penumbra/scene/mesh_builder.h"
 #include "penumbra/util/error.h"
@@ -33,10 +34,6 @@ namespace {
 const std::set<std::string> SupportedExtensions = {"KHR_materials_emissive_strength", "KHR_materials_specular",
                                                    "KHR_texture_transform", "KHR_mesh_quantization",
                                                    "EXT_texture_webp"};
-
-// The most elements penumbra makes up for an accessor without a bufferView (zeros), so that a
-// few bytes of JSON cannot ask for gigabytes.
-constexpr size_t kMaxZeroFilledElements = size_t(1) << 24;
 
 // tinygltf's image decoder (stb_image), made tolerant: an image that cannot be decoded (a
 // WebP, a corrupt or unknown format) is left empty and its error kept, instead of failing the
@@ -63,7 +60,7 @@ struct ImageDecoder {
     // No options: tinygltf's default, every image expanded to RGBA.
     std::string why;
     if (tinygltf::LoadImageData(image, index, &why, warn, 0, 0, bytes, size, nullptr)) return true;
-    while (!why.empty() && (why.back() == '\n' || why.back() == ' ')) why.pop_back();
+    why = why.substr(0, why.find_first_of(".\n"));  // its first sentence: "Unknown image format"
     decoder.failures[index] = why;
     image->image.clear();
     return true;
@@ -74,7 +71,7 @@ class GltfReader {
  public:
   GltfReader(const tinygltf::Model& model, std::string file, std::string warnings,
              std::map<int, std::string> undecodedImages)
-      : model_(model), file_(std::move(file)), warnings_(std::move(warnings)),
+      : model_(model), accessors_(model, file), file_(std::move(file)), warnings_(std::move(warnings)),
         undecodedImages_(std::move(undecodedImages)) {}
 
   Scene Read();
@@ -82,12 +79,6 @@ class GltfReader {
  private:
   [[noreturn]] void Fail(const std::string& problem) const { throw InputError(file_, problem); }
   void CheckExtensions() const;
-  // Reads accessor 'index' as 'components' floats per element (normalised integers allowed).
-  std::vector<float> ReadFloats(int index, int components, const std::string& what) const;
-  std::vector<uint32_t> ReadIndices(int index, size_t vertexCount, const std::string& what) const;
-  std::vector<uint8_t> Elements(const tinygltf::Accessor& accessor, size_t elementSize, const std::string& what) const;
-  const uint8_t* ViewData(int viewIndex, size_t byteOffset, size_t count, size_t elementSize, bool strided,
-                          size_t& stride, const std::string& what) const;
   void ReadTextures(Scene& scene);
   void ReadMaterials(Scene& scene) const;
   TextureRef ReadTextureRef(int textureIndex, int texCoord, const tinygltf::ExtensionMap& extensions,
@@ -97,6 +88,7 @@ class GltfReader {
   void AddCamera(Scene& scene, const tinygltf::Node& node, const Transform& worldFromCamera) const;
 
   const tinygltf::Model& model_;
+  GltfAccessors accessors_;
   std::string file_;
   std::string warnings_;  // tinygltf's
   std::map<int, std::string> undecodedImages_;  // from ImageDecoder
@@ -112,154 +104,6 @@ Wrap WrapOf(int mode) {
     case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT: return Wrap::MirroredRepeat;
     default: return Wrap::Repeat;
   }
-}
-
-// Little-endian unsigned integer of 1, 2 or 4 bytes (glTF 2.0 sec. 3.6.2.2: data is little-endian).
-uint32_t ReadUnsigned(const uint8_t* p, int size) {
-  if (size == 1) return *p;
-  if (size == 2) {
-    uint16_t s;
-    std::memcpy(&s, p, 2);
-    return s;
-  }
-  uint32_t v;
-  std::memcpy(&v, p, 4);
-  return v;
-}
-
-// Size of an index component type (UNSIGNED_BYTE, _SHORT, _INT), 0 for any other.
-int IndexSize(int componentType) {
-  switch (componentType) {
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return 4;
-    default: return 0;
-  }
-}
-
-// One vertex component as float: floats as they are, integers converted directly or, if the
-// accessor is normalized, by glTF 2.0 sec. 3.11's rules (signed: max(c / (2^(n-1) - 1), -1);
-// unsigned: c / (2^n - 1)). KHR_mesh_quantization allows all of these for positions, normals,
-// tangents and texture coordinates. Returns false for another component type.
-bool DecodeComponent(const uint8_t* p, int componentType, bool normalized, float& v) {
-  switch (componentType) {
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: std::memcpy(&v, p, 4); return true;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: v = normalized ? *p / 255.0f : float(*p); return true;
-    case TINYGLTF_COMPONENT_TYPE_BYTE: {
-      const float s = float(int8_t(*p));
-      v = normalized ? std::max(s / 127.0f, -1.0f) : s;
-      return true;
-    }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-      uint16_t s;
-      std::memcpy(&s, p, 2);
-      v = normalized ? s / 65535.0f : float(s);
-      return true;
-    }
-    case TINYGLTF_COMPONENT_TYPE_SHORT: {
-      int16_t s;
-      std::memcpy(&s, p, 2);
-      v = normalized ? std::max(s / 32767.0f, -1.0f) : float(s);
-      return true;
-    }
-    default: return false;
-  }
-}
-
-const uint8_t* GltfReader::ViewData(int viewIndex, size_t byteOffset, size_t count, size_t elementSize,
-                                    bool strided, size_t& stride, const std::string& what) const {
-  if (viewIndex < 0 || viewIndex >= int(model_.bufferViews.size())) Fail(what + ": no valid bufferView");
-  const tinygltf::BufferView& view = model_.bufferViews[viewIndex];
-  if (view.buffer < 0 || view.buffer >= int(model_.buffers.size())) Fail(what + ": bufferView has no valid buffer");
-  const tinygltf::Buffer& buffer = model_.buffers[view.buffer];
-  stride = strided && view.byteStride ? view.byteStride : elementSize;
-  if (stride < elementSize) Fail(what + ": byteStride smaller than the element size");
-  if (count == 0) return nullptr;
-  // Fix: counts and offsets come from the file as 64-bit values, and the sums and products
-  // this check used to form could wrap around (count 2^62 + 1 passed it and then threw
-  // std::length_error). Compare by subtraction and division instead, which cannot overflow.
-  const size_t bufferSize = buffer.data.size();
-  const bool inBounds = view.byteLength <= bufferSize && view.byteOffset <= bufferSize - view.byteLength &&
-                        byteOffset <= view.byteLength && elementSize <= view.byteLength - byteOffset &&
-                        count - 1 <= (view.byteLength - byteOffset - elementSize) / stride;
-  if (!inBounds) Fail(what + ": accessor reads past the end of its buffer (buffer missing or truncated?)");
-  return buffer.data.data() + view.byteOffset + byteOffset;
-}
-
-// The accessor's elements tightly packed, count x elementSize bytes, as glTF 2.0 sec. 3.6.2
-// defines them: from the bufferView, or zeros without one (sec. 3.6.2.1), then with the
-// sparse substitutions applied (sec. 3.6.2.3).
-std::vector<uint8_t> GltfReader::Elements(const tinygltf::Accessor& accessor, size_t elementSize,
-                                          const std::string& what) const {
-  std::vector<uint8_t> out;
-  if (accessor.bufferView >= 0) {
-    size_t stride = 0;
-    const uint8_t* data =
-        ViewData(accessor.bufferView, accessor.byteOffset, accessor.count, elementSize, true, stride, what);
-    out.resize(accessor.count * elementSize);  // no overflow: ViewData bounded it by the buffer
-    for (size_t i = 0; i < accessor.count; ++i) std::memcpy(&out[i * elementSize], data + i * stride, elementSize);
-  } else {
-    if (accessor.count > kMaxZeroFilledElements)
-      Fail(what + ": an accessor without a bufferView of " + std::to_string(accessor.count) +
-           " elements, more than the " + std::to_string(kMaxZeroFilledElements) + " penumbra reads");
-    out.assign(accessor.count * elementSize, 0);
-  }
-  if (!accessor.sparse.isSparse) return out;
-
-  // Sparse: 'count' indices into the accessor and as many elements to put there, both
-  // tightly packed (sparse bufferViews have no byteStride).
-  const auto& sparse = accessor.sparse;
-  if (sparse.count < 1 || uint64_t(sparse.count) > accessor.count)
-    Fail(what + ": sparse count " + std::to_string(sparse.count) + " is not between 1 and the accessor's count");
-  if (sparse.indices.byteOffset < 0 || sparse.values.byteOffset < 0) Fail(what + ": negative sparse byteOffset");
-  const int indexSize = IndexSize(sparse.indices.componentType);
-  if (indexSize == 0) Fail(what + ": sparse indices must be unsigned integers");
-  size_t stride = 0;
-  const uint8_t* indices = ViewData(sparse.indices.bufferView, size_t(sparse.indices.byteOffset), size_t(sparse.count),
-                                    size_t(indexSize), false, stride, what + " sparse indices");
-  const uint8_t* values = ViewData(sparse.values.bufferView, size_t(sparse.values.byteOffset), size_t(sparse.count),
-                                   elementSize, false, stride, what + " sparse values");
-  for (size_t i = 0; i < size_t(sparse.count); ++i) {
-    const uint32_t target = ReadUnsigned(indices + i * indexSize, indexSize);
-    if (target >= accessor.count)
-      Fail(what + ": sparse index " + std::to_string(target) + " out of range (" + std::to_string(accessor.count) +
-           " elements)");
-    std::memcpy(&out[size_t(target) * elementSize], values + i * elementSize, elementSize);
-  }
-  return out;
-}
-
-std::vector<float> GltfReader::ReadFloats(int index, int components, const std::string& what) const {
-  if (index < 0 || index >= int(model_.accessors.size())) Fail(what + ": accessor index out of range");
-  const tinygltf::Accessor& accessor = model_.accessors[index];
-  const int have = tinygltf::GetNumComponentsInType(accessor.type);
-  if (have != components) Fail(what + ": expected " + std::to_string(components) + " components per element");
-  const int componentSize = tinygltf::GetComponentSizeInBytes(accessor.componentType);
-  if (componentSize <= 0) Fail(what + ": unknown component type");
-  const size_t elementSize = size_t(componentSize) * components;
-  const std::vector<uint8_t> data = Elements(accessor, elementSize, what);
-  std::vector<float> out(accessor.count * components);
-  for (size_t i = 0; i < out.size(); ++i)
-    if (!DecodeComponent(&data[i * componentSize], accessor.componentType, accessor.normalized, out[i]))
-      Fail(what + ": unsupported component type for vertex data");
-  return out;
-}
-
-std::vector<uint32_t> GltfReader::ReadIndices(int index, size_t vertexCount, const std::string& what) const {
-  if (index < 0 || index >= int(model_.accessors.size())) Fail(what + ": index accessor out of range");
-  const tinygltf::Accessor& accessor = model_.accessors[index];
-  if (accessor.type != TINYGLTF_TYPE_SCALAR) Fail(what + ": indices must be scalars");
-  const int size = IndexSize(accessor.componentType);
-  if (size == 0) Fail(what + ": indices must be unsigned integers");
-  const std::vector<uint8_t> data = Elements(accessor, size_t(size), what);
-  std::vector<uint32_t> out(accessor.count);
-  for (size_t i = 0; i < accessor.count; ++i) {
-    const uint32_t v = ReadUnsigned(&data[i * size], size);
-    if (v >= vertexCount)
-      Fail(what + ": index " + std::to_string(v) + " out of range (" + std::to_string(vertexCount) + " vertices)");
-    out[i] = v;
-  }
-  return out;
 }
 
 void GltfReader::ReadTextures(Scene& scene) {
@@ -478,12 +322,12 @@ void GltfReader::AddMesh(Scene& scene, const tinygltf::Node& node, const Transfo
       for (size_t i = 0; i < v.size(); ++i) v[i] = {f[2 * i], f[2 * i + 1]};
       return v;
     };
-    data.positions = toVec3(ReadFloats(attribute("POSITION"), 3, what + " POSITION"));
-    if (attribute("NORMAL") >= 0) data.normals = toVec3(ReadFloats(attribute("NORMAL"), 3, what + " NORMAL"));
-    if (attribute("TEXCOORD_0") >= 0) data.uv0 = toVec2(ReadFloats(attribute("TEXCOORD_0"), 2, what + " TEXCOORD_0"));
-    if (attribute("TEXCOORD_1") >= 0) data.uv1 = toVec2(ReadFloats(attribute("TEXCOORD_1"), 2, what + " TEXCOORD_1"));
+    data.positions = toVec3(accessors_.Floats(attribute("POSITION"), 3, what + " POSITION"));
+    if (attribute("NORMAL") >= 0) data.normals = toVec3(accessors_.Floats(attribute("NORMAL"), 3, what + " NORMAL"));
+    if (attribute("TEXCOORD_0") >= 0) data.uv0 = toVec2(accessors_.Floats(attribute("TEXCOORD_0"), 2, what + " TEXCOORD_0"));
+    if (attribute("TEXCOORD_1") >= 0) data.uv1 = toVec2(accessors_.Floats(attribute("TEXCOORD_1"), 2, what + " TEXCOORD_1"));
     if (attribute("TANGENT") >= 0) {
-      const std::vector<float> t = ReadFloats(attribute("TANGENT"), 4, what + " TANGENT");
+      const std::vector<float> t = accessors_.Floats(attribute("TANGENT"), 4, what + " TANGENT");
       for (size_t i = 0; i + 3 < t.size(); i += 4) {
         const Vec3f v{t[i], t[i + 1], t[i + 2]};
         if (!IsFinite(v) || !std::isfinite(t[i + 3])) Fail(what + ": tangent is not finite");
@@ -494,7 +338,7 @@ void GltfReader::AddMesh(Scene& scene, const tinygltf::Node& node, const Transfo
 
     // Indices, then strips and fans unrolled into triangle lists.
     std::vector<uint32_t> raw;
-    if (prim.indices >= 0) raw = ReadIndices(prim.indices, data.positions.size(), what + " indices");
+    if (prim.indices >= 0) raw = accessors_.Indices(prim.indices, data.positions.size(), what + " indices");
     else for (uint32_t i = 0; i < data.positions.size(); ++i) raw.push_back(i);
     if (mode == TINYGLTF_MODE_TRIANGLES) {
       if (raw.size() % 3 != 0) Fail(what + ": triangle index count is not a multiple of 3");
