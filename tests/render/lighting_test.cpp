@@ -20,15 +20,6 @@ namespace {
 
 Scene LoadBundled(const std::string& name) { return LoadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/" + name); }
 
-void AddQuad(Scene& scene, std::vector<Vec3f> corners, uint32_t material, const std::string& name) {
-  const uint32_t object = uint32_t(scene.objectNames.size());
-  scene.objectNames.push_back(name);
-  PrimitiveData data;
-  data.positions = std::move(corners);
-  data.indices = {0, 1, 2, 0, 2, 3};
-  AppendPrimitive(scene, data, Transform{}, material, object, "test", name);
-}
-
 // A glossy floor (y = 0) under a square light facing down, seen from above at an angle;
 // optionally a floating square that casts a soft shadow, and a second light facing up
 // (which lights nothing on the floor: tile light culling skips it).
@@ -38,8 +29,8 @@ Scene FloorScene(bool occluder, bool upwardLight = false) {
   floor.specular = 1;
   floor.roughness = 0.35f;
   scene.materials.push_back(floor);
-  AddQuad(scene, {{-2, 0, -2}, {-2, 0, 2}, {2, 0, 2}, {2, 0, -2}}, 0, "floor");
-  if (occluder) AddQuad(scene, {{-0.3f, 0.6f, -0.3f}, {-0.3f, 0.6f, 0.3f}, {0.3f, 0.6f, 0.3f}, {0.3f, 0.6f, -0.3f}}, 0, "blocker");
+  test::AddQuad(scene, {{-2, 0, -2}, {-2, 0, 2}, {2, 0, 2}, {2, 0, -2}}, 0, "floor");
+  if (occluder) test::AddQuad(scene, {{-0.3f, 0.6f, -0.3f}, {-0.3f, 0.6f, 0.3f}, {0.3f, 0.6f, 0.3f}, {0.3f, 0.6f, -0.3f}}, 0, "blocker");
   scene.lights.emplace_back(std::vector<Vec3f>{{-0.5f, 1.5f, -0.5f}, {0.5f, 1.5f, -0.5f}, {0.5f, 1.5f, 0.5f}, {-0.5f, 1.5f, 0.5f}},
                             Vec3f{4, 4, 3.5f}, false, "down");
   if (upwardLight)

@@ -3,6 +3,7 @@
 #include "penumbra/render/analytic.h"
 #include "penumbra/render/camera.h"
 #include "penumbra/scene/loaders.h"
+#include "penumbra/scene/mesh_builder.h"
 
 namespace penumbra::test {
 
@@ -14,6 +15,15 @@ Material LambertMaterial(Vec3f albedo, const std::string& name) {
   m.specular = 0;
   m.doubleSided = true;
   return m;
+}
+
+void AddQuad(Scene& scene, std::vector<Vec3f> corners, uint32_t material, const std::string& name) {
+  const uint32_t object = uint32_t(scene.objectNames.size());
+  scene.objectNames.push_back(name);
+  PrimitiveData data;
+  data.positions = std::move(corners);
+  data.indices = {0, 1, 2, 0, 2, 3};
+  AppendPrimitive(scene, data, Transform{}, material, object, "test", name);
 }
 
 Image RenderAnalyticImage(const Scene& scene, int width, int height) {

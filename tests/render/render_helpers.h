@@ -2,6 +2,7 @@
 // Shared helpers for whole-render tests.
 
 #include <string>
+#include <vector>
 
 #include "penumbra/accel/embree_scene.h"
 #include "penumbra/image/image.h"
@@ -14,6 +15,9 @@ namespace penumbra::test {
 
 // A double-sided Lambertian material (metallic 0, specular 0).
 Material LambertMaterial(Vec3f albedo, const std::string& name = "lambert");
+
+// Appends the quad 'corners' (two triangles 0 1 2, 0 2 3) as a new object named 'name'.
+void AddQuad(Scene& scene, std::vector<Vec3f> corners, uint32_t material, const std::string& name);
 
 // Renders 'scene' with --method analytic (G-buffer + LTC) from its first camera.
 Image RenderAnalyticImage(const Scene& scene, int width, int height);

@@ -23,15 +23,6 @@
 namespace penumbra {
 namespace {
 
-void AddQuad(Scene& scene, std::vector<Vec3f> corners, uint32_t material, const std::string& name) {
-  const uint32_t object = uint32_t(scene.objectNames.size());
-  scene.objectNames.push_back(name);
-  PrimitiveData data;
-  data.positions = std::move(corners);
-  data.indices = {0, 1, 2, 0, 2, 3};
-  AppendPrimitive(scene, data, Transform{}, material, object, "test", name);
-}
-
 // A grey floor (glossy, or Lambertian) under a square light, seen from above at an angle;
 // with 'occluder', a red Lambertian wall standing on the floor between the camera and the
 // back of the floor.
@@ -44,8 +35,8 @@ Scene FloorScene(bool occluder, bool glossy = true) {
   }
   scene.materials.push_back(floor);
   scene.materials.push_back(test::LambertMaterial({0.8f, 0.05f, 0.05f}, "red"));
-  AddQuad(scene, {{-3, 0, -3}, {-3, 0, 3}, {3, 0, 3}, {3, 0, -3}}, 0, "floor");
-  if (occluder) AddQuad(scene, {{-0.4f, 0, 0.5f}, {0.4f, 0, 0.5f}, {0.4f, 1.2f, 0.5f}, {-0.4f, 1.2f, 0.5f}}, 1, "wall");
+  test::AddQuad(scene, {{-3, 0, -3}, {-3, 0, 3}, {3, 0, 3}, {3, 0, -3}}, 0, "floor");
+  if (occluder) test::AddQuad(scene, {{-0.4f, 0, 0.5f}, {0.4f, 0, 0.5f}, {0.4f, 1.2f, 0.5f}, {-0.4f, 1.2f, 0.5f}}, 1, "wall");
   scene.lights.emplace_back(std::vector<Vec3f>{{-0.6f, 2, -0.6f}, {0.6f, 2, -0.6f}, {0.6f, 2, 0.6f}, {-0.6f, 2, 0.6f}},
                             Vec3f(4), false, "light");
   scene.cameras.push_back(LookAt({0, 2.2f, 4}, {0, 0.2f, 0}, {0, 1, 0}, 0.9f));
