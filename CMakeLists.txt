@@ -21,6 +21,7 @@ find_package(tinyobjloader REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_library(STB_LIBRARY stb REQUIRED)  # Debian's libstb-dev (image decoding for OBJ textures)
+find_package(hwy 1.0 REQUIRED)  # Debian's libhwy-dev: SIMD kernels with runtime dispatch (util/simd_isa.h)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(PENUMBRA_NATIVE)
@@ -31,9 +32,12 @@ endif()
 file(GLOB_RECURSE PENUMBRA_SOURCES CONFIGURE_DEPENDS src/penumbra/*.cpp)
 add_library(penumbra_lib STATIC ${PENUMBRA_SOURCES})
 target_include_directories(penumbra_lib PUBLIC src)
+# The SIMD kernels repeat the scalar reference's float operations in its order; no fused
+# multiply-adds (AVX2, AVX-512) so that they round alike (tests/render/analytic_simd_test.cpp).
+set_source_files_properties(src/penumbra/render/analytic_simd.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(penumbra_lib PUBLIC
   embree TBB::tbb OpenEXR::OpenEXR PNG::PNG TinyGLTF::TinyGLTF
-  tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json ${STB_LIBRARY})
+  tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json hwy::hwy ${STB_LIBRARY})
 
 # Thin programs on top of the library.
 add_executable(penumbra apps/penumbra.cpp)

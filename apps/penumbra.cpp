@@ -40,6 +40,7 @@
 #include "penumbra/util/output_file.h"
 #include "penumbra/util/parse_number.h"
 #include "penumbra/util/progress.h"
+#include "penumbra/util/simd_isa.h"
 
 using namespace penumbra;
 
@@ -449,7 +450,8 @@ int RunBench(const BenchArgs& args) {
            std::to_string(scene.lights.size()) + ": row skipped");
   EmbreeDevice device;
   const EmbreeScene accel(device, scene);
-  Info("penumbra bench: " + args.scene + ", " + std::to_string(threads) + " threads, " + std::to_string(args.repeats) +
+  Info("penumbra bench: " + args.scene + ", " + std::to_string(threads) + " threads, SIMD " + SimdIsaName(DefaultSimdIsa()) +
+       ", " + std::to_string(args.repeats) +
        " frames per row after " + std::to_string(args.warmup) + " warm-up");
   const std::vector<BenchRow> rows = RunFrameBench(scene, accel, options, !args.quiet);
   std::fputs(BenchTable(rows).c_str(), stdout);

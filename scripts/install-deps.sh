@@ -7,6 +7,7 @@ packages=(
   libtinygltf-dev libtinyobjloader-dev libstb-dev nlohmann-json3-dev
   libopenexr-dev libpng-dev
   libcli11-dev libgtest-dev libbenchmark-dev
+  libhwy-dev  # Google Highway: SIMD kernels with runtime ISA dispatch (render/analytic_simd.cpp)
   chromium  # headless, for the test that opens penumbra study's report (tests/study)
 )
 missing=()

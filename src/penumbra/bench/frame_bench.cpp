@@ -14,6 +14,7 @@
 #include "penumbra/render/lighting.h"
 #include "penumbra/render/methods.h"
 #include "penumbra/util/parallel.h"
+#include "penumbra/util/simd_isa.h"
 #include "penumbra/util/timer.h"
 #include "penumbra/util/progress.h"
 
@@ -172,6 +173,7 @@ std::string BenchJson(const std::vector<BenchRow>& rows, const std::string& scen
   nlohmann::json j;
   j["scene"] = scene;
   j["threads"] = threads;
+  j["isa"] = SimdIsaName(DefaultSimdIsa());  // of the SIMD kernels (PENUMBRA_ISA forces one)
   nlohmann::json list = nlohmann::json::array();
   for (const BenchRow& r : rows) {
     nlohmann::json row;

@@ -40,6 +40,8 @@ class PolygonLight {
   bool IsRectangle() const { return rectangle_; }
   const std::string& Name() const { return name_; }
   Vec3f Centroid() const { return centroid_; }
+  // The distance from the plane below which Faces() is false.
+  float PlaneTolerance() const { return planeTolerance_; }
 
   // Whether the light can send light to p at all: p in front of its plane (either side
   // for two-sided lights), by more than a rounding tolerance, so that points on the light

@@ -1,11 +1,15 @@
 #include "penumbra/render/analytic.h"
 
+#include <tbb/enumerable_thread_specific.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <vector>
 
 #include "penumbra/ltc/ltc_table.h"
 #include "penumbra/ltc/polygon_integral.h"
+#include "penumbra/render/analytic_simd.h"
 #include "penumbra/util/parallel.h"
 
 namespace penumbra {
@@ -27,26 +31,30 @@ AnalyticShader::AnalyticShader(const SurfacePoint& s, EdgeForm edgeForm)
   }
 }
 
+void AnalyticShader::ClipLight(const PolygonLight& light, ClippedLight& clipped) const {
+  clipped.count = 0;
+  if (!light.Faces(position_)) return;  // behind it, or on it
+  // The light's vertices relative to the shading point, in the LTC frame, on the
+  // geometric normal's side.
+  Vec3f relative[MaxPolygonVertices];
+  const auto& vertices = light.Vertices();
+  int count = int(vertices.size());
+  for (int i = 0; i < count; ++i) relative[i] = ltcFrame_.ToLocal(vertices[i] - position_);
+  const Vec3f* local = ClipToHalfSpace(relative, count, geometricNormalLtc_, clipped.vertices);
+  if (local != clipped.vertices) std::copy(local, local + count, clipped.vertices);
+  clipped.count = count;
+}
+
 AnalyticLightTerms AnalyticShader::Shade(const PolygonLight& light, ClippedLight* clipped) const {
   AnalyticLightTerms t;
   t.diffuseAlbedo = diffuseAlbedo_;
   t.specularAlbedo = specularAlbedo_;
-  if (clipped) clipped->count = 0;
-  if (!light.Faces(position_)) return t;  // behind it, or on it
-  // The light's vertices relative to the shading point, in the LTC frame, on the
-  // geometric normal's side.
-  Vec3f relative[MaxPolygonVertices], scratch[2 * MaxPolygonVertices];
-  const auto& vertices = light.Vertices();
-  int count = int(vertices.size());
-  for (int i = 0; i < count; ++i) relative[i] = ltcFrame_.ToLocal(vertices[i] - position_);
-  const Vec3f* local = ClipToHalfSpace(relative, count, geometricNormalLtc_, scratch);
-  if (clipped) {
-    clipped->count = count;
-    std::copy(local, local + std::max(count, 0), clipped->vertices);
-  }
-  if (count < 3) return t;
-  t.diffuseIntegral = ClampedCosineIntegral(local, count, light.TwoSided(), edgeForm_);
-  if (hasSpecular_) t.specularIntegral = specularLtc_.PolygonIntegral(local, count, light.TwoSided(), edgeForm_);
+  ClippedLight own;
+  ClippedLight& c = clipped ? *clipped : own;
+  ClipLight(light, c);
+  if (c.count < 3) return t;
+  t.diffuseIntegral = ClampedCosineIntegral(c.vertices, c.count, light.TwoSided(), edgeForm_);
+  if (hasSpecular_) t.specularIntegral = specularLtc_.PolygonIntegral(c.vertices, c.count, light.TwoSided(), edgeForm_);
   t.unshadowed = light.Radiance() * (diffuseAlbedo_ * t.diffuseIntegral + specularAlbedo_ * t.specularIntegral);
   return t;
 }
@@ -57,17 +65,52 @@ Vec3f AnalyticShader::ShadeAll(const Scene& scene) const {
   return sum;
 }
 
-Image RenderAnalytic(const Scene& scene, const GBuffer& g, RenderStats& stats) {
+Image RenderAnalytic(const Scene& scene, const GBuffer& g, RenderStats& stats, SimdIsa isa) {
   const auto start = std::chrono::steady_clock::now();
   Image image(g.width, g.height, 3);
+  std::vector<LightGeometry> geometry;
+  for (const PolygonLight& light : scene.lights) geometry.emplace_back(light);
+  // Per thread, reused from tile to tile.
+  struct TileWork {
+    std::vector<uint32_t> pixel;
+    std::vector<AnalyticShader> shader;
+    std::vector<Vec3f> sum;
+    AnalyticPoints points;
+    AnalyticTermsSoA terms;
+  };
+  tbb::enumerable_thread_specific<TileWork> workers;
   ParallelForTiles(g.width, g.height, 16, [&](const Tile& tile) {
     EnableFlushToZero();
+    if (isa == SimdIsa::Scalar) {
+      for (int y = tile.y0; y < tile.y1; ++y)
+        for (int x = tile.x0; x < tile.x1; ++x) {
+          const size_t i = g.Index(x, y);
+          if (g.valid[i]) image.SetRgb(x, y, AnalyticShader(g.Surface(i)).ShadeAll(scene));
+        }
+      return;
+    }
+    // The tile's shading points, then every light over all of them (ShadeAll's order of sums).
+    TileWork& w = workers.local();
+    w.pixel.clear();
+    w.shader.clear();
+    w.sum.clear();
     for (int y = tile.y0; y < tile.y1; ++y)
       for (int x = tile.x0; x < tile.x1; ++x) {
         const size_t i = g.Index(x, y);
         if (!g.valid[i]) continue;
-        image.SetRgb(x, y, AnalyticShader(g.Surface(i)).ShadeAll(scene));
+        w.pixel.push_back(uint32_t(i));
+        w.shader.emplace_back(g.Surface(i));
+        w.sum.push_back(w.shader.back().Emitted());
       }
+    const size_t n = w.pixel.size();
+    w.points.Resize(n);
+    for (size_t k = 0; k < n; ++k) w.points.Set(k, w.shader[k]);
+    w.points.Pad();
+    for (const LightGeometry& light : geometry) {
+      ShadeAnalyticSimd(isa, w.points, light, w.terms);
+      for (size_t k = 0; k < n; ++k) w.sum[k] += Vec3f{w.terms.unshadowed[0][k], w.terms.unshadowed[1][k], w.terms.unshadowed[2][k]};
+    }
+    for (size_t k = 0; k < n; ++k) image.SetRgb(int(w.pixel[k] % uint32_t(g.width)), int(w.pixel[k] / uint32_t(g.width)), w.sum[k]);
   });
   stats.passes.push_back(
       {"analytic", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count()});

@@ -13,6 +13,7 @@
 #include "penumbra/render/gbuffer.h"
 #include "penumbra/render/stats.h"
 #include "penumbra/render/surface.h"
+#include "penumbra/util/simd_isa.h"
 
 namespace penumbra {
 
@@ -37,10 +38,15 @@ struct ClippedLight {
 class AnalyticShader {
  public:
   explicit AnalyticShader(const SurfacePoint& surface, EdgeForm edgeForm = EdgeForm::Fast);
-  // 'clipped', if given, receives the polygon the integrals were taken over.
+  // 'clipped', if given, receives the polygon the integrals were taken over. This is the
+  // readable reference; ShadeAnalyticSimd (analytic_simd.h) computes the same over many points.
   AnalyticLightTerms Shade(const PolygonLight& light, ClippedLight* clipped = nullptr) const;
+  // Only the polygon Shade() integrates (count 0 when the point does not face the light).
+  void ClipLight(const PolygonLight& light, ClippedLight& clipped) const;
   // U summed over all lights, plus what the surface emits towards the viewer.
   Vec3f ShadeAll(const Scene& scene) const;
+  Vec3f Position() const { return position_; }
+  Vec3f Emitted() const { return emitted_; }
   Vec3f DiffuseAlbedo() const { return diffuseAlbedo_; }    // E_D (RGB)
   Vec3f SpecularAlbedo() const { return specularAlbedo_; }  // E_S (RGB)
   const Frame& LtcFrame() const { return ltcFrame_; }
@@ -58,7 +64,8 @@ class AnalyticShader {
   EdgeForm edgeForm_;
 };
 
-// --method analytic: U for every pixel of the G-buffer (pixel centres), tile-parallel.
-Image RenderAnalytic(const Scene& scene, const GBuffer& gbuffer, RenderStats& stats);
+// --method analytic: U for every pixel of the G-buffer (pixel centres), tile-parallel, by the
+// SIMD kernels on 'isa' or by ShadeAll (Scalar); the same U as the lighting pass's.
+Image RenderAnalytic(const Scene& scene, const GBuffer& gbuffer, RenderStats& stats, SimdIsa isa = DefaultSimdIsa());
 
 }  // namespace penumbra

@@ -11,6 +11,7 @@
 
 #include "penumbra/math/rng.h"
 #include "penumbra/render/analytic.h"
+#include "penumbra/render/analytic_simd.h"
 #include "penumbra/render/shadow_ray_mis.h"
 #include "penumbra/util/parallel.h"
 #include "penumbra/util/timer.h"
@@ -36,6 +37,8 @@ struct TileWork {
   std::vector<Vec3f> woLocal;
   std::vector<AnalyticShader> shader;
   std::vector<Bsdf> bsdf;
+  AnalyticPoints simdPoints;  // the shaders in SoA form, for the SIMD kernels
+  AnalyticTermsSoA simdTerms;
   // Per pixel, for the light being rendered.
   std::vector<AnalyticLightTerms> terms;
   std::vector<ClippedLight> clipped;  // conditioned sampling only
@@ -69,6 +72,31 @@ Ray ShadowRay(const SurfacePoint& s, Vec3f wi, float distance) {
   return r;
 }
 
+
+// U_l and the lobes' hit probabilities at every pixel of the tile: by the SIMD kernels, or by
+// the scalar reference when isa is Scalar. The conditioned lobes also need the clipped light.
+void ShadeTile(SimdIsa isa, const PolygonLight& light, const LightGeometry* geometry, bool conditioned, TileWork& w) {
+  const size_t n = w.shader.size();
+  if (isa == SimdIsa::Scalar) {
+    for (size_t k = 0; k < n; ++k) w.terms[k] = w.shader[k].Shade(light, conditioned ? &w.clipped[k] : nullptr);
+    return;
+  }
+  ShadeAnalyticSimd(isa, w.simdPoints, *geometry, w.simdTerms);
+  for (size_t k = 0; k < n; ++k) {
+    AnalyticLightTerms& t = w.terms[k];
+    t.unshadowed = {w.simdTerms.unshadowed[0][k], w.simdTerms.unshadowed[1][k], w.simdTerms.unshadowed[2][k]};
+    t.diffuseIntegral = w.simdTerms.diffuseIntegral[k];
+    t.specularIntegral = w.simdTerms.specularIntegral[k];
+    t.diffuseAlbedo = w.shader[k].DiffuseAlbedo();
+    t.specularAlbedo = w.shader[k].SpecularAlbedo();
+    if (conditioned) {
+      if (MaxComponent(t.unshadowed) > 0)
+        w.shader[k].ClipLight(light, w.clipped[k]);
+      else
+        w.clipped[k].count = 0;
+    }
+  }
+}
 
 // U_l S_N,l / U_N,l per channel; 1 where no sample reached the light.
 Vec3f PerLightRatioTerm(Vec3f u, Vec3f sn, Vec3f un) {
@@ -122,6 +150,9 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
   const bool conditioned = options.shadowSampling == ShadowSampling::Conditioned;
   const int spp = std::max(options.spp, 1);
   tbb::enumerable_thread_specific<TileWork> workers;
+  std::vector<LightGeometry> geometry;  // per scene light, for the SIMD kernels
+  if (options.isa != SimdIsa::Scalar)
+    for (const PolygonLight& light : scene.lights) geometry.emplace_back(light);
   ProgressBar progress("lighting", uint64_t(TileCount(width, height, TileSize)), options.progressBar);
 
   ParallelForTiles(width, height, TileSize, [&](const Tile& tile) {
@@ -147,6 +178,11 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
         w.bsdf.emplace_back(s.bsdf);
       }
     const size_t n = w.pixel.size();
+    if (options.isa != SimdIsa::Scalar) {
+      w.simdPoints.Resize(n);
+      for (size_t k = 0; k < n; ++k) w.simdPoints.Set(k, w.shader[k]);
+      w.simdPoints.Pad();
+    }
     w.terms.resize(n);
     if (conditioned) w.clipped.resize(n);
     w.unshadowedEstimate.resize(n);
@@ -177,7 +213,7 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
 
       // U_l and the lobes' hit probabilities.
       t0 = Clock::now();
-      for (size_t k = 0; k < n; ++k) w.terms[k] = w.shader[k].Shade(light, conditioned ? &w.clipped[k] : nullptr);
+      ShadeTile(options.isa, light, geometry.empty() ? nullptr : &geometry[l], conditioned, w);
       w.analyticMs += MillisecondsSince(t0);
 
       // N directions per pixel from the MIS mixture; the U_N terms; the rays.

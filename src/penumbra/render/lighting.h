@@ -21,6 +21,7 @@
 #include "penumbra/render/gbuffer.h"
 #include "penumbra/render/stats.h"
 #include "penumbra/scene/scene.h"
+#include "penumbra/util/simd_isa.h"
 
 namespace penumbra {
 
@@ -39,6 +40,7 @@ struct LightingOptions {
   ShadowSampling shadowSampling = ShadowSampling::Paper;
   bool hardShadows = false;  // also trace one ray per light towards its centroid
   bool tileCulling = true;   // skip lights that light no pixel of a tile
+  SimdIsa isa = DefaultSimdIsa();  // U by the SIMD kernels on this ISA, or by the scalar reference
   std::vector<uint32_t> lights;  // the lights to render; empty: all of them
   bool progressBar = false;
   // For `penumbra bench`: when set, receives every shadow ray the pass traced, per tile

@@ -1,0 +1,334 @@
+// SIMD kernels of AnalyticShader::Shade (see analytic_simd.h). Highway compiles this file once
+// per target (foreach_target.h re-includes it); everything between HWY_BEFORE_NAMESPACE and
+// HWY_AFTER_NAMESPACE is per target and uses Highway ops only, so no inline function of a shared
+// header is compiled with two different instruction sets.
+
+#include "penumbra/render/analytic_simd.h"
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "penumbra/render/analytic_simd.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+#include "penumbra/math/constants.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace penumbra {
+namespace HWY_NAMESPACE {
+namespace {
+
+namespace hn = hwy::HWY_NAMESPACE;
+using D = hn::ScalableTag<float>;
+using V = hn::Vec<D>;
+
+// A polygon per lane: vertex slots, each with a 1/0 flag for "emitted by this lane" (see the
+// header: slots a lane did not emit repeat its previous emitted vertex).
+struct Slots {
+  V* x;
+  V* y;
+  V* z;
+  V* real;
+  size_t n;
+};
+
+V Dot3(V ax, V ay, V az, V bx, V by, V bz) { return hn::Add(hn::Add(hn::Mul(ax, bx), hn::Mul(ay, by)), hn::Mul(az, bz)); }
+
+// Slots not emitted by a lane take the lane's previous emitted vertex, cyclically.
+void FillUnemitted(D d, Slots s) {
+  const V zero = hn::Zero(d);
+  V lx = s.x[s.n - 1], ly = s.y[s.n - 1], lz = s.z[s.n - 1];
+  for (size_t i = 0; i < s.n; ++i) {
+    const auto emitted = hn::Gt(s.real[i], zero);
+    lx = hn::IfThenElse(emitted, s.x[i], lx);
+    ly = hn::IfThenElse(emitted, s.y[i], ly);
+    lz = hn::IfThenElse(emitted, s.z[i], lz);
+  }
+  for (size_t i = 0; i < s.n; ++i) {
+    const auto emitted = hn::Gt(s.real[i], zero);
+    lx = hn::IfThenElse(emitted, s.x[i], lx);
+    ly = hn::IfThenElse(emitted, s.y[i], ly);
+    lz = hn::IfThenElse(emitted, s.z[i], lz);
+    s.x[i] = lx;
+    s.y[i] = ly;
+    s.z[i] = lz;
+  }
+}
+
+// Sutherland-Hodgman against Dot(normal, v) >= 0, as ClipToHalfSpace: returns 'in' when no lane
+// has a vertex outside, else 'out' (2 in.n slots) with the clipped polygons.
+Slots ClipSlots(D d, Slots in, V nx, V ny, V nz, Slots out) {
+  const V zero = hn::Zero(d);
+  V dist[8 * MaxPolygonVertices];
+  auto allInside = hn::Ge(zero, zero);
+  for (size_t i = 0; i < in.n; ++i) {
+    dist[i] = Dot3(nx, ny, nz, in.x[i], in.y[i], in.z[i]);
+    allInside = hn::And(allInside, hn::Ge(dist[i], zero));
+  }
+  if (hn::AllTrue(d, allInside)) return in;
+  const V one = hn::Set(d, 1.0f);
+  for (size_t i = 0; i < in.n; ++i) {
+    const size_t j = i + 1 == in.n ? 0 : i + 1;
+    const V da = dist[i], db = dist[j];
+    const auto insideA = hn::Ge(da, zero), insideB = hn::Ge(db, zero);
+    out.x[2 * i] = in.x[i];
+    out.y[2 * i] = in.y[i];
+    out.z[2 * i] = in.z[i];
+    out.real[2 * i] = hn::IfThenElseZero(insideA, in.real[i]);
+    // The edge crosses the plane: a + (b - a) (da / (da - db)).
+    const auto crosses = hn::Xor(insideA, insideB);
+    const V t = hn::Div(da, hn::Sub(da, db));
+    out.x[2 * i + 1] = hn::Add(in.x[i], hn::Mul(hn::Sub(in.x[j], in.x[i]), t));
+    out.y[2 * i + 1] = hn::Add(in.y[i], hn::Mul(hn::Sub(in.y[j], in.y[i]), t));
+    out.z[2 * i + 1] = hn::Add(in.z[i], hn::Mul(hn::Sub(in.z[j], in.z[i]), t));
+    out.real[2 * i + 1] = hn::IfThenElseZero(crosses, one);
+  }
+  out.n = 2 * in.n;
+  FillUnemitted(d, out);
+  return out;
+}
+
+V EmittedCount(D d, Slots s) {
+  V count = hn::Zero(d);
+  for (size_t i = 0; i < s.n; ++i) count = hn::Add(count, s.real[i]);
+  return count;
+}
+
+// The edge term with the rational fit of theta / (2 pi sin theta) (Hill & Heitz 2017), as
+// EdgeIntegralFast, for unit a and b.
+V EdgeIntegralFast(D d, V ax, V ay, V az, V bx, V by, V bz) {
+  const V x = Dot3(ax, ay, az, bx, by, bz);
+  const V y = hn::Abs(x);
+  const V num = hn::Add(hn::Set(d, 0.8543985f), hn::Mul(hn::Add(hn::Set(d, 0.4965155f), hn::Mul(hn::Set(d, 0.0145206f), y)), y));
+  const V den = hn::Add(hn::Set(d, 3.4175940f), hn::Mul(hn::Add(hn::Set(d, 4.1616724f), y), y));
+  const V v = hn::Div(num, den);
+  const V far = hn::Sub(hn::Div(hn::Set(d, 0.5f), hn::Sqrt(hn::Max(hn::Sub(hn::Set(d, 1.0f), hn::Mul(x, x)), hn::Set(d, 1e-7f)))), v);
+  const V thetaOverSin = hn::IfThenElse(hn::Gt(x, hn::Zero(d)), v, far);
+  const V crossZ = hn::Sub(hn::Mul(ax, by), hn::Mul(ay, bx));
+  return hn::Mul(crossZ, hn::Mul(thetaOverSin, hn::Set(d, TwoPi)));
+}
+
+// SignedClampedCosineIntegral of polygons already above the horizon (LTC 2016, Eq. 11 with the
+// edge sum of polygon_integral.h); 0 where a lane has fewer than 3 vertices.
+V SignedIntegral(D d, Slots s) {
+  V ux[8 * MaxPolygonVertices], uy[8 * MaxPolygonVertices], uz[8 * MaxPolygonVertices];
+  const V one = hn::Set(d, 1.0f);
+  for (size_t i = 0; i < s.n; ++i) {
+    const V inverseLength = hn::Div(one, hn::Sqrt(Dot3(s.x[i], s.y[i], s.z[i], s.x[i], s.y[i], s.z[i])));
+    ux[i] = hn::Mul(s.x[i], inverseLength);
+    uy[i] = hn::Mul(s.y[i], inverseLength);
+    uz[i] = hn::Mul(s.z[i], inverseLength);
+  }
+  V sum = hn::Zero(d);
+  for (size_t i = 0; i < s.n; ++i) {
+    const size_t j = i + 1 == s.n ? 0 : i + 1;
+    sum = hn::Add(sum, EdgeIntegralFast(d, ux[i], uy[i], uz[i], ux[j], uy[j], uz[j]));
+  }
+  const V integral = hn::Mul(hn::Neg(sum), hn::Set(d, Inv2Pi));
+  return hn::IfThenElseZero(hn::Ge(EmittedCount(d, s), hn::Set(d, 3.0f)), integral);
+}
+
+V OneOrTwoSided(V signedIntegral, bool twoSided) {
+  return twoSided ? hn::Abs(signedIntegral) : hn::Max(signedIntegral, hn::Zero(D()));
+}
+
+// One batch of lanes starting at point i; MaxIn bounds the light's vertex count.
+template <size_t MaxIn>
+void ShadeBatch(D d, const AnalyticPoints& pts, const LightGeometry& light, size_t i, AnalyticTermsSoA& out) {
+  auto load = [&](AnalyticPoints::Field f) { return hn::LoadU(d, pts[f] + i); };
+  const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
+  const V px = load(AnalyticPoints::Px), py = load(AnalyticPoints::Py), pz = load(AnalyticPoints::Pz);
+
+  // PolygonLight::Faces: in front of the light's plane by more than its tolerance.
+  const V nx = hn::Set(d, light.nx), ny = hn::Set(d, light.ny), nz = hn::Set(d, light.nz);
+  const V plane = Dot3(nx, ny, nz, hn::Sub(px, hn::Set(d, light.vx[0])), hn::Sub(py, hn::Set(d, light.vy[0])),
+                       hn::Sub(pz, hn::Set(d, light.vz[0])));
+  const V tolerance = hn::Set(d, light.planeTolerance);
+  const auto faces = light.twoSided ? hn::Gt(hn::Abs(plane), tolerance) : hn::Gt(plane, tolerance);
+  if (hn::AllFalse(d, faces)) {
+    hn::StoreU(zero, d, out.diffuseIntegral.data() + i);
+    hn::StoreU(zero, d, out.specularIntegral.data() + i);
+    for (int c = 0; c < 3; ++c) hn::StoreU(zero, d, out.unshadowed[c].data() + i);
+    return;
+  }
+
+  // The light's vertices relative to the point, in the LTC frame (T1, T2, N).
+  V x0[MaxIn], y0[MaxIn], z0[MaxIn], r0[MaxIn];
+  {
+    const V t1x = load(AnalyticPoints::T1x), t1y = load(AnalyticPoints::T1y), t1z = load(AnalyticPoints::T1z);
+    const V t2x = load(AnalyticPoints::T2x), t2y = load(AnalyticPoints::T2y), t2z = load(AnalyticPoints::T2z);
+    const V ax = load(AnalyticPoints::Nx), ay = load(AnalyticPoints::Ny), az = load(AnalyticPoints::Nz);
+    for (int k = 0; k < light.count; ++k) {
+      const V dx = hn::Sub(hn::Set(d, light.vx[k]), px), dy = hn::Sub(hn::Set(d, light.vy[k]), py),
+              dz = hn::Sub(hn::Set(d, light.vz[k]), pz);
+      x0[k] = Dot3(t1x, t1y, t1z, dx, dy, dz);
+      y0[k] = Dot3(t2x, t2y, t2z, dx, dy, dz);
+      z0[k] = Dot3(ax, ay, az, dx, dy, dz);
+      r0[k] = one;
+    }
+  }
+  const Slots relative{x0, y0, z0, r0, size_t(light.count)};
+
+  // Clip to the geometric normal's half-space.
+  V x1[2 * MaxIn], y1[2 * MaxIn], z1[2 * MaxIn], r1[2 * MaxIn];
+  const Slots local = ClipSlots(d, relative, load(AnalyticPoints::GnX), load(AnalyticPoints::GnY),
+                                load(AnalyticPoints::GnZ), Slots{x1, y1, z1, r1, 0});
+  const auto lit = hn::And(faces, hn::Ge(EmittedCount(d, local), hn::Set(d, 3.0f)));
+
+  // I_D: the clamped cosine of the polygon clipped to the horizon (ClampedCosineIntegral).
+  V x2[4 * MaxIn], y2[4 * MaxIn], z2[4 * MaxIn], r2[4 * MaxIn];
+  const Slots above = ClipSlots(d, local, zero, zero, one, Slots{x2, y2, z2, r2, 0});
+  const V diffuse = hn::IfThenElseZero(lit, OneOrTwoSided(SignedIntegral(d, above), light.twoSided));
+
+  // I_S: the same in the specular LTC's cosine frame, after clipping to the local horizon
+  // (Ltc::PolygonIntegral).
+  V specular = zero;
+  const V hasSpecular = load(AnalyticPoints::HasSpecular);
+  const auto shadeSpecular = hn::And(lit, hn::Gt(hasSpecular, zero));
+  if (!hn::AllFalse(d, shadeSpecular)) {
+    const V m11 = load(AnalyticPoints::Inv11), m13 = load(AnalyticPoints::Inv13), m22 = load(AnalyticPoints::Inv22),
+            m31 = load(AnalyticPoints::Inv31), m33 = load(AnalyticPoints::Inv33);
+    V x3[4 * MaxIn], y3[4 * MaxIn], z3[4 * MaxIn], r3[4 * MaxIn];
+    for (size_t k = 0; k < local.n; ++k) {
+      x3[k] = hn::Add(hn::Mul(m11, local.x[k]), hn::Mul(m13, local.z[k]));
+      y3[k] = hn::Mul(m22, local.y[k]);
+      z3[k] = hn::Add(hn::Mul(m31, local.x[k]), hn::Mul(m33, local.z[k]));
+      r3[k] = local.real[k];
+    }
+    // A reflection (det M^-1 < 0) reverses the winding: reverse those lanes' order back.
+    const V det = hn::Mul(m22, hn::Sub(hn::Mul(m11, m33), hn::Mul(m13, m31)));
+    const auto flip = hn::Lt(det, zero);
+    if (!hn::AllFalse(d, flip)) {
+      for (size_t k = 0, l = local.n - 1; k < l; ++k, --l) {
+        auto swap = [&](V* a) {
+          const V ak = a[k], al = a[l];
+          a[k] = hn::IfThenElse(flip, al, ak);
+          a[l] = hn::IfThenElse(flip, ak, al);
+        };
+        swap(x3);
+        swap(y3);
+        swap(z3);
+        swap(r3);
+      }
+    }
+    const Slots cosine{x3, y3, z3, r3, local.n};
+    V x4[4 * MaxIn], y4[4 * MaxIn], z4[4 * MaxIn], r4[4 * MaxIn];
+    const Slots aboveHorizon = ClipSlots(d, cosine, load(AnalyticPoints::Hor31), zero, load(AnalyticPoints::Hor33),
+                                         Slots{x4, y4, z4, r4, 0});
+    const auto enough = hn::Ge(EmittedCount(d, aboveHorizon), hn::Set(d, 3.0f));
+    // Clip to the support of the clamped cosine, z >= 0, and integrate its edges.
+    V x5[8 * MaxIn], y5[8 * MaxIn], z5[8 * MaxIn], r5[8 * MaxIn];
+    const Slots clipped = ClipSlots(d, aboveHorizon, zero, zero, one, Slots{x5, y5, z5, r5, 0});
+    const V integral = OneOrTwoSided(SignedIntegral(d, clipped), light.twoSided);
+    specular = hn::IfThenElseZero(hn::And(shadeSpecular, enough), integral);
+  }
+
+  // U_l = L (E_D I_D + E_S I_S).
+  hn::StoreU(diffuse, d, out.diffuseIntegral.data() + i);
+  hn::StoreU(specular, d, out.specularIntegral.data() + i);
+  const AnalyticPoints::Field diffuseAlbedo[3] = {AnalyticPoints::DiffuseR, AnalyticPoints::DiffuseG,
+                                                  AnalyticPoints::DiffuseB};
+  const AnalyticPoints::Field specularAlbedo[3] = {AnalyticPoints::SpecularR, AnalyticPoints::SpecularG,
+                                                   AnalyticPoints::SpecularB};
+  for (int c = 0; c < 3; ++c) {
+    const V shading = hn::Add(hn::Mul(load(diffuseAlbedo[c]), diffuse), hn::Mul(load(specularAlbedo[c]), specular));
+    hn::StoreU(hn::Mul(hn::Set(d, light.radiance[c]), shading), d, out.unshadowed[c].data() + i);
+  }
+}
+
+}  // namespace
+
+void ShadeAnalytic(const AnalyticPoints& points, const LightGeometry& light, AnalyticTermsSoA& out) {
+  const D d;
+  const size_t lanes = hn::Lanes(d);
+  const size_t padded = PaddedSimdCount(points.count);
+  for (size_t i = 0; i < padded; i += lanes) {
+    if (light.count <= 4)
+      ShadeBatch<4>(d, points, light, i, out);
+    else
+      ShadeBatch<MaxPolygonVertices>(d, points, light, i, out);
+  }
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace penumbra
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace penumbra {
+
+LightGeometry::LightGeometry(const PolygonLight& light) {
+  const auto& v = light.Vertices();
+  count = int(v.size());
+  for (int i = 0; i < count; ++i) {
+    vx[i] = v[i].x;
+    vy[i] = v[i].y;
+    vz[i] = v[i].z;
+  }
+  nx = light.Normal().x;
+  ny = light.Normal().y;
+  nz = light.Normal().z;
+  planeTolerance = light.PlaneTolerance();
+  twoSided = light.TwoSided();
+  radiance[0] = light.Radiance().x;
+  radiance[1] = light.Radiance().y;
+  radiance[2] = light.Radiance().z;
+}
+
+void AnalyticPoints::Resize(size_t n) {
+  count = n;
+  for (auto& f : field) f.resize(PaddedSimdCount(n));
+}
+
+void AnalyticPoints::Set(size_t i, const AnalyticShader& s) {
+  const Frame& frame = s.LtcFrame();
+  const LtcMatrix& inv = s.SpecularLtc().CosineFromLocal();
+  const LtcMatrix& m = s.SpecularLtc().LocalFromCosine();
+  const float values[FieldCount] = {
+      s.Position().x, s.Position().y, s.Position().z,
+      frame.x.x, frame.x.y, frame.x.z,
+      frame.y.x, frame.y.y, frame.y.z,
+      frame.z.x, frame.z.y, frame.z.z,
+      s.GeometricNormalLtc().x, s.GeometricNormalLtc().y, s.GeometricNormalLtc().z,
+      inv.m11, inv.m13, inv.m22, inv.m31, inv.m33,
+      m.m31, m.m33,
+      s.HasSpecular() ? 1.0f : 0.0f,
+      s.DiffuseAlbedo().x, s.DiffuseAlbedo().y, s.DiffuseAlbedo().z,
+      s.SpecularAlbedo().x, s.SpecularAlbedo().y, s.SpecularAlbedo().z};
+  for (int f = 0; f < FieldCount; ++f) field[f][i] = values[f];
+}
+
+void AnalyticPoints::Pad() {
+  if (count == 0) return;
+  for (auto& f : field)
+    for (size_t i = count; i < f.size(); ++i) f[i] = f[count - 1];
+}
+
+void AnalyticTermsSoA::Resize(size_t padded) {
+  diffuseIntegral.resize(padded);
+  specularIntegral.resize(padded);
+  for (auto& u : unshadowed) u.resize(padded);
+}
+
+void ShadeAnalyticSimd(SimdIsa isa, const AnalyticPoints& points, const LightGeometry& light, AnalyticTermsSoA& out) {
+  out.Resize(PaddedSimdCount(points.count));
+  if (points.count == 0) return;
+  // Never run an instruction set the CPU lacks (that would be SIGILL, not a slow path).
+  if (!IsSimdIsaSupported(isa)) isa = SupportedSimdIsas().back();
+  switch (isa) {
+#if HWY_TARGETS & HWY_AVX3
+    case SimdIsa::Avx512: return N_AVX3::ShadeAnalytic(points, light, out);
+#endif
+#if HWY_TARGETS & HWY_AVX2
+    case SimdIsa::Avx2: return N_AVX2::ShadeAnalytic(points, light, out);
+#endif
+#if HWY_TARGETS & HWY_SSE4
+    case SimdIsa::Sse4: return N_SSE4::ShadeAnalytic(points, light, out);
+#endif
+    default: break;
+  }
+  // Scalar, or an ISA this build lacks: the baseline target's kernel (same arithmetic).
+  HWY_STATIC_DISPATCH(ShadeAnalytic)(points, light, out);
+}
+
+}  // namespace penumbra
+#endif  // HWY_ONCE

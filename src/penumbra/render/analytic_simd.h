@@ -1,0 +1,84 @@
+#pragma once
+// AnalyticShader::Shade (LTC shading, Heitz et al. 2016) over many shading points at once: the
+// same arithmetic in float, a batch of SIMD lanes per call, masks instead of branches
+// (Google Highway kernels for SSE4 / AVX2 / AVX-512, util/simd_isa.h picks one).
+//
+// Clipping without branches: Sutherland-Hodgman emits, for each input vertex slot, two output
+// slots (the vertex if it is inside, the edge's crossing point if the edge crosses), so every lane
+// has the same number of slots. Slots a lane did not emit repeat the lane's previous emitted
+// vertex (cyclically), so they add edges of length zero, whose edge integrals are exactly 0: the
+// polygon's edge sum is the scalar code's, the same vertices in the same order, up to where the
+// cycle starts (the order of the float additions). Batches where no lane needs a clip skip it.
+//
+// Accuracy against the scalar reference (tests/render/analytic_simd_test.cpp, every ISA): the
+// integrals agree within 1e-6 absolute + 1e-5 relative on random and adversarial points
+// (grazing, horizon-crossing, tiny, huge, behind the light; largest difference seen 1.8e-7).
+// The kernels repeat the scalar float operations in the scalar order, compiled without fused
+// multiply-adds (CMakeLists.txt), so most lanes are bit-identical; the others differ by where
+// the edge sum of a clipped polygon starts. A lane's result does not depend on the lanes beside
+// it, so every ISA gives the same bits (and the lighting pass the same image on every ISA).
+// Only the rational edge form (EdgeForm::Fast, the lighting pass's) is implemented.
+
+#include <cstddef>
+#include <vector>
+
+#include "penumbra/lights/polygon_light.h"
+#include "penumbra/render/analytic.h"
+#include "penumbra/util/simd_isa.h"
+
+namespace penumbra {
+
+// The widest batch any kernel processes (AVX-512: 16 floats); arrays are padded to a multiple.
+inline constexpr size_t MaxSimdLanes = 16;
+inline size_t PaddedSimdCount(size_t n) { return (n + MaxSimdLanes - 1) / MaxSimdLanes * MaxSimdLanes; }
+
+// A light's geometry as the kernels read it (computed once per light and frame).
+struct LightGeometry {
+  int count = 0;  // vertices
+  float vx[MaxPolygonVertices] = {}, vy[MaxPolygonVertices] = {}, vz[MaxPolygonVertices] = {};
+  float nx = 0, ny = 0, nz = 0;  // the unit normal
+  float planeTolerance = 0;      // of PolygonLight::Faces
+  bool twoSided = false;
+  float radiance[3] = {};
+
+  explicit LightGeometry(const PolygonLight& light);
+  LightGeometry() = default;
+};
+
+// Shading points in structure-of-arrays form: what AnalyticShader keeps per point, in float.
+struct AnalyticPoints {
+  enum Field {
+    Px, Py, Pz,              // position, world
+    T1x, T1y, T1z,           // LTC frame (T1, T2, N), world (AnalyticShader::LtcFrame)
+    T2x, T2y, T2z,
+    Nx, Ny, Nz,
+    GnX, GnY, GnZ,           // geometric normal in the LTC frame
+    Inv11, Inv13, Inv22, Inv31, Inv33,  // the specular LTC's M^-1 (cosineFromLocal)
+    Hor31, Hor33,            // M's last row (m31, 0, m33): the local horizon in the cosine frame
+    HasSpecular,             // 1 or 0
+    DiffuseR, DiffuseG, DiffuseB,    // E_D
+    SpecularR, SpecularG, SpecularB, // E_S
+    FieldCount
+  };
+  size_t count = 0;  // points; the arrays hold PaddedSimdCount(count), the padding repeats the last
+  std::vector<float> field[FieldCount];
+
+  // Sets the size (no allocation once grown); then Set each point and Pad.
+  void Resize(size_t n);
+  void Set(size_t i, const AnalyticShader& shader);
+  void Pad();
+  const float* operator[](Field f) const { return field[f].data(); }
+};
+
+// The kernels' results per point, padded like AnalyticPoints.
+struct AnalyticTermsSoA {
+  std::vector<float> diffuseIntegral, specularIntegral;  // I_D, I_S
+  std::vector<float> unshadowed[3];                      // U_l (RGB)
+  void Resize(size_t padded);
+};
+
+// AnalyticShader::Shade for every point and one light on 'isa' (not Scalar: the scalar path is
+// AnalyticShader itself). 'out' is resized to the padded count.
+void ShadeAnalyticSimd(SimdIsa isa, const AnalyticPoints& points, const LightGeometry& light, AnalyticTermsSoA& out);
+
+}  // namespace penumbra
