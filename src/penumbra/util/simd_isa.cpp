@@ -42,8 +42,10 @@ std::optional<SimdIsa> ParseSimdIsa(std::string_view name) {
 
 bool IsSimdIsaSupported(SimdIsa isa) {
   if (isa == SimdIsa::Scalar) return true;
+  // hwy::SupportedTargets() runs CPUID on every call: ask once (the kernels ask per tile).
+  static const int64_t supported = hwy::SupportedTargets();
   const int64_t target = HighwayTarget(isa);
-  return (HWY_TARGETS & target) != 0 && (hwy::SupportedTargets() & target) != 0;
+  return (HWY_TARGETS & target) != 0 && (supported & target) != 0;
 }
 
 std::vector<SimdIsa> SupportedSimdIsas() {
