@@ -254,6 +254,19 @@ TEST(AnalyticSimd, LightingPassMatchesTheScalarPassOnEveryIsa) {
   }
 }
 
+// --method analytic: the same U on every ISA, within the kernels' tolerance of the scalar one.
+TEST(AnalyticSimd, AnalyticMethodMatchesTheScalarOneOnEveryIsa) {
+  const Scene scene = LoadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/two-lights/two_lights.gltf");
+  const test::LightingRender r = test::RenderLightingPass(scene, 64, 48, LightingOptions{});
+  RenderStats stats;
+  const Image scalar = RenderAnalytic(scene, r.gbuffer, stats, SimdIsa::Scalar);
+  for (SimdIsa isa : SupportedSimdIsas()) {
+    const Image image = RenderAnalytic(scene, r.gbuffer, stats, isa);
+    for (size_t i = 0; i < image.PixelCount() * 3; ++i)
+      ASSERT_NEAR(image.Data()[i], scalar.Data()[i], 1e-5f + 1e-4f * std::abs(scalar.Data()[i])) << SimdIsaName(isa) << " value " << i;
+  }
+}
+
 TEST(AnalyticSimd, IsaNamesRoundTrip) {
   for (SimdIsa isa : {SimdIsa::Scalar, SimdIsa::Sse4, SimdIsa::Avx2, SimdIsa::Avx512})
     EXPECT_EQ(ParseSimdIsa(SimdIsaName(isa)), isa);
