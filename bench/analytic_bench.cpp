@@ -1,17 +1,19 @@
 // Analytic (LTC) shading cost: one (pixel, quad light) evaluation on one core, with the
 // exact and the rational edge form, and U alone (shading points set up beforehand) on the
-// scalar reference and on the SIMD kernels of every ISA this CPU runs. Surfaces are the
-// G-buffer pixels of the glossy scene.
-//   build/penumbra_bench --benchmark_filter=Analytic
+// scalar reference and on the SIMD kernels of every ISA this CPU runs; and the shadow-ray
+// sampling per (pixel, light). Surfaces are the G-buffer pixels of the glossy scene.
+//   build/penumbra_bench --benchmark_filter='Analytic|ShadowRaySampling'
 
 #include <benchmark/benchmark.h>
 
 #include <vector>
 
 #include "penumbra/accel/embree_scene.h"
+#include "penumbra/math/rng.h"
 #include "penumbra/render/analytic.h"
 #include "penumbra/render/analytic_simd.h"
 #include "penumbra/render/camera.h"
+#include "penumbra/render/shadow_ray_mis.h"
 #include "penumbra/scene/loaders.h"
 
 namespace penumbra {
@@ -92,6 +94,40 @@ BENCHMARK(BM_AnalyticShadeIsa)
     ->Unit(benchmark::kMillisecond)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
+
+// The rest of the lighting pass's work per (pixel, light) at 1 spp, still scalar: the light
+// seen from the point (spherical rectangle), the MIS set-up and one sample with its pdfs and
+// BSDF value (the paper's lobes), U given. The figure the SIMD sampling has to beat.
+void BM_ShadowRaySampling(benchmark::State& state) {
+  auto& f = AnalyticFixture::Get();
+  const PolygonLight& light = f.scene.lights[0];
+  std::vector<AnalyticLightTerms> terms;
+  std::vector<Bsdf> bsdfs;
+  std::vector<Vec3f> woLocal;
+  for (const SurfacePoint& s : f.surfaces) {
+    terms.push_back(AnalyticShader(s).Shade(light));
+    bsdfs.emplace_back(s.bsdf);
+    woLocal.push_back(s.shading.ToLocal(s.wo));
+  }
+  Rng rng(1);
+  float sum = 0;
+  for (auto _ : state) {
+    for (size_t i = 0; i < f.surfaces.size(); ++i) {
+      const SurfacePoint& s = f.surfaces[i];
+      const LightFromPoint view(light, s.position);
+      const ShadowRayMis mis(s, bsdfs[i], woLocal[i], light, view, terms[i]);
+      const float uStrategy = rng.Uniform();
+      const Vec2f u{rng.Uniform(), rng.Uniform()};
+      if (const auto sample = mis.Sample(uStrategy, u)) sum += sample->pdf;
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+  state.counters["ns/eval"] = benchmark::Counter(double(f.surfaces.size()),
+                                                 benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.SetLabel("scalar");
+}
+
+BENCHMARK(BM_ShadowRaySampling)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 }  // namespace
 }  // namespace penumbra
