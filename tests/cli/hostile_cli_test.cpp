@@ -113,6 +113,17 @@ TEST_F(HostileCliTest, FullDiskFailsAndLeavesNoOutput) {
                 {output, "cannot write"}, "ulimit -f 1; trap '' XFSZ");
 }
 
+// A million shadow rays per pixel: the lighting pass traces them in batches, so its memory
+// stays bounded (measured: 16 MB peak on 4x4 pixels; all rays at once would need over 1 GB).
+TEST_F(HostileCliTest, HugeSampleCountsRunInBoundedMemory) {
+  const test::CliResult r = Run({"render", std::string(PENUMBRA_SOURCE_DIR) + "/scenes/cornell/cornell.gltf", "-m", "ratio",
+                           "-r", "4x4", "--spp", "1000000", "-q", "-o", "out.exr"},
+                          "ulimit -v 600000");
+  ASSERT_TRUE(r.exited) << r.err;
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::is_regular_file(work() / "out.exr"));
+}
+
 TEST_F(HostileCliTest, NumbersAreParsedStrictly) {
   const std::string scene = input("hierarchy.gltf");
   ExpectUsageError({"render", scene, "-o", "out.png", "-r", "4294967312x16"}, {"--resolution", "4294967312x16"});

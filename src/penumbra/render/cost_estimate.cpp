@@ -9,8 +9,8 @@ double EstimatedRenderSeconds(Method method, int width, int height, int spp, siz
   double nanoseconds = 0;
   switch (method) {
     case Method::Reference: nanoseconds = pixelLights * 50.0 * spp; break;
-    case Method::Analytic: nanoseconds = pixelLights * 150.0; break;
-    default: nanoseconds = pixelLights * (150.0 + 215.0 * spp); break;
+    case Method::Analytic: nanoseconds = pixelLights * 40.0; break;
+    default: nanoseconds = pixelLights * (40.0 + 240.0 * spp); break;
   }
   return nanoseconds * 1e-9 / std::max(threads, 1);
 }

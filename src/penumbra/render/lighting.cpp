@@ -23,6 +23,7 @@ namespace {
 
 constexpr int TileSize = LightingTileSize;
 constexpr int ConditionedTries = 8;  // K of the conditioned lobe samplers
+constexpr int SampleBatch = 64;      // shadow rays per pixel traced at once (at most)
 constexpr float ShadowRayShortening = 1e-4f;  // relative, as in the reference renderer
 
 // The outputs, in LightingBuffers' order.
@@ -216,90 +217,102 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
       ShadeTile(options.isa, light, geometry.empty() ? nullptr : &geometry[l], conditioned, w);
       w.analyticMs += MillisecondsSince(t0);
 
-      // N directions per pixel from the MIS mixture; the U_N terms; the rays.
-      t0 = Clock::now();
-      w.rays.clear();
-      w.rayOwner.clear();
-      w.rayValue.clear();
-      w.rayWeight.clear();
-      w.hardRays.clear();
-      w.hardOwner.clear();
+      // N directions per pixel from the MIS mixture, the U_N terms, the rays and their
+      // visibility, in batches of at most SampleBatch samples per pixel, so that the tile's
+      // rays take bounded memory for any N (the same samples, keyed by index, in any batching).
       for (size_t k = 0; k < n; ++k) {
-        w.unshadowedEstimate[k] = Vec3f{0};
-        w.shadowedEstimate[k] = Vec3f{0};
+        w.unshadowedEstimate[k] = w.shadowedEstimate[k] = Vec3f{0};
         w.hitWeight[k] = w.visibleWeight[k] = w.hardVisibility[k] = 0;
-        const AnalyticLightTerms& t = w.terms[k];
-        if (!(MaxComponent(t.unshadowed) > 0)) continue;
-        const SurfacePoint& s = w.surface[k];
-        const LightFromPoint view(light, s.position);
-        // The conditioned variant's lobe samplers, for the lobes the material has.
-        std::optional<LtcPolygonSampler> diffuseLobe, specularLobe;
-        ConditionedLobes lobes;
-        if (conditioned) {
-          const AnalyticShader& shader = w.shader[k];
-          const ClippedLight& c = w.clipped[k];
-          lobes.ltcFrame = &shader.LtcFrame();
-          if (Luminance(shader.DiffuseAlbedo()) > 0 && t.diffuseIntegral > 0)
-            lobes.diffuse = &diffuseLobe.emplace(Ltc(), c.vertices, c.count, light.TwoSided(), shader.GeometricNormalLtc(),
-                                                 t.diffuseIntegral, ConditionedTries);
-          if (shader.HasSpecular() && Luminance(shader.SpecularAlbedo()) > 0 && t.specularIntegral > 0)
-            lobes.specular = &specularLobe.emplace(shader.SpecularLtc(), c.vertices, c.count, light.TwoSided(),
-                                                   shader.GeometricNormalLtc(), t.specularIntegral, ConditionedTries);
-        }
-        const ShadowRayMis mis(s, w.bsdf[k], w.woLocal[k], light, view, t, conditioned ? &lobes : nullptr);
-        const float weight = Luminance(t.unshadowed);
-        w.lobeProbabilitySum[k] += weight * mis.LobeProbability();
-        w.weightSum[k] += weight;
-        const int x = int(w.pixel[k] % uint32_t(width)), y = int(w.pixel[k] / uint32_t(width));
-        for (int j = 0; j < spp; ++j) {
-          const uint32_t index = options.firstSample + uint32_t(j);
-          const float uStrategy = sampler.Get1D(x, y, l, index, 0);
-          const Vec2f u = sampler.Get2D(x, y, l, index, 1);
-          ++w.raysCast[k];
-          const auto sample = mis.Sample(uStrategy, u, HashKey(options.seed, w.pixel[k], (uint64_t(l) << 32) | index));
-          if (!sample || !sample->hitsLight) continue;
-          ++w.raysHit[k];
-          w.unshadowedEstimate[k] += sample->value;
-          w.hitWeight[k] += 1 / sample->pdf;
-          w.rays.push_back(ShadowRay(s, sample->wi, sample->distance));
-          w.rayOwner.push_back(uint32_t(k));
-          w.rayValue.push_back(sample->value);
-          w.rayWeight.push_back(1 / sample->pdf);
-        }
-        if (options.hardShadows) {
-          const Vec3f d = light.Centroid() - s.position;
-          const float distance = Length(d);
-          if (distance > 0 && Dot(d, s.ng) > 0) {
-            w.hardRays.push_back(ShadowRay(s, d / distance, distance));
-            w.hardOwner.push_back(uint32_t(k));
+      }
+      for (int first = 0; first < spp; first += SampleBatch) {
+        const int last = std::min(spp, first + SampleBatch);
+        t0 = Clock::now();
+        w.rays.clear();
+        w.rayOwner.clear();
+        w.rayValue.clear();
+        w.rayWeight.clear();
+        w.hardRays.clear();
+        w.hardOwner.clear();
+        for (size_t k = 0; k < n; ++k) {
+          const AnalyticLightTerms& t = w.terms[k];
+          if (!(MaxComponent(t.unshadowed) > 0)) continue;
+          const SurfacePoint& s = w.surface[k];
+          const LightFromPoint view(light, s.position);
+          // The conditioned variant's lobe samplers, for the lobes the material has.
+          std::optional<LtcPolygonSampler> diffuseLobe, specularLobe;
+          ConditionedLobes lobes;
+          if (conditioned) {
+            const AnalyticShader& shader = w.shader[k];
+            const ClippedLight& c = w.clipped[k];
+            lobes.ltcFrame = &shader.LtcFrame();
+            if (Luminance(shader.DiffuseAlbedo()) > 0 && t.diffuseIntegral > 0)
+              lobes.diffuse = &diffuseLobe.emplace(Ltc(), c.vertices, c.count, light.TwoSided(),
+                                                   shader.GeometricNormalLtc(), t.diffuseIntegral, ConditionedTries);
+            if (shader.HasSpecular() && Luminance(shader.SpecularAlbedo()) > 0 && t.specularIntegral > 0)
+              lobes.specular = &specularLobe.emplace(shader.SpecularLtc(), c.vertices, c.count, light.TwoSided(),
+                                                     shader.GeometricNormalLtc(), t.specularIntegral, ConditionedTries);
+          }
+          const ShadowRayMis mis(s, w.bsdf[k], w.woLocal[k], light, view, t, conditioned ? &lobes : nullptr);
+          if (first == 0) {
+            const float weight = Luminance(t.unshadowed);
+            w.lobeProbabilitySum[k] += weight * mis.LobeProbability();
+            w.weightSum[k] += weight;
+          }
+          const int x = int(w.pixel[k] % uint32_t(width)), y = int(w.pixel[k] / uint32_t(width));
+          for (int j = first; j < last; ++j) {
+            const uint32_t index = options.firstSample + uint32_t(j);
+            const float uStrategy = sampler.Get1D(x, y, l, index, 0);
+            const Vec2f u = sampler.Get2D(x, y, l, index, 1);
+            ++w.raysCast[k];
+            const auto sample = mis.Sample(uStrategy, u, HashKey(options.seed, w.pixel[k], (uint64_t(l) << 32) | index));
+            if (!sample || !sample->hitsLight) continue;
+            ++w.raysHit[k];
+            w.unshadowedEstimate[k] += sample->value;
+            w.hitWeight[k] += 1 / sample->pdf;
+            w.rays.push_back(ShadowRay(s, sample->wi, sample->distance));
+            w.rayOwner.push_back(uint32_t(k));
+            w.rayValue.push_back(sample->value);
+            w.rayWeight.push_back(1 / sample->pdf);
+          }
+          if (options.hardShadows && first == 0) {
+            const Vec3f d = light.Centroid() - s.position;
+            const float distance = Length(d);
+            if (distance > 0 && Dot(d, s.ng) > 0) {
+              w.hardRays.push_back(ShadowRay(s, d / distance, distance));
+              w.hardOwner.push_back(uint32_t(k));
+            }
           }
         }
-      }
-      w.samplingMs += MillisecondsSince(t0);
+        w.samplingMs += MillisecondsSince(t0);
 
-      // Visibility of every ray of the tile, in packets.
-      t0 = Clock::now();
-      w.occluded.assign(w.rays.size(), 0);
-      if (!w.rays.empty()) accel.Occluded(w.rays, w.occluded);
-      w.hardOccluded.assign(w.hardRays.size(), 0);
-      if (!w.hardRays.empty()) accel.Occluded(w.hardRays, w.hardOccluded);
-      w.shadowRays += w.rays.size() + w.hardRays.size();
-      w.traceMs += MillisecondsSince(t0);
-      if (options.rayLog) {
-        auto& log = (*options.rayLog)[size_t(tile.index)];
-        log.insert(log.end(), w.rays.begin(), w.rays.end());
-        log.insert(log.end(), w.hardRays.begin(), w.hardRays.end());
+        // Visibility of every ray of the batch, in packets.
+        t0 = Clock::now();
+        w.occluded.assign(w.rays.size(), 0);
+        if (!w.rays.empty()) accel.Occluded(w.rays, w.occluded);
+        w.hardOccluded.assign(w.hardRays.size(), 0);
+        if (!w.hardRays.empty()) accel.Occluded(w.hardRays, w.hardOccluded);
+        w.shadowRays += w.rays.size() + w.hardRays.size();
+        w.traceMs += MillisecondsSince(t0);
+        if (options.rayLog) {
+          auto& log = (*options.rayLog)[size_t(tile.index)];
+          log.insert(log.end(), w.rays.begin(), w.rays.end());
+          log.insert(log.end(), w.hardRays.begin(), w.hardRays.end());
+        }
+
+        // The S_N terms.
+        t0 = Clock::now();
+        for (size_t r = 0; r < w.rays.size(); ++r) {
+          if (w.occluded[r]) continue;
+          w.shadowedEstimate[w.rayOwner[r]] += w.rayValue[r];
+          w.visibleWeight[w.rayOwner[r]] += w.rayWeight[r];
+        }
+        for (size_t r = 0; r < w.hardRays.size(); ++r)
+          if (!w.hardOccluded[r]) w.hardVisibility[w.hardOwner[r]] = 1;
+        w.compositeMs += MillisecondsSince(t0);
       }
 
-      // S_N terms, and this light's share of every method's image.
+      // This light's share of every method's image.
       t0 = Clock::now();
-      for (size_t r = 0; r < w.rays.size(); ++r) {
-        if (w.occluded[r]) continue;
-        w.shadowedEstimate[w.rayOwner[r]] += w.rayValue[r];
-        w.visibleWeight[w.rayOwner[r]] += w.rayWeight[r];
-      }
-      for (size_t r = 0; r < w.hardRays.size(); ++r)
-        if (!w.hardOccluded[r]) w.hardVisibility[w.hardOwner[r]] = 1;
       const float inverseSpp = 1.0f / float(spp);
       for (size_t k = 0; k < n; ++k) {
         const Vec3f u = w.terms[k].unshadowed;
