@@ -64,12 +64,28 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"fitted", "average", "normal"}))
       ->capture_default_str()
       ->group("Fit");
+  std::string objective = "polygons";
+  app.add_option("--objective", objective,
+                 "What the fit minimises: the paper's |f cos - A D|^3 (paper), or, from that fit and the warm "
+                 "start, the error of integrals over lights with (polygons) or without (polygons-ltc) a share of the "
+                 "clamped cosine (docs/ltc.md)")
+      ->check(CLI::IsMember({"paper", "polygons", "polygons-ltc"}))
+      ->capture_default_str()
+      ->group("Fit");
+  app.add_option("--polygon-samples", options.polygonSamples,
+                 "Samples per axis for the true integrals over the fitting lights (--objective polygons)")
+      ->check(CLI::Range(8, 4096))
+      ->capture_default_str()
+      ->group("Fit");
   app.add_option("--output,-o", output, "The C++ data file to write")->capture_default_str()->group("Output");
   app.add_option("--threads,-t", threads, "Worker threads (default: all cores)")
       ->check(CLI::Range(1, 1024))
       ->group("Output");
   app.add_flag("--quiet,-q", quiet, "No progress bar or summary")->group("Output");
   CLI11_PARSE(app, argc, argv);
+  options.objective = objective == "paper"          ? LtcObjective::Paper
+                      : objective == "polygons-ltc" ? LtcObjective::PolygonsLtcOnly
+                                                    : LtcObjective::Polygons;
   options.frame = frame == "normal" ? LtcFrame::Normal : frame == "average" ? LtcFrame::Average : LtcFrame::Fitted;
 
   try {

@@ -52,7 +52,8 @@ TEST(LtcFit, AlbedoMatchesQuadrature) {
 // The tool's result is a minimum of its objective: moving any parameter by 2 % (phi by
 // 0.01 rad) does not lower the error. Warm-started from the identity, as at roughness 1.
 TEST(LtcFit, FitIsALocalMinimum) {
-  const LtcFitOptions options;
+  LtcFitOptions options;
+  options.objective = LtcObjective::Paper;
   for (const auto& [roughness, cosTheta] : {std::pair{0.5f, 0.6f}, std::pair{0.2f, 0.8f}}) {
     LtcParameters start{roughness * roughness, roughness * roughness, 0, 0};
     const LtcFitResult fit = FitLtc(roughness, cosTheta, start, false, options);
@@ -69,11 +70,43 @@ TEST(LtcFit, FitIsALocalMinimum) {
   }
 }
 
+// The same for the default objective, the error over lights (LtcPolygonFitError).
+TEST(LtcFit, PolygonFitIsALocalMinimum) {
+  const LtcFitOptions options;
+  for (const auto& [roughness, cosTheta] : {std::pair{0.5f, 0.6f}, std::pair{0.2f, 0.8f}}) {
+    LtcParameters start{roughness * roughness, roughness * roughness, 0, 0};
+    const LtcFitResult fit = FitLtc(roughness, cosTheta, start, false, options);
+    const GgxCosLobe lobe(roughness, cosTheta);
+    const LtcPolygonFitError error(lobe, ComputeLobeAlbedo(lobe, options.albedoSamples), options.polygonSamples, true);
+    double w = -1;
+    EXPECT_DOUBLE_EQ(error(fit.params.ToLtc(), &w), fit.error);
+    EXPECT_FLOAT_EQ(float(w), float(fit.cosineWeight));
+    EXPECT_GE(w, 0);
+    EXPECT_LE(w, 1);
+    for (int k = 0; k < 4; ++k)
+      for (double sign : {-1.0, 1.0}) {
+        LtcParameters p = fit.params;
+        double* field[] = {&p.m11, &p.m22, &p.m13, &p.phi};
+        *field[k] += k == 3 ? sign * 0.01 : sign * 0.02 * std::max(std::abs(*field[k]), 0.05);
+        EXPECT_GE(error(p.ToLtc()), fit.error) << "roughness " << roughness << ", parameter " << k << ", " << sign;
+      }
+  }
+}
+
+// The fitting lights wind counter-clockwise seen from the origin (they face it): their
+// clamped-cosine integrals are positive, and the whole sky receives all of it.
+TEST(LtcFit, FitPolygonsFaceTheOrigin) {
+  const std::vector<std::array<Vec3f, 4>> lights = LtcFitPolygons(Normalize(Vec3f{-0.5f, 0, 0.8f}), 0.1f);
+  for (const auto& l : lights) EXPECT_GT(SignedClampedCosineIntegral(l.data(), 4, EdgeForm::Exact), 0);
+  EXPECT_NEAR(ClampedCosineIntegral(lights.back().data(), 4, false, EdgeForm::Exact), 1, 0.01);
+}
+
 // The stored record (M^-1 normalised by its middle element) describes the same lobe as the
 // fitted parameters.
 TEST(LtcFit, TableRecordIsTheNormalisedInverse) {
   LtcFitResult fit;
   fit.params = {0.31, 0.22, -0.45, -0.55};
+  fit.cosineWeight = 0.125;
   const LtcTableRecord r = ToTableRecord(fit);
   const Ltc fromRecord = Ltc::FromCosineFromLocal(LtcMatrix{r.inv11, r.inv13, 1, r.inv31, r.inv33});
   const Ltc fromParams = fit.params.ToLtc();
@@ -81,6 +114,7 @@ TEST(LtcFit, TableRecordIsTheNormalisedInverse) {
     EXPECT_NEAR(fromRecord.Evaluate(w), fromParams.Evaluate(w), 2e-5f * fromParams.Evaluate(w)) << w.x;
   EXPECT_FLOAT_EQ(r.m11, 0.31f);
   EXPECT_FLOAT_EQ(r.phi, -0.55f);
+  EXPECT_FLOAT_EQ(r.cosineWeight, 0.125f);
 }
 
 // Snyder's closed form of the clipped cap integral against quadrature over the cap.
@@ -103,6 +137,7 @@ TEST(LtcFit, TableSourceRoundTrips) {
   std::vector<LtcFitResult> ggx(4);
   ggx[1].params = {0.123456789, 1, -3.3e-7, 0.5};
   ggx[1].magnitude = 0.987654321;
+  ggx[1].cosineWeight = 0.0123;
   const std::vector<float> sphere = {0, 1.0f / 3, 1, 2};
   const std::string source = LtcTableSource(ggx, sphere, options, "ltc-fit --size 2 -o x.inc");
   EXPECT_NE(source.find("//   ltc-fit --size 2 -o x.inc\n"), std::string::npos);
@@ -114,7 +149,8 @@ TEST(LtcFit, TableSourceRoundTrips) {
   ASSERT_NE(line, std::string::npos);
   const size_t open = source.rfind('{', line);
   const char* p = source.c_str() + open + 1;
-  const float expected[] = {r.inv11, r.inv13, r.inv31, r.inv33, r.magnitude, r.fresnel, r.m11, r.m22, r.m13, r.phi};
+  const float expected[] = {r.inv11, r.inv13, r.inv31, r.inv33, r.magnitude, r.fresnel,
+                            r.m11,   r.m22,   r.m13,   r.phi,   r.cosineWeight};
   for (float e : expected) {
     char* end = nullptr;
     EXPECT_EQ(std::strtof(p, &end), e);

@@ -71,6 +71,26 @@ inline double BrdfPolygonIntegral(const GgxCosLobe& lobe, const std::vector<Vec3
   return sum / (double(n) * double(n));
 }
 
+// The same for several polygons from one set of samples (their errors are then correlated).
+inline std::vector<double> BrdfPolygonIntegrals(const GgxCosLobe& lobe, const std::vector<std::vector<Vec3f>>& polys,
+                                                int n, uint64_t seed) {
+  Rng rng(seed);
+  std::vector<double> sum(polys.size(), 0.0);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const Vec2f u{(float(i) + rng.Uniform()) / float(n), (float(j) + rng.Uniform()) / float(n)};
+      const std::optional<Vec3f> wi = lobe.Sample(u);
+      if (!wi) continue;
+      const float pdf = lobe.PDF(*wi);
+      if (!(pdf > 0)) continue;
+      const double value = double(lobe.Evaluate(*wi)) / double(pdf);
+      for (size_t k = 0; k < polys.size(); ++k)
+        if (RayHitsConvexPolygon(Vec3f{0, 0, 0}, polys[k], *wi)) sum[k] += value;
+    }
+  for (double& s : sum) s /= double(n) * double(n);
+  return sum;
+}
+
 // A square of half-size 'half' centred at distance 'dist' in direction 'dir', facing the
 // origin and winding counter-clockwise seen from it (penumbra's convention for a light that
 // faces the point), turned by 'spin' about its normal.

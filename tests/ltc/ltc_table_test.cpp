@@ -177,9 +177,11 @@ TEST(LtcTable, RefitReproducesEntries) {
     const LtcParameters start = j > 0 ? stored(i, j - 1) : i < options.size - 1 ? stored(i + 1, 0) : LtcParameters{};
     const LtcTableRecord fit = ToTableRecord(FitLtcEntry(i, j, start, options));
     const LtcTableRecord& want = GgxLtcTableEntry(i, j);
-    const float got[] = {fit.m11, fit.m22, fit.m13, fit.phi, fit.magnitude, fit.fresnel, fit.inv11, fit.inv33};
-    const float ref[] = {want.m11, want.m22, want.m13, want.phi, want.magnitude, want.fresnel, want.inv11, want.inv33};
-    for (int k = 0; k < 8; ++k) {
+    const float got[] = {fit.m11,       fit.m22,     fit.m13,   fit.phi,   fit.magnitude,
+                         fit.fresnel,   fit.inv11,   fit.inv33, fit.cosineWeight};
+    const float ref[] = {want.m11,      want.m22,    want.m13,  want.phi,  want.magnitude,
+                         want.fresnel,  want.inv11,  want.inv33, want.cosineWeight};
+    for (int k = 0; k < 9; ++k) {
       const double diff = std::abs(double(got[k]) - ref[k]) / std::max(std::abs(double(ref[k])), 1e-3);
       worst = std::max(worst, diff);
       EXPECT_LE(diff, 1e-5) << i << ", " << j << ", field " << k << ": " << got[k] << " vs " << ref[k];
@@ -223,103 +225,7 @@ TEST(LtcTable, SphereTable) {
   EXPECT_EQ(ClippedSphereFormFactor(Vec3f{0, 0, -0.2f}), 0.0f);
 }
 
-// ---- The LTC lobe against the true BRDF over lights ----
-
-// Lights placed relative to the view (the mirror direction is at phi = 180 degrees): squares
-// around the mirror direction, overhead, across, towards the viewer, straddling the horizon,
-// and a ceiling.
-struct Placement {
-  const char* name;
-  std::vector<Vec3f> poly;
-};
-std::vector<Placement> Placements(float thetaDegrees) {
-  const float mirror = std::min(thetaDegrees, 80.0f);
-  return {
-      {"mirror", FacingSquare(SphericalDirection(mirror, 180), 2, 0.5f, 0.3f)},
-      {"mirror small", FacingSquare(SphericalDirection(mirror, 180), 2, 0.1f, 0.1f)},
-      {"overhead", FacingSquare({0, 0, 1}, 2, 0.5f)},
-      {"across", FacingSquare(SphericalDirection(45, 90), 1.5f, 0.5f, 0.2f)},
-      {"towards viewer", FacingSquare(SphericalDirection(40, 0), 1.5f, 0.5f)},
-      {"horizon", FacingSquare(SphericalDirection(80, 160), 1, 0.4f, 0.5f)},
-      {"ceiling", test::FacingOrigin({Vec3f{-3, -3, 1}, Vec3f{3, -3, 1}, Vec3f{3, 3, 1}, Vec3f{-3, 3, 1}})},
-  };
-}
-
-struct ErrorStats {
-  double sumRel = 0, maxRel = 0, sumAbs = 0, maxAbs = 0;
-  int relCount = 0, absCount = 0;
-  void AddRel(double rel) { sumRel += rel, maxRel = std::max(maxRel, rel), ++relCount; }
-  void AddAbs(double abs) { sumAbs += abs, maxAbs = std::max(maxAbs, abs), ++absCount; }
-  double MeanRel() const { return relCount ? sumRel / relCount : 0; }
-  double MeanAbs() const { return absCount ? sumAbs / absCount : 0; }
-};
-
-// Relative error |LTC - BRDF| / BRDF of lights that receive at least 1 % of the lobe's energy
-// (below that a relative error says little), and the error relative to the lobe's albedo,
-// |LTC - BRDF| / A, of all. Set PENUMBRA_LTC_ERROR_TABLE=full for a finer grid.
-TEST(LtcTable, LtcLobeAgainstBrdfOverLights) {
-  const char* mode = std::getenv("PENUMBRA_LTC_ERROR_TABLE");
-  const bool full = mode && (std::string(mode) == "full" || std::string(mode) == "verbose");
-  const bool verbose = mode && std::string(mode) == "verbose";
-  const std::vector<float> roughnesses =
-      full ? std::vector<float>{0.05f, 0.1f, 0.15f, 0.2f, 0.25f, 0.3f, 0.4f, 0.5f, 0.6f, 0.7f, 0.8f, 0.9f, 1.0f}
-           : std::vector<float>{0.05f, 0.1f, 0.2f, 0.3f, 0.5f, 0.75f, 1.0f};
-  const std::vector<float> thetas = full ? std::vector<float>{0, 10, 20, 30, 40, 50, 60, 65, 70, 75, 80, 85, 89}
-                                         : std::vector<float>{0, 20, 40, 60, 75, 89};
-  const int samples = full ? 512 : 256;  // per axis, of the reference
-
-  // Bounds on the quick grid: the measured errors (in the comment: mean relative error at
-  // theta <= 60, at all angles, mean and max |err| / A) with a margin of 1.5x + 0.005. The test
-  // is deterministic (fixed seeds, committed table), so the margin is for a re-generated table,
-  // not for noise; the reference's own error is below 0.5 % for the lights counted (256^2
-  // stratified samples, lights that receive >= 1 % of the lobe).
-  struct Bound {
-    float roughness;
-    double meanRelLow, meanRelAll, meanAbs, maxAbs;
-  };
-  const std::vector<Bound> bounds = {
-      {0.05f, 0.005, 0.010, 0.0075, 0.05},  // measured 0.000 0.003 0.0015 0.029
-      {0.10f, 0.010, 0.090, 0.0075, 0.03},  //          0.003 0.056 0.0013 0.015
-      {0.20f, 0.010, 0.060, 0.021, 0.21},   //          0.002 0.037 0.0107 0.136
-      {0.30f, 0.022, 0.12, 0.022, 0.125},   //          0.011 0.077 0.0111 0.080
-      {0.50f, 0.16, 0.48, 0.023, 0.13},     //          0.105 0.313 0.0116 0.081
-      {0.75f, 0.056, 0.12, 0.014, 0.085},   //          0.034 0.074 0.0059 0.052
-      {1.00f, 0.047, 0.071, 0.013, 0.11},   //          0.028 0.044 0.0055 0.071
-  };
-  std::printf("[ LTC error ] LTC lobe vs the GGX.cos BRDF (F = 1) over %zu lights, %zu view angles 0-89 deg\n",
-              Placements(0).size(), thetas.size());
-  std::printf(
-      "[ LTC error ] roughness | rel. err. theta<=60: mean   max | all angles: mean   max | |err|/A all: mean   max\n");
-  for (float roughness : roughnesses) {
-    ErrorStats low, all;
-    for (float theta : thetas) {
-      const float cosTheta = std::cos(theta * Pi / 180);
-      const GgxCosLobe lobe(roughness, cosTheta);
-      const LtcLookup ltc = LookupGgxLtc(roughness, cosTheta);
-      for (const Placement& p : Placements(theta)) {
-        const double truth = test::BrdfPolygonIntegral(lobe, p.poly, samples, 17);
-        const double approx = ltc.magnitude * ltc.ltc.PolygonIntegral(p.poly.data(), int(p.poly.size()), false);
-        if (verbose)
-          std::printf("[ LTC error ] r %.2f theta %4.1f %-15s BRDF %.5f LTC %.5f\n", roughness, theta, p.name, truth,
-                      approx);
-        all.AddAbs(std::abs(approx - truth) / ltc.magnitude);
-        if (truth < 0.01 * ltc.magnitude) continue;
-        const double rel = std::abs(approx - truth) / truth;
-        all.AddRel(rel);
-        if (theta <= 60) low.AddRel(rel);
-      }
-    }
-    std::printf("[ LTC error ]    %4.2f   |            %6.3f %6.3f |       %6.3f %6.3f |         %6.4f %6.4f\n",
-                roughness, low.MeanRel(), low.maxRel, all.MeanRel(), all.maxRel, all.MeanAbs(), all.maxAbs);
-    for (const Bound& b : bounds) {
-      if (b.roughness != roughness) continue;
-      EXPECT_LE(low.MeanRel(), b.meanRelLow) << "roughness " << roughness;
-      EXPECT_LE(all.MeanRel(), b.meanRelAll) << "roughness " << roughness;
-      EXPECT_LE(all.MeanAbs(), b.meanAbs) << "roughness " << roughness;
-      EXPECT_LE(all.maxAbs, b.maxAbs) << "roughness " << roughness;
-    }
-  }
-}
+// The LTC lobe against the true BRDF over lights: ltc_accuracy_test.cpp.
 
 }  // namespace
 }  // namespace penumbra

@@ -87,6 +87,19 @@ TEST(Ltc, DistributionIntegratesToOne) {
 }
 
 // Sample() is distributed as PDF() (chi-square, chi2.h), for every test lobe.
+// The mass above the horizon in closed form against adaptive quadrature of D over the upper
+// hemisphere, for lobes that lean below it (m31 != 0) and one that does not.
+TEST(Ltc, HorizonFraction) {
+  for (const LtcMatrix& m : {LtcMatrix{0.4f, -0.3f, 0.35f, 0.25f, 0.9f}, LtcMatrix{1.2f, -0.8f, 0.6f, -0.5f, 1.0f},
+                             LtcMatrix{0.3f, 0.2f, 0.3f, 0, 1}}) {
+    const Ltc ltc = Ltc::FromLocalFromCosine(m);
+    const double quad = test::IntegrateAdaptive([&](Vec3f w) { return double(ltc.Evaluate(w)); },
+                                                test::SphereDomain::Cap({0, 0, 1}, Pi / 2), 41, 81, 1e-7);
+    EXPECT_NEAR(ltc.HorizonFraction(), quad, 2e-4) << m.m31;
+  }
+  EXPECT_EQ(Ltc().HorizonFraction(), 1.0f);
+}
+
 TEST(Ltc, SamplerMatchesPdf) {
   const std::vector<NamedLtc> ltcs = TestLtcs();
   for (const NamedLtc& t : ltcs) {

@@ -76,6 +76,12 @@ float Ltc::PolygonIntegral(const Vec3f* vertices, int count, bool twoSided, Edge
   return twoSided ? std::abs(signedIntegral) : std::max(signedIntegral, 0.0f);
 }
 
+float Ltc::HorizonFraction() const {
+  const float m31 = localFromCosine_.m31, m33 = localFromCosine_.m33;
+  const float len = std::sqrt(m31 * m31 + m33 * m33);
+  return len > 0 ? 0.5f * (1 + m33 / len) : 1.0f;
+}
+
 Frame LtcShadingFrame(Vec3f n, Vec3f wo) {
   Vec3f tangential = wo - n * Dot(n, wo);
   // At normal incidence the lobe is rotationally symmetric: any tangent will do.

@@ -70,6 +70,10 @@ class Ltc {
   // they wind counter-clockwise seen from the point (they face it); a matrix with det M < 0
   // would reverse the winding, and the order is flipped back for it.
   float PolygonIntegral(const Vec3f* vertices, int count, bool twoSided, EdgeForm form = EdgeForm::Fast) const;
+  // The mass of D above the local horizon (1 where m31 = 0): the local half-space z >= 0 is,
+  // in the cosine frame, the half-space n . v >= 0 with n = M^T e_z / |M^T e_z|, over which the
+  // clamped cosine integrates to (1 + n.z) / 2 (the form factor of a tilted plane's sky).
+  float HorizonFraction() const;
 
  private:
   LtcMatrix localFromCosine_, cosineFromLocal_;

@@ -3,6 +3,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -101,6 +102,106 @@ double LtcFitError::operator()(const Ltc& ltc) const {
   return error / (double(n_) * double(n_));
 }
 
+std::vector<std::array<Vec3f, 4>> LtcFitPolygons(Vec3f peak, float width) {
+  std::vector<std::array<Vec3f, 4>> lights;
+  // A square of half-size 'half' at distance 1 in direction d, facing the origin and
+  // counter-clockwise seen from it.
+  auto square = [&](Vec3f d, float half) {
+    const Frame f = Frame::FromZ(-d);
+    const Vec3f u = f.x * half, v = f.y * half;
+    lights.push_back({d - u - v, d + u - v, d + u + v, d - u + v});
+  };
+  // Around the lobe's peak, at its own scale: squares centred on it, and a 5 x 5 grid of
+  // squares in its tangent plane (x towards the normal's side, y across).
+  {
+    const Vec3f x = Normalize(Cross(Vec3f{0, 1, 0}, peak)), y{0, 1, 0};
+    for (float half : {0.5f, 1.0f, 2.0f, 4.0f}) square(peak, half * width);
+    for (int a = -2; a <= 2; ++a)
+      for (int b = 0; b <= 2; ++b)  // the lobe is symmetric in y
+        if (a != 0 || b != 0) square(Normalize(peak + x * (float(a) * width) + y * (float(b) * width)), 0.5f * width);
+  }
+  for (float half : {0.1f, 0.3f, 0.7f}) {
+    square({0, 0, 1}, half);
+    for (float elevation : {0.0f, 15.0f, 30.0f, 45.0f, 60.0f, 75.0f})  // degrees above the horizon
+      for (int k = 0; k <= 6; ++k) {
+        const float theta = (90 - std::max(elevation, 2.0f)) * Pi / 180, phi = float(k) * Pi / 6;
+        square({std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)}, half);
+      }
+  }
+  // The whole sky (a ceiling 10 times wider than high), counter-clockwise seen from below.
+  lights.push_back({Vec3f{-10, -10, 1}, Vec3f{-10, 10, 1}, Vec3f{10, 10, 1}, Vec3f{10, -10, 1}});
+  return lights;
+}
+
+namespace {
+
+// Whether direction w passes through the convex polygon that winds counter-clockwise seen
+// from the origin: on the inner side of every edge's plane through the origin.
+bool InsideCone(const std::array<Vec3f, 4>& edgeNormals, Vec3f w) {
+  for (const Vec3f& e : edgeNormals)
+    if (Dot(e, w) < 0) return false;
+  return true;
+}
+
+}  // namespace
+
+LtcPolygonFitError::LtcPolygonFitError(const GgxCosLobe& lobe, const LobeAlbedo& albedo, int n, bool cosineMixture)
+    : cosineMixture_(cosineMixture) {
+  const double magnitude = albedo.magnitude;
+  // The lobe's width: about alpha (radians) for a narrow lobe.
+  const float width = Clamp(0.7f * lobe.Alpha(), 0.01f, 0.3f);
+  const std::vector<std::array<Vec3f, 4>> polygons = LtcFitPolygons(albedo.averageDirection, width);
+  std::vector<std::array<Vec3f, 4>> edges(polygons.size());
+  for (size_t k = 0; k < polygons.size(); ++k)
+    for (int e = 0; e < 4; ++e) edges[k][e] = Cross(polygons[k][(e + 1) % 4], polygons[k][e]);  // inward
+  // The true integrals: stratified visible-normal samples (at stratum centres, deterministic).
+  std::vector<double> sums(polygons.size(), 0.0);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const std::optional<Vec3f> wi = lobe.Sample(StratumCentre(i, j, n));
+      if (!wi) continue;
+      const float pdf = lobe.PDF(*wi);
+      if (!(pdf > 0)) continue;
+      const double value = double(lobe.Evaluate(*wi)) / double(pdf);
+      for (size_t k = 0; k < polygons.size(); ++k)
+        if (InsideCone(edges[k], *wi)) sums[k] += value;
+    }
+  const double scale = 1 / (double(n) * double(n) * std::max(magnitude, 1e-12));
+  for (size_t k = 0; k < polygons.size(); ++k) {
+    const double truth = sums[k] * scale;
+    const double cosine = ClampedCosineIntegral(polygons[k].data(), 4, false, EdgeForm::Exact);
+    lights_.push_back({polygons[k], truth, cosine, 1 / ((truth + 0.005) * (truth + 0.005))});
+  }
+}
+
+double LtcPolygonFitError::operator()(const Ltc& ltc, double* cosineWeight) const {
+  // U_k = a_k + w b_k with a_k = I_ltc / H - T_k (the error without the cosine) and
+  // b_k = I_cos - I_ltc / H; the weighted least-squares w is -sum(c a b) / sum(c b^2).
+  const double inverseH = 1 / std::max(double(ltc.HorizonFraction()), 1e-6);
+  double aa = 0, ab = 0, bb = 0;
+  for (const Light& l : lights_) {
+    const double u = ltc.PolygonIntegral(l.vertices.data(), 4, false, EdgeForm::Exact) * inverseH;
+    const double a = u - l.truth, b = l.cosine - u;
+    aa += l.weight * a * a, ab += l.weight * a * b, bb += l.weight * b * b;
+  }
+  double w = 0;
+  if (cosineMixture_ && bb > 0) w = std::clamp(-ab / bb, 0.0, 1.0);
+  if (cosineWeight) *cosineWeight = w;
+  return (aa + 2 * w * ab + w * w * bb) / double(lights_.size());
+}
+
+const char* LtcObjectiveName(LtcObjective objective) {
+  switch (objective) {
+    case LtcObjective::Paper:
+      return "paper";
+    case LtcObjective::Polygons:
+      return "polygons";
+    case LtcObjective::PolygonsLtcOnly:
+      return "polygons-ltc";
+  }
+  return "?";
+}
+
 const char* LtcFrameName(LtcFrame frame) {
   switch (frame) {
     case LtcFrame::Fitted:
@@ -153,27 +254,16 @@ LtcParameters RoundToFloat(LtcParameters p) {
 
 }  // namespace
 
-LtcFitResult FitLtc(float roughness, float cosThetaO, const LtcParameters& startIn, bool isotropic,
-                    const LtcFitOptions& options) {
-  const GgxCosLobe lobe(roughness, cosThetaO);
-  const LobeAlbedo albedo = ComputeLobeAlbedo(lobe, options.albedoSamples);
-  LtcFitResult result;
-  result.magnitude = albedo.magnitude;
-  result.fresnel = albedo.fresnel;
-  const LtcFitError objective(lobe, albedo.magnitude, options.fitSamples);
+namespace {
 
-  // Search over ln m11, ln m22 (positive, and relative steps suit scales from 1e-3 at
-  // roughness 0 to 1), m13 and phi.
-  LtcParameters start = RoundToFloat(startIn);
-  start.m11 = std::max(start.m11, 1e-7);
-  start.m22 = std::max(start.m22, 1e-7);
-  if (options.frame == LtcFrame::Normal) start.phi = 0;
-  if (options.frame == LtcFrame::Average)
-    start.phi = std::atan2(double(albedo.averageDirection.x), double(albedo.averageDirection.z));
+// Minimises error(LtcParameters) from 'start' over the parameters the frame leaves free (see
+// ltc_fit.h): ln m11, ln m22 (positive, and relative steps suit scales from 1e-3 at roughness
+// 0 to 1), m13 and phi; only ln m11 = ln m22 where 'isotropic'.
+template <typename E>
+LtcParameters MinimizeOverParameters(const E& error, const LtcParameters& start, bool isotropic,
+                                     const LtcFitOptions& options, double& best, int& evaluations) {
   const double step13 = 0.05 * std::max(std::abs(start.m13), std::sqrt(start.m11 * start.m22));
   constexpr double stepLog = 0.05, stepPhi = 0.02;
-
-  auto error = [&](const LtcParameters& p) { return objective(RoundToFloat(p).ToLtc()); };
   LtcParameters p = start;
   if (isotropic) {
     // theta_o = 0: the lobe is rotationally symmetric about N.
@@ -183,22 +273,68 @@ LtcFitResult FitLtc(float roughness, float cosThetaO, const LtcParameters& start
       q.m11 = q.m22 = std::exp(x[0]);
       return error(q);
     };
-    const auto x =
-        MinimizeWithRestarts<1>(f, {std::log(start.m11)}, {stepLog}, options, result.error, result.evaluations);
+    const auto x = MinimizeWithRestarts<1>(f, {std::log(start.m11)}, {stepLog}, options, best, evaluations);
     p.m11 = p.m22 = std::exp(x[0]);
   } else if (options.frame == LtcFrame::Fitted) {
     auto f = [&](const std::array<double, 4>& x) { return error({std::exp(x[0]), std::exp(x[1]), x[2], x[3]}); };
-    const auto x =
-        MinimizeWithRestarts<4>(f, {std::log(start.m11), std::log(start.m22), start.m13, start.phi},
-                                {stepLog, stepLog, step13, stepPhi}, options, result.error, result.evaluations);
+    const auto x = MinimizeWithRestarts<4>(f, {std::log(start.m11), std::log(start.m22), start.m13, start.phi},
+                                           {stepLog, stepLog, step13, stepPhi}, options, best, evaluations);
     p = {std::exp(x[0]), std::exp(x[1]), x[2], x[3]};
   } else {
     auto f = [&](const std::array<double, 3>& x) { return error({std::exp(x[0]), std::exp(x[1]), x[2], start.phi}); };
     const auto x = MinimizeWithRestarts<3>(f, {std::log(start.m11), std::log(start.m22), start.m13},
-                                           {stepLog, stepLog, step13}, options, result.error, result.evaluations);
+                                           {stepLog, stepLog, step13}, options, best, evaluations);
     p = {std::exp(x[0]), std::exp(x[1]), x[2], start.phi};
   }
-  result.params = RoundToFloat(p);
+  return RoundToFloat(p);
+}
+
+LtcParameters Sanitised(LtcParameters p, const LtcFitOptions& options, const LobeAlbedo& albedo) {
+  p = RoundToFloat(p);
+  p.m11 = std::max(p.m11, 1e-7);
+  p.m22 = std::max(p.m22, 1e-7);
+  if (options.frame == LtcFrame::Normal) p.phi = 0;
+  if (options.frame == LtcFrame::Average)
+    p.phi = std::atan2(double(albedo.averageDirection.x), double(albedo.averageDirection.z));
+  return p;
+}
+
+}  // namespace
+
+LtcFitResult FitLtc(float roughness, float cosThetaO, const LtcParameters& startIn, bool isotropic,
+                    const LtcFitOptions& options) {
+  const GgxCosLobe lobe(roughness, cosThetaO);
+  const LobeAlbedo albedo = ComputeLobeAlbedo(lobe, options.albedoSamples);
+  LtcFitResult result;
+  result.magnitude = albedo.magnitude;
+  result.fresnel = albedo.fresnel;
+  const LtcParameters start = Sanitised(startIn, options, albedo);
+
+  // LTC 2016's fit, from the warm start.
+  const LtcFitError paperObjective(lobe, albedo.magnitude, options.fitSamples);
+  auto paperError = [&](const LtcParameters& p) { return paperObjective(RoundToFloat(p).ToLtc()); };
+  double paperBest = 0;
+  const LtcParameters paperFit =
+      MinimizeOverParameters(paperError, start, isotropic, options, paperBest, result.evaluations);
+  if (options.objective == LtcObjective::Paper) {
+    result.params = paperFit;
+    result.error = paperBest;
+    return result;
+  }
+
+  // The polygon error, from two starts (the paper's fit and the warm start, i.e. the
+  // neighbouring entry's polygon fit): the better result.
+  const LtcPolygonFitError polygonObjective(lobe, albedo, options.polygonSamples,
+                                            options.objective == LtcObjective::Polygons);
+  auto polygonError = [&](const LtcParameters& p) { return polygonObjective(RoundToFloat(p).ToLtc()); };
+  result.error = HUGE_VAL;
+  for (const LtcParameters& from : {paperFit, start}) {
+    double best = 0;
+    const LtcParameters p = MinimizeOverParameters(polygonError, from, isotropic, options, best, result.evaluations);
+    if (best < result.error) result.error = best, result.params = p;
+  }
+  polygonObjective(result.params.ToLtc(), &result.cosineWeight);
+  result.cosineWeight = float(result.cosineWeight);
   return result;
 }
 
@@ -248,6 +384,7 @@ LtcTableRecord ToTableRecord(const LtcFitResult& fit) {
   r.fresnel = float(fit.fresnel);
   r.m11 = float(fit.params.m11), r.m22 = float(fit.params.m22), r.m13 = float(fit.params.m13);
   r.phi = float(fit.params.phi);
+  r.cosineWeight = float(fit.cosineWeight);
   return r;
 }
 
@@ -311,15 +448,16 @@ std::string LtcTableSource(const std::vector<LtcFitResult>& ggx, const std::vect
   out += "// thread count.\n";
   std::snprintf(line, sizeof line,
                 "// Options in full: --size %d --fit-samples %d --albedo-samples %d --max-evaluations %d "
-                "--restarts %d --tolerance %g --parameter-tolerance %g --frame %s\n",
+                "--restarts %d --tolerance %g --parameter-tolerance %g --frame %s --objective %s --polygon-samples %d\n",
                 options.size, options.fitSamples, options.albedoSamples, options.maxEvaluations, options.restarts,
-                options.tolerance, options.parameterTolerance, LtcFrameName(options.frame));
+                options.tolerance, options.parameterTolerance, LtcFrameName(options.frame),
+                LtcObjectiveName(options.objective), options.polygonSamples);
   out += line;
   out += "//\n";
   out += "// penumbra's GGX.cos lobe (F = 1) fitted with LTCs as in Heitz et al. 2016; the parameterisation\n";
   out += "// and the meaning of every field are documented in src/penumbra/ltc/ltc_table.h.\n";
   out += "//   GgxTable[i * GgxTableSize + j]: roughness = i / (N - 1), sqrt(1 - cos theta_o) = j / (N - 1);\n";
-  out += "//     fields {inv11, inv13, inv31, inv33, magnitude, fresnel, m11, m22, m13, phi}.\n";
+  out += "//     fields {inv11, inv13, inv31, inv33, magnitude, fresnel, m11, m22, m13, phi, cosineWeight}.\n";
   out += "//   SphereTable[i * SphereTableSize + j]: z = 2 i / (N - 1) - 1, len = j / (N - 1).\n";
   out += "\nnamespace penumbra::ltc_data {\n\n";
   out += "inline constexpr int GgxTableSize = " + std::to_string(n) + ";\n";
@@ -327,7 +465,8 @@ std::string LtcTableSource(const std::vector<LtcFitResult>& ggx, const std::vect
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) {
       const LtcTableRecord r = ToTableRecord(ggx[size_t(i) * n + j]);
-      const float fields[] = {r.inv11, r.inv13, r.inv31, r.inv33, r.magnitude, r.fresnel, r.m11, r.m22, r.m13, r.phi};
+      const float fields[] = {r.inv11, r.inv13,     r.inv31, r.inv33, r.magnitude,   r.fresnel,
+                              r.m11,   r.m22, r.m13, r.phi,   r.cosineWeight};
       out += "    {";
       for (size_t k = 0; k < std::size(fields); ++k) {
         if (k > 0) out += ", ";

@@ -23,6 +23,7 @@
 //     theta_o = 0 up within each roughness row (rows are independent, and fitted in parallel).
 // The table grid is that of ltc_table.h.
 
+#include <array>
 #include <functional>
 #include <optional>
 #include <string>
@@ -80,6 +81,37 @@ class LtcFitError {
   std::vector<BrdfSample> brdfSamples_;
 };
 
+// The error that polygon integrals see (issue 12, docs/ltc.md): over a fixed set of square
+// lights around the hemisphere (LtcFitPolygons: centres every 15 degrees of elevation from 0
+// to 88 and 30 degrees of azimuth on one side of the plane of wo, the lobe being symmetric
+// about it; three sizes, 0.03 to 1.6 sr, and the whole sky), the mean of
+//   ((U_k - T_k) / (T_k + 0.005))^2,   U_k = (1 - w) I_ltc,k / H + w I_cos,k,
+// where T_k is the true integral of f cos / A over light k (visible-normal sampling, n x n
+// strata, computed once), I_ltc,k the LTC's horizon-clipped polygon integral, H the LTC's mass
+// above the horizon (LtcHorizonFraction: so that the whole sky receives exactly A), I_cos,k
+// the clamped cosine's (Lambert's) integral, and w in [0, 1] the weight of the cosine lobe,
+// solved for in closed form (weighted least squares) at each evaluation. The offset 0.005
+// makes lights receiving well under 1 % of the lobe count by their absolute error.
+class LtcPolygonFitError {
+ public:
+  LtcPolygonFitError(const GgxCosLobe& lobe, const LobeAlbedo& albedo, int samplesPerAxis, bool cosineMixture);
+  // The error of the LTC; 'cosineWeight', if given, receives the w that minimises it.
+  double operator()(const Ltc& ltc, double* cosineWeight = nullptr) const;
+  size_t LightCount() const { return lights_.size(); }
+
+ private:
+  struct Light {
+    std::array<Vec3f, 4> vertices;
+    double truth, cosine, weight;  // T_k, I_cos,k, 1 / (T_k + 0.005)^2
+  };
+  std::vector<Light> lights_;
+  bool cosineMixture_;
+};
+// The fitting lights of LtcPolygonFitError: squares facing the origin, counter-clockwise seen
+// from it, in the local frame; besides the fixed set, squares around the lobe's peak (its
+// average direction) at its own scale 'width' (radians).
+std::vector<std::array<Vec3f, 4>> LtcFitPolygons(Vec3f peak, float width);
+
 struct LtcParameters {
   double m11 = 1, m22 = 1, m13 = 0;
   double phi = 0;  // radians; the lobe frame's Z is (sin phi, 0, cos phi)
@@ -92,6 +124,12 @@ struct LtcParameters {
 enum class LtcFrame { Fitted, Average, Normal };
 const char* LtcFrameName(LtcFrame frame);  // "fitted", "average", "normal"
 
+// What the fit minimises: LTC 2016's |f cos - A D|^3 (paper), or, starting from that fit and
+// from the warm start, LtcPolygonFitError with (polygons) or without (polygons-ltc) the cosine
+// lobe's share w.
+enum class LtcObjective { Paper, Polygons, PolygonsLtcOnly };
+const char* LtcObjectiveName(LtcObjective objective);  // "paper", "polygons", "polygons-ltc"
+
 struct LtcFitOptions {
   int size = 64;              // table of size x size
   int fitSamples = 32;        // per axis and strategy, for the error (2 n^2 samples)
@@ -103,12 +141,15 @@ struct LtcFitOptions {
   double tolerance = 1e-7;
   double parameterTolerance = 1e-5;
   LtcFrame frame = LtcFrame::Fitted;
+  LtcObjective objective = LtcObjective::Polygons;
+  int polygonSamples = 256;  // per axis, for the true integrals of LtcPolygonFitError
 };
 
 struct LtcFitResult {
   LtcParameters params;
   double magnitude = 0, fresnel = 0;
-  double error = 0;  // LtcFitError at the result
+  double cosineWeight = 0;  // w of LtcPolygonFitError (0 for the paper's objective)
+  double error = 0;  // the objective at the result
   int evaluations = 0;
 };
 

@@ -40,7 +40,8 @@ LtcTableRecord Mix(const LtcTableRecord& a, const LtcTableRecord& b, float t) {
           Mix(a.m11, b.m11, t),
           Mix(a.m22, b.m22, t),
           Mix(a.m13, b.m13, t),
-          Mix(a.phi, b.phi, t)};
+          Mix(a.phi, b.phi, t),
+          Mix(a.cosineWeight, b.cosineWeight, t)};
 }
 
 }  // namespace
@@ -67,6 +68,8 @@ LtcLookup LookupGgxLtc(float roughness, float cosThetaO) {
   out.ltc = Ltc::FromCosineFromLocal(LtcMatrix{e.inv11, e.inv13, 1, e.inv31, e.inv33});
   out.magnitude = e.magnitude;
   out.fresnel = e.fresnel;
+  out.cosineWeight = e.cosineWeight;
+  out.ltcScale = (1 - e.cosineWeight) / out.ltc.HorizonFraction();
   return out;
 }
 

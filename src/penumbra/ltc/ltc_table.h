@@ -63,6 +63,8 @@ struct LtcTableRecord {
   // warm starts and re-fits (InterpolateGgxLtc interpolates them too, but between samples only
   // the fields above describe the lobe).
   float m11 = 1, m22 = 1, m13 = 0, phi = 0;
+  // w, the clamped cosine's share of the lobe (see LtcLookup::SpecularIntegral).
+  float cosineWeight = 0;
 };
 
 // What the renderer needs at one shading point.
@@ -70,6 +72,16 @@ struct LtcLookup {
   Ltc ltc;              // the lobe's shape, in the local frame LtcShadingFrame(n, wo)
   float magnitude = 1;  // A
   float fresnel = 0;    // B
+  float cosineWeight = 0;  // w
+  // The normalised specular integral of a light (issue 12, docs/ltc.md): the lobe is modelled
+  // as A [(1 - w) D / H + w D_cos], D the LTC horizon-clipped, H its mass above the horizon
+  // (Ltc::HorizonFraction; so the whole sky receives exactly A) and D_cos the clamped cosine,
+  // whose integral over the light (Lambert's, I_D) the shader has anyway. Given the LTC's
+  // integral I_S and I_D of the same polygon: (1 - w) I_S / H + w I_D.
+  float SpecularIntegral(float ltcIntegral, float cosineIntegral) const {
+    return ltcScale * ltcIntegral + cosineWeight * cosineIntegral;
+  }
+  float ltcScale = 1;  // (1 - w) / H
   // Albedo of the specular lobe F D G2 / (4 cos_o cos_i) cos_i with Schlick's Fresnel:
   // F0 (A - B) + F90 B. The unshadowed specular light of a polygon is this times
   // ltc.PolygonIntegral(...) times the radiance.

@@ -27,6 +27,7 @@ AnalyticShader::AnalyticShader(const SurfacePoint& s, EdgeForm edgeForm)
     // The table's roughness axis is glTF roughness = sqrt(alpha).
     const LtcLookup lookup = LookupGgxLtc(std::sqrt(s.bsdf.alpha), cosThetaO);
     specularLtc_ = lookup.ltc;
+    specularModel_ = lookup;
     specularAlbedo_ = lookup.SpecularAlbedo(s.bsdf.f0, s.bsdf.f90);
   }
 }
@@ -55,7 +56,9 @@ AnalyticLightTerms AnalyticShader::Shade(const PolygonLight& light, ClippedLight
   if (c.count < 3) return t;
   t.diffuseIntegral = ClampedCosineIntegral(c.vertices, c.count, light.TwoSided(), edgeForm_);
   if (hasSpecular_) t.specularIntegral = specularLtc_.PolygonIntegral(c.vertices, c.count, light.TwoSided(), edgeForm_);
-  t.unshadowed = light.Radiance() * (diffuseAlbedo_ * t.diffuseIntegral + specularAlbedo_ * t.specularIntegral);
+  // The specular lobe's model: the LTC and a share of the clamped cosine (LtcLookup).
+  const float specular = hasSpecular_ ? specularModel_.SpecularIntegral(t.specularIntegral, t.diffuseIntegral) : 0.0f;
+  t.unshadowed = light.Radiance() * (diffuseAlbedo_ * t.diffuseIntegral + specularAlbedo_ * specular);
   return t;
 }
 

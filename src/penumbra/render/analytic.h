@@ -10,6 +10,7 @@
 
 #include "penumbra/image/image.h"
 #include "penumbra/ltc/ltc.h"
+#include "penumbra/ltc/ltc_table.h"
 #include "penumbra/render/gbuffer.h"
 #include "penumbra/render/stats.h"
 #include "penumbra/render/surface.h"
@@ -59,6 +60,7 @@ class AnalyticShader {
   Frame ltcFrame_;  // (T1, T2, N) with wo in the T1-N plane
   Vec3f geometricNormalLtc_;  // the geometric normal in that frame
   Ltc specularLtc_;
+  LtcLookup specularModel_;  // the LTC's scale and the cosine lobe's share
   Vec3f diffuseAlbedo_, specularAlbedo_;
   bool hasSpecular_ = false;
   EdgeForm edgeForm_;
