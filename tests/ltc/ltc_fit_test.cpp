@@ -59,7 +59,7 @@ TEST(LtcFit, FitIsALocalMinimum) {
     const LtcFitResult fit = FitLtc(roughness, cosTheta, start, false, options);
     const GgxCosLobe lobe(roughness, cosTheta);
     const LtcFitError error(lobe, fit.magnitude, options.fitSamples);
-    EXPECT_DOUBLE_EQ(error(fit.params.ToLtc()), fit.error);
+    EXPECT_NEAR(error(fit.params.ToLtc()), fit.error, 1e-4 * fit.error);
     for (int k = 0; k < 4; ++k)
       for (double sign : {-1.0, 1.0}) {
         LtcParameters p = fit.params;

@@ -42,12 +42,14 @@ TEST(AnalyticVsReference, DiffuseCornellMatchesWithinMonteCarloError) {
   EXPECT_LT(c.relMse, 1e-6);
 }
 
-// Glossy: the LTC fit's error (a few per cent at roughness 0.3 in the highlight).
+// Glossy: the LTC fit's error. Issue 12's goal for whole images: means within 0.5 %
+// (measured 1.0041 and 1.0047, relMSE 7.9e-4 and 6.1e-4; before the fit over lights 0.981
+// and 1.010, 2.3e-3 and 1.8e-3).
 TEST(AnalyticVsReference, GlossyScenesWithinTheLtcError) {
   for (const char* name : {"glossy/glossy.gltf", "two-lights/two_lights.gltf"}) {
     const Comparison c = CompareWithReference(name, 256);
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(c.meanRatio[k], 1.0, 0.03) << name;
-    EXPECT_LT(c.relMse, 5e-3) << name;
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(c.meanRatio[k], 1.0, 0.005) << name;
+    EXPECT_LT(c.relMse, 1e-3) << name;
   }
 }
 

@@ -1,9 +1,11 @@
 #pragma once
 // Unshadowed direct illumination U from polygonal lights in closed form (Heitz et al. 2016,
 // "Real-time polygonal-light shading with linearly transformed cosines"): per light,
-//   U_l = L_l (diffuse * I_D + specularAlbedo * I_S),
+//   U_l = L_l (diffuse * I_D + specularAlbedo * ((1 - w) I_S / H + w I_D)),
 // I_D the clamped-cosine integral of the light polygon (exact: Lambert's formula) and I_S the
-// integral of the fitted LTC of the GGX lobe, both horizon-clipped, in the shading frame.
+// integral of the fitted LTC of the GGX lobe, both horizon-clipped, in the shading frame; H
+// the LTC's mass above the horizon and w the clamped cosine's fitted share of the GGX lobe
+// (LtcLookup::SpecularIntegral, docs/ltc.md).
 // Like the reference renderer (which needs wi.ng > 0 and wi.ns > 0), the light is also
 // clipped to the geometric normal's hemisphere, which matters for smooth or normal-mapped
 // shading normals.
