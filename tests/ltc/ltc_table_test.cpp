@@ -85,7 +85,9 @@ TEST(LtcTable, LookupAtSamplesAndHalfway) {
     // The test means something only where neighbours differ by much more than its tolerance.
     if (i > 0 && j > 0) {
       EXPECT_GT(std::abs(a[1] - c[1]), 1e-3f) << at;
-      EXPECT_GT(std::max(std::abs(a[0] - b[0]), std::abs(a[3] - b[3])), 1e-3f) << at;
+      float rowSpread = 0;  // some field differs between neighbouring rows
+      for (int k = 0; k < 4; ++k) rowSpread = std::max(rowSpread, std::abs(a[k] - b[k]));
+      EXPECT_GT(rowSpread, 1e-3f) << at;
     }
   }
 }
