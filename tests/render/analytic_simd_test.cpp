@@ -174,8 +174,12 @@ TEST(AnalyticSimd, EveryIsaMatchesTheScalarShaderLaneByLane) {
           ASSERT_NEAR(s, r.specularIntegral, Tolerance(r.specularIntegral)) << c.name << " " << SimdIsaName(isa) << " point " << i;
           const Vec3f L = light.Radiance();
           for (int k = 0; k < 3; ++k) {
+            // The specular model (1 - w) I_S / H + w I_D carries both integrals' tolerances.
+            const LtcLookup& model = shaders[i].SpecularModel();
+            const float specularTolerance =
+                model.ltcScale * Tolerance(r.specularIntegral) + model.cosineWeight * Tolerance(r.diffuseIntegral);
             const float bound = L[k] * (r.diffuseAlbedo[k] * Tolerance(r.diffuseIntegral) +
-                                        r.specularAlbedo[k] * Tolerance(r.specularIntegral));
+                                        r.specularAlbedo[k] * specularTolerance);
             ASSERT_NEAR(out.unshadowed[k][i], r.unshadowed[k], bound) << c.name << " " << SimdIsaName(isa) << " point " << i;
           }
         }

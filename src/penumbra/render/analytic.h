@@ -56,6 +56,8 @@ class AnalyticShader {
   Vec3f GeometricNormalLtc() const { return geometricNormalLtc_; }
   const Ltc& SpecularLtc() const { return specularLtc_; }
   bool HasSpecular() const { return hasSpecular_; }
+  // The specular lobe's model beyond the LTC: its scale and the clamped cosine's share.
+  const LtcLookup& SpecularModel() const { return specularModel_; }
 
  private:
   Vec3f position_, emitted_;

@@ -222,15 +222,17 @@ void ShadeBatch(D d, const AnalyticPoints& pts, const LightGeometry& light, size
     specular = hn::IfThenElseZero(hn::And(shadeSpecular, enough), integral);
   }
 
-  // U_l = L (E_D I_D + E_S I_S).
+  // U_l = L (E_D I_D + E_S ((1 - w) I_S / H + w I_D)).
   hn::StoreU(diffuse, d, out.diffuseIntegral.data() + i);
   hn::StoreU(specular, d, out.specularIntegral.data() + i);
   const AnalyticPoints::Field diffuseAlbedo[3] = {AnalyticPoints::DiffuseR, AnalyticPoints::DiffuseG,
                                                   AnalyticPoints::DiffuseB};
   const AnalyticPoints::Field specularAlbedo[3] = {AnalyticPoints::SpecularR, AnalyticPoints::SpecularG,
                                                    AnalyticPoints::SpecularB};
+  // The specular lobe's model, (1 - w) I_S / H + w I_D, in the scalar code's order.
+  const V modelled = hn::Add(hn::Mul(load(AnalyticPoints::LtcScale), specular), hn::Mul(load(AnalyticPoints::CosineWeight), diffuse));
   for (int c = 0; c < 3; ++c) {
-    const V shading = hn::Add(hn::Mul(load(diffuseAlbedo[c]), diffuse), hn::Mul(load(specularAlbedo[c]), specular));
+    const V shading = hn::Add(hn::Mul(load(diffuseAlbedo[c]), diffuse), hn::Mul(load(specularAlbedo[c]), modelled));
     hn::StoreU(hn::Mul(hn::Set(d, light.radiance[c]), shading), d, out.unshadowed[c].data() + i);
   }
 }
@@ -293,7 +295,8 @@ void AnalyticPoints::Set(size_t i, const AnalyticShader& s) {
       m.m31, m.m33,
       s.HasSpecular() ? 1.0f : 0.0f,
       s.DiffuseAlbedo().x, s.DiffuseAlbedo().y, s.DiffuseAlbedo().z,
-      s.SpecularAlbedo().x, s.SpecularAlbedo().y, s.SpecularAlbedo().z};
+      s.SpecularAlbedo().x, s.SpecularAlbedo().y, s.SpecularAlbedo().z,
+      s.SpecularModel().ltcScale, s.SpecularModel().cosineWeight};
   for (int f = 0; f < FieldCount; ++f) field[f][i] = values[f];
 }
 

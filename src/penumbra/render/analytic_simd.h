@@ -58,6 +58,7 @@ struct AnalyticPoints {
     HasSpecular,             // 1 or 0
     DiffuseR, DiffuseG, DiffuseB,    // E_D
     SpecularR, SpecularG, SpecularB, // E_S
+    LtcScale, CosineWeight,  // the specular model's (1 - w) / H and w (LtcLookup::SpecularIntegral)
     FieldCount
   };
   size_t count = 0;  // points; the arrays hold PaddedSimdCount(count), the padding repeats the last
