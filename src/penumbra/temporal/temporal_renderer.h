@@ -19,8 +19,8 @@
 //      of U_N and S_N (the ratio's inputs) and of the resolved images: with a still camera
 //      and no limit, after K frames every history is the mean of K frames, i.e. of K N
 //      samples per pixel spread over the pixel (exact accumulation);
-//   5. the denoiser on the accumulated S_N and U_N, its radius divided by sqrt(n)
-//      (ShadowDenoiser's historyLength), so converged pixels are not filtered;
+//   5. the denoiser on the accumulated S_N and U_N, its radius times min(n^(-1/4), 2/sqrt(n))
+//      (ShadowDenoiser's historyLength), so that converged pixels are not filtered;
 //   6. the image: resolved U x S_den / U_den (ratio), denoise(S_N) or S_N (stochastic), or
 //      the method's resolved image, plus the resolved emission.
 //
