@@ -11,6 +11,7 @@ endif()
 
 option(PENUMBRA_NATIVE "Compile for this machine's CPU (-march=native)" OFF)
 option(PENUMBRA_BUILD_TESTS "Build the test suite" ON)
+option(PENUMBRA_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; docs/fuzzing.md)" OFF)
 
 find_package(embree 3.13 REQUIRED)
 find_package(TBB REQUIRED)
@@ -26,6 +27,16 @@ find_package(hwy 1.0 REQUIRED)  # Debian's libhwy-dev: SIMD kernels with runtime
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(PENUMBRA_NATIVE)
   add_compile_options(-march=native)
+endif()
+# The fuzz build: everything instrumented for coverage (libFuzzer) and checked by
+# AddressSanitizer and UndefinedBehaviorSanitizer; any sanitizer report aborts the run.
+if(PENUMBRA_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PENUMBRA_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++-14), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  set(PENUMBRA_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_compile_options(-fsanitize=fuzzer-no-link ${PENUMBRA_SANITIZERS} -g)
+  add_link_options(${PENUMBRA_SANITIZERS})
 endif()
 
 # The library: one folder per concept (see DESIGN.md section 2).
@@ -67,4 +78,8 @@ endif()
 if(PENUMBRA_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(PENUMBRA_FUZZ)
+  add_subdirectory(fuzz)
 endif()

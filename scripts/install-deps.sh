@@ -1,6 +1,15 @@
 #!/usr/bin/env bash
 # Installs everything penumbra needs to build and test, from Debian 12 packages only.
+#   scripts/install-deps.sh          the packages of the normal (gcc) build and its tests
+#   scripts/install-deps.sh --fuzz   also clang and libFuzzer, for -DPENUMBRA_FUZZ=ON (docs/fuzzing.md)
 set -euo pipefail
+fuzz=0
+for arg in "$@"; do
+  case "$arg" in
+    --fuzz) fuzz=1 ;;
+    *) echo "usage: $0 [--fuzz]" >&2; exit 2 ;;
+  esac
+done
 packages=(
   build-essential cmake pkg-config python3
   libembree-dev libtbb-dev
@@ -10,6 +19,9 @@ packages=(
   libhwy-dev  # Google Highway: SIMD kernels with runtime ISA dispatch (render/analytic_simd.cpp)
   chromium  # headless, for the test that opens penumbra study's report (tests/study)
 )
+# Optional: the fuzz targets in fuzz/ (clang 14 with AddressSanitizer, UBSan and libFuzzer).
+fuzz_packages=(clang libfuzzer-14-dev)
+if [ "$fuzz" -eq 1 ]; then packages+=("${fuzz_packages[@]}"); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
