@@ -10,13 +10,14 @@ targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(fuzz_gltf fuzz_glb fuzz_obj fuzz_json_scene fuzz_exr fuzz_png)
 mkdir -p build-fuzz/artifacts
 status=0
+TIMEFORMAT="== %R s wall, %U s user + %S s system CPU"
 for t in "${targets[@]}"; do
   mkdir -p "build-fuzz/corpus/$t"
   dict=()
   [ -f "fuzz/$t.dict" ] && dict=("-dict=fuzz/$t.dict")
   echo "== $t: ${seconds} s"
   # -close_fd_mask=2: the loaders' warnings go nowhere; libFuzzer and sanitizer reports stay.
-  build-fuzz/fuzz/"$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -close_fd_mask=2 \
+  time build-fuzz/fuzz/"$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -close_fd_mask=2 \
     -print_final_stats=1 -artifact_prefix="build-fuzz/artifacts/$t-" "${dict[@]}" \
     "build-fuzz/corpus/$t" "fuzz/corpus/$t" || status=1
 done
