@@ -2,6 +2,8 @@
 // alpha written here with libpng, and the errors for files that are not PNGs.
 
 #include <gtest/gtest.h>
+
+#include "../support/test_support.h"
 #include <png.h>
 #include <unistd.h>
 
@@ -89,6 +91,10 @@ TEST_F(CompareImageIo, ErrorsNameTheFile) {
   EXPECT_NE(message(Path("cut.png")).find("cannot read PNG"), std::string::npos) << message(Path("cut.png"));
   std::ofstream(Path("x.jpg")) << "x";
   EXPECT_NE(message(Path("x.jpg")).find("unknown image format '.jpg'"), std::string::npos);
+  // 69 bytes that declare 16000x16000 RGB (768 MB): refused before anything is allocated (the
+  // fuzz target's finding, docs/fuzzing.md), with the sizes named.
+  const std::string huge = test::DataPath("broken/huge_dimensions.png");
+  EXPECT_EQ(message(huge), huge + ": declares 16000x16000 pixels, more than its 69 bytes can hold");
 }
 
 }  // namespace

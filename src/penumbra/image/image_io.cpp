@@ -214,8 +214,10 @@ void PngWarning(png_structp, png_const_charp) {}  // ancillary-chunk complaints:
 
 Image ReadPng(const std::string& path) {
   FILE* fp = nullptr;
+  uint64_t fileBytes = 0;
   {
     InputFile file(path);
+    fileBytes = file.Size();
     fp = ::fdopen(file.Descriptor(), "rb");
     if (!fp) throw InputError(path, "cannot open for reading");
     file.Release();
@@ -239,6 +241,20 @@ Image ReadPng(const std::string& path) {
   png_init_io(png, fp);
   png_set_sig_bytes(png, 8);
   png_read_info(png, info);
+  // A header can declare any size: before allocating, the pixels must fit in the file. Its
+  // image data, one filter byte and w samples per row (PNG sec. 7), is deflated, and deflate
+  // compresses at most 1032:1 (RFC 1951: a 258-byte match costs at least 2 bits).
+  {
+    const uint64_t w = png_get_image_width(png, info), h = png_get_image_height(png, info);
+    const uint64_t bits = uint64_t(png_get_bit_depth(png, info)) * png_get_channels(png, info);
+    const uint64_t stored = h * (1 + (w * bits + 7) / 8);
+    if (stored > 1032 * fileBytes + 4096) {
+      png_destroy_read_struct(&png, &info, nullptr);
+      std::fclose(fp);
+      throw InputError(path, "declares " + std::to_string(w) + "x" + std::to_string(h) + " pixels, more than its " +
+                                 std::to_string(fileBytes) + " bytes can hold");
+    }
+  }
 
   // Normalise every colour type to 8- or 16-bit RGB, big-endian samples.
   const png_byte colorType = png_get_color_type(png, info);
