@@ -191,18 +191,22 @@ void TemporalRenderer::Reproject(const GBuffer& previous, const CameraProjection
         }
       }
       bool accepted = weightSum >= 1e-3f;
+      Range u;  // the current 3x3 range of U: the shading test, then U's clamp
       if (accepted) {
         for (Vec3f& s : sum) s = s / weightSum;
         // The analytic U tells where the shading changed (a moved light, a view-dependent
         // highlight): the history must lie in the current neighbourhood's range, with slack.
-        const Range u = Neighbourhood(lighting_.unshadowed, x, y);
+        u = Neighbourhood(lighting_.unshadowed, x, y);
         const float lum = Luminance(sum[0]), lo = Luminance(u.lo), hi = Luminance(u.hi);
         const float slack = options_.shadingTolerance;
         accepted = lum >= lo * (1 - slack) - 1e-6f && lum <= hi * (1 + slack) + 1e-6f;
       }
       for (int h = 0; h < Count; ++h) {
         Vec3f value{0};
-        if (accepted) value = Resolved[h] && currentOf[h] ? Clamp(sum[h], Neighbourhood(*currentOf[h], x, y)) : sum[h];
+        if (accepted && Resolved[h] && currentOf[h])
+          value = Clamp(sum[h], h == 0 ? u : Neighbourhood(*currentOf[h], x, y));
+        else if (accepted)
+          value = sum[h];
         float* p = to[h]->Data() + i * 3;
         p[0] = value.x, p[1] = value.y, p[2] = value.z;
       }
