@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "penumbra/util/parallel.h"
+#include "penumbra/util/pixel_memory.h"
 
 namespace penumbra {
 
@@ -57,7 +58,7 @@ class TileFilter {
   const float* Result(int c) const { return result_.data() + size_t(c) * resultPlane_; }
 
  private:
-  std::vector<float> guides_, signal_, footprint_, horizontal_, result_;
+  PixelVector<float> guides_, signal_, footprint_, horizontal_, result_;
   size_t resultPlane_ = 0;
 };
 

@@ -106,8 +106,8 @@ class ShadowDenoiser {
   DenoiseOptions options_;
   NoiseEstimator noiseEstimator_;
   PaddedPlane ratio_;
-  std::vector<uint8_t> valid_;
-  std::vector<float> rawNoise_, noise_, sigma_;
+  PixelVector<uint8_t> valid_;
+  PixelVector<float> rawNoise_, noise_, sigma_;
   tbb::enumerable_thread_specific<TileWorker> workers_;
 };
 

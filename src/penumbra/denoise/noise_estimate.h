@@ -12,6 +12,8 @@
 #include <span>
 #include <vector>
 
+#include "penumbra/util/pixel_memory.h"
+
 namespace penumbra {
 
 // The ratio image with a border of Pad pixels on every side, so that the estimator's
@@ -28,7 +30,7 @@ class PaddedPlane {
 
  private:
   int width_ = 0, height_ = 0, pad_ = 0;
-  std::vector<float> data_;
+  PixelVector<float> data_;
 };
 
 class NoiseEstimator {

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "penumbra/math/vec.h"
+#include "penumbra/util/pixel_memory.h"
 
 namespace penumbra {
 
@@ -37,7 +38,7 @@ class Image {
 
  private:
   int width_ = 0, height_ = 0, channels_ = 0;
-  std::vector<float> data_;
+  PixelVector<float> data_;
 };
 
 // A named layer for multi-layer EXR output: "" is the main RGB, others become

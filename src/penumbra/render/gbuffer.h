@@ -12,17 +12,18 @@
 #include "penumbra/render/stats.h"
 #include "penumbra/render/surface.h"
 #include "penumbra/util/parallel.h"
+#include "penumbra/util/pixel_memory.h"
 
 namespace penumbra {
 
 struct GBuffer {
   int width = 0, height = 0;
-  std::vector<uint8_t> valid;  // 1 where the ray hit a surface
-  std::vector<Vec3f> position, geometricNormal, shadingNormal, wo;
-  std::vector<float> depth;    // distance along the ray, +inf on a miss
-  std::vector<BsdfParams> bsdf;
-  std::vector<Vec3f> emitted, albedo;
-  std::vector<uint32_t> object, material;
+  PixelVector<uint8_t> valid;  // 1 where the ray hit a surface
+  PixelVector<Vec3f> position, geometricNormal, shadingNormal, wo;
+  PixelVector<float> depth;    // distance along the ray, +inf on a miss
+  PixelVector<BsdfParams> bsdf;
+  PixelVector<Vec3f> emitted, albedo;
+  PixelVector<uint32_t> object, material;
 
   size_t Index(int x, int y) const { return size_t(y) * width + x; }
   // The surface point of pixel i, with its shading frame rebuilt.

@@ -77,7 +77,7 @@ class TemporalRenderer {
   const GBuffer& CurrentGBuffer() const { return gbuffer_[current_]; }
   const LightingBuffers& CurrentLighting() const { return lighting_; }
   // After Render: per pixel the history length n, and the accumulated images.
-  const std::vector<float>& HistoryLength() const { return length_; }
+  const PixelVector<float>& HistoryLength() const { return length_; }
   const Image& AccumulatedUnshadowed() const { return history_.unshadowed; }
   const Image& AccumulatedEmission() const { return history_.emitted; }
   const Image& AccumulatedShadowedEstimate() const { return history_.shadowedEstimate; }
@@ -102,7 +102,7 @@ class TemporalRenderer {
   LightingBuffers lighting_;
   Image emitted_;  // this frame's emission (0 on the background)
   Histories history_, reprojected_;
-  std::vector<float> length_, reprojectedLength_;
+  PixelVector<float> length_, reprojectedLength_;
   DenoisedShadows denoised_;
   Image image_;
   Camera camera_;
