@@ -24,6 +24,7 @@
 #include "penumbra/render/analytic.h"
 #include "penumbra/render/camera.h"
 #include "penumbra/render/cost_estimate.h"
+#include "penumbra/render/edge_antialias.h"
 #include "penumbra/render/frame.h"
 #include "penumbra/render/gbuffer.h"
 #include "penumbra/render/lighting.h"
@@ -108,6 +109,7 @@ struct RenderArgs {
   std::string cameraPath;
   std::optional<int> historyLimit;
   bool noJitter = false;
+  std::optional<int> edgeSamples;  // default: FrameOptions' (8) for single frames
 };
 
 // Denoiser parameters: the defaults, then --denoise-options FILE.json, then the flags.
@@ -169,6 +171,7 @@ FrameOptions MakeFrameOptions(const RenderArgs& args, Method method, LightRatio 
   frame.denoise = method == Method::Ratio ? !args.noDenoise : args.denoise;
   frame.denoiser = denoiseOptions;
   frame.aovs = args.aovs;
+  frame.edgeSamples = args.edgeSamples.value_or(frame.edgeSamples);
   LightingOptions& options = frame.lighting;
   options.spp = spp;
   options.seed = args.seed;
@@ -217,7 +220,12 @@ int RunRender(const RenderArgs& args) {
   const int spp = args.spp > 0 ? args.spp : (method == Method::Reference ? 64 : 1);
   if (method != Method::Reference && (args.noShadows || args.pixelCenter))
     throw UsageError("--no-shadows and --pixel-center are options of --method reference (the G-buffer "
-                                "methods always shade pixel centres; --method analytic is the unshadowed one)");
+                                "methods shade pixel centres and sub-sample edges, --edge-samples; --method "
+                                "analytic is the unshadowed one)");
+  if (args.edgeSamples && method == Method::Reference)
+    throw UsageError("--edge-samples is an option of the G-buffer methods (the reference box-filters every pixel)");
+  if (args.edgeSamples && args.frames > 0)
+    throw UsageError("--edge-samples is an option of single frames (--frames anti-aliases by its jitter)");
   if (method == Method::Analytic && args.spp > 0)
     throw UsageError("--method analytic takes no samples: leave out --spp");
   if (args.noDenoise && method != Method::Ratio)
@@ -351,6 +359,10 @@ int RunRender(const RenderArgs& args) {
   std::optional<FrameRenderer> frameRenderer;
   if (method == Method::Analytic) {
     color = RenderAnalytic(scene, *gbuffer, stats);
+    EdgeAntialiasOptions edges;
+    edges.samples = args.edgeSamples.value_or(edges.samples);
+    edges.seed = args.seed;
+    AntialiasEdges(scene, accel, *gbuffer, nullptr, edges, color, stats);
   } else if (UsesLightingPass(method)) {
     frameRenderer.emplace(MakeFrameOptions(args, method, lightRatio, spp, denoiseOptions));
     color = frameRenderer->Render(scene, accel, *gbuffer, stats);
@@ -629,6 +641,11 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->group("Sampling");
   render->add_flag("--pixel-center", args.pixelCenter, "Trace every sample through the pixel centre (no box filter)")
+      ->group("Sampling");
+  render->add_option("--edge-samples", args.edgeSamples,
+                     "G-buffer methods, single frames: sub-pixel camera rays per pixel on a geometric edge, which "
+                     "box-filter it with analytic shading (default 8; 0: pixel centres only; docs/antialias.md)")
+      ->check(Integer<int>(0, 1024))
       ->group("Sampling");
   render->add_option("--resolution,-r", args.resolution, "Image size WxH (default: the scene's, else 512 wide)")
       ->group("Camera");

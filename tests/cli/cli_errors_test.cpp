@@ -89,6 +89,14 @@ TEST_F(CliTest, EmptyObj) {
 
 TEST_F(CliTest, ZeroSpp) { ExpectUsageError({"render", kScene, "-o", "out.png", "--spp", "0"}, {"--spp", "0"}); }
 
+TEST_F(CliTest, EdgeSamplesOutOfRangeOrOnTheWrongMethod) {
+  ExpectUsageError({"render", kScene, "-o", "out.png", "-m", "ratio", "--edge-samples", "-1"}, {"--edge-samples"});
+  ExpectUsageError({"render", kScene, "-o", "out.png", "-m", "ratio", "--edge-samples", "2000"}, {"--edge-samples"});
+  ExpectUsageError({"render", kScene, "-o", "out.png", "-m", "reference", "--edge-samples", "4"}, {"--edge-samples"});
+  ExpectUsageError({"render", kScene, "-o", "out.png", "-m", "ratio", "--frames", "2", "--edge-samples", "4"},
+                   {"--edge-samples", "--frames"});
+}
+
 TEST_F(CliTest, ZeroWidthResolution) {
   ExpectUsageError({"render", kScene, "-o", "out.png", "--resolution", "0x10"}, {"--resolution", "between 1x1"});
 }

@@ -30,6 +30,7 @@ Image RenderFrame(const Scene& scene, int w, int h, FrameOptions options, Render
 
 FrameOptions Options(Method method, int spp, bool denoise, uint64_t seed = 0) {
   FrameOptions o;
+  o.edgeSamples = 0;  // pixel centres, like the references these tests measure against
   o.method = method;
   o.denoise = denoise;
   o.lighting.spp = spp;

@@ -151,20 +151,21 @@ double BenchRow::DenoiseMs() const {
 std::string BenchTable(const std::vector<BenchRow>& rows) {
   std::string out;
   char line[512];
-  std::snprintf(line, sizeof line, "%-10s %6s %9s %9s %9s %9s %9s %9s %9s | %9s %9s %9s %7s\n", "resolution", "lights",
-                "gbuffer", "analytic", "sampling", "shadow", "composite", "denoise", "total", "raw cam", "raw shad",
-                "(stream)", "x raw");
+  std::snprintf(line, sizeof line, "%-10s %6s %9s %9s %9s %9s %9s %9s %9s %9s | %9s %9s %9s %7s\n", "resolution",
+                "lights", "gbuffer", "analytic", "sampling", "shadow", "composite", "denoise", "edges", "total", "raw cam",
+                "raw shad", "(stream)", "x raw");
   out += line;
   for (const BenchRow& r : rows) {
     char resolution[32];
     std::snprintf(resolution, sizeof resolution, "%dx%d", r.width, r.height);
-    std::snprintf(line, sizeof line, "%-10s %6d %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f | %9.1f %9.1f %9.1f %7.2f\n",
+    std::snprintf(line, sizeof line, "%-10s %6d %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f | %9.1f %9.1f %9.1f %7.2f\n",
                   resolution, r.lights, r.PassMs("gbuffer"), r.PassMs("analytic"), r.PassMs("sampling"),
-                  r.PassMs("shadow_rays"), r.PassMs("composite"), r.DenoiseMs(), r.totalMs, r.rawCameraMs,
+                  r.PassMs("shadow_rays"), r.PassMs("composite"), r.DenoiseMs(), r.PassMs("edge_aa"), r.totalMs, r.rawCameraMs,
                   r.rawShadowPacketMs, r.rawShadowStreamMs, r.EmbreeRawMs() > 0 ? r.totalMs / r.EmbreeRawMs() : 0.0);
     out += line;
   }
   out += "milliseconds, medians over frames; denoise = the sum of the denoise_* passes (JSON has each);\n"
+         "edges = the edge anti-aliasing pass (its sub-pixel rays are not in raw cam);\n"
          "x raw = total / (raw camera + raw shadow packets): the same rays cast bare\n";
   return out;
 }

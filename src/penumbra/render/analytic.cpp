@@ -68,52 +68,63 @@ Vec3f AnalyticShader::ShadeAll(const Scene& scene) const {
   return sum;
 }
 
+void ShadePoints(const Scene& scene, std::span<const LightGeometry> geometry, SimdIsa isa,
+                 std::span<const SurfacePoint> points, std::span<Vec3f> out, AnalyticScratch& scratch) {
+  if (isa == SimdIsa::Scalar) {
+    for (size_t k = 0; k < points.size(); ++k) out[k] = AnalyticShader(points[k]).ShadeAll(scene);
+    return;
+  }
+  // Every light over all points, in ShadeAll's order of sums.
+  const size_t n = points.size();
+  scratch.shader.clear();
+  for (size_t k = 0; k < n; ++k) {
+    scratch.shader.emplace_back(points[k]);
+    out[k] = scratch.shader.back().Emitted();
+  }
+  scratch.points.Resize(n);
+  for (size_t k = 0; k < n; ++k) scratch.points.Set(k, scratch.shader[k]);
+  scratch.points.Pad();
+  for (const LightGeometry& light : geometry) {
+    ShadeAnalyticSimd(isa, scratch.points, light, scratch.terms);
+    const auto& u = scratch.terms.unshadowed;
+    for (size_t k = 0; k < n; ++k) out[k] += Vec3f{u[0][k], u[1][k], u[2][k]};
+  }
+}
+
+std::vector<LightGeometry> SceneLightGeometry(const Scene& scene) {
+  std::vector<LightGeometry> geometry;
+  for (const PolygonLight& light : scene.lights) geometry.emplace_back(light);
+  return geometry;
+}
+
 Image RenderAnalytic(const Scene& scene, const GBuffer& g, RenderStats& stats, SimdIsa isa) {
   const auto start = std::chrono::steady_clock::now();
   Image image(g.width, g.height, 3);
-  std::vector<LightGeometry> geometry;
-  for (const PolygonLight& light : scene.lights) geometry.emplace_back(light);
+  const std::vector<LightGeometry> geometry = SceneLightGeometry(scene);
   // Per thread, reused from tile to tile.
   struct TileWork {
     std::vector<uint32_t> pixel;
-    std::vector<AnalyticShader> shader;
+    std::vector<SurfacePoint> surface;
     std::vector<Vec3f> sum;
-    AnalyticPoints points;
-    AnalyticTermsSoA terms;
+    AnalyticScratch scratch;
   };
   tbb::enumerable_thread_specific<TileWork> workers;
   ParallelForTiles(g.width, g.height, 16, [&](const Tile& tile) {
     EnableFlushToZero();
-    if (isa == SimdIsa::Scalar) {
-      for (int y = tile.y0; y < tile.y1; ++y)
-        for (int x = tile.x0; x < tile.x1; ++x) {
-          const size_t i = g.Index(x, y);
-          if (g.valid[i]) image.SetRgb(x, y, AnalyticShader(g.Surface(i)).ShadeAll(scene));
-        }
-      return;
-    }
-    // The tile's shading points, then every light over all of them (ShadeAll's order of sums).
     TileWork& w = workers.local();
     w.pixel.clear();
-    w.shader.clear();
-    w.sum.clear();
+    w.surface.clear();
     for (int y = tile.y0; y < tile.y1; ++y)
       for (int x = tile.x0; x < tile.x1; ++x) {
         const size_t i = g.Index(x, y);
         if (!g.valid[i]) continue;
         w.pixel.push_back(uint32_t(i));
-        w.shader.emplace_back(g.Surface(i));
-        w.sum.push_back(w.shader.back().Emitted());
+        w.surface.push_back(g.Surface(i));
       }
-    const size_t n = w.pixel.size();
-    w.points.Resize(n);
-    for (size_t k = 0; k < n; ++k) w.points.Set(k, w.shader[k]);
-    w.points.Pad();
-    for (const LightGeometry& light : geometry) {
-      ShadeAnalyticSimd(isa, w.points, light, w.terms);
-      for (size_t k = 0; k < n; ++k) w.sum[k] += Vec3f{w.terms.unshadowed[0][k], w.terms.unshadowed[1][k], w.terms.unshadowed[2][k]};
-    }
-    for (size_t k = 0; k < n; ++k) image.SetRgb(int(w.pixel[k] % uint32_t(g.width)), int(w.pixel[k] / uint32_t(g.width)), w.sum[k]);
+    w.sum.resize(w.pixel.size());
+    ShadePoints(scene, geometry, isa, w.surface, w.sum, w.scratch);
+    for (size_t k = 0; k < w.pixel.size(); ++k)
+      image.SetRgb(int(w.pixel[k] % uint32_t(g.width)), int(w.pixel[k] / uint32_t(g.width)), w.sum[k]);
   });
   stats.passes.push_back(
       {"analytic", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count()});

@@ -20,6 +20,7 @@
 // Only the rational edge form (EdgeForm::Fast, the lighting pass's) is implemented.
 
 #include <cstddef>
+#include <span>
 #include <vector>
 
 #include "penumbra/lights/polygon_light.h"
@@ -81,5 +82,17 @@ struct AnalyticTermsSoA {
 // AnalyticShader::Shade for every point and one light on 'isa' (not Scalar: the scalar path is
 // AnalyticShader itself). 'out' is resized to the padded count.
 void ShadeAnalyticSimd(SimdIsa isa, const AnalyticPoints& points, const LightGeometry& light, AnalyticTermsSoA& out);
+
+// U summed over all lights plus emission (ShadeAll) of many surface points at once, by the
+// SIMD kernels on 'isa' (geometry: SceneLightGeometry) or by ShadeAll (Scalar). 'scratch'
+// is reused from call to call.
+struct AnalyticScratch {
+  std::vector<AnalyticShader> shader;
+  AnalyticPoints points;
+  AnalyticTermsSoA terms;
+};
+void ShadePoints(const Scene& scene, std::span<const LightGeometry> geometry, SimdIsa isa,
+                 std::span<const SurfacePoint> points, std::span<Vec3f> out, AnalyticScratch& scratch);
+std::vector<LightGeometry> SceneLightGeometry(const Scene& scene);
 
 }  // namespace penumbra

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "penumbra/render/edge_antialias.h"
 #include "penumbra/util/timer.h"
 
 namespace penumbra {
@@ -43,6 +44,7 @@ const Image& FrameRenderer::Render(const Scene& scene, const EmbreeScene& accel,
     const auto t0 = Clock::now();
     image_ = ComposeMethod(options_.method, options_.lightRatio, lighting_, g);
     stats.AddPass(MethodName(options_.method), MillisecondsSince(t0));
+    AntialiasFrameEdges(scene, accel, g, stats);
     return image_;
   }
 
@@ -87,7 +89,18 @@ const Image& FrameRenderer::Render(const Scene& scene, const EmbreeScene& accel,
     for (int c = 0; c < 3; ++c)
       image_.Data()[i * 3 + c] = g.valid[i] ? light_.Data()[i * 3 + c] + g.emitted[i][c] : 0.0f;
   stats.AddPass("emission", MillisecondsSince(t0));
+  AntialiasFrameEdges(scene, accel, g, stats);
   return image_;
+}
+
+void FrameRenderer::AntialiasFrameEdges(const Scene& scene, const EmbreeScene& accel, const GBuffer& g,
+                                        RenderStats& stats) {
+  if (options_.edgeSamples <= 0) return;
+  EdgeAntialiasOptions edges;
+  edges.samples = options_.edgeSamples;
+  edges.seed = options_.lighting.seed;
+  edges.isa = options_.lighting.isa;
+  AntialiasEdges(scene, accel, g, &lighting_.unshadowed, edges, image_, stats);
 }
 
 std::vector<std::pair<std::string, Image>> FrameRenderer::Aovs() const {

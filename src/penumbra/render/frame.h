@@ -7,6 +7,9 @@
 // Per-light denoising (--light-ratio per-light with the denoiser) runs the lighting pass
 // and the denoiser once per light (their samples are keyed by light, so they are the same
 // as in one pass over all lights) and sums U_l S_den,l / U_den,l.
+//
+// Last, the pixels on geometric edges are resolved with sub-pixel rays (edge_antialias.h),
+// so that the frame is box-filtered like a camera's image.
 
 #include <string>
 #include <utility>
@@ -29,6 +32,7 @@ struct FrameOptions {
   LightingOptions lighting;
   DenoiseOptions denoiser;
   bool aovs = false;              // keep the denoiser's AOVs too
+  int edgeSamples = 8;            // sub-pixel rays per geometric-edge pixel (edge_antialias.h); 0: off
 };
 
 class FrameRenderer {
@@ -49,6 +53,7 @@ class FrameRenderer {
 
  private:
   bool Denoised() const;
+  void AntialiasFrameEdges(const Scene& scene, const EmbreeScene& accel, const GBuffer& g, RenderStats& stats);
   FrameOptions options_;
   ShadowDenoiser denoiser_;
   LightingBuffers lighting_, lightBuffers_;

@@ -50,6 +50,8 @@ void RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera& c
   const auto start = std::chrono::steady_clock::now();
   g.width = width;
   g.height = height;
+  g.camera = camera;
+  g.subpixel = subpixel;
   const size_t n = size_t(width) * height;
   // assign() keeps the capacity: the second frame of a size reuses the first's memory.
   g.valid.assign(n, 0);

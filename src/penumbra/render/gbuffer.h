@@ -18,6 +18,8 @@ namespace penumbra {
 
 struct GBuffer {
   int width = 0, height = 0;
+  Camera camera;                    // what the rays were cast from
+  Vec2f subpixel{0.5f, 0.5f};       // and where in every pixel
   PixelVector<uint8_t> valid;  // 1 where the ray hit a surface
   PixelVector<Vec3f> position, geometricNormal, shadingNormal, wo;
   PixelVector<float> depth;    // distance along the ray, +inf on a miss

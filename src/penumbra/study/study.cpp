@@ -18,6 +18,7 @@
 #include "penumbra/image/image_io.h"
 #include "penumbra/render/analytic.h"
 #include "penumbra/render/camera.h"
+#include "penumbra/render/edge_antialias.h"
 #include "penumbra/render/frame.h"
 #include "penumbra/render/gbuffer.h"
 #include "penumbra/render/methods.h"
@@ -304,6 +305,9 @@ int RunStudy(const StudyOptions& o) {
     const double ms = MedianMs([&] {
       RenderGBuffer(scene, accel, camera, width, height, gbuffer, stats);
       unshadowed = RenderAnalytic(scene, gbuffer, stats);
+      EdgeAntialiasOptions edges;  // as `penumbra render --method analytic` does
+      edges.seed = o.seed;
+      AntialiasEdges(scene, accel, gbuffer, nullptr, edges, unshadowed, stats);
     });
     record("analytic", "analytic", 0, ms, unshadowed);
     progress.Advance(1);

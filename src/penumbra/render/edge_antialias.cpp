@@ -1,0 +1,175 @@
+#include "penumbra/render/edge_antialias.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+#include <limits>
+
+#include "penumbra/math/r2_sequence.h"
+#include "penumbra/math/rng.h"
+#include "penumbra/render/analytic_simd.h"
+#include "penumbra/render/camera.h"
+#include "penumbra/util/timer.h"
+
+namespace penumbra {
+namespace {
+
+constexpr float EdgeNormalCos = 0.95f;   // ~18 degrees
+constexpr float MatchNormalCos = 0.9f;   // ~25 degrees
+constexpr float PlaneTolerance = 0.02f;  // of the depth
+constexpr float EdgeContrast = 0.05f;    // relative luminance difference worth resolving
+
+// Whether neighbour j makes pixel i an edge pixel (FindEdgePixels).
+bool DiffersFrom(const GBuffer& g, size_t i, size_t j) {
+  if (g.valid[i] != g.valid[j]) return true;
+  if (!g.valid[i]) return false;
+  if (g.object[i] != g.object[j] || g.material[i] != g.material[j]) return true;
+  if (Dot(g.shadingNormal[i], g.shadingNormal[j]) < EdgeNormalCos) return true;
+  return std::abs(Dot(g.geometricNormal[i], g.position[j] - g.position[i])) > PlaneTolerance * g.depth[i];
+}
+
+// The covered pixels of a 3x3 neighbourhood, with their shading factors
+//   F_q = (I_q - emitted_q) / U_q   (per channel; 1 where U_q = 0 or without U).
+struct Neighbourhood {
+  struct Pixel {
+    Vec3f position, normal, factor;
+    uint32_t object, material;
+  };
+  Pixel pixels[9];
+  int count = 0;
+
+  Neighbourhood(const GBuffer& g, const Image& image, const Image* unshadowed, int x, int y) {
+    for (int qy = std::max(0, y - 1); qy <= std::min(g.height - 1, y + 1); ++qy)
+      for (int qx = std::max(0, x - 1); qx <= std::min(g.width - 1, x + 1); ++qx) {
+        const size_t q = g.Index(qx, qy);
+        if (!g.valid[q]) continue;
+        Pixel& p = pixels[count++];
+        p.position = g.position[q];
+        p.normal = g.shadingNormal[q];
+        p.object = g.object[q];
+        p.material = g.material[q];
+        p.factor = Vec3f{1};
+        if (!unshadowed) continue;
+        const Vec3f lit = image.Rgb(qx, qy) - g.emitted[q], u = unshadowed->Rgb(qx, qy);
+        for (int c = 0; c < 3; ++c)
+          if (u[c] > 0) p.factor[c] = lit[c] / u[c];
+      }
+  }
+
+  // The factor of the pixel whose surface s lies on: the same object and material, normals
+  // within MatchNormalCos, the nearest point; else the nearest point of any surface.
+  Vec3f FactorAt(const SurfacePoint& s) const {
+    int same = -1, any = -1;
+    float sameDistance = std::numeric_limits<float>::infinity(), anyDistance = sameDistance;
+    for (int k = 0; k < count; ++k) {
+      const Pixel& p = pixels[k];
+      const Vec3f d = s.position - p.position;
+      const float distance = Dot(d, d);
+      if (distance < anyDistance) anyDistance = distance, any = k;
+      if (p.object == s.object && p.material == s.material && Dot(p.normal, s.shading.z) > MatchNormalCos &&
+          distance < sameDistance)
+        sameDistance = distance, same = k;
+    }
+    const int k = same >= 0 ? same : any;
+    return k >= 0 ? pixels[k].factor : Vec3f{1};
+  }
+};
+
+// Per thread, reused from batch to batch.
+struct EdgeWork {
+  std::vector<Ray> rays;
+  std::vector<RayHit> hits;
+  std::vector<int32_t> surfaceOf;  // per ray: index into 'surfaces', -1 on a miss
+  std::vector<SurfacePoint> surfaces;
+  std::vector<Vec3f> shaded;  // U + emission per surface
+  AnalyticScratch scratch;
+};
+
+}  // namespace
+
+std::vector<uint32_t> FindEdgePixels(const GBuffer& g, const Image* image, float contrast) {
+  PixelVector<uint8_t> edge(size_t(g.width) * g.height, 0);
+  auto contrasts = [&](size_t i, size_t q) {
+    if (!image) return true;
+    const float a = Luminance(image->Rgb(int(i % size_t(g.width)), int(i / size_t(g.width))));
+    const float b = Luminance(image->Rgb(int(q % size_t(g.width)), int(q / size_t(g.width))));
+    return std::abs(a - b) > contrast * std::max(a, b);
+  };
+  tbb::parallel_for(tbb::blocked_range<int>(0, g.height, 8), [&](const tbb::blocked_range<int>& rows) {
+    for (int y = rows.begin(); y < rows.end(); ++y)
+      for (int x = 0; x < g.width; ++x) {
+        const size_t i = g.Index(x, y);
+        const size_t neighbours[4] = {x > 0 ? i - 1 : i, x + 1 < g.width ? i + 1 : i, y > 0 ? i - size_t(g.width) : i,
+                                      y + 1 < g.height ? i + size_t(g.width) : i};
+        for (const size_t q : neighbours)
+          if (q != i && DiffersFrom(g, i, q) && contrasts(i, q)) {
+            edge[i] = 1;
+            break;
+          }
+      }
+  });
+  std::vector<uint32_t> pixels;
+  for (size_t i = 0; i < edge.size(); ++i)
+    if (edge[i]) pixels.push_back(uint32_t(i));
+  return pixels;
+}
+
+void AntialiasEdges(const Scene& scene, const EmbreeScene& accel, const GBuffer& g, const Image* unshadowed,
+                    const EdgeAntialiasOptions& options, Image& image, RenderStats& stats) {
+  const auto start = Clock::now();
+  const int samples = options.samples;
+  const std::vector<uint32_t> edges = samples > 0 ? FindEdgePixels(g, &image, EdgeContrast) : std::vector<uint32_t>{};
+  const CameraRays cameraRays(g.camera, g.width, g.height);
+  const std::vector<LightGeometry> geometry =
+      options.isa == SimdIsa::Scalar ? std::vector<LightGeometry>{} : SceneLightGeometry(scene);
+  std::vector<Vec3f> resolved(edges.size());
+  tbb::enumerable_thread_specific<EdgeWork> workers;
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, edges.size(), 16), [&](const tbb::blocked_range<size_t>& batch) {
+    EnableFlushToZero();
+    EdgeWork& w = workers.local();
+    // K rays per pixel through its rotated R2 points (coherent packets of neighbouring rays).
+    w.rays.clear();
+    for (size_t e = batch.begin(); e < batch.end(); ++e) {
+      const uint32_t p = edges[e];
+      const uint64_t h = HashKey(options.seed, p, 0xED6E);
+      const Vec2f shift{float(h >> 40) * 0x1p-24f, float((h >> 16) & 0xFFFFFF) * 0x1p-24f};
+      for (int k = 0; k < samples; ++k) {
+        const Vec2f r = R2Point(uint32_t(k));
+        const float u = r.x + shift.x, v = r.y + shift.y;
+        w.rays.push_back(cameraRays.Generate(float(p % uint32_t(g.width)) + (u < 1 ? u : u - 1),
+                                             float(p / uint32_t(g.width)) + (v < 1 ? v : v - 1)));
+      }
+    }
+    w.hits.resize(w.rays.size());
+    accel.IntersectCamera(w.rays, w.hits);
+    w.surfaces.clear();
+    w.surfaceOf.assign(w.rays.size(), -1);
+    for (size_t r = 0; r < w.rays.size(); ++r)
+      if (w.hits[r].triangle != NoHit) {
+        w.surfaceOf[r] = int32_t(w.surfaces.size());
+        w.surfaces.push_back(ResolveSurface(scene, w.rays[r], w.hits[r]));
+      }
+    w.shaded.resize(w.surfaces.size());
+    ShadePoints(scene, geometry, options.isa, w.surfaces, w.shaded, w.scratch);
+    for (size_t e = batch.begin(); e < batch.end(); ++e) {
+      const int x = int(edges[e] % uint32_t(g.width)), y = int(edges[e] / uint32_t(g.width));
+      const Neighbourhood around(g, image, unshadowed, x, y);
+      Vec3f sum{0};
+      for (int k = 0; k < samples; ++k) {
+        const int32_t si = w.surfaceOf[(e - batch.begin()) * size_t(samples) + size_t(k)];
+        if (si < 0) continue;  // the background is black
+        const SurfacePoint& s = w.surfaces[size_t(si)];
+        sum += s.emitted + (w.shaded[size_t(si)] - s.emitted) * around.FactorAt(s);
+      }
+      resolved[e] = sum / float(samples);
+    }
+  });
+  for (size_t e = 0; e < edges.size(); ++e)
+    image.SetRgb(int(edges[e] % uint32_t(g.width)), int(edges[e] / uint32_t(g.width)), resolved[e]);
+  stats.cameraRays += edges.size() * size_t(samples);
+  stats.AddPass("edge_aa", MillisecondsSince(start));
+}
+
+}  // namespace penumbra

@@ -1,0 +1,50 @@
+#pragma once
+// Anti-aliasing of a G-buffer frame at geometric edges.
+//
+// A G-buffer method shades one point per pixel. Where a pixel straddles two surfaces (a
+// silhouette, a crease, a change of material) that point's value stands for the whole
+// pixel, while a camera — and the box-filtered ground truth — sees the pixel's mean: on the
+// Cornell box this alone is most of a single frame's error against Cycles (docs/antialias.md).
+// Those pixels are resolved with K sub-pixel camera rays: R2 points (math/r2_sequence.h)
+// shifted per pixel by a hash (Cranley-Patterson rotation), an unbiased estimate of the box
+// filter. Only the noise-free part is supersampled: each sub-sample gets its own analytic U
+// (LTC, the SIMD kernels) and emission, and borrows the frame's shading factor
+//   F_q = (I_q - emitted_q) / U_q   (per channel; 1 where U_q = 0)
+// from the pixel q of the 3x3 neighbourhood whose surface it hits (the same object and
+// material, normals within 25 degrees, the nearest point; else the nearest point of any
+// surface), so that visibility stays at the frame's shadow rays:
+//   I_p = 1/K sum_k (emitted_k + U_k F_q(k)).
+// For the ratio estimator F is the denoised S/U; for the analytic image, 1.
+
+#include <cstdint>
+#include <vector>
+
+#include "penumbra/accel/embree_scene.h"
+#include "penumbra/image/image.h"
+#include "penumbra/render/gbuffer.h"
+#include "penumbra/render/stats.h"
+#include "penumbra/scene/scene.h"
+#include "penumbra/util/simd_isa.h"
+
+namespace penumbra {
+
+struct EdgeAntialiasOptions {
+  int samples = 8;  // sub-pixel rays per edge pixel; 0: off
+  uint64_t seed = 0;
+  SimdIsa isa = DefaultSimdIsa();
+};
+
+// The pixels of g beside a geometric edge: one of the 4 neighbours differs in coverage,
+// object or material, its shading normal by more than ~18 degrees, or its point lies off this
+// pixel's tangent plane by more than 2 % of the depth — and, given the frame's image, their
+// luminances differ by more than 'contrast' of the larger (an edge nobody can see is left
+// alone). Raster order.
+std::vector<uint32_t> FindEdgePixels(const GBuffer& g, const Image* image = nullptr, float contrast = 0);
+
+// Replaces the edge pixels of 'image' (g's frame, emission included) by their sub-sampled
+// mean. 'unshadowed' is the frame's U (no emission; null: F = 1, the analytic image). Adds
+// the pass "edge_aa" and its camera rays to stats.
+void AntialiasEdges(const Scene& scene, const EmbreeScene& accel, const GBuffer& g, const Image* unshadowed,
+                    const EdgeAntialiasOptions& options, Image& image, RenderStats& stats);
+
+}  // namespace penumbra
