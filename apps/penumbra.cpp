@@ -400,6 +400,7 @@ struct BenchArgs {
   std::string sampler = "blue-noise";
   std::string shadowSampling = "paper";
   bool noDenoise = false;
+  int edgeSamples = FrameOptions{}.edgeSamples;
   int camera = -1;
   int threads = 0;
   std::string json;
@@ -437,6 +438,7 @@ int RunBench(const BenchArgs& args) {
   options.sampler = ParseSamplerKind(args.sampler);
   options.shadowSampling = ParseShadowSampling(args.shadowSampling);
   options.denoise = !args.noDenoise;
+  options.edgeSamples = args.edgeSamples;
   TrackCommandLineInputs({args.scene});
   CheckOutputPaths({args.json});
 
@@ -705,6 +707,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"paper", "conditioned"}))
       ->capture_default_str();
   bench->add_flag("--no-denoise", benchArgs.noDenoise, "Time the raw ratio, without the shadow denoiser");
+  bench->add_option("--edge-samples", benchArgs.edgeSamples, "Sub-pixel rays per geometric-edge pixel (0: off; see render --help)")
+      ->check(Integer<int>(0, 1024))
+      ->capture_default_str();
   bench->add_option("--camera,-c", benchArgs.camera, "Index of the scene camera")->check(Integer<int>(0, 1 << 20));
   bench->add_option("--threads,-t", benchArgs.threads, "Worker threads (default: all cores)")->check(Integer<int>(1, 1024));
   bench->add_option("--json", benchArgs.json, "Also write the table as JSON to this file");

@@ -78,6 +78,7 @@ std::vector<BenchRow> RunFrameBench(const Scene& scene, const EmbreeScene& accel
       frame.method = Method::Ratio;
       frame.denoise = options.denoise;
       frame.denoiser = options.denoiser;
+      frame.edgeSamples = options.edgeSamples;
       LightingOptions& lighting = frame.lighting;
       lighting.spp = options.spp;
       lighting.seed = options.seed;

@@ -17,6 +17,7 @@
 #include "penumbra/accel/embree_scene.h"
 #include "penumbra/math/screen_sampler.h"
 #include "penumbra/denoise/denoise_options.h"
+#include "penumbra/render/frame.h"
 #include "penumbra/render/lighting.h"
 #include "penumbra/render/stats.h"
 #include "penumbra/scene/scene.h"
@@ -33,6 +34,7 @@ struct BenchOptions {
   SamplerKind sampler = SamplerKind::BlueNoise;
   ShadowSampling shadowSampling = ShadowSampling::Paper;
   bool denoise = true;  // the ratio's shadow denoiser
+  int edgeSamples = FrameOptions{}.edgeSamples;  // sub-pixel rays per edge pixel (0: off)
   DenoiseOptions denoiser;
   Camera camera;
 };
