@@ -16,6 +16,7 @@
 #include "penumbra/scene/mesh_builder.h"
 #include "penumbra/temporal/camera_path.h"
 #include "penumbra/temporal/jitter.h"
+#include "penumbra/temporal/filter_scale.h"
 #include "penumbra/temporal/temporal_renderer.h"
 #include "../render/render_helpers.h"
 #include "../support/test_support.h"
@@ -315,8 +316,9 @@ TEST(Temporal, DenoiserPassesConvergedPixelsThrough) {
   const test::LightingRender r = test::RenderLightingPass(scene, w, h, lighting);
   const LightingBuffers& b = r.buffers;
   ShadowDenoiser denoiser(DenoiseOptions{});
+  // (4R)^2 frames whose ratio has no error left: the scale the temporal renderer passes.
   const float converged = std::pow(4.0f * float(DenoiseOptions{}.radius), 2.0f) * 1.01f;
-  const std::vector<float> history(size_t(w) * h, converged);
+  const std::vector<float> history(size_t(w) * h, FilterScale(converged, 0.0f));
   DenoisedShadows filtered, passed;
   denoiser.Denoise(r.gbuffer, b.unshadowed, b.shadowedEstimate, b.unshadowedEstimate, 1, filtered);
   denoiser.Denoise(r.gbuffer, b.unshadowed, b.shadowedEstimate, b.unshadowedEstimate, 1, passed, {}, history.data());

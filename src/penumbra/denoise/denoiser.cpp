@@ -148,11 +148,6 @@ PENUMBRA_COMPOSITE_CLONES void Composite(const CompositeRow& row, bool withEstim
   CompositeBody(row, withEstimate);
 }
 
-// How much of the filter a pixel accumulated over n frames keeps (denoiser.h, Denoise).
-float HistoryFactor(float n) {
-  n = std::max(n, 1.0f);
-  return std::min(std::pow(n, -0.25f), 2 / std::sqrt(n));
-}
 
 }  // namespace
 
@@ -165,19 +160,19 @@ ShadowDenoiser::ShadowDenoiser(const DenoiseOptions& options) : options_(options
 
 void ShadowDenoiser::Denoise(const GBuffer& g, const Image& unshadowed, const Image& shadowed, const Image& estimate,
                              uint64_t seed, DenoisedShadows& out, const DenoiseOutputs& wanted,
-                             const float* historyLength) {
-  Run(g, unshadowed, shadowed, estimate, seed, true, out, wanted, historyLength);
+                             const float* filterScale) {
+  Run(g, unshadowed, shadowed, estimate, seed, true, out, wanted, filterScale);
 }
 
 void ShadowDenoiser::DenoiseShadowedOnly(const GBuffer& g, const Image& unshadowed, const Image& shadowed,
                                          const Image& estimate, uint64_t seed, DenoisedShadows& out,
-                                         const DenoiseOutputs& wanted, const float* historyLength) {
-  Run(g, unshadowed, shadowed, estimate, seed, false, out, wanted, historyLength);
+                                         const DenoiseOutputs& wanted, const float* filterScale) {
+  Run(g, unshadowed, shadowed, estimate, seed, false, out, wanted, filterScale);
 }
 
 void ShadowDenoiser::Run(const GBuffer& g, const Image& unshadowed, const Image& shadowed, const Image& estimate,
                          uint64_t seed, bool withEstimate, DenoisedShadows& out, const DenoiseOutputs& wanted,
-                         const float* historyLength) {
+                         const float* filterScale) {
   const int width = g.width, height = g.height;
   const size_t n = size_t(width) * height;
   if (width < 1 || height < 1 || g.valid.size() != n || g.position.size() != n || g.geometricNormal.size() != n ||
@@ -208,7 +203,7 @@ void ShadowDenoiser::Run(const GBuffer& g, const Image& unshadowed, const Image&
   timings.noise = MsSince(start);
 
   // Pass 2: 3×3 box blur of the estimate, then each pixel's σ = saturate(1.5·noise)·R
-  // (· HistoryFactor(n) for inputs accumulated over n frames), 0 where it passes through (σ <= 0.5:
+  // (· the caller's per-pixel filter scale), 0 where it passes through (σ <= 0.5:
   // no shadow noise there).
   start = Clock::now();
   BoxBlur3x3(rawNoise_, valid_, width, height, noise_);
@@ -217,11 +212,11 @@ void ShadowDenoiser::Run(const GBuffer& g, const Image& unshadowed, const Image&
     const float* __restrict noise = noise_.data() + size_t(y) * width;
     const uint8_t* __restrict valid = valid_.data() + size_t(y) * width;
     float* __restrict sigma = sigma_.data() + size_t(y) * width;
-    const float* __restrict history = historyLength ? historyLength + size_t(y) * width : nullptr;
+    const float* __restrict history = filterScale ? filterScale + size_t(y) * width : nullptr;
     for (int x = 0; x < width; ++x) {
       const float scaled = 1.5f * noise[x];
       float s = SelectBits(LaneMask(scaled < 1.0f), scaled, 1.0f) * R;
-      if (history) s *= HistoryFactor(history[x]);
+      if (history) s *= history[x];
       sigma[x] = KeepBits(LaneMask((valid[x] != 0) & (s > 0.5f)), s);
     }
   });

@@ -72,29 +72,21 @@ class ShadowDenoiser {
   // Background (invalid) pixels pass through. seed keys the noise lines' random angles:
   // the same inputs and seed give the same bits on any thread count.
   //
-  // historyLength (optional, one value per pixel, >= 1): how many frames n the inputs of each
-  // pixel have accumulated (the temporal renderer). The filter steps back as the estimate
-  // converges: σ = saturate(1.5·noise)·R · min(n^(-1/4), 2/√n). The noise estimate falls by
-  // itself where it reads the ratio's noise right; the factor bounds the bias where it does
-  // not. For the first 16 frames it follows n^(-1/4), the MSE-optimal bandwidth of a smoother
-  // whose bias grows like σ (a shadow's edges and kinks) and whose variance like 1/(n σ²);
-  // then the standard error 1/√n of a mean of n frames, so that from (4R)² frames (256 for
-  // R = 4) every pixel passes through and the limit is the unfiltered ratio of converged
-  // estimates, not the filter's bias. Measured on docs/temporal.md's scenes: 1/√n from the
-  // first frame leaves glossy floors 2.5x noisier at 16 frames; n^(-1/4) throughout keeps a
-  // bias (2.8x Monte Carlo's error at 256 frames of a 64x64 Cornell box).
+  // filterScale (optional, one value per pixel in [0, 1]): multiplies each pixel's σ, so
+  // that a caller whose inputs have converged (the temporal renderer's accumulated
+  // histories, temporal/filter_scale.h) can step the filter back: σ = saturate(1.5·noise)·R·scale.
   void Denoise(const GBuffer& g, const Image& unshadowed, const Image& shadowed, const Image& estimate, uint64_t seed,
-               DenoisedShadows& out, const DenoiseOutputs& wanted = {}, const float* historyLength = nullptr);
+               DenoisedShadows& out, const DenoiseOutputs& wanted = {}, const float* filterScale = nullptr);
 
   // "Go fully stochastic + denoise" (the talk's second straw man): the very weights of
   // Denoise (noise still from S_N/U_N) applied to S_N alone; composite = denoise(S_N).
   void DenoiseShadowedOnly(const GBuffer& g, const Image& unshadowed, const Image& shadowed, const Image& estimate,
                            uint64_t seed, DenoisedShadows& out, const DenoiseOutputs& wanted = {},
-                           const float* historyLength = nullptr);
+                           const float* filterScale = nullptr);
 
  private:
   void Run(const GBuffer& g, const Image& unshadowed, const Image& shadowed, const Image& estimate, uint64_t seed,
-           bool withEstimate, DenoisedShadows& out, const DenoiseOutputs& wanted, const float* historyLength);
+           bool withEstimate, DenoisedShadows& out, const DenoiseOutputs& wanted, const float* filterScale);
 
   // One per thread: the tile filter's scratch and the thread's time in each stage.
   struct TileWorker {

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "penumbra/render/methods.h"
+#include "penumbra/temporal/filter_scale.h"
 #include "penumbra/temporal/jitter.h"
 #include "penumbra/util/timer.h"
 
@@ -129,7 +130,7 @@ const Image& TemporalRenderer::Render(const Scene& scene, const EmbreeScene& acc
   }
   if (frame_ == 0) {
     for (Image* h : {&history_.unshadowed, &history_.emitted, &history_.shadowedEstimate,
-                     &history_.unshadowedEstimate, &history_.method})
+                     &history_.unshadowedEstimate, &history_.method, &history_.moments})
       Resize(*h, width, height);
     length_.assign(size_t(width) * height, 0.0f);
   } else if (shadingChanged_ || !SameView(camera, camera_)) {
@@ -150,18 +151,18 @@ void TemporalRenderer::Reproject(const GBuffer& previous, const CameraProjection
   const GBuffer& g = gbuffer_[current_];
   const int width = g.width, height = g.height;
   for (Image* h : {&reprojected_.unshadowed, &reprojected_.emitted, &reprojected_.shadowedEstimate,
-                   &reprojected_.unshadowedEstimate, &reprojected_.method})
+                   &reprojected_.unshadowedEstimate, &reprojected_.method, &reprojected_.moments})
     Resize(*h, width, height);
   reprojectedLength_.resize(size_t(width) * height);
   const Image* method = MethodImage();
   // The histories and their resolved (noise-free, clamped) members.
-  const Image* from[] = {&history_.unshadowed, &history_.emitted, &history_.shadowedEstimate,
-                         &history_.unshadowedEstimate, &history_.method};
-  Image* to[] = {&reprojected_.unshadowed, &reprojected_.emitted, &reprojected_.shadowedEstimate,
-                 &reprojected_.unshadowedEstimate, &reprojected_.method};
-  constexpr int Count = 5;
-  constexpr bool Resolved[Count] = {true, true, false, false, true};
-  const Image* currentOf[Count] = {&lighting_.unshadowed, &emitted_, nullptr, nullptr, method};
+  const Image* from[] = {&history_.unshadowed,         &history_.emitted, &history_.shadowedEstimate,
+                         &history_.unshadowedEstimate, &history_.method,  &history_.moments};
+  Image* to[] = {&reprojected_.unshadowed,         &reprojected_.emitted, &reprojected_.shadowedEstimate,
+                 &reprojected_.unshadowedEstimate, &reprojected_.method,  &reprojected_.moments};
+  constexpr int Count = 6;
+  constexpr bool Resolved[Count] = {true, true, false, false, true, false};
+  const Image* currentOf[Count] = {&lighting_.unshadowed, &emitted_, nullptr, nullptr, method, nullptr};
 
   ForEachRow(height, [&](int y) {
     for (int x = 0; x < width; ++x) {
@@ -237,8 +238,25 @@ void TemporalRenderer::Accumulate() {
         const float* x = current->Data() + i * 3;
         for (int c = 0; c < 3; ++c) h[c] = n == 1 ? x[c] : h[c] + (x[c] - h[c]) * a;  // h <- h + (x - h) / n
       }
+      const float s = Luminance(PixelOf(lighting_.shadowedEstimate, i));
+      const float u = Luminance(PixelOf(lighting_.unshadowedEstimate, i));
+      const float x[3] = {s * s, u * u, s * u};
+      float* m = history_.moments.Data() + i * 3;
+      for (int c = 0; c < 3; ++c) m[c] = n == 1 ? x[c] : m[c] + (x[c] - m[c]) * a;
     }
   });
+}
+
+void TemporalRenderer::ComputeFilterScale() {
+  const size_t n = length_.size();
+  filterScale_.resize(n);
+  const Histories& h = history_;
+  for (size_t i = 0; i < n; ++i) {
+    const float* m = h.moments.Data() + i * 3;
+    const float se = RatioStandardError(length_[i], Luminance(PixelOf(h.shadowedEstimate, i)),
+                                        Luminance(PixelOf(h.unshadowedEstimate, i)), m[0], m[1], m[2]);
+    filterScale_[i] = FilterScale(length_[i], se);
+  }
 }
 
 void TemporalRenderer::Compose(uint64_t seed, RenderStats& stats) {
@@ -248,12 +266,13 @@ void TemporalRenderer::Compose(uint64_t seed, RenderStats& stats) {
     DenoiseOutputs wanted;
     wanted.noise = wanted.radius = options_.frame.aovs;
     const Histories& h = history_;
+    ComputeFilterScale();
     if (method == Method::Ratio)
       denoiser_.Denoise(g, h.unshadowed, h.shadowedEstimate, h.unshadowedEstimate, seed, denoised_, wanted,
-                        length_.data());
+                        filterScale_.data());
     else
       denoiser_.DenoiseShadowedOnly(g, h.unshadowed, h.shadowedEstimate, h.unshadowedEstimate, seed, denoised_, wanted,
-                                    length_.data());
+                                    filterScale_.data());
     for (const PassTiming& p : denoised_.timings.Passes("denoise_")) stats.AddPass(p.name, p.milliseconds);
   }
   const auto start = Clock::now();

@@ -19,8 +19,9 @@
 //      of U_N and S_N (the ratio's inputs) and of the resolved images: with a still camera
 //      and no limit, after K frames every history is the mean of K frames, i.e. of K N
 //      samples per pixel spread over the pixel (exact accumulation);
-//   5. the denoiser on the accumulated S_N and U_N, its radius times min(n^(-1/4), 2/sqrt(n))
-//      (ShadowDenoiser's historyLength), so that converged pixels are not filtered;
+//   5. the denoiser on the accumulated S_N and U_N, its radius scaled per pixel by the history
+//      length and the accumulated ratio's standard error (filter_scale.h), so that converged
+//      pixels are not filtered;
 //   6. the image: resolved U x S_den / U_den (ratio), denoise(S_N) or S_N (stochastic), or
 //      the method's resolved image, plus the resolved emission.
 //
@@ -88,11 +89,13 @@ class TemporalRenderer {
  private:
   struct Histories {
     Image unshadowed, emitted, shadowedEstimate, unshadowedEstimate, method;
+    Image moments;  // running means of s^2, u^2, s u (s, u: a frame's luminances of S_N, U_N)
   };
   bool Denoised() const;
   const Image* MethodImage() const;  // the lighting buffer a non-ratio method resolves, or null
   void Reproject(const GBuffer& previous, const CameraProjection& projection, const CameraRays& rays, Vec2f subpixel);
   void Accumulate();
+  void ComputeFilterScale();
   void Compose(uint64_t seed, RenderStats& stats);
 
   TemporalOptions options_;
@@ -103,6 +106,7 @@ class TemporalRenderer {
   Image emitted_;  // this frame's emission (0 on the background)
   Histories history_, reprojected_;
   PixelVector<float> length_, reprojectedLength_;
+  PixelVector<float> filterScale_;  // the denoiser's per-pixel radius multiplier
   DenoisedShadows denoised_;
   Image image_;
   Camera camera_;
