@@ -22,7 +22,9 @@ find_package(tinyobjloader REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_library(STB_LIBRARY stb REQUIRED)  # Debian's libstb-dev (image decoding for OBJ textures)
-find_package(hwy 1.0 REQUIRED)  # Debian's libhwy-dev: SIMD kernels with runtime dispatch (util/simd_isa.h)
+find_package(hwy 1.0 REQUIRED)
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)  # Debian's libhwy-dev: SIMD kernels with runtime dispatch (util/simd_isa.h)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(PENUMBRA_NATIVE)
@@ -42,13 +44,23 @@ endif()
 # The library: one folder per concept (see DESIGN.md section 2).
 file(GLOB_RECURSE PENUMBRA_SOURCES CONFIGURE_DEPENDS src/penumbra/*.cpp)
 add_library(penumbra_lib STATIC ${PENUMBRA_SOURCES})
-target_include_directories(penumbra_lib PUBLIC src)
+add_library(penumbra::penumbra ALIAS penumbra_lib)
+target_compile_features(penumbra_lib PUBLIC cxx_std_20)  # its headers use C++20 (std::span, concepts)
+set_target_properties(penumbra_lib PROPERTIES EXPORT_NAME penumbra OUTPUT_NAME penumbra)
+target_include_directories(penumbra_lib PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
+                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # The SIMD kernels repeat the scalar reference's float operations in its order; no fused
 # multiply-adds (AVX2, AVX-512) so that they round alike (tests/render/analytic_simd_test.cpp).
 set_source_files_properties(src/penumbra/render/analytic_simd.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(penumbra_lib PUBLIC
   embree TBB::tbb OpenEXR::OpenEXR PNG::PNG TinyGLTF::TinyGLTF
   tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json hwy::hwy ${STB_LIBRARY})
+
+# The shortest use of the library (examples/minimal.cpp); examples/CMakeLists.txt builds it
+# against an installed package instead.
+add_executable(minimal examples/minimal.cpp)
+target_link_libraries(minimal PRIVATE penumbra::penumbra)
+set_target_properties(minimal PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # Thin programs on top of the library.
 add_executable(penumbra apps/penumbra.cpp)
@@ -74,6 +86,18 @@ if(benchmark_FOUND)
   target_compile_definitions(penumbra_bench PRIVATE PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(penumbra_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 endif()
+
+# `cmake --install build --prefix P`: the CLI, the library, its headers and a CMake package,
+# so that find_package(penumbra) and penumbra::penumbra work from P.
+install(TARGETS penumbra RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS penumbra_lib EXPORT penumbraTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY src/penumbra DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h" PATTERN "*.inc")
+install(EXPORT penumbraTargets NAMESPACE penumbra:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/penumbra)
+configure_package_config_file(cmake/penumbraConfig.cmake.in ${CMAKE_BINARY_DIR}/penumbraConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/penumbra)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/penumbraConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/penumbraConfig.cmake ${CMAKE_BINARY_DIR}/penumbraConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/penumbra)
 
 if(PENUMBRA_BUILD_TESTS)
   enable_testing()

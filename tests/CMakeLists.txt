@@ -9,3 +9,10 @@ target_compile_definitions(penumbra_tests PRIVATE
 add_dependencies(penumbra_tests penumbra)
 include(GoogleTest)
 gtest_discover_tests(penumbra_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
+# The installed CMake package: examples/ built out of tree against it renders what the CLI does.
+add_test(NAME Package.InstallBuildsTheExampleOutOfTree
+         COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DBUILD=${PROJECT_BINARY_DIR}
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package_test -DCLI=$<TARGET_FILE:penumbra>
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/package/install_and_build_example.cmake)
+set_tests_properties(Package.InstallBuildsTheExampleOutOfTree PROPERTIES TIMEOUT 600)
