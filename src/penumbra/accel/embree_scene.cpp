@@ -48,7 +48,7 @@ void EnableFlushToZero() {
 }
 
 EmbreeDevice::EmbreeDevice() {
-  // No "threads=" here: it would cap all of TBB in the process (DESIGN.md section 4).
+  // No "threads=" here: it would cap all of TBB in the process (docs/design.md section 4).
   device_ = rtcNewDevice(nullptr);
   if (!device_) throw std::runtime_error("Embree: cannot create a device (error " + std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
   rtcSetDeviceErrorFunction(device_, ErrorCallback, nullptr);

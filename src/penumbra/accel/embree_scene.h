@@ -54,7 +54,7 @@ class EmbreeDevice {
 class EmbreeScene {
  public:
   // Copies the mesh into Embree's buffers and builds the BVH (medium quality: faster to
-  // build and to trace than high, DESIGN.md section 4).
+  // build and to trace than high, docs/design.md section 4).
   EmbreeScene(const EmbreeDevice& device, const Scene& scene);
   ~EmbreeScene();
   EmbreeScene(const EmbreeScene&) = delete;

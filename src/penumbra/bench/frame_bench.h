@@ -1,7 +1,7 @@
 #pragma once
 // `penumbra bench`: what each pass of a ratio-estimator frame costs, and what the same rays
 // cost cast bare through Embree, measured in the same run on the same machine, so that every
-// figure is also a ratio to the ray-casting limit (DESIGN.md section 4).
+// figure is also a ratio to the ray-casting limit (docs/design.md section 4).
 //
 // For each resolution and light count (the scene's first k lights), after warm-up frames,
 // 'repeats' frames of the (denoised) ratio estimator are rendered into reused buffers (no

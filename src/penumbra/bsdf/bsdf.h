@@ -1,5 +1,5 @@
 #pragma once
-// The penumbra material model (DESIGN.md section 1): a Lambertian diffuse lobe PLUS a GGX
+// The penumbra material model (docs/design.md section 1): a Lambertian diffuse lobe PLUS a GGX
 // specular lobe, added without the (1 - F) weighting of glTF Appendix B, as LTC shading
 // models them. Everything is in the local shading frame (+z = shading normal).
 //

@@ -24,7 +24,7 @@ using denoise_detail::LaneMask;
 using denoise_detail::SelectBits;
 using Clock = std::chrono::steady_clock;
 
-// Below this luminance of U_N the ratio S_N/U_N is undefined and taken as 1 (DESIGN.md).
+// Below this luminance of U_N the ratio S_N/U_N is undefined and taken as 1 (docs/design.md).
 constexpr float RatioLuminanceFloor = 1e-6f;
 constexpr int TileSize = TileFilter::MaxTile;
 

@@ -1,5 +1,5 @@
 #pragma once
-// The shadow denoiser of the ratio estimator (Heitz, Hill & McGuire 2018; DESIGN.md
+// The shadow denoiser of the ratio estimator (Heitz, Hill & McGuire 2018; docs/design.md
 // "Denoiser"; docs/denoiser.md):
 //   S ≈ U · denoise(S_N) / denoise(U_N),
 // where denoise is one cross-bilateral filter whose per-pixel size follows the noise of

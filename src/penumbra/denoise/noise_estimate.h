@@ -1,6 +1,6 @@
 #pragma once
 // The denoiser's first two passes: how noisy the shadow ratio r = S_N/U_N is around each
-// pixel, by total variation along lines (Heitz, Hill & McGuire 2018; DESIGN.md "Denoiser"
+// pixel, by total variation along lines (Heitz, Hill & McGuire 2018; docs/design.md "Denoiser"
 // 1–2), and the 3×3 box blur of that estimate.
 //
 // Why total variation and not variance: a hard shadow edge and white noise can have the

@@ -22,7 +22,7 @@
 //   magnitude A = integral of f cos over the hemisphere for F = 1 (the directional albedo);
 //   fresnel   B = the same integral weighted by (1 - wo.h)^5.
 //   With Schlick's F = F0 + (F90 - F0)(1 - wo.h)^5 the lobe's albedo is F0 (A - B) + F90 B, which
-//   for F90 = 1 is DESIGN.md's F0 a + (1 - F0) b with a = A, b = B. LtcLookup::SpecularAlbedo.
+//   for F90 = 1 is F0 A + (1 - F0) B. LtcLookup::SpecularAlbedo.
 //
 // Sphere table (Dupuy et al. 2017 / Heitz & Hill 2017 "spherical cap" approximation): for a
 // spherical cap whose vector form factor F (the unclipped integral of w / pi over the cap) has

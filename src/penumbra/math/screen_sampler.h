@@ -1,7 +1,7 @@
 #pragma once
 // Random numbers for the screen-space passes (the shadow-ray lighting pass): a stateless
 // sampler addressed by (pixel, stream, sample, dimension pair), so a value does not depend on
-// threads, tiles or the order of calls (DESIGN.md section 3). Three kinds:
+// threads, tiles or the order of calls (docs/design.md section 3). Three kinds:
 //
 //   White      independent uniform values: a hash of (seed, pixel, stream, sample, dimension).
 //   Sobol      per-pixel Owen-scrambled Sobol (0,2)-sequence (sampler.h, Burley 2020), an

@@ -22,7 +22,7 @@ namespace penumbra {
 
 // The analytic terms of one light at one shading point. The normalised integrals
 // I_D, I_S in [0, 1] are the probabilities that a diffuse or specular lobe sample hits
-// the light (the U_D, U_S of DESIGN.md's sampling section); E_D, E_S the lobes' albedos.
+// the light (the U_D, U_S of docs/design.md section 1, "Shadow rays"); E_D, E_S the lobes' albedos.
 struct AnalyticLightTerms {
   Vec3f unshadowed;               // U_l
   float diffuseIntegral = 0;      // I_D = U_D

@@ -1,6 +1,6 @@
 #pragma once
 // One frame of a G-buffer method: the lighting pass, the shadow denoiser where the method
-// asks for it, and the composite (DESIGN.md section 2: G-buffer -> lighting -> denoise ->
+// asks for it, and the composite (docs/design.md section 2: G-buffer -> lighting -> denoise ->
 // composite). It owns every buffer, so a renderer reused for frames of one size allocates
 // nothing after the first (`penumbra bench`, `penumbra study`).
 //

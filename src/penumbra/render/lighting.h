@@ -1,5 +1,5 @@
 #pragma once
-// The lighting pass of the ratio estimator (Heitz, Hill & McGuire 2018; DESIGN.md section 1):
+// The lighting pass of the ratio estimator (Heitz, Hill & McGuire 2018; docs/design.md section 1):
 // over the G-buffer, tile by tile, for every pixel and light l,
 //   U_l            analytic unshadowed shading (LTC, AnalyticShader),
 //   U_N,l, S_N,l   from the SAME N shadow-ray directions (ShadowRayMis): the estimate of

@@ -1,5 +1,5 @@
 #pragma once
-// The methods `penumbra render --method M` offers (DESIGN.md section 1), and how the ones
+// The methods `penumbra render --method M` offers (docs/design.md section 1), and how the ones
 // built on the lighting pass turn its buffers into an image. All of them shade the same
 // G-buffer with the same rays, so their differences are the estimators' alone.
 
@@ -21,7 +21,7 @@ enum class Method {
 };
 
 // How the ratio combines lights: one RGB ratio of the sums over lights, or one ratio per
-// light (both consistent; DESIGN.md "Many lights").
+// light (both consistent; docs/design.md "Many lights").
 enum class LightRatio { Summed, PerLight };
 
 // Names as on the command line: "reference", "analytic", "ratio", "stochastic",

@@ -23,7 +23,7 @@
 // BSDF's, the weights f L cos / q grow.)
 //
 // Each direction w with q(w) > 0 gives the
-// one-sample estimates of DESIGN.md section 1, from the same w for both:
+// one-sample estimates of docs/design.md section 1, from the same w for both:
 //   U_N term = f L cos / q  when the ray hits the light (ignoring occluders), else 0
 //   S_N term = the same, times the visibility V(w) a shadow ray measures.
 

@@ -1,5 +1,5 @@
 #pragma once
-// `penumbra study SCENE`: every method of DESIGN.md section 1 rendered at a list of sample
+// `penumbra study SCENE`: every method of docs/design.md section 1 rendered at a list of sample
 // counts, each timed (G-buffer included) and measured against one Monte Carlo reference,
 // then written up as a CSV, a convergence plot and one HTML report (docs/study.md).
 
