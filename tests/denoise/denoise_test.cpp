@@ -461,20 +461,25 @@ TEST(Denoiser, ShadowedOnlyUsesTheSameWeights) {
   EXPECT_EQ(alone.ratio.PixelCount(), 0u);
 }
 
-TEST(DenoiseComposite, GuardsTheRatioWhereTheEstimateIsDark) {
-  const Image u = Filled(2, 1, [](int x, int) { return Vec3f(2.0f, 3.0f, 4.0f); });
-  Image s(2, 1, 3), e(2, 1, 3);
-  s.SetRgb(0, 0, {0.5f, 5e-5f, 0.0f});
-  e.SetRgb(0, 0, {1.0f, 9.9e-5f, 0.0f});  // green and blue below the guard
-  s.SetRgb(1, 0, {0.2f, 0.3f, 1e-4f});
-  e.SetRgb(1, 0, {0.4f, 0.3f, 1e-4f});    // blue exactly at the guard: a real ratio
-  const Image ratio = ShadowRatio(s, e), composite = CompositeRatio(u, s, e);
-  const Vec3f expected[2] = {{0.5f, 1.0f, 1.0f}, {0.5f, 1.0f, 1.0f}};
-  for (int x = 0; x < 2; ++x)
-    for (int c = 0; c < 3; ++c) {
-      EXPECT_FLOAT_EQ(ratio.At(x, 0, c), expected[x][c]) << x << c;
-      EXPECT_FLOAT_EQ(composite.At(x, 0, c), expected[x][c] * u.At(x, 0, c)) << x << c;
-    }
+// The guard is relative to the pixel's analytic U: U_den <= 1e-4 U gives ratio 1, whatever the
+// scale of the scene.
+TEST(DenoiseComposite, GuardsTheRatioWhereTheEstimateIsDarkRelativeToU) {
+  for (const float scale : {1.0f, 1e-6f, 1e6f}) {
+    SCOPED_TRACE(scale);
+    const Image u = Filled(2, 1, [&](int x, int) { return Vec3f(2.0f, 3.0f, 4.0f) * scale; });
+    Image s(2, 1, 3), e(2, 1, 3);
+    s.SetRgb(0, 0, Vec3f{0.5f, 1e-4f, 0.0f} * scale);
+    e.SetRgb(0, 0, Vec3f{1.0f, 2.9e-4f, 0.0f} * scale);  // green (< 1e-4 of U = 3) and blue below the guard
+    s.SetRgb(1, 0, Vec3f{0.2f, 0.3f, 2e-4f} * scale);
+    e.SetRgb(1, 0, Vec3f{0.4f, 0.3f, 4.1e-4f} * scale);  // blue just above it: a real ratio
+    const Image ratio = ShadowRatio(u, s, e), composite = CompositeRatio(u, s, e);
+    const Vec3f expected[2] = {{0.5f, 1.0f, 1.0f}, {0.5f, 1.0f, 2e-4f / 4.1e-4f}};
+    for (int x = 0; x < 2; ++x)
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_FLOAT_EQ(ratio.At(x, 0, c), expected[x][c]) << x << c;
+        EXPECT_FLOAT_EQ(composite.At(x, 0, c), expected[x][c] * u.At(x, 0, c)) << x << c;
+      }
+  }
 }
 
 TEST(Denoiser, DeterministicOnAnyThreadCount) {

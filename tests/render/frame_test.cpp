@@ -166,3 +166,34 @@ TEST(CostEstimate, GrowsWithPixelsLightsAndSamples) {
 
 }  // namespace
 }  // namespace penumbra
+
+namespace penumbra {
+namespace {
+
+// The ratio's guards are relative to each pixel's own scale: a scene whose lights are 1e-6
+// or 1e6 as bright renders the same denoised ratio frame scaled by that factor, edges and
+// shadows included (an absolute guard would turn every shadow of the dim scene off).
+TEST(Frame, RatioFrameScalesWithTheLights) {
+  const Scene scene = LoadScene(std::string(PENUMBRA_SOURCE_DIR) + "/tests/data/validation/cornell/scene.gltf");
+  FrameOptions options;
+  options.lighting.spp = 2;
+  options.lighting.progressBar = false;
+  const Image base = RenderFrame(scene, 48, 48, options);
+  for (const float scale : {1e-6f, 1e6f}) {
+    Scene scaled = scene;
+    for (PolygonLight& light : scaled.lights)
+      light = PolygonLight(light.Vertices(), light.Radiance() * scale, light.TwoSided(), light.Name());
+    const Image image = RenderFrame(scaled, 48, 48, options);
+    double worst = 0, shadowed = 0;
+    for (size_t k = 0; k < base.PixelCount() * 3; ++k) {
+      const double a = base.Data()[k] * double(scale), b = image.Data()[k];
+      worst = std::max(worst, std::abs(a - b) / std::max(std::abs(a), 1e-30 * double(scale)));
+      shadowed += a;
+    }
+    EXPECT_LT(worst, 1e-4) << scale;
+    EXPECT_GT(shadowed, 0.0);
+  }
+}
+
+}  // namespace
+}  // namespace penumbra

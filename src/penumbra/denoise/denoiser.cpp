@@ -25,7 +25,6 @@ using denoise_detail::SelectBits;
 using Clock = std::chrono::steady_clock;
 
 // Below this luminance of U_N the ratio S_N/U_N is undefined and taken as 1 (docs/design.md).
-constexpr float RatioLuminanceFloor = 1e-6f;
 constexpr int TileSize = TileFilter::MaxTile;
 
 // Compiled for AVX2 too where the compiler can dispatch at run time (the same bits).
@@ -56,8 +55,8 @@ void ParallelRows(int height, F&& body) {
   });
 }
 
-inline float GuardedRatio(float shadowed, float estimate) {
-  return estimate < RatioGuard ? 1.0f : shadowed / estimate;
+inline float GuardedRatio(float shadowed, float estimate, float unshadowed) {
+  return estimate > RatioGuard * unshadowed ? shadowed / estimate : 1.0f;
 }
 
 void CheckSize(const Image& image, int width, int height, const char* name) {
@@ -72,13 +71,15 @@ void CheckSize(const Image& image, int width, int height, const char* name) {
 // (1 on the background and where U_N is dark). (Surfaces whose G-buffer data is not
 // finite are dropped later, by the filter's gather, which reads that data anyway.)
 void PrepareRow(int width, const uint8_t* __restrict hit, const float* __restrict shadowed,
-                const float* __restrict estimate, uint8_t* __restrict valid, float* __restrict ratio) {
+                const float* __restrict estimate, const float* __restrict unshadowed, uint8_t* __restrict valid,
+                float* __restrict ratio) {
   for (int x = 0; x < width; ++x) {
     const float s = 0.2126f * shadowed[3 * x] + 0.7152f * shadowed[3 * x + 1] + 0.0722f * shadowed[3 * x + 2];
     const float u = 0.2126f * estimate[3 * x] + 0.7152f * estimate[3 * x + 1] + 0.0722f * estimate[3 * x + 2];
+    const float a = 0.2126f * unshadowed[3 * x] + 0.7152f * unshadowed[3 * x + 1] + 0.0722f * unshadowed[3 * x + 2];
     const float r = s / u;  // (selected away where u is dark)
     valid[x] = hit[x] != 0;
-    ratio[x] = SelectBits(LaneMask((hit[x] != 0) & (u >= RatioLuminanceFloor) & (r - r == 0)), r, 1.0f);
+    ratio[x] = SelectBits(LaneMask((hit[x] != 0) & (u > RatioGuard * a) & (r - r == 0)), r, 1.0f);
   }
 }
 
@@ -131,7 +132,8 @@ struct CompositeRow {
       const float* __restrict sk = s[k];
       const float* __restrict uk = u[k];
       float* __restrict rk = r[k];
-      for (int x = 0; x < n; ++x) rk[x] = SelectBits(LaneMask(uk[x] < RatioGuard), 1.0f, sk[x] / uk[x]);
+      for (int x = 0; x < n; ++x)
+        rk[x] = SelectBits(LaneMask(uk[x] > RatioGuard * analytic[3 * x + k]), sk[x] / uk[x], 1.0f);
       for (int x = 0; x < n; ++x) composite[3 * x + k] = analytic[3 * x + k] * rk[x];
     }
   }
@@ -192,8 +194,8 @@ void ShadowDenoiser::Run(const GBuffer& g, const Image& unshadowed, const Image&
   sigma_.resize(n);
   ParallelRows(height, [&](int y) {
     const size_t row = size_t(y) * width;
-    PrepareRow(width, g.valid.data() + row, shadowed.Data() + 3 * row, estimate.Data() + 3 * row, valid_.data() + row,
-               ratio_.Row(y));
+    PrepareRow(width, g.valid.data() + row, shadowed.Data() + 3 * row, estimate.Data() + 3 * row,
+               unshadowed.Data() + 3 * row, valid_.data() + row, ratio_.Row(y));
   });
   timings.prepare = MsSince(start);
 
@@ -308,23 +310,22 @@ void ShadowDenoiser::Run(const GBuffer& g, const Image& unshadowed, const Image&
   timings.composite = wall * c / threadTotal;
 }
 
-Image ShadowRatio(const Image& shadowedDen, const Image& estimateDen) {
-  if (shadowedDen.Width() != estimateDen.Width() || shadowedDen.Height() != estimateDen.Height() ||
-      shadowedDen.Channels() != 3 || estimateDen.Channels() != 3)
-    throw std::invalid_argument("ShadowRatio: the images are not RGB of one size");
+Image ShadowRatio(const Image& unshadowed, const Image& shadowedDen, const Image& estimateDen) {
+  for (const Image* image : {&shadowedDen, &estimateDen})
+    if (image->Width() != unshadowed.Width() || image->Height() != unshadowed.Height() || image->Channels() != 3 ||
+        unshadowed.Channels() != 3)
+      throw std::invalid_argument("ShadowRatio: the images are not RGB of one size");
   Image ratio(shadowedDen.Width(), shadowedDen.Height(), 3);
   const float* s = shadowedDen.Data();
-  const float* u = estimateDen.Data();
+  const float* e = estimateDen.Data();
+  const float* u = unshadowed.Data();
   float* r = ratio.Data();
-  for (size_t i = 0; i < 3 * ratio.PixelCount(); ++i) r[i] = GuardedRatio(s[i], u[i]);
+  for (size_t i = 0; i < 3 * ratio.PixelCount(); ++i) r[i] = GuardedRatio(s[i], e[i], u[i]);
   return ratio;
 }
 
 Image CompositeRatio(const Image& unshadowed, const Image& shadowedDen, const Image& estimateDen) {
-  if (unshadowed.Width() != shadowedDen.Width() || unshadowed.Height() != shadowedDen.Height() ||
-      unshadowed.Channels() != 3)
-    throw std::invalid_argument("CompositeRatio: the images are not RGB of one size");
-  Image composite = ShadowRatio(shadowedDen, estimateDen);
+  Image composite = ShadowRatio(unshadowed, shadowedDen, estimateDen);
   const float* u = unshadowed.Data();
   float* c = composite.Data();
   for (size_t i = 0; i < 3 * composite.PixelCount(); ++i) c[i] *= u[i];

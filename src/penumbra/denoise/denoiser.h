@@ -51,7 +51,7 @@ struct DenoisedShadows {
                     // U · ratio from Denoise, denoise(S_N) from DenoiseShadowedOnly
   Image shadowed;   // denoise(S_N), RGB
   Image estimate;   // denoise(U_N), RGB; never from DenoiseShadowedOnly
-  Image ratio;      // S_den/U_den per channel, 1 where U_den < 1e-4 (the "correct soft shadow"
+  Image ratio;      // S_den/U_den per channel, 1 where U_den <= 1e-4 U (the "correct soft shadow"
                     // image of the talk); never from DenoiseShadowedOnly
   Image noise;      // 1 channel: the box-blurred noise estimate of the ratio, in [0, 1]
   Image radius;     // 1 channel: the filter's σ in pixels; 0 where the pixel passed through
@@ -103,11 +103,14 @@ class ShadowDenoiser {
   tbb::enumerable_thread_specific<TileWorker> workers_;
 };
 
-// Below this denoised U_N (per channel) the ratio is taken as 1: no light reaches the pixel.
+// Where the denoised U_N is at most this fraction of the analytic U (per channel) the ratio
+// is taken as 1: no sample reached the light there, so nothing is known of its visibility.
+// Relative to U, so that a scene's image scales with its radiance (a scene 1e-6 as bright
+// renders the same image 1e-6 as bright; tested).
 inline constexpr float RatioGuard = 1e-4f;
 
-// S_den/U_den per channel, 1 where U_den < RatioGuard.
-Image ShadowRatio(const Image& shadowedDen, const Image& estimateDen);
+// S_den/U_den per channel, 1 where U_den <= RatioGuard · U.
+Image ShadowRatio(const Image& unshadowed, const Image& shadowedDen, const Image& estimateDen);
 // U · S_den/U_den per channel with the same guard (emission not included).
 Image CompositeRatio(const Image& unshadowed, const Image& shadowedDen, const Image& estimateDen);
 
