@@ -386,3 +386,37 @@ TEST(Temporal, ProjectionInvertsCameraRays) {
 
 }  // namespace
 }  // namespace penumbra
+
+namespace penumbra {
+namespace {
+
+// Every test of the temporal path is relative (the shading test, the clamps, the ratio's
+// guard, the step-back): a moving sequence with lights 1e-6 or 1e6 as bright renders the
+// same frames scaled by that factor.
+TEST(Temporal, SequenceScalesWithTheLights) {
+  const Scene scene = FloorScene(true);
+  const int w = 40, h = 30, frames = 6;
+  const CameraPath path({CameraKey{{-0.5f, 2.2f, 4}, {-0.5f, 0.2f, 0}, {0, 1, 0}, 0.9f},
+                         CameraKey{{0.5f, 2.2f, 4}, {0.5f, 0.2f, 0}, {0, 1, 0}, 0.9f}});
+  auto render = [&](const Scene& s) {
+    EmbreeDevice device;
+    const EmbreeScene accel(device, s);
+    TemporalRenderer renderer(Options(Method::Ratio, 1));
+    RenderStats stats;
+    Image image;
+    for (int f = 0; f < frames; ++f) image = renderer.Render(s, accel, path.At(f, frames), w, h, stats);
+    return image;
+  };
+  const Image base = render(scene);
+  for (const float scale : {1e-6f, 1e6f}) {
+    Scene scaled = scene;
+    for (PolygonLight& light : scaled.lights)
+      light = PolygonLight(light.Vertices(), light.Radiance() * scale, light.TwoSided(), light.Name());
+    Image expected = base;
+    for (size_t k = 0; k < expected.PixelCount() * 3; ++k) expected.Data()[k] *= scale;
+    EXPECT_LT(MaxRelativeDifference(render(scaled), expected, 1e-4f * scale), 1e-4) << scale;
+  }
+}
+
+}  // namespace
+}  // namespace penumbra

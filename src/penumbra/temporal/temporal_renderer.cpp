@@ -200,7 +200,7 @@ void TemporalRenderer::Reproject(const GBuffer& previous, const CameraProjection
         u = Neighbourhood(lighting_.unshadowed, x, y);
         const float lum = Luminance(sum[0]), lo = Luminance(u.lo), hi = Luminance(u.hi);
         const float slack = options_.shadingTolerance;
-        accepted = lum >= lo * (1 - slack) - 1e-6f && lum <= hi * (1 + slack) + 1e-6f;
+        accepted = lum >= lo * (1 - slack) && lum <= hi * (1 + slack);  // relative: any scale of light
       }
       for (int h = 0; h < Count; ++h) {
         Vec3f value{0};
