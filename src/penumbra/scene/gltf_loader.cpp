@@ -7,14 +7,17 @@
 
 #include <tiny_gltf.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
+#include <string_view>
 
 #include <sys/stat.h>
 
@@ -483,11 +486,86 @@ void CheckGlbContainer(const std::string& path, const std::vector<unsigned char>
   }
 }
 
-// tinygltf's file access for the buffers and images a glTF file names: through
-// ReadInputFile, so that a FIFO, folder or device is refused (tinygltf's own FileExists
-// fopen()s the path, which blocks on a FIFO) and no file beyond the size cap is read. The
-// first such error is kept and reported by LoadGltf, naming the file.
+// An external buffer of a glTF document (glTF 2.0 sec. 3.6.1.1): the file its uri names
+// and the bytes it declares.
+struct ExternalBuffer {
+  int index = 0;
+  FileId id;
+  uint64_t byteLength = 0;
+};
+
+// A uri as tinygltf 2.7.0 decodes it before opening the file (dlib::urldecode: '+' is a
+// space, %XX a byte).
+std::string DecodeUri(const std::string& uri) {
+  auto hex = [](char c) {
+    return c >= '0' && c <= '9' ? c - '0' : (c >= 'a' && c <= 'f' ? c - 'a' + 10 : (c >= 'A' && c <= 'F' ? c - 'A' + 10 : 0));
+  };
+  std::string out;
+  for (size_t i = 0; i < uri.size(); ++i) {
+    if (uri[i] == '+') {
+      out += ' ';
+    } else if (uri[i] == '%' && i + 2 < uri.size()) {
+      out += char(hex(uri[i + 1]) << 4 | hex(uri[i + 2]));
+      i += 2;
+    } else {
+      out += uri[i];
+    }
+  }
+  return out;
+}
+
+// The JSON of a glTF file: the whole .gltf, or a .glb's JSON chunk (CheckGlbContainer has
+// checked its length).
+std::string_view GltfJson(const std::vector<unsigned char>& file, bool binary) {
+  const char* text = reinterpret_cast<const char*>(file.data());
+  if (!binary) return {text, file.size()};
+  if (file.size() < 20) return {};
+  const uint64_t length = uint64_t(file[12]) | uint64_t(file[13]) << 8 | uint64_t(file[14]) << 16 | uint64_t(file[15]) << 24;
+  return {text + 20, size_t(std::min<uint64_t>(length, file.size() - 20))};
+}
+
+// The document's buffers that are files, in order, found as tinygltf finds them (the uri
+// decoded, then beside the glTF file, then in the working folder; the first that exists).
+// JSON that tinygltf would refuse yields none: its error is reported, not ours.
+std::vector<ExternalBuffer> ExternalBuffers(std::string_view jsonText, const std::string& baseDir) {
+  using nlohmann::json;
+  // Only the top-level "buffers" are kept, and of a data: URI only its scheme.
+  const json::parser_callback_t keepBuffers = [](int depth, json::parse_event_t event, json& parsed) {
+    if (event == json::parse_event_t::key && depth == 1) return parsed == "buffers";
+    if (event == json::parse_event_t::value && parsed.is_string() && parsed.get_ref<const std::string&>().rfind("data:", 0) == 0)
+      parsed = "data:";
+    return true;
+  };
+  const json doc = json::parse(jsonText.begin(), jsonText.end(), keepBuffers, false);
+  std::vector<ExternalBuffer> buffers;
+  if (!doc.is_object() || !doc.contains("buffers") || !doc["buffers"].is_array()) return buffers;
+  for (size_t i = 0; i < doc["buffers"].size(); ++i) {
+    const json& b = doc["buffers"][i];
+    if (!b.is_object() || !b.contains("uri") || !b["uri"].is_string() || !b.contains("byteLength") ||
+        !b["byteLength"].is_number_unsigned())
+      continue;
+    const std::string uri = DecodeUri(b["uri"].get<std::string>());
+    if (uri.empty() || uri.rfind("data:", 0) == 0) continue;
+    for (const std::string& folder : {baseDir, std::string(".")}) {
+      const std::string path = folder.empty() ? uri : (folder.back() == '/' ? folder + uri : folder + "/" + uri);
+      struct stat st {};
+      if (::stat(path.c_str(), &st) != 0) continue;
+      buffers.push_back({int(i), {st.st_dev, st.st_ino}, b["byteLength"].get<uint64_t>()});
+      break;
+    }
+  }
+  return buffers;
+}
+
+// tinygltf's file access for the buffers and images a glTF file names: through InputFile,
+// so that a FIFO, folder or device is refused (tinygltf's own FileExists fopen()s the path,
+// which blocks on a FIFO). A buffer reads its byteLength bytes and no more: glTF 2.0 sec.
+// 3.6.1.1 lets the file be longer ("MUST be greater than or equal to"), so a file larger
+// than the size cap is fine, and one shorter is an error naming both sizes; anything else
+// (an image) is read whole, within the cap. The first error is kept and reported by
+// LoadGltf, naming the file.
 struct GltfFiles {
+  std::vector<ExternalBuffer> buffers;  // not yet read, in the document's order
   std::optional<InputError> error;
 
   static bool Exists(const std::string& path, void*) {
@@ -496,11 +574,11 @@ struct GltfFiles {
   }
   static std::string Expand(const std::string& path, void*) { return path; }
   static bool Read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* self) {
+    auto& files = *static_cast<GltfFiles*>(self);
     try {
-      *out = ReadInputFile(path);
+      *out = files.ReadFile(path);
       return true;
     } catch (const InputError& e) {
-      auto& files = *static_cast<GltfFiles*>(self);
       if (!files.error) files.error = e;
       *err = e.what();
       return false;
@@ -509,6 +587,27 @@ struct GltfFiles {
   static bool Write(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
     *err = "penumbra writes no glTF files";
     return false;
+  }
+
+  std::vector<unsigned char> ReadFile(const std::string& path) {
+    InputFile file(path, kAnyFileSize);
+    // tinygltf reads the buffers in order, before any image: the first buffer not yet read
+    // that names this file is the one asked for.
+    const auto buffer =
+        std::find_if(buffers.begin(), buffers.end(), [&](const ExternalBuffer& b) { return b.id == file.Id(); });
+    if (buffer == buffers.end()) {
+      file.CheckSize(kMaxInputFileBytes);
+      return file.Read(file.Size());
+    }
+    const ExternalBuffer b = *buffer;
+    buffers.erase(buffer);
+    const std::string name = "buffer " + std::to_string(b.index);
+    const std::string what = name + "'s byteLength of " + ByteCount(b.byteLength);
+    if (b.byteLength == 0) throw InputError(path, name + " declares a byteLength of 0 (glTF 2.0 requires at least 1)");
+    if (b.byteLength > file.Size()) throw InputError(path, "is " + ByteCount(file.Size()) + ", shorter than " + what);
+    if (b.byteLength > kMaxInputFileBytes)
+      throw InputError(path, what + " is more than the " + ByteCount(kMaxInputFileBytes) + " penumbra reads from one file");
+    return file.Read(b.byteLength);
   }
 };
 
@@ -531,6 +630,7 @@ Scene LoadGltf(const std::string& path) {
   const bool binary = ext == ".glb";
   if (binary) CheckGlbContainer(path, file);
   const std::string baseDir = std::filesystem::path(path).parent_path().string();
+  files.buffers = ExternalBuffers(GltfJson(file, binary), baseDir);
   // kMaxInputFileBytes (2 GiB) fits tinygltf's unsigned int length.
   const bool ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, file.data(), unsigned(file.size()), baseDir)
                          : loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(file.data()),

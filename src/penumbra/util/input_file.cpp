@@ -29,6 +29,12 @@ void Track(const std::string& path, const struct stat& st, bool always) {
   tracked.push_back({path, id});
 }
 
+// The problem with a file of this size, or "" when it is within the cap.
+std::string SizeProblem(uint64_t bytes, uint64_t maxBytes) {
+  if (bytes <= maxBytes) return "";
+  return "is " + ByteCount(bytes) + ", more than the " + ByteCount(maxBytes) + " penumbra reads from one file";
+}
+
 // The problem with a file of this type and size, or "" when it can be read.
 std::string Problem(const struct stat& st, uint64_t maxBytes) {
   if (S_ISDIR(st.st_mode)) return "is a folder, not a file";
@@ -36,10 +42,7 @@ std::string Problem(const struct stat& st, uint64_t maxBytes) {
   if (S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode)) return "is a device, not a regular file";
   if (S_ISSOCK(st.st_mode)) return "is a socket, not a regular file";
   if (!S_ISREG(st.st_mode)) return "is not a regular file";
-  if (uint64_t(st.st_size) > maxBytes)
-    return "is " + ByteCount(uint64_t(st.st_size)) + ", more than the " + ByteCount(maxBytes) +
-           " penumbra reads from one file";
-  return "";
+  return SizeProblem(uint64_t(st.st_size), maxBytes);
 }
 
 [[noreturn]] void FailOpen(const std::string& path, int error) {
@@ -96,6 +99,10 @@ int InputFile::Release() {
   const int fd = fd_;
   fd_ = -1;
   return fd;
+}
+
+void InputFile::CheckSize(uint64_t maxBytes) const {
+  if (const std::string problem = SizeProblem(size_, maxBytes); !problem.empty()) throw InputError(path_, problem);
 }
 
 std::vector<unsigned char> InputFile::Read(uint64_t count) {

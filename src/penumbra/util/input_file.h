@@ -16,6 +16,8 @@ namespace penumbra {
 
 // The largest input file penumbra reads: 2 GiB (docs/scenes.md).
 inline constexpr uint64_t kMaxInputFileBytes = uint64_t(2) << 30;
+// For a file of which only a declared prefix is read (a glTF buffer): no cap on its size.
+inline constexpr uint64_t kAnyFileSize = UINT64_MAX;
 
 // A file's identity: two paths name the same file when both fields agree.
 struct FileId {
@@ -44,7 +46,11 @@ class InputFile {
   int Descriptor() const { return fd_; }
   // Hands the descriptor over (to fdopen); the destructor then leaves it open.
   int Release();
-  // Reads the first 'count' bytes (count <= Size()); throws if the file is shorter.
+  // Throws, as the constructor does, if the file is larger than 'maxBytes' (for a file
+  // opened with a larger cap once it is known to be read whole).
+  void CheckSize(uint64_t maxBytes) const;
+  // Reads the first 'count' bytes (count <= Size()); throws if the file is shorter. Only
+  // these are read and allocated, however long the file is.
   std::vector<unsigned char> Read(uint64_t count);
 
  private:
