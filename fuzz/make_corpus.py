@@ -317,7 +317,8 @@ def main():
         copy("fuzz_glb", "data-", path)
     for path in broken:
         suffix = path.suffix.lower()
-        target = {".gltf": "fuzz_gltf", ".glb": "fuzz_glb", ".obj": "fuzz_obj", ".json": "fuzz_json_scene"}.get(suffix)
+        target = {".gltf": "fuzz_gltf", ".glb": "fuzz_glb", ".obj": "fuzz_obj", ".json": "fuzz_json_scene",
+                  ".exr": "fuzz_exr", ".png": "fuzz_png"}.get(suffix)
         if target == "fuzz_obj":
             write(target, "broken-" + path.name.lower(), obj_with_own_mtl(path))
         elif target:

@@ -297,6 +297,28 @@ REPLACE_JSON = {
 }
 
 
+# ---------------------------------------------------------------------------- EXR
+
+def exr_header(x_min, y_min, x_max, y_max, compression, offsets=0):
+    """An OpenEXR scan-line file of half R, G, B channels with the given data window and
+    compression (3 = ZIP): its header, then 'offsets' zero entries of the chunk offset
+    table, and no pixels."""
+    def attribute(name, type_name, value):
+        return name.encode() + b"\0" + type_name.encode() + b"\0" + struct.pack("<i", len(value)) + value
+    channels = b"".join(c + b"\0" + struct.pack("<iB3xii", 1, 0, 1, 1) for c in (b"B", b"G", b"R")) + b"\0"
+    window = struct.pack("<iiii", x_min, y_min, x_max, y_max)
+    return (struct.pack("<ii", 20000630, 2)
+            + attribute("channels", "chlist", channels)
+            + attribute("compression", "compression", bytes([compression]))
+            + attribute("dataWindow", "box2i", window)
+            + attribute("displayWindow", "box2i", window)
+            + attribute("lineOrder", "lineOrder", b"\0")
+            + attribute("pixelAspectRatio", "float", struct.pack("<f", 1))
+            + attribute("screenWindowCenter", "v2f", struct.pack("<ff", 0, 0))
+            + attribute("screenWindowWidth", "float", struct.pack("<f", 1))
+            + b"\0" + bytes(8 * offsets))
+
+
 # ---------------------------------------------------------------------------- broken input
 
 def one_triangle(positions=((0, 0, 0), (1, 0, 0), (0, 1, 0)), indices=None, material=None):
@@ -416,6 +438,13 @@ def write_broken():
     write(b("huge_resolution.json"), dump_json({"lights": [quad], "resolution": [2 ** 32 + 1, 10]}))
     # A scene that names itself as its mesh, with an upper-case extension.
     write(b("self_reference.JSON"), dump_json({"mesh": "self_reference.JSON"}))
+
+    # EXR headers that declare 16000x16000 half RGB pixels (1.5 GB of samples, more than ZIP
+    # can pack into the file; with its offset table of 1000 chunks, so that OpenEXR opens
+    # it) and a data window 2^32 pixels on a side (whose pixel count, 2^64, wraps around to
+    # 0 in 64 bits).
+    write(b("huge_dimensions.exr"), exr_header(0, 0, 15999, 15999, 3, offsets=1000))
+    write(b("overflow_dimensions.exr"), exr_header(-2 ** 31, -2 ** 31, 2 ** 31 - 1, 2 ** 31 - 1, 3))
 
     # Unknown extension and empty files.
     write(b("scene.fbx"), "Kaydara FBX Binary\n")

@@ -7,9 +7,16 @@
 #include <png.h>
 #include <unistd.h>
 
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfOutputFile.h>
+#include <half.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include "penumbra/image/image_io.h"
 #include "penumbra/scene/texture.h"
@@ -73,15 +80,18 @@ TEST_F(CompareImageIo, SixteenBitGreyWithAlpha) {
   EXPECT_EQ(img.At(1, 0, 0), img.At(1, 0, 2));
 }
 
+// The message of the InputError that reading 'path' throws, or "no error".
+std::string ReadError(const std::string& path) {
+  try {
+    ReadImage(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
 TEST_F(CompareImageIo, ErrorsNameTheFile) {
-  auto message = [](const std::string& path) {
-    try {
-      ReadImage(path);
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  const auto message = ReadError;
   EXPECT_EQ(message(Path("missing.png")), Path("missing.png") + ": no such file");
   EXPECT_EQ(message(Path("missing.exr")), Path("missing.exr") + ": no such file");
   std::ofstream(Path("text.png")) << "hello, not a picture";
@@ -95,6 +105,52 @@ TEST_F(CompareImageIo, ErrorsNameTheFile) {
   // fuzz target's finding, docs/fuzzing.md), with the sizes named.
   const std::string huge = test::DataPath("broken/huge_dimensions.png");
   EXPECT_EQ(message(huge), huge + ": declares 16000x16000 pixels, more than its 69 bytes can hold");
+}
+
+// EXR headers without pixels (tests/data/make_test_scenes.py): refused before OpenEXR or
+// ReadExr allocates anything for them, with the sizes named.
+TEST_F(CompareImageIo, ExrHeadersThatCannotFitInTheFileAreRefused) {
+  // 16000x16000 half RGB, ZIP: 1.5 GB of samples in 8313 bytes (deflate packs at most
+  // 1032:1). Its offset table is whole, so OpenEXR opens it: ReadExr used to allocate the
+  // 3 GB image here, and OpenEXR then found no pixels.
+  const std::string huge = test::DataPath("broken/huge_dimensions.exr");
+  EXPECT_EQ(ReadError(huge), huge + ": declares 16000x16000 pixels, more than its 8313 bytes can hold");
+  // 2^32 x 2^32: its pixel count is 2^64, 0 in 64-bit arithmetic.
+  const std::string overflow = test::DataPath("broken/overflow_dimensions.exr");
+  EXPECT_EQ(ReadError(overflow), overflow + ": is 4294967296x4294967296 pixels, more than the 16384x16384 penumbra reads");
+}
+
+// The compression ratios ReadExr assumes are upper bounds: an image of zeros, which every
+// method packs as tightly as it can, still reads with each of them.
+TEST_F(CompareImageIo, ConstantExrReadsWithEveryCompression) {
+  const int w = 2048, h = 512;
+  const std::vector<half> zeros(size_t(w) * h, half(0.0f));
+  for (const Imf::Compression compression :
+       {Imf::NO_COMPRESSION, Imf::RLE_COMPRESSION, Imf::ZIPS_COMPRESSION, Imf::ZIP_COMPRESSION, Imf::PIZ_COMPRESSION,
+        Imf::PXR24_COMPRESSION, Imf::B44_COMPRESSION, Imf::B44A_COMPRESSION, Imf::DWAA_COMPRESSION,
+        Imf::DWAB_COMPRESSION}) {
+    const std::string path = Path("zeros" + std::to_string(int(compression)) + ".exr");
+    {
+      Imf::Header header(w, h);
+      header.compression() = compression;
+      Imf::FrameBuffer frame;
+      for (const char* c : {"R", "G", "B"}) {
+        header.channels().insert(c, Imf::Channel(Imf::HALF));
+        frame.insert(c, Imf::Slice(Imf::HALF, (char*)zeros.data(), sizeof(half), sizeof(half) * w));
+      }
+      Imf::OutputFile out(path.c_str(), header);
+      out.setFrameBuffer(frame);
+      out.writePixels(h);
+    }
+    const double ratio = double(w) * h * 6 / double(fs::file_size(path));
+    try {
+      const Image img = ReadExr(path);
+      EXPECT_EQ(img.Width(), w);
+      EXPECT_EQ(img.At(w - 1, h - 1, 2), 0.0f);
+    } catch (const InputError& e) {
+      ADD_FAILURE() << "compression " << int(compression) << " (" << ratio << ":1): " << e.what();
+    }
+  }
 }
 
 }  // namespace

@@ -6,6 +6,9 @@
 #include <ImfIO.h>
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
+#include <ImfStdIO.h>
+#include <ImfTileDescriptionAttribute.h>
+#include <ImfVersion.h>
 #include <png.h>
 
 #include <algorithm>
@@ -60,6 +63,84 @@ const char* ChannelSuffix(int channels, int c, bool vector) {
   static const char* xyz[] = {"X", "Y", "Z", "W"};
   if (channels == 1) return "Z";
   return vector ? xyz[c % 4] : rgb[c % 4];
+}
+
+// What one EXR compression method allows (OpenEXR's "Technical Introduction" and file
+// layout): the scan lines in one chunk, and the most raw sample bytes one byte of the file
+// can decode to. The ratios are upper bounds, so that no valid file is refused:
+// deflate (zlib, RFC 1951) gives at most 1032:1 (a 258-byte match in at least 2 bits).
+struct ExrCompressionLimits {
+  int linesPerChunk;
+  uint64_t maxRatio;
+};
+
+ExrCompressionLimits CompressionLimits(Imf::Compression compression) {
+  switch (compression) {
+    case Imf::NO_COMPRESSION: return {1, 1};
+    case Imf::RLE_COMPRESSION: return {1, 64};    // a run of at most 127 bytes in 2
+    case Imf::ZIPS_COMPRESSION: return {1, 1032};  // deflate
+    case Imf::ZIP_COMPRESSION: return {16, 1032};
+    // Huffman coding: a run of at most 256 16-bit values in at least 10 bits, about 410:1
+    // (deflate's bound, the larger, is used).
+    case Imf::PIZ_COMPRESSION: return {32, 1032};
+    case Imf::PXR24_COMPRESSION: return {16, 1376};  // float samples cut to 3 bytes, then deflate
+    case Imf::B44_COMPRESSION:
+    case Imf::B44A_COMPRESSION: return {32, 11};  // a flat 4x4 block of halves (32 bytes) in 3
+    // DWA: lossy DCT (an 8x8 block of 128 bytes becomes a DC value and an end-of-block code,
+    // 4 bytes) or, for other channels, RLE (64:1), either then deflated: at most 64 x 1032.
+    case Imf::DWAA_COMPRESSION: return {32, 66048};
+    case Imf::DWAB_COMPRESSION: return {256, 66048};
+    default: return {1, 66048};  // unknown: OpenEXR refuses it once it opens the file
+  }
+}
+
+// The bytes of the raw samples of every channel in the data window (half 2 bytes, float and
+// uint 4; a subsampled channel has w / xSampling x h / ySampling samples, rounded down).
+uint64_t RawSampleBytes(const Imf::Header& header, uint64_t w, uint64_t h) {
+  uint64_t bytes = 0;
+  for (auto it = header.channels().begin(); it != header.channels().end(); ++it) {
+    const Imf::Channel& c = it.channel();
+    const uint64_t size = c.type == Imf::HALF ? 2 : 4;
+    bytes += w / uint64_t(std::max(c.xSampling, 1)) * (h / uint64_t(std::max(c.ySampling, 1))) * size;
+  }
+  return bytes;
+}
+
+// Throws InputError unless the header's data window can be read from a file of
+// 'fileBytes': w x h within kMaxImagePixels, its raw samples within the file's bytes times
+// the compression's ratio, and its chunks (each with an 8-byte entry in the offset table)
+// within the file. Checked before Imf::InputFile, which allocates the offset table and
+// chunk buffers from the header, and before the image is allocated.
+void CheckExrHeader(const std::string& path, const Imf::Header& header, uint64_t fileBytes) {
+  const Imath::Box2i dw = header.dataWindow();
+  const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
+  if (w < 1 || h < 1) throw InputError(path, "has an empty data window");
+  if (uint64_t(w) > kMaxImagePixels / uint64_t(h)) throw InputError(path, TooManyPixels(w, h));
+  const ExrCompressionLimits limits = CompressionLimits(header.compression());
+  const auto declares = [&](const std::string& what) {
+    return "declares " + std::to_string(w) + "x" + std::to_string(h) + " pixels" + what + ", more than its " +
+           std::to_string(fileBytes) + " bytes can hold";
+  };
+  if (RawSampleBytes(header, uint64_t(w), uint64_t(h)) > fileBytes * limits.maxRatio) throw InputError(path, declares(""));
+  uint64_t chunks = (uint64_t(h) + limits.linesPerChunk - 1) / limits.linesPerChunk;
+  if (header.hasTileDescription()) {
+    const Imf::TileDescription& tiles = header.tileDescription();
+    const uint64_t tx = std::max(tiles.xSize, 1u), ty = std::max(tiles.ySize, 1u);
+    chunks = ((uint64_t(w) + tx - 1) / tx) * ((uint64_t(h) + ty - 1) / ty);
+  }
+  if (chunks > fileBytes / 8) throw InputError(path, declares(" in " + std::to_string(chunks) + " chunks"));
+}
+
+// The header of an EXR file (of its first part), read as Imf::InputFile reads it.
+Imf::Header ReadExrHeader(Imf::IStream& in) {
+  char start[8];
+  in.read(start, 8);
+  if (!Imf::isImfMagic(start)) throw InputError(in.fileName(), "not an OpenEXR file");
+  int version = 0;
+  for (int i = 0; i < 4; ++i) version |= int(static_cast<unsigned char>(start[4 + i])) << (8 * i);
+  Imf::Header header;
+  header.readFrom(in, version);
+  return header;
 }
 
 }  // namespace
@@ -147,13 +228,14 @@ void WriteImage(const std::string& path, const std::vector<ImageLayer>& layers, 
 }
 
 Image ReadExr(const std::string& path) {
-  CheckInputFile(path);  // OpenEXR opens it by name: not a FIFO, not over the size cap
+  const uint64_t fileBytes = CheckInputFile(path);  // OpenEXR opens it by name: not a FIFO, not over the size cap
   try {
-    Imf::InputFile in(path.c_str());
+    Imf::StdIFStream stream(path.c_str());
+    CheckExrHeader(path, ReadExrHeader(stream), fileBytes);
+    stream.seekg(0);
+    Imf::InputFile in(stream);
     const Imath::Box2i dw = in.header().dataWindow();
     const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
-    if (w < 1 || h < 1) throw InputError(path, "has an empty data window");
-    if (uint64_t(w) * uint64_t(h) > kMaxImagePixels) throw InputError(path, TooManyPixels(w, h));
     Image img(int(w), int(h), 3);
     // The RGB channels: unprefixed, else the first layer with all three (Blender writes
     // "ViewLayer.Combined.R"), else a luminance channel Y.
