@@ -194,22 +194,20 @@ std::vector<std::pair<std::string, Image>> GBufferAovs(const GBuffer& g,
   return aovs;
 }
 
-// The image and its AOVs: EXR layers, or NAME.<aov>.exr files beside a PNG.
+// The image and its AOVs: EXR layers, or NAME.<aov>.exr files beside a PNG, written all
+// or none (WriteImages): a side file that cannot be written leaves no file of the set.
 void WriteRenderOutput(const std::string& output, const Image& color,
                        const std::vector<std::pair<std::string, Image>>& aovs, float exposure) {
-  std::vector<ImageLayer> layers = {{"", &color}};
-  PngOptions png;
-  png.exposure = exposure;
+  std::vector<ImageOutput> files = {{output, {{"", &color}}, {}}};
+  files[0].png.exposure = exposure;
   std::string extension = std::filesystem::path(output).extension().string();
   for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
-  if (extension == ".exr") {
-    for (const auto& [name, image] : aovs) layers.push_back({name, &image, name == "normal"});
-    WriteImage(output, layers, png);
-  } else {
-    WriteImage(output, layers, png);
-    const std::string stem = (std::filesystem::path(output).parent_path() / std::filesystem::path(output).stem()).string();
-    for (const auto& [name, image] : aovs) WriteExr(stem + "." + name + ".exr", {{"", &image}});
+  const std::string stem = (std::filesystem::path(output).parent_path() / std::filesystem::path(output).stem()).string();
+  for (const auto& [name, image] : aovs) {
+    if (extension == ".exr") files[0].layers.push_back({name, &image, name == "normal"});
+    else files.push_back({stem + "." + name + ".exr", {{"", &image}}, {}});
   }
+  WriteImages(files);
 }
 
 int RunRender(const RenderArgs& args) {

@@ -7,7 +7,9 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -139,6 +141,37 @@ TEST_F(HostileCliTest, NumbersAreParsedStrictly) {
   // The largest seed is a seed.
   const test::CliResult r = Run(Render(scene, {"-o", "out.png", "--seed", "18446744073709551615"}));
   EXPECT_EQ(r.status, 0) << r.err;
+}
+
+// An image and its AOV side files are one set, written all or none. The lighting pass's
+// AOVs are known only once it has run, so a folder in the way of one of them
+// (out.shadow_ratio.exr) is found after the render: no file of the set may be written then,
+// and the files of an earlier render that it would replace stay as they were.
+TEST_F(HostileCliTest, AovSideFilesAreWrittenAllOrNone) {
+  const std::vector<std::string> earlier = {"out.png", "out.albedo.exr", "out.unshadowed.exr"};
+  for (const std::string& name : earlier) std::ofstream(work() / name) << "earlier " << name;
+  fs::create_directory(work() / "out.shadow_ratio.exr");
+  const std::vector<std::string> args = Render(input("hierarchy.gltf"), {"-m", "ratio", "--aov", "-o", "out.png"});
+  const test::CliResult r = Run(args);
+  ASSERT_TRUE(r.exited) << r.err;
+  EXPECT_EQ(r.status, 1) << r.err;
+  ASSERT_EQ(r.errLines.size(), 1u) << r.err;
+  EXPECT_EQ(r.errLines[0].rfind("penumbra: error: ", 0), 0u) << r.errLines[0];
+  EXPECT_NE(r.errLines[0].find("out.shadow_ratio.exr: is a folder"), std::string::npos) << r.errLines[0];
+  std::vector<std::string> left = WorkFiles(), expected = earlier;
+  expected.push_back("out.shadow_ratio.exr");
+  std::sort(left.begin(), left.end());
+  std::sort(expected.begin(), expected.end());
+  EXPECT_EQ(left, expected) << "files written or temporaries left";
+  for (const std::string& name : earlier) EXPECT_EQ(ReadAll(work() / name), "earlier " + name) << name << " was replaced";
+
+  // Without the folder the whole set is written, the earlier files replaced.
+  fs::remove(work() / "out.shadow_ratio.exr");
+  const test::CliResult ok = Run(args);
+  EXPECT_EQ(ok.status, 0) << ok.err;
+  for (const std::string& name : earlier) EXPECT_NE(ReadAll(work() / name), "earlier " + name) << name;
+  for (const char* name : {"out.normal.exr", "out.depth.exr", "out.shadow_ratio.exr"})
+    EXPECT_TRUE(fs::is_regular_file(work() / name)) << name;
 }
 
 TEST_F(HostileCliTest, Cli11ParseErrorsHaveOurFormatAndStatus) {

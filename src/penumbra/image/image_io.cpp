@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 
 #include "penumbra/scene/texture.h"
 #include "penumbra/util/error.h"
@@ -150,10 +151,13 @@ bool IsSupportedImageExtension(const std::string& path) {
   return ext == ".exr" || ext == ".png";
 }
 
-void WriteExr(const std::string& path, const std::vector<ImageLayer>& layers) {
+namespace {
+
+// The EXR file of 'layers' into file's temporary (the caller commits it).
+void WriteExrInto(OutputFile& file, const std::vector<ImageLayer>& layers) {
+  const std::string& path = file.Path();
   if (layers.empty() || !layers[0].image) throw InputError(path, "no image to write");
   const int w = layers[0].image->Width(), h = layers[0].image->Height();
-  OutputFile file(path);
   try {
     Imf::Header header(w, h);
     Imf::FrameBuffer frame;
@@ -181,10 +185,11 @@ void WriteExr(const std::string& path, const std::vector<ImageLayer>& layers) {
   } catch (const std::exception& e) {
     throw InputError(path, std::string("cannot write EXR: ") + e.what());
   }
-  file.Commit();
 }
 
-void WritePng(const std::string& path, const Image& image, const PngOptions& options) {
+// The PNG file of 'image' into file's temporary (the caller commits it).
+void WritePngInto(OutputFile& file, const Image& image, const PngOptions& options) {
+  const std::string& path = file.Path();
   const int w = image.Width(), h = image.Height();
   std::vector<uint8_t> rows(size_t(w) * h * 3);
   const float scale = std::exp2(options.exposure);
@@ -198,7 +203,6 @@ void WritePng(const std::string& path, const Image& image, const PngOptions& opt
         rows[(size_t(y) * w + x) * 3 + c] = uint8_t(std::lround(s * 255));
       }
     }
-  OutputFile file(path);
   FILE* fp = std::fopen(file.TempPath().c_str(), "wb");
   if (!fp) throw InputError(path, "cannot open for writing");
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
@@ -217,14 +221,49 @@ void WritePng(const std::string& path, const Image& image, const PngOptions& opt
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
   if (std::fclose(fp) != 0) throw InputError(path, "cannot write PNG");
+}
+
+// The file of 'output' by its extension into file's temporary (the caller commits it).
+void WriteImageInto(OutputFile& file, const ImageOutput& output) {
+  const std::string ext = Extension(output.path);
+  if (ext == ".exr") WriteExrInto(file, output.layers);
+  else if (ext == ".png") WritePngInto(file, *output.layers.at(0).image, output.png);
+}
+
+// Throws unless WriteImage knows the extension of 'path'.
+void CheckImageExtension(const std::string& path) {
+  if (!IsSupportedImageExtension(path))
+    throw InputError(path, "unknown image format '" + Extension(path) + "' (expected .exr or .png)");
+}
+
+}  // namespace
+
+void WriteExr(const std::string& path, const std::vector<ImageLayer>& layers) {
+  OutputFile file(path);
+  WriteExrInto(file, layers);
+  file.Commit();
+}
+
+void WritePng(const std::string& path, const Image& image, const PngOptions& options) {
+  OutputFile file(path);
+  WritePngInto(file, image, options);
   file.Commit();
 }
 
 void WriteImage(const std::string& path, const std::vector<ImageLayer>& layers, const PngOptions& options) {
-  const std::string ext = Extension(path);
-  if (ext == ".exr") WriteExr(path, layers);
-  else if (ext == ".png") WritePng(path, *layers.at(0).image, options);
-  else throw InputError(path, "unknown image format '" + ext + "' (expected .exr or .png)");
+  WriteImages({{path, layers, options}});
+}
+
+void WriteImages(const std::vector<ImageOutput>& outputs) {
+  for (const ImageOutput& output : outputs) CheckImageExtension(output.path);
+  std::vector<std::unique_ptr<OutputFile>> files;
+  std::vector<OutputFile*> pointers;
+  for (const ImageOutput& output : outputs) {
+    files.push_back(std::make_unique<OutputFile>(output.path));
+    pointers.push_back(files.back().get());
+    WriteImageInto(*files.back(), output);
+  }
+  CommitAll(pointers);
 }
 
 Image ReadExr(const std::string& path) {

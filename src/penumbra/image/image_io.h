@@ -19,6 +19,17 @@ void WriteExr(const std::string& path, const std::vector<ImageLayer>& layers);
 void WritePng(const std::string& path, const Image& image, const PngOptions& options = {});
 // By extension (.exr or .png); layers other than the first are dropped for PNG.
 void WriteImage(const std::string& path, const std::vector<ImageLayer>& layers, const PngOptions& options = {});
+// One file of a set that WriteImages writes together.
+struct ImageOutput {
+  std::string path;
+  std::vector<ImageLayer> layers;
+  PngOptions png;
+};
+// Writes every file as WriteImage does, all or none (an image and its AOV side files):
+// each goes to its temporary first, and only when all are written are they renamed into
+// place (output_file.h, CommitAll). A failure anywhere leaves none of them written and
+// none of the files they would replace changed.
+void WriteImages(const std::vector<ImageOutput>& outputs);
 // Reads the RGB (or Y) channels of an EXR file.
 Image ReadExr(const std::string& path);
 // Reads an 8- or 16-bit PNG as linear RGB: palette and grey images are expanded, alpha

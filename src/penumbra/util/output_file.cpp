@@ -93,7 +93,7 @@ void OutputFile::Write(const void* data, size_t bytes) {
   }
 }
 
-void OutputFile::Commit() {
+void OutputFile::Finish() {
   // A full disk may show only now: fsync and close report what write() did not.
   const bool synced = ::fsync(fd_) == 0;
   const int syncError = errno;
@@ -103,9 +103,54 @@ void OutputFile::Commit() {
   if (!synced || !closed)
     throw InputError(path_, std::string("cannot write: ") + std::strerror(synced ? closeError : syncError));
   CheckOutputPath(path_);
+}
+
+void OutputFile::Rename() {
   if (::rename(temp_.c_str(), path_.c_str()) != 0)
     throw InputError(path_, std::string("cannot write: ") + std::strerror(errno));
   committed_ = true;
+}
+
+void OutputFile::Commit() {
+  Finish();
+  Rename();
+}
+
+void CommitAll(const std::vector<OutputFile*>& files) {
+  for (OutputFile* file : files) file->Finish();
+  // What each rename replaced: kept as a hard link beside it, to be put back.
+  struct Replaced {
+    bool existed = false;
+    std::string backup;  // "" when nothing was replaced or no link could be made
+  };
+  std::vector<Replaced> replaced;
+  const auto removeBackups = [&] {
+    for (const Replaced& r : replaced)
+      if (!r.backup.empty()) ::unlink(r.backup.c_str());
+  };
+  for (OutputFile* file : files) {
+    Replaced r;
+    struct stat st {};
+    r.existed = ::stat(file->Path().c_str(), &st) == 0;
+    r.backup = file->TempPath() + ".old";
+    if (!r.existed || ::link(file->Path().c_str(), r.backup.c_str()) != 0) r.backup.clear();
+    replaced.push_back(r);
+    try {
+      file->Rename();
+    } catch (const InputError&) {
+      // Undo the renames before this one, last first.
+      for (size_t i = replaced.size() - 1; i-- > 0;) {
+        const std::string& done = files[i]->Path();
+        if (!replaced[i].backup.empty() && ::rename(replaced[i].backup.c_str(), done.c_str()) == 0)
+          replaced[i].backup.clear();
+        else if (!replaced[i].existed)
+          ::unlink(done.c_str());
+      }
+      removeBackups();
+      throw;
+    }
+  }
+  removeBackups();
 }
 
 void WriteTextFileAtomically(const std::string& path, const std::string& text) {

@@ -30,7 +30,8 @@ class OutputFile {
   OutputFile(const OutputFile&) = delete;
   OutputFile& operator=(const OutputFile&) = delete;
 
-  // The temporary, for writers that open files by name (OpenEXR, fopen).
+  // The output's name, and the temporary, for writers that open files by name (OpenEXR, fopen).
+  const std::string& Path() const { return path_; }
   const std::string& TempPath() const { return temp_; }
   // Appends to the temporary; throws InputError(path, ...) on any failure (a full disk).
   void Write(const void* data, size_t bytes);
@@ -39,10 +40,22 @@ class OutputFile {
   void Commit();
 
  private:
+  friend void CommitAll(const std::vector<OutputFile*>& files);
+  // Commit's two halves: fsync, close and check; then the rename.
+  void Finish();
+  void Rename();
+
   std::string path_, temp_;
   int fd_ = -1;
   bool committed_ = false;
 };
+
+// Several outputs made together, all or none (an image and its AOV side files): every one
+// is flushed, closed and checked as Commit() does before any is renamed. If a rename still
+// fails, the outputs renamed before it are undone: a file they replaced is put back (from a
+// hard link made before the rename; where the file system has none, it stays replaced), a
+// new one is removed. Throws InputError naming the output that failed.
+void CommitAll(const std::vector<OutputFile*>& files);
 
 // The whole of 'text' as the file 'path', through an OutputFile.
 void WriteTextFileAtomically(const std::string& path, const std::string& text);
