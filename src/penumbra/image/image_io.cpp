@@ -6,12 +6,16 @@
 #include <ImfIO.h>
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
+#include <ImfStdIO.h>
+#include <ImfTileDescriptionAttribute.h>
+#include <ImfVersion.h>
 #include <png.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 
 #include "penumbra/scene/texture.h"
 #include "penumbra/util/error.h"
@@ -62,6 +66,84 @@ const char* ChannelSuffix(int channels, int c, bool vector) {
   return vector ? xyz[c % 4] : rgb[c % 4];
 }
 
+// What one EXR compression method allows (OpenEXR's "Technical Introduction" and file
+// layout): the scan lines in one chunk, and the most raw sample bytes one byte of the file
+// can decode to. The ratios are upper bounds, so that no valid file is refused:
+// deflate (zlib, RFC 1951) gives at most 1032:1 (a 258-byte match in at least 2 bits).
+struct ExrCompressionLimits {
+  int linesPerChunk;
+  uint64_t maxRatio;
+};
+
+ExrCompressionLimits CompressionLimits(Imf::Compression compression) {
+  switch (compression) {
+    case Imf::NO_COMPRESSION: return {1, 1};
+    case Imf::RLE_COMPRESSION: return {1, 64};    // a run of at most 127 bytes in 2
+    case Imf::ZIPS_COMPRESSION: return {1, 1032};  // deflate
+    case Imf::ZIP_COMPRESSION: return {16, 1032};
+    // Huffman coding: a run of at most 256 16-bit values in at least 10 bits, about 410:1
+    // (deflate's bound, the larger, is used).
+    case Imf::PIZ_COMPRESSION: return {32, 1032};
+    case Imf::PXR24_COMPRESSION: return {16, 1376};  // float samples cut to 3 bytes, then deflate
+    case Imf::B44_COMPRESSION:
+    case Imf::B44A_COMPRESSION: return {32, 11};  // a flat 4x4 block of halves (32 bytes) in 3
+    // DWA: lossy DCT (an 8x8 block of 128 bytes becomes a DC value and an end-of-block code,
+    // 4 bytes) or, for other channels, RLE (64:1), either then deflated: at most 64 x 1032.
+    case Imf::DWAA_COMPRESSION: return {32, 66048};
+    case Imf::DWAB_COMPRESSION: return {256, 66048};
+    default: return {1, 66048};  // unknown: OpenEXR refuses it once it opens the file
+  }
+}
+
+// The bytes of the raw samples of every channel in the data window (half 2 bytes, float and
+// uint 4; a subsampled channel has w / xSampling x h / ySampling samples, rounded down).
+uint64_t RawSampleBytes(const Imf::Header& header, uint64_t w, uint64_t h) {
+  uint64_t bytes = 0;
+  for (auto it = header.channels().begin(); it != header.channels().end(); ++it) {
+    const Imf::Channel& c = it.channel();
+    const uint64_t size = c.type == Imf::HALF ? 2 : 4;
+    bytes += w / uint64_t(std::max(c.xSampling, 1)) * (h / uint64_t(std::max(c.ySampling, 1))) * size;
+  }
+  return bytes;
+}
+
+// Throws InputError unless the header's data window can be read from a file of
+// 'fileBytes': w x h within kMaxImagePixels, its raw samples within the file's bytes times
+// the compression's ratio, and its chunks (each with an 8-byte entry in the offset table)
+// within the file. Checked before Imf::InputFile, which allocates the offset table and
+// chunk buffers from the header, and before the image is allocated.
+void CheckExrHeader(const std::string& path, const Imf::Header& header, uint64_t fileBytes) {
+  const Imath::Box2i dw = header.dataWindow();
+  const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
+  if (w < 1 || h < 1) throw InputError(path, "has an empty data window");
+  if (uint64_t(w) > kMaxImagePixels / uint64_t(h)) throw InputError(path, TooManyPixels(w, h));
+  const ExrCompressionLimits limits = CompressionLimits(header.compression());
+  const auto declares = [&](const std::string& what) {
+    return "declares " + std::to_string(w) + "x" + std::to_string(h) + " pixels" + what + ", more than its " +
+           std::to_string(fileBytes) + " bytes can hold";
+  };
+  if (RawSampleBytes(header, uint64_t(w), uint64_t(h)) > fileBytes * limits.maxRatio) throw InputError(path, declares(""));
+  uint64_t chunks = (uint64_t(h) + limits.linesPerChunk - 1) / limits.linesPerChunk;
+  if (header.hasTileDescription()) {
+    const Imf::TileDescription& tiles = header.tileDescription();
+    const uint64_t tx = std::max(tiles.xSize, 1u), ty = std::max(tiles.ySize, 1u);
+    chunks = ((uint64_t(w) + tx - 1) / tx) * ((uint64_t(h) + ty - 1) / ty);
+  }
+  if (chunks > fileBytes / 8) throw InputError(path, declares(" in " + std::to_string(chunks) + " chunks"));
+}
+
+// The header of an EXR file (of its first part), read as Imf::InputFile reads it.
+Imf::Header ReadExrHeader(Imf::IStream& in) {
+  char start[8];
+  in.read(start, 8);
+  if (!Imf::isImfMagic(start)) throw InputError(in.fileName(), "not an OpenEXR file");
+  int version = 0;
+  for (int i = 0; i < 4; ++i) version |= int(static_cast<unsigned char>(start[4 + i])) << (8 * i);
+  Imf::Header header;
+  header.readFrom(in, version);
+  return header;
+}
+
 }  // namespace
 
 bool IsSupportedImageExtension(const std::string& path) {
@@ -69,10 +151,13 @@ bool IsSupportedImageExtension(const std::string& path) {
   return ext == ".exr" || ext == ".png";
 }
 
-void WriteExr(const std::string& path, const std::vector<ImageLayer>& layers) {
+namespace {
+
+// The EXR file of 'layers' into file's temporary (the caller commits it).
+void WriteExrInto(OutputFile& file, const std::vector<ImageLayer>& layers) {
+  const std::string& path = file.Path();
   if (layers.empty() || !layers[0].image) throw InputError(path, "no image to write");
   const int w = layers[0].image->Width(), h = layers[0].image->Height();
-  OutputFile file(path);
   try {
     Imf::Header header(w, h);
     Imf::FrameBuffer frame;
@@ -100,10 +185,11 @@ void WriteExr(const std::string& path, const std::vector<ImageLayer>& layers) {
   } catch (const std::exception& e) {
     throw InputError(path, std::string("cannot write EXR: ") + e.what());
   }
-  file.Commit();
 }
 
-void WritePng(const std::string& path, const Image& image, const PngOptions& options) {
+// The PNG file of 'image' into file's temporary (the caller commits it).
+void WritePngInto(OutputFile& file, const Image& image, const PngOptions& options) {
+  const std::string& path = file.Path();
   const int w = image.Width(), h = image.Height();
   std::vector<uint8_t> rows(size_t(w) * h * 3);
   const float scale = std::exp2(options.exposure);
@@ -117,7 +203,6 @@ void WritePng(const std::string& path, const Image& image, const PngOptions& opt
         rows[(size_t(y) * w + x) * 3 + c] = uint8_t(std::lround(s * 255));
       }
     }
-  OutputFile file(path);
   FILE* fp = std::fopen(file.TempPath().c_str(), "wb");
   if (!fp) throw InputError(path, "cannot open for writing");
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
@@ -136,24 +221,60 @@ void WritePng(const std::string& path, const Image& image, const PngOptions& opt
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
   if (std::fclose(fp) != 0) throw InputError(path, "cannot write PNG");
+}
+
+// The file of 'output' by its extension into file's temporary (the caller commits it).
+void WriteImageInto(OutputFile& file, const ImageOutput& output) {
+  const std::string ext = Extension(output.path);
+  if (ext == ".exr") WriteExrInto(file, output.layers);
+  else if (ext == ".png") WritePngInto(file, *output.layers.at(0).image, output.png);
+}
+
+// Throws unless WriteImage knows the extension of 'path'.
+void CheckImageExtension(const std::string& path) {
+  if (!IsSupportedImageExtension(path))
+    throw InputError(path, "unknown image format '" + Extension(path) + "' (expected .exr or .png)");
+}
+
+}  // namespace
+
+void WriteExr(const std::string& path, const std::vector<ImageLayer>& layers) {
+  OutputFile file(path);
+  WriteExrInto(file, layers);
+  file.Commit();
+}
+
+void WritePng(const std::string& path, const Image& image, const PngOptions& options) {
+  OutputFile file(path);
+  WritePngInto(file, image, options);
   file.Commit();
 }
 
 void WriteImage(const std::string& path, const std::vector<ImageLayer>& layers, const PngOptions& options) {
-  const std::string ext = Extension(path);
-  if (ext == ".exr") WriteExr(path, layers);
-  else if (ext == ".png") WritePng(path, *layers.at(0).image, options);
-  else throw InputError(path, "unknown image format '" + ext + "' (expected .exr or .png)");
+  WriteImages({{path, layers, options}});
+}
+
+void WriteImages(const std::vector<ImageOutput>& outputs) {
+  for (const ImageOutput& output : outputs) CheckImageExtension(output.path);
+  std::vector<std::unique_ptr<OutputFile>> files;
+  std::vector<OutputFile*> pointers;
+  for (const ImageOutput& output : outputs) {
+    files.push_back(std::make_unique<OutputFile>(output.path));
+    pointers.push_back(files.back().get());
+    WriteImageInto(*files.back(), output);
+  }
+  CommitAll(pointers);
 }
 
 Image ReadExr(const std::string& path) {
-  CheckInputFile(path);  // OpenEXR opens it by name: not a FIFO, not over the size cap
+  const uint64_t fileBytes = CheckInputFile(path);  // OpenEXR opens it by name: not a FIFO, not over the size cap
   try {
-    Imf::InputFile in(path.c_str());
+    Imf::StdIFStream stream(path.c_str());
+    CheckExrHeader(path, ReadExrHeader(stream), fileBytes);
+    stream.seekg(0);
+    Imf::InputFile in(stream);
     const Imath::Box2i dw = in.header().dataWindow();
     const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
-    if (w < 1 || h < 1) throw InputError(path, "has an empty data window");
-    if (uint64_t(w) * uint64_t(h) > kMaxImagePixels) throw InputError(path, TooManyPixels(w, h));
     Image img(int(w), int(h), 3);
     // The RGB channels: unprefixed, else the first layer with all three (Blender writes
     // "ViewLayer.Combined.R"), else a luminance channel Y.
