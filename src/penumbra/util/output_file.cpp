@@ -70,7 +70,12 @@ OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
   const std::filesystem::path p(path_);
   std::random_device random;
   for (int attempt = 0; fd_ < 0; ++attempt) {
-    temp_ = (p.parent_path() / ("." + p.filename().string() + "." + std::to_string(random() % 1000000) + ".tmp")).string();
+    std::string name = p.filename().string();
+    name.insert(0, 1, '.');
+    name += '.';
+    name += std::to_string(random() % 1000000);
+    name += ".tmp";
+    temp_ = (p.parent_path() / name).string();
     fd_ = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd_ < 0 && (errno != EEXIST || attempt == 100))
       throw InputError(path_, std::string("cannot create a file beside it: ") + std::strerror(errno));
