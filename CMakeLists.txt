@@ -51,7 +51,8 @@ target_include_directories(penumbra_lib PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURC
                                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # The SIMD kernels repeat the scalar reference's float operations in its order; no fused
 # multiply-adds (AVX2, AVX-512) so that they round alike (tests/render/analytic_simd_test.cpp).
-set_source_files_properties(src/penumbra/render/analytic_simd.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+set_source_files_properties(src/penumbra/render/analytic_simd.cpp src/penumbra/render/sampling_simd.cpp
+  PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(penumbra_lib PUBLIC
   embree TBB::tbb OpenEXR::OpenEXR PNG::PNG TinyGLTF::TinyGLTF
   tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json hwy::hwy ${STB_LIBRARY})

@@ -9,10 +9,6 @@ namespace penumbra {
 
 namespace {
 
-// Below this solid angle, float spherical sampling loses accuracy (its area is a
-// difference of angles near pi); area sampling is then nearly as good and exact.
-constexpr float SmallSolidAngle = 1e-3f;
-
 Vec3f SampleUniformTriangle(Vec3f a, Vec3f b, Vec3f c, Vec2f u) {
   const float su = std::sqrt(u.x);
   return a * (1 - su) + b * (su * (1 - u.y)) + c * (su * u.y);

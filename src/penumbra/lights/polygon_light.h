@@ -17,6 +17,9 @@
 namespace penumbra {
 
 inline constexpr int MaxPolygonVertices = 16;
+// Below this solid angle, float spherical sampling loses accuracy (its area is a
+// difference of angles near pi); area sampling is then nearly as good and exact.
+inline constexpr float SmallSolidAngle = 1e-3f;
 
 struct LightSample {
   Vec3f point;     // on the light

@@ -12,6 +12,7 @@
 #include "penumbra/math/rng.h"
 #include "penumbra/render/analytic.h"
 #include "penumbra/render/analytic_simd.h"
+#include "penumbra/render/sampling_simd.h"
 #include "penumbra/render/shadow_ray_mis.h"
 #include "penumbra/util/parallel.h"
 #include "penumbra/util/timer.h"
@@ -40,6 +41,10 @@ struct TileWork {
   std::vector<Bsdf> bsdf;
   AnalyticPoints simdPoints;  // the shaders in SoA form, for the SIMD kernels
   AnalyticTermsSoA simdTerms;
+  SamplingPoints samplingPoints;  // the SIMD sampling's per-point inputs
+  SamplingSetup samplingSetup;
+  SamplingNumbers samplingNumbers;
+  SamplingResults samplingResults;
   // Per pixel, for the light being rendered.
   std::vector<AnalyticLightTerms> terms;
   std::vector<ClippedLight> clipped;  // conditioned sampling only
@@ -99,6 +104,55 @@ void ShadeTile(SimdIsa isa, const PolygonLight& light, const LightGeometry* geom
   }
 }
 
+// Samples first..last-1 of every pixel with U_l > 0 by the SIMD kernel (the paper's mixture on a
+// rectangle): the same numbers as ShadowRayMis in the scalar path, one sample index per call.
+void SampleBatchSimd(SimdIsa isa, const SamplingLight& light, const ScreenSampler& sampler, uint32_t l,
+                     uint32_t firstSample, int first, int last, int width, TileWork& w) {
+  const size_t n = w.pixel.size();
+  if (first == 0) {
+    SetupSamplingSimd(isa, w.samplingPoints, light, w.simdTerms.diffuseIntegral.data(),
+                      w.simdTerms.specularIntegral.data(), w.samplingSetup);
+    const float* lobe = w.samplingSetup[SamplingSetup::LobeProbability];
+    for (size_t k = 0; k < n; ++k) {
+      const float weight = Luminance(w.terms[k].unshadowed);
+      if (!(MaxComponent(w.terms[k].unshadowed) > 0)) continue;
+      w.lobeProbabilitySum[k] += weight * lobe[k];
+      w.weightSum[k] += weight;
+    }
+  }
+  w.samplingNumbers.Resize(PaddedSimdCount(n));
+  SamplingNumbers& u = w.samplingNumbers;
+  const SamplingResults& r = w.samplingResults;
+  for (int j = first; j < last; ++j) {
+    const uint32_t index = firstSample + uint32_t(j);
+    for (size_t k = 0; k < n; ++k) {
+      if (!(MaxComponent(w.terms[k].unshadowed) > 0)) {
+        u.strategy[k] = u.u0[k] = u.u1[k] = 0;
+        continue;
+      }
+      const int x = int(w.pixel[k] % uint32_t(width)), y = int(w.pixel[k] / uint32_t(width));
+      u.strategy[k] = sampler.Get1D(x, y, l, index, 0);
+      const Vec2f u2 = sampler.Get2D(x, y, l, index, 1);
+      u.u0[k] = u2.x;
+      u.u1[k] = u2.y;
+    }
+    SampleShadowRaysSimd(isa, w.samplingPoints, light, w.samplingSetup, u, w.samplingResults);
+    for (size_t k = 0; k < n; ++k) {
+      if (!(MaxComponent(w.terms[k].unshadowed) > 0)) continue;
+      ++w.raysCast[k];
+      if (!(r.hit[k] > 0)) continue;
+      ++w.raysHit[k];
+      const Vec3f value{r.valueR[k], r.valueG[k], r.valueB[k]};
+      w.unshadowedEstimate[k] += value;
+      w.hitWeight[k] += 1 / r.pdf[k];
+      w.rays.push_back(ShadowRay(w.surface[k], Vec3f{r.wx[k], r.wy[k], r.wz[k]}, r.distance[k]));
+      w.rayOwner.push_back(uint32_t(k));
+      w.rayValue.push_back(value);
+      w.rayWeight.push_back(1 / r.pdf[k]);
+    }
+  }
+}
+
 // U_l S_N,l / U_N,l per channel; 1 where no sample reached the light.
 Vec3f PerLightRatioTerm(Vec3f u, Vec3f sn, Vec3f un) {
   auto channel = [](float u, float s, float n) { return n > 0 ? u * (s / n) : u; };
@@ -152,8 +206,11 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
   const int spp = std::max(options.spp, 1);
   tbb::enumerable_thread_specific<TileWork> workers;
   std::vector<LightGeometry> geometry;  // per scene light, for the SIMD kernels
+  std::vector<SamplingLight> samplingLights;  // per scene light, for the SIMD sampling
   if (options.isa != SimdIsa::Scalar)
     for (const PolygonLight& light : scene.lights) geometry.emplace_back(light);
+  if (options.isa != SimdIsa::Scalar && !conditioned)
+    for (const PolygonLight& light : scene.lights) samplingLights.emplace_back(light);
   ProgressBar progress("lighting", uint64_t(TileCount(width, height, TileSize)), options.progressBar);
 
   ParallelForTiles(width, height, TileSize, [&](const Tile& tile) {
@@ -183,6 +240,12 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
       w.simdPoints.Resize(n);
       for (size_t k = 0; k < n; ++k) w.simdPoints.Set(k, w.shader[k]);
       w.simdPoints.Pad();
+      if (!conditioned) {
+        w.samplingPoints.Resize(n);
+        for (size_t k = 0; k < n; ++k)
+          w.samplingPoints.Set(k, w.surface[k], w.woLocal[k], w.shader[k].DiffuseAlbedo(), w.shader[k].SpecularAlbedo());
+        w.samplingPoints.Pad();
+      }
     }
     w.terms.resize(n);
     if (conditioned) w.clipped.resize(n);
@@ -212,6 +275,10 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
         }
       }
 
+      // The paper's mixture on a rectangle runs in the SIMD kernel; other lights, the
+      // conditioned variant and the scalar ISA in ShadowRayMis.
+      const bool simdSampling = !samplingLights.empty() && SimdSamplingSupports(light);
+
       // U_l and the lobes' hit probabilities.
       t0 = Clock::now();
       ShadeTile(options.isa, light, geometry.empty() ? nullptr : &geometry[l], conditioned, w);
@@ -233,6 +300,9 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
         w.rayWeight.clear();
         w.hardRays.clear();
         w.hardOwner.clear();
+        if (simdSampling)
+          SampleBatchSimd(options.isa, samplingLights[l], sampler, l, options.firstSample, first, last, width, w);
+        else
         for (size_t k = 0; k < n; ++k) {
           const AnalyticLightTerms& t = w.terms[k];
           if (!(MaxComponent(t.unshadowed) > 0)) continue;
@@ -274,7 +344,11 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
             w.rayValue.push_back(sample->value);
             w.rayWeight.push_back(1 / sample->pdf);
           }
-          if (options.hardShadows && first == 0) {
+        }
+        if (options.hardShadows && first == 0)
+          for (size_t k = 0; k < n; ++k) {
+            if (!(MaxComponent(w.terms[k].unshadowed) > 0)) continue;
+            const SurfacePoint& s = w.surface[k];
             const Vec3f d = light.Centroid() - s.position;
             const float distance = Length(d);
             if (distance > 0 && Dot(d, s.ng) > 0) {
@@ -282,7 +356,6 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
               w.hardOwner.push_back(uint32_t(k));
             }
           }
-        }
         w.samplingMs += MillisecondsSince(t0);
 
         // Visibility of every ray of the batch, in packets.

@@ -70,6 +70,9 @@ class ShadowRayMis {
   std::optional<Vec3f> SampleDirection(float uStrategy, Vec2f u, uint64_t key = 0) const;
   // The mixture density q(wi) of SampleDirection's directions (0 below the shading horizon).
   float PDF(Vec3f wi) const;
+  // The lobes' share of it: P_diff q_diff + (1 - P_diff) q_spec (or the conditioned lobes'), at
+  // wiLocal in the shading frame.
+  float LobePDF(Vec3f wiLocal) const;
   // SampleDirection, evaluated: the U_N term and the shadow ray's length.
   std::optional<ShadowRaySample> Sample(float uStrategy, Vec2f u, uint64_t key = 0) const;
 
@@ -80,7 +83,6 @@ class ShadowRayMis {
     std::optional<LightSample> light;
   };
   std::optional<Drawn> Draw(float uStrategy, Vec2f u, uint64_t key) const;
-  float LobePDF(Vec3f wiLocal) const;
   const SurfacePoint& surface_;
   const Bsdf& bsdf_;
   Vec3f woLocal_;

@@ -1,0 +1,654 @@
+// SIMD kernels of ShadowRayMis::Sample for rectangular lights (see sampling_simd.h). Highway
+// compiles this file once per target (foreach_target.h re-includes it); between
+// HWY_BEFORE_NAMESPACE and HWY_AFTER_NAMESPACE only Highway ops are used.
+
+#include "penumbra/render/sampling_simd.h"
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "penumbra/render/sampling_simd.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+#include "penumbra/math/constants.h"
+#include "penumbra/math/sampling.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace penumbra {
+namespace HWY_NAMESPACE {
+namespace {
+
+namespace hn = hwy::HWY_NAMESPACE;
+using D = hn::ScalableTag<float>;
+using V = hn::Vec<D>;
+using M = hn::Mask<D>;
+
+struct V3 {
+  V x, y, z;
+};
+
+V3 Add3(V3 a, V3 b) { return {hn::Add(a.x, b.x), hn::Add(a.y, b.y), hn::Add(a.z, b.z)}; }
+V3 Sub3(V3 a, V3 b) { return {hn::Sub(a.x, b.x), hn::Sub(a.y, b.y), hn::Sub(a.z, b.z)}; }
+V3 Scale3(V3 a, V s) { return {hn::Mul(a.x, s), hn::Mul(a.y, s), hn::Mul(a.z, s)}; }
+V Dot(V3 a, V3 b) { return hn::Add(hn::Add(hn::Mul(a.x, b.x), hn::Mul(a.y, b.y)), hn::Mul(a.z, b.z)); }
+V3 Cross(V3 a, V3 b) {
+  return {hn::Sub(hn::Mul(a.y, b.z), hn::Mul(a.z, b.y)), hn::Sub(hn::Mul(a.z, b.x), hn::Mul(a.x, b.z)),
+          hn::Sub(hn::Mul(a.x, b.y), hn::Mul(a.y, b.x))};
+}
+V Length(V3 a) { return hn::Sqrt(Dot(a, a)); }
+// As Vec3f's Normalize: a * (1 / |a|).
+V3 Normalize(D d, V3 a) { return Scale3(a, hn::Div(hn::Set(d, 1.0f), Length(a))); }
+M SelectMask(M m, M a, M b) { return hn::Or(hn::And(m, a), hn::AndNot(m, b)); }
+V3 Select3(M m, V3 a, V3 b) { return {hn::IfThenElse(m, a.x, b.x), hn::IfThenElse(m, a.y, b.y), hn::IfThenElse(m, a.z, b.z)}; }
+V3 Set3(D d, const float* v) { return {hn::Set(d, v[0]), hn::Set(d, v[1]), hn::Set(d, v[2])}; }
+V Clamp(V v, V lo, V hi) { return hn::Min(hn::Max(v, lo), hi); }
+V SafeSqrt(D d, V v) { return hn::Sqrt(hn::Max(v, hn::Zero(d))); }
+V CopySignOne(D d, V v) { return hn::IfThenElse(hn::Lt(v, hn::Zero(d)), hn::Set(d, -1.0f), hn::Set(d, 1.0f)); }
+
+// sin and cos on [-pi/4, pi/4] by their Taylor series (the truncation error is below 2e-9 there),
+// Horner's scheme with separate multiplies and adds.
+V SinReduced(D d, V x) {
+  const V x2 = hn::Mul(x, x);
+  V p = hn::Set(d, 1.0f / 362880.0f);
+  p = hn::Add(hn::Mul(p, x2), hn::Set(d, -1.0f / 5040.0f));
+  p = hn::Add(hn::Mul(p, x2), hn::Set(d, 1.0f / 120.0f));
+  p = hn::Add(hn::Mul(p, x2), hn::Set(d, -1.0f / 6.0f));
+  return hn::Add(x, hn::Mul(hn::Mul(p, x2), x));
+}
+V CosReduced(D d, V x) {
+  const V x2 = hn::Mul(x, x);
+  V p = hn::Set(d, -1.0f / 3628800.0f);
+  p = hn::Add(hn::Mul(p, x2), hn::Set(d, 1.0f / 40320.0f));
+  p = hn::Add(hn::Mul(p, x2), hn::Set(d, -1.0f / 720.0f));
+  p = hn::Add(hn::Mul(p, x2), hn::Set(d, 1.0f / 24.0f));
+  p = hn::Add(hn::Mul(p, x2), hn::Set(d, -0.5f));
+  return hn::Add(hn::Set(d, 1.0f), hn::Mul(p, x2));
+}
+
+// sin and cos of (pi / 2) t for t >= 0: t = q + f, q the nearest integer (t - q is exact),
+// then the quadrant q mod 4: sin = (sf, cf, -sf, -cf), cos = (cf, -sf, -cf, sf).
+void SinCosQuarterTurns(D d, V t, V& s, V& c) {
+  using DI = hn::RebindToSigned<D>;
+  const DI di;
+  const V q = hn::Round(t);
+  const V f = hn::Mul(hn::Sub(t, q), hn::Set(d, PiOver2));
+  const V sf = SinReduced(d, f), cf = CosReduced(d, f);
+  const auto quadrant = hn::And(hn::ConvertTo(di, q), hn::Set(di, 3));
+  const auto odd = hn::RebindMask(d, hn::Eq(hn::And(quadrant, hn::Set(di, 1)), hn::Set(di, 1)));
+  const auto negateSin = hn::RebindMask(d, hn::Gt(quadrant, hn::Set(di, 1)));
+  const auto negateCos = hn::RebindMask(d, hn::Eq(hn::And(hn::Add(quadrant, hn::Set(di, 1)), hn::Set(di, 2)), hn::Set(di, 2)));
+  const V s0 = hn::IfThenElse(odd, cf, sf), c0 = hn::IfThenElse(odd, sf, cf);
+  s = hn::IfThenElse(negateSin, hn::Neg(s0), s0);
+  c = hn::IfThenElse(negateCos, hn::Neg(c0), c0);
+}
+
+// atan(x) for 0 <= x <= 1: atan x = pi/4 + atan((x - 1) / (x + 1)) above tan(pi/8), then the
+// Taylor series y - y^3/3 + y^5/5 - ... to y^21 on |y| <= tan(pi/8) (truncation below 1e-10).
+V AtanUnit(D d, V x) {
+  const auto high = hn::Gt(x, hn::Set(d, 0.41421356f));
+  const V one = hn::Set(d, 1.0f);
+  const V y = hn::IfThenElse(high, hn::Div(hn::Sub(x, one), hn::Add(x, one)), x);
+  const V y2 = hn::Mul(y, y);
+  // p = -1/3 + y^2/5 - y^4/7 + ... + y^18/21, by Horner from the highest power.
+  V p = hn::Set(d, 1.0f / 21.0f);
+  for (int k = 8; k >= 0; --k) {
+    const float c = (k % 2 == 0 ? -1.0f : 1.0f) / float(2 * k + 3);
+    p = hn::Add(hn::Mul(p, y2), hn::Set(d, c));
+  }
+  const V r = hn::Add(y, hn::Mul(hn::Mul(p, y2), y));
+  return hn::IfThenElse(high, hn::Add(hn::Set(d, Pi / 4), r), r);
+}
+
+// atan2(y, x) for y >= 0.
+V Atan2NonNegative(D d, V y, V x) {
+  const V ax = hn::Abs(x);
+  const V big = hn::Max(y, ax), small = hn::Min(y, ax);
+  const V t = AtanUnit(d, hn::IfThenElseZero(hn::Gt(big, hn::Zero(d)), hn::Div(small, big)));
+  const V a = hn::IfThenElse(hn::Gt(y, ax), hn::Sub(hn::Set(d, PiOver2), t), t);
+  return hn::IfThenElse(hn::Lt(x, hn::Zero(d)), hn::Sub(hn::Set(d, Pi), a), a);
+}
+
+// The solid angle of the triangle (a, b, c) from the origin, given its triple product:
+// tan(Omega / 2) = [a b c] / (|a||b||c| + (a.b)|c| + (b.c)|a| + (c.a)|b|).
+V TriangleSolidAngle(D d, V3 a, V3 b, V3 c, V triple) {
+  const V la = Length(a), lb = Length(b), lc = Length(c);
+  const V den = hn::Add(hn::Add(hn::Add(hn::Mul(hn::Mul(la, lb), lc), hn::Mul(Dot(a, b), lc)), hn::Mul(Dot(b, c), la)),
+                        hn::Mul(Dot(c, a), lb));
+  return hn::Mul(hn::Set(d, 2.0f), Atan2NonNegative(d, triple, den));
+}
+
+// cos and sin of the interior angle between great-circle edges of unit normals a, b:
+// cos g = -a.b, sin g = |a x b|.
+void InteriorAngle(V3 a, V3 b, V& c, V& s) {
+  c = hn::Neg(Dot(a, b));
+  s = Length(Cross(a, b));
+}
+
+void Setup(const SamplingPoints& points, const SamplingLight& light, const float* diffuseIntegral,
+           const float* specularIntegral, size_t i, SamplingSetup& out) {
+  const D d;
+  auto load = [&](SamplingPoints::Field f) { return hn::LoadU(d, points[f] + i); };
+  auto store = [&](SamplingSetup::Field f, V v) { hn::StoreU(v, d, out.field[f].data() + i); };
+  const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
+  const V3 p{load(SamplingPoints::Px), load(SamplingPoints::Py), load(SamplingPoints::Pz)};
+
+  // P_brdf = clamp(lerp(I_S, I_D, P_diff)); lobes only where the light cannot be sampled.
+  const V pDiff = load(SamplingPoints::DiffuseProbability);
+  const V iD = hn::LoadU(d, diffuseIntegral + i), iS = hn::LoadU(d, specularIntegral + i);
+  V lobe = Clamp(hn::Add(iS, hn::Mul(pDiff, hn::Sub(iD, iS))), zero, one);
+
+  // PolygonLight::Faces.
+  const V3 v0 = Set3(d, light.v[0]), n = Set3(d, light.n);
+  const V side = Dot(n, Sub3(p, v0));
+  const V tolerance = hn::Set(d, light.planeTolerance);
+  const auto faces = light.twoSided ? hn::Gt(hn::Abs(side), tolerance) : hn::Gt(side, tolerance);
+
+  // The rectangle's frame (Urena et al. 2013, section 3): z0 < 0.
+  const V3 toCorner = Sub3(v0, p);
+  V3 ez = Set3(d, light.ez);
+  V z0 = Dot(toCorner, ez);
+  const auto flip = hn::Gt(z0, zero);
+  const V flipZ = hn::IfThenElse(flip, hn::Set(d, -1.0f), one);
+  z0 = hn::Mul(z0, flipZ);
+  const V x0 = Dot(toCorner, Set3(d, light.ex)), y0 = Dot(toCorner, Set3(d, light.ey));
+  const V x1 = hn::Add(x0, hn::Set(d, light.lengthX)), y1 = hn::Add(y0, hn::Set(d, light.lengthY));
+
+  // The solid angle, two triangles (v00 v10 v11), (v00 v11 v01), each of triple product
+  // |z0| (x1 - x0) (y1 - y0).
+  const V3 v00{x0, y0, z0}, v10{x1, y0, z0}, v11{x1, y1, z0}, v01{x0, y1, z0};
+  const V triple = hn::Mul(hn::Mul(hn::Abs(z0), hn::Set(d, light.lengthX)), hn::Set(d, light.lengthY));
+  V solidAngle = hn::Add(TriangleSolidAngle(d, v00, v10, v11, triple), TriangleSolidAngle(d, v00, v11, v01, triple));
+  solidAngle = hn::IfThenElseZero(hn::And(faces, hn::Ne(z0, zero)), solidAngle);
+
+  // The edges' great-circle normals, and k through its cosine and sine.
+  const V3 n0 = Normalize(d, Cross(v00, v10)), n2 = Normalize(d, Cross(v11, v01)), n3 = Normalize(d, Cross(v01, v00));
+  V c2, s2, c3, s3;
+  InteriorAngle(n2, n3, c2, s2);
+  InteriorAngle(n3, n0, c3, s3);
+  // k = 2 pi - (g2 + g3): cos k = cos(g2 + g3), sin k = -sin(g2 + g3).
+  const V cosK = hn::Sub(hn::Mul(c2, c3), hn::Mul(s2, s3));
+  const V sinK = hn::Neg(hn::Add(hn::Mul(s2, c3), hn::Mul(c2, s3)));
+
+  const auto visible = hn::Gt(solidAngle, zero);
+  lobe = hn::IfThenElse(visible, lobe, one);
+  store(SamplingSetup::LobeProbability, lobe);
+  store(SamplingSetup::LightWeight, hn::Sub(one, lobe));
+  store(SamplingSetup::SolidAngle, solidAngle);
+  store(SamplingSetup::AreaSampling, hn::IfThenElseZero(hn::Lt(solidAngle, hn::Set(d, SmallSolidAngle)), one));
+  store(SamplingSetup::FlipZ, flipZ);
+  store(SamplingSetup::X0, x0);
+  store(SamplingSetup::Y0, y0);
+  store(SamplingSetup::Z0, z0);
+  store(SamplingSetup::X1, x1);
+  store(SamplingSetup::Y1, y1);
+  store(SamplingSetup::B0, n0.z);
+  store(SamplingSetup::B1, n2.z);
+  store(SamplingSetup::CosK, cosK);
+  store(SamplingSetup::SinK, sinK);
+  const V extent = hn::Max(hn::Max(hn::Abs(x0), hn::Abs(x1)), hn::Max(hn::Abs(y0), hn::Abs(y1)));
+  const auto grazing = hn::And(visible, hn::Gt(extent, hn::Mul(hn::Set(d, GrazingRatio), hn::Abs(z0))));
+  store(SamplingSetup::NeedsDouble, hn::IfThenElseZero(grazing, one));
+}
+
+// SphericalRectangle::Sample (Urena et al. 2013, Algorithm 1), in float with cos(k + u S) and
+// sin(k + u S) by the angle sum: the point on the light, relative to the shading point.
+V3 SampleSphericalRectangle(D d, const SamplingLight& light, V3 p, const SamplingSetup& setup, size_t i, V ux, V uy) {
+  auto load = [&](SamplingSetup::Field f) { return hn::LoadU(d, setup[f] + i); };
+  const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
+  const V solidAngle = load(SamplingSetup::SolidAngle), b0 = load(SamplingSetup::B0), b1 = load(SamplingSetup::B1);
+  const V cosK = load(SamplingSetup::CosK), sinK = load(SamplingSetup::SinK);
+  const V x0 = load(SamplingSetup::X0), y0 = load(SamplingSetup::Y0), z0 = load(SamplingSetup::Z0);
+  const V x1 = load(SamplingSetup::X1), y1 = load(SamplingSetup::Y1);
+  // t = u S; sin t = 2 sin(t/2) cos(t/2), 1 - cos t = 2 sin^2(t/2); t / 2 in quarter turns.
+  V sh, ch;
+  SinCosQuarterTurns(d, hn::Mul(hn::Mul(ux, solidAngle), hn::Set(d, 1.0f / Pi)), sh, ch);
+  const V sinT = hn::Mul(hn::Set(d, 2.0f), hn::Mul(sh, ch));
+  const V oneMinusCosT = hn::Mul(hn::Set(d, 2.0f), hn::Mul(sh, sh));
+  const V cosAu = hn::Sub(cosK, hn::Add(hn::Mul(cosK, oneMinusCosT), hn::Mul(sinK, sinT)));
+  const V sinAu = hn::Add(hn::Sub(sinK, hn::Mul(sinK, oneMinusCosT)), hn::Mul(cosK, sinT));
+  const V fu = hn::Div(hn::Sub(hn::Mul(cosAu, b0), b1), sinAu);
+  V cu = hn::Div(CopySignOne(d, fu), hn::Sqrt(hn::Add(hn::Mul(fu, fu), hn::Mul(b0, b0))));
+  cu = Clamp(cu, hn::Set(d, -1.0f), one);
+  V xu = hn::Div(hn::Neg(hn::Mul(cu, z0)), hn::Sqrt(hn::Max(zero, hn::Sub(one, hn::Mul(cu, cu)))));
+  xu = Clamp(xu, x0, x1);
+  const V dist = hn::Sqrt(hn::Add(hn::Mul(xu, xu), hn::Mul(z0, z0)));
+  const V d2 = hn::Mul(dist, dist);
+  const V h0 = hn::Div(y0, hn::Sqrt(hn::Add(d2, hn::Mul(y0, y0))));
+  const V h1 = hn::Div(y1, hn::Sqrt(hn::Add(d2, hn::Mul(y1, y1))));
+  const V hv = hn::Add(h0, hn::Mul(uy, hn::Sub(h1, h0)));
+  const V hv2 = hn::Mul(hv, hv);
+  const V yv = hn::IfThenElse(hn::Lt(hv2, one), hn::Div(hn::Mul(hv, dist), hn::Sqrt(hn::Sub(one, hv2))), y1);
+  const V yc = Clamp(yv, y0, y1);
+  const V flip = load(SamplingSetup::FlipZ);
+  const V3 ez = Scale3(Set3(d, light.ez), flip);
+  return Add3(Add3(Add3(p, Scale3(Set3(d, light.ex), xu)), Scale3(Set3(d, light.ey), yc)), Scale3(ez, z0));
+}
+
+// PolygonLight's area sampling of a rectangle: a fan triangle by area (u.x reused), then
+// uniform in it.
+V3 SampleByArea(D d, const SamplingLight& light, V ux, V uy) {
+  const V w0 = hn::Set(d, light.triangleArea[0]), w1 = hn::Set(d, light.triangleArea[1]);
+  const V scaled = hn::Mul(ux, hn::Set(d, light.area));
+  const auto first = hn::Lt(scaled, w0);
+  const V reused = hn::IfThenElse(first, hn::Div(scaled, w0), hn::Div(hn::Sub(scaled, w0), w1));
+  const V u = Clamp(reused, hn::Zero(d), hn::Set(d, OneMinusEpsilon));
+  const V3 a = Set3(d, light.v[0]);
+  const V3 b = Select3(first, Set3(d, light.v[1]), Set3(d, light.v[2]));
+  const V3 c = Select3(first, Set3(d, light.v[2]), Set3(d, light.v[3]));
+  const V su = hn::Sqrt(u);
+  const V one = hn::Set(d, 1.0f);
+  return Add3(Add3(Scale3(a, hn::Sub(one, su)), Scale3(b, hn::Mul(su, hn::Sub(one, uy)))), Scale3(c, hn::Mul(su, uy)));
+}
+
+// SampleCosineHemisphere: the concentric disk (Shirley & Chiu 1997) lifted to the hemisphere.
+V3 SampleCosine(D d, V ux, V uy) {
+  const V one = hn::Set(d, 1.0f), two = hn::Set(d, 2.0f), zero = hn::Zero(d);
+  const V ox = hn::Sub(hn::Mul(two, ux), one), oy = hn::Sub(hn::Mul(two, uy), one);
+  const auto alongX = hn::Gt(hn::Abs(ox), hn::Abs(oy));
+  const V r = hn::IfThenElse(alongX, ox, oy);
+  // theta = (pi/4) (oy / ox), or pi/2 - (pi/4) (ox / oy): sin and cos of phi = (pi/4) ratio.
+  const V ratio = hn::IfThenElse(alongX, hn::Div(oy, ox), hn::Div(ox, oy));
+  const V phi = hn::Mul(hn::Set(d, Pi / 4), ratio);
+  const V s = SinReduced(d, phi), c = CosReduced(d, phi);
+  const auto origin = hn::And(hn::Eq(ox, zero), hn::Eq(oy, zero));
+  const V dx = hn::IfThenElseZero(hn::Not(origin), hn::Mul(r, hn::IfThenElse(alongX, c, s)));
+  const V dy = hn::IfThenElseZero(hn::Not(origin), hn::Mul(r, hn::IfThenElse(alongX, s, c)));
+  const V dz = SafeSqrt(d, hn::Sub(hn::Sub(one, hn::Mul(dx, dx)), hn::Mul(dy, dy)));
+  return {dx, dy, dz};
+}
+
+// Bsdf::SampleSpecular: a GGX visible normal (Heitz 2018), reflected.
+V3 SampleSpecular(D d, V3 wo, V alpha, V ux, V uy) {
+  const V one = hn::Set(d, 1.0f), zero = hn::Zero(d);
+  const V3 vh = Normalize(d, V3{hn::Mul(alpha, wo.x), hn::Mul(alpha, wo.y), wo.z});
+  const V lensq = hn::Add(hn::Mul(vh.x, vh.x), hn::Mul(vh.y, vh.y));
+  const auto tilted = hn::Gt(lensq, zero);
+  const V inv = hn::Div(one, hn::Sqrt(lensq));
+  const V3 t1{hn::IfThenElse(tilted, hn::Mul(hn::Neg(vh.y), inv), one), hn::IfThenElseZero(tilted, hn::Mul(vh.x, inv)),
+              zero};
+  const V3 t2 = Cross(vh, t1);
+  const V r = hn::Sqrt(ux);
+  V sinPhi, cosPhi;
+  SinCosQuarterTurns(d, hn::Mul(uy, hn::Set(d, 4.0f)), sinPhi, cosPhi);
+  const V p1 = hn::Mul(r, cosPhi);
+  V p2 = hn::Mul(r, sinPhi);
+  const V s = hn::Mul(hn::Set(d, 0.5f), hn::Add(one, vh.z));
+  p2 = hn::Add(hn::Mul(hn::Sub(one, s), SafeSqrt(d, hn::Sub(one, hn::Mul(p1, p1)))), hn::Mul(s, p2));
+  const V3 nh = Add3(Add3(Scale3(t1, p1), Scale3(t2, p2)),
+                     Scale3(vh, SafeSqrt(d, hn::Sub(hn::Sub(one, hn::Mul(p1, p1)), hn::Mul(p2, p2)))));
+  const V3 h = Normalize(d, V3{hn::Mul(alpha, nh.x), hn::Mul(alpha, nh.y), hn::Max(hn::Set(d, 1e-6f), nh.z)});
+  return Sub3(Scale3(h, hn::Mul(hn::Set(d, 2.0f), Dot(wo, h))), wo);
+}
+
+// Ggx::D, Lambda.
+V GgxD(D d, V alpha, V3 h) {
+  const V a2 = hn::Mul(alpha, alpha);
+  const V t = hn::Add(hn::Add(hn::Mul(h.x, h.x), hn::Mul(h.y, h.y)), hn::Mul(a2, hn::Mul(h.z, h.z)));
+  return hn::IfThenElseZero(hn::Gt(h.z, hn::Zero(d)), hn::Div(a2, hn::Mul(hn::Mul(hn::Set(d, Pi), t), t)));
+}
+V GgxLambda(D d, V alpha, V z) {
+  const V cos2 = hn::Mul(z, z);
+  const V tan2 = hn::Div(hn::Max(hn::Zero(d), hn::Sub(hn::Set(d, 1.0f), cos2)), cos2);
+  const V lambda =
+      hn::Div(hn::Sub(hn::Sqrt(hn::Add(hn::Set(d, 1.0f), hn::Mul(hn::Mul(alpha, alpha), tan2))), hn::Set(d, 1.0f)),
+              hn::Set(d, 2.0f));
+  return hn::IfThenElse(hn::Le(cos2, hn::Zero(d)), hn::Set(d, 1e30f), lambda);
+}
+
+struct Material {
+  V3 wo;
+  V alpha, hasSpecular, diffuse[3], f0[3], f90[3];
+};
+
+// The half vector of (wo, wi) where both are above the horizon and it exists.
+struct HalfVector {
+  V3 h;
+  M valid;
+};
+HalfVector Half(D d, V3 wo, V3 wi) {
+  const V3 sum = Add3(wo, wi);
+  const auto above = hn::And(hn::Gt(wo.z, hn::Zero(d)), hn::Gt(wi.z, hn::Zero(d)));
+  return {Normalize(d, sum), hn::And(above, hn::Ne(Dot(sum, sum), hn::Zero(d)))};
+}
+
+// Bsdf::SpecularPDF: D_wo(h) / (4 wo.h).
+V SpecularPdf(D d, const Material& m, V3 wi, const HalfVector& hv) {
+  const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
+  const V woh = Dot(m.wo, hv.h);
+  const V g1 = hn::Div(one, hn::Add(one, GgxLambda(d, m.alpha, m.wo.z)));
+  const V visible = hn::Div(hn::Mul(hn::Mul(g1, hn::Max(zero, woh)), GgxD(d, m.alpha, hv.h)), m.wo.z);
+  const V pdf = hn::Div(visible, hn::Mul(hn::Set(d, 4.0f), woh));
+  (void)wi;
+  return hn::IfThenElseZero(hn::And(hv.valid, hn::Gt(woh, zero)), pdf);
+}
+
+// Bsdf::Eval for channel c, given the shared specular factor D G2 / (4 wo.z wi.z) and Fresnel's m^5.
+V EvalChannel(D d, const Material& m, int c, M diffuseOn, M specularOn, V specular, V m5) {
+  const V diffuse = hn::IfThenElseZero(diffuseOn, hn::Mul(m.diffuse[c], hn::Set(d, InvPi)));
+  const V fresnel = hn::Add(m.f0[c], hn::Mul(hn::Sub(m.f90[c], m.f0[c]), m5));
+  return hn::Add(diffuse, hn::IfThenElseZero(specularOn, hn::Mul(fresnel, specular)));
+}
+
+// PolygonLight::Intersect for a rectangle: the distance along (p, wi), where it hits.
+V IntersectRectangle(D d, const SamplingLight& light, V3 p, V3 wi, M& hit) {
+  const V zero = hn::Zero(d);
+  const V3 n = Set3(d, light.n);
+  const V denom = Dot(n, wi);
+  const V t = hn::Div(Dot(n, Sub3(Set3(d, light.v[0]), p)), denom);
+  hit = hn::And(hn::Ne(denom, zero), hn::Gt(t, zero));
+  const V3 x = Add3(p, Scale3(wi, t));
+  for (int k = 0; k < 4; ++k) {
+    const V3 a = Set3(d, light.v[k]), b = Set3(d, light.v[(k + 1) % 4]);
+    hit = hn::And(hit, hn::Not(hn::Lt(Dot(Cross(Sub3(b, a), Sub3(x, a)), n), zero)));
+  }
+  return t;
+}
+
+void SampleBatch(const SamplingPoints& points, const SamplingLight& light, const SamplingSetup& setup,
+                 const SamplingNumbers& numbers, size_t i, SamplingResults& out) {
+  const D d;
+  auto load = [&](SamplingPoints::Field f) { return hn::LoadU(d, points[f] + i); };
+  const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
+  const V3 p{load(SamplingPoints::Px), load(SamplingPoints::Py), load(SamplingPoints::Pz)};
+  const V3 sx{load(SamplingPoints::Sxx), load(SamplingPoints::Sxy), load(SamplingPoints::Sxz)};
+  const V3 sy{load(SamplingPoints::Syx), load(SamplingPoints::Syy), load(SamplingPoints::Syz)};
+  const V3 sz{load(SamplingPoints::Szx), load(SamplingPoints::Szy), load(SamplingPoints::Szz)};
+  Material m;
+  m.wo = {load(SamplingPoints::Wox), load(SamplingPoints::Woy), load(SamplingPoints::Woz)};
+  m.alpha = load(SamplingPoints::Alpha);
+  m.hasSpecular = load(SamplingPoints::HasSpecular);
+  for (int c = 0; c < 3; ++c) {
+    m.diffuse[c] = load(SamplingPoints::Field(SamplingPoints::DiffuseR + c));
+    m.f0[c] = load(SamplingPoints::Field(SamplingPoints::F0R + c));
+    m.f90[c] = load(SamplingPoints::Field(SamplingPoints::F90R + c));
+  }
+  const V pDiff = load(SamplingPoints::DiffuseProbability);
+  const V lobeP = hn::LoadU(d, setup[SamplingSetup::LobeProbability] + i);
+  const V lightW = hn::LoadU(d, setup[SamplingSetup::LightWeight] + i);
+  const V solidAngle = hn::LoadU(d, setup[SamplingSetup::SolidAngle] + i);
+  const auto byArea = hn::Gt(hn::LoadU(d, setup[SamplingSetup::AreaSampling] + i), zero);
+  const V uStrategy = hn::LoadU(d, numbers.strategy.data() + i);
+  const V ux = hn::LoadU(d, numbers.u0.data() + i), uy = hn::LoadU(d, numbers.u1.data() + i);
+
+  // The strategy (ShadowRayMis::Draw): a lobe when uStrategy < P_brdf, the diffuse one when
+  // uStrategy < P_brdf P_diff (without a division), else the light.
+  const auto lobe = hn::Lt(uStrategy, lobeP);
+  const auto diffuse = hn::Or(hn::Ge(pDiff, one), hn::And(hn::Gt(pDiff, zero), hn::Lt(uStrategy, hn::Mul(lobeP, pDiff))));
+  const auto cosineLanes = hn::And(lobe, diffuse), specularLanes = hn::AndNot(diffuse, lobe);
+
+  // The lobe sample, in the shading frame, then in the world.
+  V3 wiLobe = SampleCosine(d, ux, uy);
+  if (!hn::AllFalse(d, specularLanes))
+    wiLobe = Select3(specularLanes, SampleSpecular(d, m.wo, m.alpha, ux, uy), wiLobe);
+  const auto lobeValid = hn::Gt(wiLobe.z, zero);
+  const V3 lobeWorld = Normalize(d, Add3(Add3(Scale3(sx, wiLobe.x), Scale3(sy, wiLobe.y)), Scale3(sz, wiLobe.z)));
+
+  // The light sample (PolygonLight::SampleTowards): the point, its direction and distance.
+  const auto lightLanes = hn::Not(lobe);
+  V3 point = SampleByArea(d, light, ux, uy);
+  const auto spherical = hn::AndNot(byArea, lightLanes);
+  const auto doubled = hn::And(spherical, hn::Gt(hn::LoadU(d, setup[SamplingSetup::NeedsDouble] + i), zero));
+  const auto singled = hn::AndNot(doubled, spherical);
+  if (!hn::AllFalse(d, singled))
+    point = Select3(singled, SampleSphericalRectangle(d, light, p, setup, i, ux, uy), point);
+  if (!hn::AllFalse(d, doubled)) {
+    const V3 exact{hn::LoadU(d, out.doublePoint[0].data() + i), hn::LoadU(d, out.doublePoint[1].data() + i),
+                   hn::LoadU(d, out.doublePoint[2].data() + i)};
+    point = Select3(doubled, exact, point);
+  }
+  const V3 toPoint = Sub3(point, p);
+  const V dist2 = Dot(toPoint, toPoint);
+  const V dist = hn::Sqrt(dist2);
+  const V3 lightWorld = Scale3(toPoint, hn::Div(one, dist));
+  const V3 n = Set3(d, light.n);
+  const V cosLightSample = hn::Abs(Dot(n, lightWorld));
+  const V areaPdf = hn::Div(dist2, hn::Mul(hn::Set(d, light.area), cosLightSample));
+  const V lightSamplePdf = hn::IfThenElse(byArea, areaPdf, hn::Div(one, solidAngle));
+  const auto lightValid = hn::And(hn::And(hn::Gt(dist2, zero), hn::Gt(solidAngle, zero)),
+                                  hn::Or(hn::Not(byArea), hn::Gt(cosLightSample, zero)));
+
+  // A lobe sample looks for the light, and asks the light's density.
+  const V3 wi = Select3(lobe, lobeWorld, lightWorld);
+  M lobeHits;
+  const V tHit = IntersectRectangle(d, light, p, wi, lobeHits);
+  const V cosLightHit = hn::Abs(Dot(n, wi));
+  const V lobeLightPdf = hn::IfThenElse(
+      byArea, hn::IfThenElseZero(hn::Gt(cosLightHit, zero), hn::Div(hn::Mul(tHit, tHit), hn::Mul(hn::Set(d, light.area), cosLightHit))),
+      hn::Div(one, solidAngle));
+  const auto lobeLightPdfOn = hn::And(lobeHits, hn::And(hn::Gt(lightW, zero), hn::Gt(solidAngle, zero)));
+  const V lightPdf = hn::IfThenElse(lobe, hn::IfThenElseZero(lobeLightPdfOn, lobeLightPdf), lightSamplePdf);
+  const auto hitsLight = SelectMask(lobe, lobeHits, lightValid);
+  const V distance = hn::IfThenElse(lobe, tHit, dist);
+
+  // q(wi) = (1 - P_brdf) q_light + P_brdf (P_diff q_diff + (1 - P_diff) q_spec).
+  const V3 wl{Dot(wi, sx), Dot(wi, sy), Dot(wi, sz)};
+  const HalfVector hv = Half(d, m.wo, wl);
+  const V cosinePdf = hn::IfThenElseZero(hn::Gt(wl.z, zero), hn::Mul(wl.z, hn::Set(d, InvPi)));
+  V lobePdf = hn::IfThenElseZero(hn::Gt(pDiff, zero), hn::Mul(pDiff, cosinePdf));
+  lobePdf = hn::Add(lobePdf, hn::IfThenElseZero(hn::Lt(pDiff, one),
+                                                hn::Mul(hn::Sub(one, pDiff), SpecularPdf(d, m, wl, hv))));
+  lobePdf = hn::IfThenElseZero(hn::Gt(wl.z, zero), lobePdf);
+  const V pdf = hn::Add(hn::Mul(lightW, lightPdf), hn::IfThenElseZero(hn::Gt(lobeP, zero), hn::Mul(lobeP, lobePdf)));
+  const auto drawn = SelectMask(lobe, lobeValid, lightValid);
+  const auto pdfOk = hn::And(hn::Gt(pdf, zero), hn::Le(pdf, hn::Set(d, 3.40282347e38f)));
+
+  // Emission towards the point; f L cos / q where the sample reaches the light from above.
+  V emitted[3];
+  const auto front = light.twoSided ? hn::Eq(zero, zero) : hn::Lt(Dot(n, wi), zero);
+  for (int c = 0; c < 3; ++c) emitted[c] = hn::IfThenElseZero(front, hn::Set(d, light.radiance[c]));
+  const V maxEmitted = hn::Max(emitted[0], hn::Max(emitted[1], emitted[2]));
+  const V3 ng{load(SamplingPoints::Ngx), load(SamplingPoints::Ngy), load(SamplingPoints::Ngz)};
+  const auto reaches = hn::And(hn::And(hitsLight, hn::Gt(wl.z, zero)),
+                               hn::And(hn::Gt(Dot(wi, ng), zero), hn::Gt(maxEmitted, zero)));
+  const auto hit = hn::And(hn::And(drawn, pdfOk), reaches);
+
+  // Bsdf::Eval: diffuse / pi + F D G2 / (4 wo.z wi.z).
+  const auto diffuseOn = hn::And(hn::Gt(m.wo.z, zero), hn::Gt(wl.z, zero));
+  const auto specularOn = hn::And(hv.valid, hn::Gt(m.hasSpecular, zero));
+  const V g2 = hn::Div(one, hn::Add(hn::Add(one, GgxLambda(d, m.alpha, m.wo.z)), GgxLambda(d, m.alpha, wl.z)));
+  const V specular = hn::Div(hn::Mul(GgxD(d, m.alpha, hv.h), g2), hn::Mul(hn::Mul(hn::Set(d, 4.0f), m.wo.z), wl.z));
+  const V fm = Clamp(hn::Sub(one, Dot(m.wo, hv.h)), zero, one);
+  const V m5 = hn::Mul(hn::Mul(hn::Mul(fm, fm), hn::Mul(fm, fm)), fm);
+  const V weight = hn::Div(wl.z, pdf);
+  V value[3];
+  for (int c = 0; c < 3; ++c)
+    value[c] = hn::IfThenElseZero(hit, hn::Mul(hn::Mul(EvalChannel(d, m, c, diffuseOn, specularOn, specular, m5), emitted[c]), weight));
+
+  hn::StoreU(hn::IfThenElseZero(hit, one), d, out.hit.data() + i);
+  hn::StoreU(wi.x, d, out.wx.data() + i);
+  hn::StoreU(wi.y, d, out.wy.data() + i);
+  hn::StoreU(wi.z, d, out.wz.data() + i);
+  hn::StoreU(pdf, d, out.pdf.data() + i);
+  hn::StoreU(distance, d, out.distance.data() + i);
+  hn::StoreU(value[0], d, out.valueR.data() + i);
+  hn::StoreU(value[1], d, out.valueG.data() + i);
+  hn::StoreU(value[2], d, out.valueB.data() + i);
+}
+
+}  // namespace
+
+void SetupSampling(const SamplingPoints& points, const SamplingLight& light, const float* diffuseIntegral,
+                   const float* specularIntegral, SamplingSetup& out) {
+  const size_t lanes = hn::Lanes(D());
+  for (size_t i = 0; i < PaddedSimdCount(points.count); i += lanes)
+    Setup(points, light, diffuseIntegral, specularIntegral, i, out);
+}
+
+void SampleShadowRays(const SamplingPoints& points, const SamplingLight& light, const SamplingSetup& setup,
+                      const SamplingNumbers& numbers, SamplingResults& out) {
+  const size_t lanes = hn::Lanes(D());
+  for (size_t i = 0; i < PaddedSimdCount(points.count); i += lanes) SampleBatch(points, light, setup, numbers, i, out);
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace penumbra
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace penumbra {
+
+SamplingLight::SamplingLight(const PolygonLight& light) {
+  const auto& vs = light.Vertices();
+  for (int k = 0; k < 4 && k < int(vs.size()); ++k)
+    for (int c = 0; c < 3; ++c) v[k][c] = vs[size_t(k)][c];
+  for (int c = 0; c < 3; ++c) n[c] = light.Normal()[c];
+  // The spherical rectangle's frame, as SphericalRectangle: x, y the unit edges, z = x cross y.
+  if (vs.size() == 4) {
+    const Vec3f edgeU = vs[1] - vs[0], edgeV = vs[3] - vs[0];
+    const double exl = std::sqrt(double(edgeU.x) * edgeU.x + double(edgeU.y) * edgeU.y + double(edgeU.z) * edgeU.z);
+    const double eyl = std::sqrt(double(edgeV.x) * edgeV.x + double(edgeV.y) * edgeV.y + double(edgeV.z) * edgeV.z);
+    const Vec3f x = edgeU / float(exl), y = edgeV / float(eyl), z = Cross(x, y);
+    for (int c = 0; c < 3; ++c) {
+      ex[c] = x[c];
+      ey[c] = y[c];
+      ez[c] = z[c];
+    }
+    lengthX = float(exl);
+    lengthY = float(eyl);
+    triangleArea[0] = Length(Cross(vs[1] - vs[0], vs[2] - vs[0])) / 2;
+    triangleArea[1] = Length(Cross(vs[2] - vs[0], vs[3] - vs[0])) / 2;
+  }
+  area = light.Area();
+  planeTolerance = light.PlaneTolerance();
+  twoSided = light.TwoSided();
+  for (int c = 0; c < 3; ++c) radiance[c] = light.Radiance()[c];
+}
+
+void SamplingPoints::Resize(size_t n) {
+  count = n;
+  for (auto& f : field) f.resize(PaddedSimdCount(n));
+}
+
+void SamplingPoints::Set(size_t i, const SurfacePoint& s, Vec3f woLocal, Vec3f diffuseAlbedo, Vec3f specularAlbedo) {
+  const BsdfParams& b = s.bsdf;
+  // P_diff = E_D / (E_D + E_S) in luminance, as ShadowRayMis.
+  const float diffuse = Luminance(diffuseAlbedo), specular = Luminance(specularAlbedo);
+  const float total = diffuse + specular;
+  const float pDiff = total > 0 ? Clamp(diffuse / total, 0, 1) : 1;
+  const float values[FieldCount] = {
+      s.position.x, s.position.y, s.position.z,
+      s.shading.x.x, s.shading.x.y, s.shading.x.z,
+      s.shading.y.x, s.shading.y.y, s.shading.y.z,
+      s.shading.z.x, s.shading.z.y, s.shading.z.z,
+      s.ng.x, s.ng.y, s.ng.z,
+      woLocal.x, woLocal.y, woLocal.z,
+      b.diffuse.x, b.diffuse.y, b.diffuse.z,
+      b.f0.x, b.f0.y, b.f0.z, b.f90.x, b.f90.y, b.f90.z,
+      b.alpha, b.HasSpecular() ? 1.0f : 0.0f,
+      pDiff};
+  for (int f = 0; f < FieldCount; ++f) field[f][i] = values[f];
+}
+
+void SamplingPoints::Pad() {
+  if (count == 0) return;
+  for (auto& f : field)
+    for (size_t i = count; i < f.size(); ++i) f[i] = f[count - 1];
+}
+
+void SamplingSetup::Resize(size_t padded) {
+  for (auto& f : field) f.resize(padded);
+}
+
+void SamplingNumbers::Resize(size_t padded) {
+  strategy.resize(padded);
+  u0.resize(padded);
+  u1.resize(padded);
+}
+
+void SamplingResults::Resize(size_t padded) {
+  for (auto* v : {&hit, &wx, &wy, &wz, &pdf, &distance, &valueR, &valueG, &valueB, &doublePoint[0], &doublePoint[1],
+                  &doublePoint[2]})
+    v->resize(padded);
+}
+
+namespace {
+SimdIsa Runnable(SimdIsa isa) { return IsSimdIsaSupported(isa) ? isa : SupportedSimdIsas().back(); }
+}  // namespace
+
+namespace {
+// The NeedsDouble lanes' rectangles in double, as LightFromPoint: their solid angle, the choice
+// of area sampling, and the mixture's weights where the light turns out invisible.
+void SetupGrazingLanes(const SamplingPoints& points, const SamplingLight& light, SamplingSetup& out) {
+  const Vec3f v0{light.v[0][0], light.v[0][1], light.v[0][2]}, v1{light.v[1][0], light.v[1][1], light.v[1][2]},
+      v3{light.v[3][0], light.v[3][1], light.v[3][2]};
+  out.exact.resize(out.field[0].size());
+  for (size_t i = 0; i < points.count; ++i) {
+    out.exact[i].reset();
+    if (!(out.field[SamplingSetup::NeedsDouble][i] > 0)) continue;
+    const Vec3f p{points[SamplingPoints::Px][i], points[SamplingPoints::Py][i], points[SamplingPoints::Pz][i]};
+    const SphericalRectangle& rectangle = out.exact[i].emplace(p, v0, v1 - v0, v3 - v0);
+    const float solidAngle = rectangle.SolidAngle();
+    out.field[SamplingSetup::SolidAngle][i] = solidAngle;
+    out.field[SamplingSetup::AreaSampling][i] = solidAngle < SmallSolidAngle ? 1.0f : 0.0f;
+    if (!(solidAngle > 0)) {
+      out.field[SamplingSetup::LobeProbability][i] = 1;
+      out.field[SamplingSetup::LightWeight][i] = 0;
+    }
+  }
+}
+}  // namespace
+namespace {
+void SetupSamplingKernel(SimdIsa isa, const SamplingPoints& points, const SamplingLight& light,
+                       const float* diffuseIntegral, const float* specularIntegral, SamplingSetup& out) {
+  switch (Runnable(isa)) {
+#if HWY_TARGETS & HWY_AVX3
+    case SimdIsa::Avx512: return N_AVX3::SetupSampling(points, light, diffuseIntegral, specularIntegral, out);
+#endif
+#if HWY_TARGETS & HWY_AVX2
+    case SimdIsa::Avx2: return N_AVX2::SetupSampling(points, light, diffuseIntegral, specularIntegral, out);
+#endif
+#if HWY_TARGETS & HWY_SSE4
+    case SimdIsa::Sse4: return N_SSE4::SetupSampling(points, light, diffuseIntegral, specularIntegral, out);
+#endif
+    default: break;
+  }
+  HWY_STATIC_DISPATCH(SetupSampling)(points, light, diffuseIntegral, specularIntegral, out);
+}
+
+}  // namespace
+
+void SetupSamplingSimd(SimdIsa isa, const SamplingPoints& points, const SamplingLight& light,
+                       const float* diffuseIntegral, const float* specularIntegral, SamplingSetup& out) {
+  out.Resize(PaddedSimdCount(points.count));
+  if (points.count == 0) return;
+  SetupSamplingKernel(isa, points, light, diffuseIntegral, specularIntegral, out);
+  SetupGrazingLanes(points, light, out);
+}
+
+namespace {
+// The light samples of the lanes the float spherical rectangle cannot take (NeedsDouble), by the
+// scalar SphericalRectangle (double), as LightFromPoint.
+void SampleGrazingLanes(const SamplingPoints& points, const SamplingLight& light, const SamplingSetup& setup,
+                        const SamplingNumbers& numbers, SamplingResults& out) {
+  (void)light;
+  for (size_t i = 0; i < points.count; ++i) {
+    if (!(setup[SamplingSetup::NeedsDouble][i] > 0) || setup[SamplingSetup::AreaSampling][i] > 0 ||
+        numbers.strategy[i] < setup[SamplingSetup::LobeProbability][i])
+      continue;
+    const Vec3f point = setup.exact[i]->Sample({numbers.u0[i], numbers.u1[i]});
+    for (int c = 0; c < 3; ++c) out.doublePoint[c][i] = point[c];
+  }
+}
+}  // namespace
+
+void SampleShadowRaysSimd(SimdIsa isa, const SamplingPoints& points, const SamplingLight& light,
+                          const SamplingSetup& setup, const SamplingNumbers& numbers, SamplingResults& out) {
+  out.Resize(PaddedSimdCount(points.count));
+  if (points.count == 0) return;
+  SampleGrazingLanes(points, light, setup, numbers, out);
+  switch (Runnable(isa)) {
+#if HWY_TARGETS & HWY_AVX3
+    case SimdIsa::Avx512: return N_AVX3::SampleShadowRays(points, light, setup, numbers, out);
+#endif
+#if HWY_TARGETS & HWY_AVX2
+    case SimdIsa::Avx2: return N_AVX2::SampleShadowRays(points, light, setup, numbers, out);
+#endif
+#if HWY_TARGETS & HWY_SSE4
+    case SimdIsa::Sse4: return N_SSE4::SampleShadowRays(points, light, setup, numbers, out);
+#endif
+    default: break;
+  }
+  HWY_STATIC_DISPATCH(SampleShadowRays)(points, light, setup, numbers, out);
+}
+
+}  // namespace penumbra
+#endif  // HWY_ONCE

@@ -1,0 +1,379 @@
+// The SIMD shadow-ray sampling kernel (SampleShadowRaysSimd, rectangular lights, the paper's
+// mixture) against the scalar ShadowRayMis::Sample, lane by lane, on every instruction set this
+// build has kernels for and this CPU runs: random points and rectangles, and adversarial ones
+// (grazing views, rectangles crossing the horizon, tiny ones of 1e-8 sr and ones just above
+// the area-sampling threshold, huge ones, points behind and beside the light, grazing
+// rectangles seen edge-on, rough and near-mirror GGX, pure Lambert).
+//
+// Stated tolerance (docs/simd.md): the same outcome (a sample that reaches the light, or none)
+// in all but DisagreeFraction of the lanes (a lobe direction through the rectangle's very edge,
+// a strategy number on a probability's rounding); where both reach the light, the direction
+// within DirectionTolerance radians, the pdf and the value f L cos / q within
+// RelativeTolerance, the distance within RelativeTolerance. The test prints the largest
+// differences it saw. Every ISA gives the same bits.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "penumbra/math/constants.h"
+#include "penumbra/math/rng.h"
+#include "penumbra/render/analytic.h"
+#include "penumbra/render/sampling_simd.h"
+#include "penumbra/render/shadow_ray_mis.h"
+#include "penumbra/scene/loaders.h"
+#include "penumbra/util/simd_isa.h"
+#include "render_helpers.h"
+
+namespace penumbra {
+namespace {
+
+constexpr double DirectionTolerance = 2e-4;      // radians
+constexpr double DistanceTolerance = 1e-3;       // relative
+constexpr double PdfTolerance = 5e-3;            // relative, against the scalar pdf of the scalar direction
+constexpr double SameDirectionTolerance = 1e-4;  // relative: pdf and f L cos / q against the scalar ones at the same direction
+constexpr double DisagreeFraction = 2e-3;        // lanes whose outcome differs
+
+Vec3f UniformSphere(Rng& rng) {
+  const float z = 1 - 2 * rng.Uniform(), phi = TwoPi * rng.Uniform();
+  const float r = std::sqrt(std::max(0.0f, 1 - z * z));
+  return {r * std::cos(phi), r * std::sin(phi), z};
+}
+
+// A rectangle of half sizes (a, b) about 'center', emitting along 'normal'.
+PolygonLight Rectangle(Vec3f center, Vec3f normal, float a, float b, bool twoSided = false, float rotation = 0) {
+  const Frame f = Frame::FromZ(Normalize(normal));
+  const Vec3f x = f.x * std::cos(rotation) + f.y * std::sin(rotation), y = Cross(f.z, x);
+  return PolygonLight({center - x * a - y * b, center + x * a - y * b, center + x * a + y * b, center - x * a + y * b},
+                      Vec3f{3, 2, 1}, twoSided);
+}
+
+BsdfParams Material(Rng& rng, int kind) {
+  const float roughness = 0.02f + 0.98f * rng.Uniform();
+  switch (kind % 5) {
+    case 0: return BsdfParams::FromMetallicRoughness(Vec3f(0.8f, 0.5f, 0.3f), 0, 1, /*specular=*/0);  // Lambert
+    case 1: return BsdfParams::FromMetallicRoughness(Vec3f(0.9f, 0.7f, 0.5f), 1, roughness);
+    case 2: return BsdfParams::FromMetallicRoughness(Vec3f(0.9f, 0.7f, 0.5f), 1, 0.02f);  // near-mirror
+    case 3: return BsdfParams::FromMetallicRoughness(Vec3f(0.5f, 0.3f, 0.2f), 0, 1);      // rough dielectric
+    default: return BsdfParams::FromMetallicRoughness(Vec3f(0.5f, 0.3f, 0.2f), 0, roughness);
+  }
+}
+
+SurfacePoint MakeSurface(Vec3f p, Vec3f ng, Vec3f wo, float bend, Rng& rng, int kind) {
+  SurfacePoint s;
+  s.position = p;
+  s.ng = Normalize(ng);
+  Vec3f n = s.ng;
+  if (bend > 0) n = Normalize(s.ng + UniformSphere(rng) * bend);
+  if (Dot(n, s.ng) <= 0) n = s.ng;
+  s.shading = Frame::FromZ(n);
+  s.wo = Normalize(Dot(wo, s.ng) < 0 ? -wo : wo);
+  s.bsdf = Material(rng, kind);
+  return s;
+}
+
+struct Case {
+  std::string name;
+  std::vector<PolygonLight> lights;
+  std::vector<SurfacePoint> points;
+};
+
+Vec3f UpperHemisphere(Rng& rng) {
+  const Vec3f w = UniformSphere(rng);
+  return {w.x, w.y, std::abs(w.z) + 1e-3f};
+}
+
+template <typename Wo>
+Case PlaneCase(const char* name, std::vector<PolygonLight> lights, Wo wo, float extent = 1) {
+  Case c{name, std::move(lights), {}};
+  Rng rng(7);
+  for (int i = 0; i < 701; ++i) {
+    const Vec3f p{extent * (2 * rng.Uniform() - 1), extent * (2 * rng.Uniform() - 1), 0};
+    c.points.push_back(MakeSurface(p, {0, 0, 1}, wo(rng), i % 3 ? 0.3f : 0.0f, rng, i));
+  }
+  return c;
+}
+
+Case RandomCase() {
+  Case c{"random", {}, {}};
+  Rng rng(1);
+  for (int l = 0; l < 10; ++l)
+    c.lights.push_back(Rectangle(UniformSphere(rng) * (0.5f + 3 * rng.Uniform()), UniformSphere(rng),
+                                 0.05f + rng.Uniform(), 0.05f + rng.Uniform(), l % 3 == 0, rng.Uniform()));
+  for (int i = 0; i < 1003; ++i)
+    c.points.push_back(MakeSurface(UniformSphere(rng) * rng.Uniform(), UniformSphere(rng), UniformSphere(rng),
+                                   i % 2 ? 0.6f : 0.0f, rng, i));
+  return c;
+}
+
+std::vector<Case> Cases() {
+  std::vector<Case> cases;
+  cases.push_back(RandomCase());
+  const Vec3f down{0, 0, -1};
+  cases.push_back(PlaneCase("grazing-view", {Rectangle({0, 0, 2}, down, 1, 0.5f), Rectangle({3, 0, 0.3f}, {-1, 0, -0.2f}, 0.5f, 0.3f)},
+                            [](Rng& rng) {
+                              const float phi = TwoPi * rng.Uniform();
+                              return Vec3f{std::cos(phi), std::sin(phi), 1e-3f * rng.Uniform()};
+                            }));
+  cases.push_back(PlaneCase("horizon", {Rectangle({2, 0, 0}, {-1, 0, 0}, 1, 1, false, 0.3f), Rectangle({0, -1.5f, 0.05f}, {0, 1, 0.1f}, 0.7f, 0.4f, true),
+                                        Rectangle({0, 0, 0.5f}, {0, 0, 1}, 3, 2, true)},
+                            UpperHemisphere));
+  // 1e-8 sr (area sampling), and 1.2e-3 to 1e-2 sr (the float spherical rectangle's hardest range).
+  cases.push_back(PlaneCase("tiny", {Rectangle({0, 0, 10}, down, 5e-4f, 5e-4f), Rectangle({0.5f, 0, 100}, down, 5e-3f, 5e-3f)},
+                            UpperHemisphere));
+  cases.push_back(PlaneCase("small", {Rectangle({0, 0, 1}, down, 0.018f, 0.018f), Rectangle({0.3f, 0, 1}, down, 0.03f, 0.02f),
+                                      Rectangle({0, 0, 1}, down, 0.05f, 0.05f), Rectangle({3, 0, 0.5f}, {-1, 0, 0}, 0.1f, 0.1f)},
+                            UpperHemisphere));
+  cases.push_back(PlaneCase("huge", {Rectangle({0, 0, 1}, down, 1000, 1000), Rectangle({0, 0, 1e-3f}, down, 50, 30, true)},
+                            UpperHemisphere));
+  cases.push_back(PlaneCase("behind", {Rectangle({0, 0, 1}, {0, 0, 1}, 1, 1), Rectangle({0, 0, 1}, {0, 0, 1}, 1, 1, true),
+                                       Rectangle({0, 0, 0}, {0, 0, 1}, 5, 5, true), Rectangle({0, 0, 0}, {0, 0, -1}, 5, 3)},
+                            UpperHemisphere));
+  // Rectangles seen edge-on: the points lie 1e-3 to 1e-2 above the light's plane, beside it.
+  cases.push_back(PlaneCase("edge-on", {Rectangle({0, 0, 0.003f}, {0, 0, -1}, 0.3f, 0.3f, true), Rectangle({0, 0, -0.01f}, {0, 0, 1}, 0.5f, 0.2f, true),
+                                        Rectangle({3, 0, 0.5f}, {0, 0, -1}, 0.4f, 0.4f, true)},
+                            UpperHemisphere, 2.0f));
+  return cases;
+}
+
+double Angle(Vec3f a, Vec3f b) {
+  const Vec3f c = Cross(a, b);
+  return std::atan2(double(Length(c)), double(Dot(a, b)));
+}
+double RelativeDifference(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-30); }
+
+struct Inputs {
+  std::vector<AnalyticShader> shaders;
+  std::vector<Vec3f> woLocal;
+  SamplingPoints points;
+};
+Inputs MakeInputs(const Case& c) {
+  Inputs in;
+  in.points.Resize(c.points.size());
+  for (size_t i = 0; i < c.points.size(); ++i) {
+    const SurfacePoint& s = c.points[i];
+    in.shaders.emplace_back(s);
+    in.woLocal.push_back(s.shading.ToLocal(s.wo));
+    in.points.Set(i, s, in.woLocal.back(), in.shaders.back().DiffuseAlbedo(), in.shaders.back().SpecularAlbedo());
+  }
+  in.points.Pad();
+  return in;
+}
+
+struct Worst {
+  double direction = 0, pdf = 0, value = 0, distance = 0;
+  double pdfSame = 0, valueSame = 0;
+  size_t compared = 0, disagree = 0, edge = 0;
+  std::string directionAt, pdfAt, valueAt, distanceAt, pdfSameAt, valueSameAt;
+};
+
+TEST(SamplingSimd, EveryIsaMatchesTheScalarMixtureLaneByLane) {
+  const std::vector<SimdIsa> isas = SupportedSimdIsas();
+  ASSERT_GE(isas.size(), 2u) << "no SIMD kernel runs on this CPU";
+  for (const Case& c : Cases()) {
+    const Inputs in = MakeInputs(c);
+    const size_t n = c.points.size(), padded = PaddedSimdCount(n);
+    Worst worst;
+    for (size_t l = 0; l < c.lights.size(); ++l) {
+      const PolygonLight& light = c.lights[l];
+      ASSERT_TRUE(light.IsRectangle());
+      std::vector<AnalyticLightTerms> terms;
+      std::vector<float> iD(padded), iS(padded);
+      for (size_t i = 0; i < n; ++i) {
+        terms.push_back(in.shaders[i].Shade(light));
+        iD[i] = terms[i].diffuseIntegral;
+        iS[i] = terms[i].specularIntegral;
+      }
+      const SamplingLight geometry(light);
+      Rng rng(100 + l);
+      for (int sample = 0; sample < 24; ++sample) {
+        SamplingNumbers numbers;
+        numbers.Resize(padded);
+        for (size_t i = 0; i < padded; ++i) {
+          numbers.strategy[i] = rng.Uniform();
+          numbers.u0[i] = rng.Uniform();
+          numbers.u1[i] = rng.Uniform();
+        }
+        std::optional<SamplingResults> first;
+        for (SimdIsa isa : isas) {
+          if (isa == SimdIsa::Scalar) continue;
+          SamplingSetup setup;
+          SamplingResults out;
+          SetupSamplingSimd(isa, in.points, geometry, iD.data(), iS.data(), setup);
+          SampleShadowRaysSimd(isa, in.points, geometry, setup, numbers, out);
+          if (first) {
+            for (auto [a, b] : {std::pair{&out.hit, &first->hit}, std::pair{&out.wx, &first->wx}, std::pair{&out.pdf, &first->pdf},
+                                std::pair{&out.valueR, &first->valueR}, std::pair{&out.distance, &first->distance}})
+              ASSERT_EQ(0, std::memcmp(a->data(), b->data(), n * sizeof(float))) << c.name << " " << SimdIsaName(isa);
+            continue;
+          }
+          for (size_t i = 0; i < n; ++i) {
+            if (!(MaxComponent(terms[i].unshadowed) > 0)) continue;
+            const SurfacePoint& s = c.points[i];
+            const LightFromPoint view(light, s.position);
+            const Bsdf bsdf(s.bsdf);
+            const ShadowRayMis mis(s, bsdf, in.woLocal[i], light, view, terms[i]);
+            ASSERT_NEAR(setup[SamplingSetup::LobeProbability][i], mis.LobeProbability(), 1e-6f) << c.name << " point " << i;
+            const auto r = mis.Sample(numbers.strategy[i], {numbers.u0[i], numbers.u1[i]});
+            const bool scalarHit = r && r->hitsLight, simdHit = out.hit[i] > 0;
+            ++worst.compared;
+            if (scalarHit != simdHit) {
+              ++worst.disagree;
+              continue;
+            }
+            if (!scalarHit) continue;
+            const Vec3f wi{out.wx[i], out.wy[i], out.wz[i]};
+            const Vec3f value{out.valueR[i], out.valueG[i], out.valueB[i]};
+            const double angle = Angle(wi, r->wi), pdf = RelativeDifference(out.pdf[i], r->pdf);
+            const double v = RelativeDifference(Luminance(value), Luminance(r->value));
+            const double dist = RelativeDifference(out.distance[i], r->distance);
+            auto note = [&](double& w, double e, std::string& where) {
+              if (e <= w) return;
+              w = e;
+              char text[512];
+              std::snprintf(text, sizeof text, "light %zu point %zu: strategy %s, S %.3g, pdf %.6g vs %.6g DEBUG %.9g %.9g %.9g %.9g %.9g u %.9g %.9g wi %g %g %g vs %g %g %g P_brdf %.9g", l, i,
+                            numbers.strategy[i] < setup[SamplingSetup::LobeProbability][i] ? "lobe" : "light",
+                            setup[SamplingSetup::SolidAngle][i], out.pdf[i], r->pdf,
+                            setup[SamplingSetup::X0][i], setup[SamplingSetup::Y0][i], setup[SamplingSetup::Z0][i],
+                            setup[SamplingSetup::X1][i]- setup[SamplingSetup::X0][i], setup[SamplingSetup::Y1][i]- setup[SamplingSetup::Y0][i],
+                            numbers.u0[i], numbers.u1[i], wi.x, wi.y, wi.z, r->wi.x, r->wi.y, r->wi.z, mis.LobeProbability());
+              where = text;
+            };
+            // The scalar density and value at the kernel's own direction.
+            const Vec3f wl = s.shading.ToLocal(wi);
+            const bool lightSample = numbers.strategy[i] >= mis.LobeProbability();
+            // The light's density of the kernel's own sample: by area (dist^2 / (A cos)) or 1 / S.
+            const float qLight = setup[SamplingSetup::AreaSampling][i] > 0
+                                     ? out.distance[i] * out.distance[i] / (light.Area() * std::abs(Dot(light.Normal(), wi)))
+                                     : 1 / view.SolidAngle();
+            const float lobeP = mis.LobeProbability();
+            const float qAt = lightSample ? (1 - lobeP) * qLight + lobeP * mis.LobePDF(wl) : mis.PDF(wi);
+            const double pdfSame = RelativeDifference(out.pdf[i], qAt);
+            const Vec3f valueAt = bsdf.Eval(in.woLocal[i], wl) * light.EmittedTowards(wi) * (wl.z / qAt);
+            const double valueSame = RelativeDifference(Luminance(value), Luminance(valueAt));
+            note(worst.pdfSame, pdfSame, worst.pdfSameAt);
+            note(worst.valueSame, valueSame, worst.valueSameAt);
+            note(worst.direction, angle, worst.directionAt);
+            note(worst.pdf, pdf, worst.pdfAt);
+            note(worst.value, v, worst.valueAt);
+            note(worst.distance, dist, worst.distanceAt);
+            }
+          first = std::move(out);
+        }
+      }
+    }
+    std::printf("[ figures  ] %-12s: %6zu samples, %3zu outcomes differ, %3zu on an edge; largest differences: direction %.2g rad, "
+                "distance %.2g, pdf %.2g, value %.2g (relative); at the kernel's direction: pdf %.2g, value %.2g\n",
+                c.name.c_str(), worst.compared, worst.disagree, worst.edge, worst.direction, worst.distance, worst.pdf,
+                worst.value, worst.pdfSame, worst.valueSame);
+    EXPECT_LE(double(worst.disagree), DisagreeFraction * double(worst.compared)) << c.name;
+    EXPECT_LE(worst.direction, DirectionTolerance) << c.name << " " << worst.directionAt;
+    EXPECT_LE(worst.pdf, PdfTolerance) << c.name << " " << worst.pdfAt;
+    EXPECT_LE(worst.distance, DistanceTolerance) << c.name << " " << worst.distanceAt;
+    EXPECT_LE(worst.pdfSame, SameDirectionTolerance) << c.name << " " << worst.pdfSameAt;
+    EXPECT_LE(worst.valueSame, SameDirectionTolerance) << c.name << " " << worst.valueSameAt;
+  }
+}
+
+// A lane's result does not depend on the lanes beside it: one point alone gives the same bits.
+TEST(SamplingSimd, ALaneDoesNotDependOnItsNeighbours) {
+  const Case c = RandomCase();
+  const Inputs all = MakeInputs(c);
+  const size_t n = c.points.size(), padded = PaddedSimdCount(n);
+  for (SimdIsa isa : SupportedSimdIsas()) {
+    if (isa == SimdIsa::Scalar) continue;
+    for (const PolygonLight& light : c.lights) {
+      const SamplingLight geometry(light);
+      std::vector<float> iD(padded), iS(padded);
+      for (size_t i = 0; i < n; ++i) {
+        const AnalyticLightTerms t = all.shaders[i].Shade(light);
+        iD[i] = t.diffuseIntegral;
+        iS[i] = t.specularIntegral;
+      }
+      SamplingNumbers numbers;
+      numbers.Resize(padded);
+      Rng rng(5);
+      for (size_t i = 0; i < padded; ++i) {
+        numbers.strategy[i] = rng.Uniform();
+        numbers.u0[i] = rng.Uniform();
+        numbers.u1[i] = rng.Uniform();
+      }
+      SamplingSetup setup;
+      SamplingResults batch;
+      SetupSamplingSimd(isa, all.points, geometry, iD.data(), iS.data(), setup);
+      SampleShadowRaysSimd(isa, all.points, geometry, setup, numbers, batch);
+      for (size_t i = 0; i < n; i += 37) {
+        SamplingPoints one;
+        one.Resize(1);
+        one.Set(0, c.points[i], all.woLocal[i], all.shaders[i].DiffuseAlbedo(), all.shaders[i].SpecularAlbedo());
+        one.Pad();
+        std::vector<float> d1(MaxSimdLanes, iD[i]), s1(MaxSimdLanes, iS[i]);
+        SamplingNumbers u;
+        u.Resize(MaxSimdLanes);
+        std::fill(u.strategy.begin(), u.strategy.end(), numbers.strategy[i]);
+        std::fill(u.u0.begin(), u.u0.end(), numbers.u0[i]);
+        std::fill(u.u1.begin(), u.u1.end(), numbers.u1[i]);
+        SamplingSetup setupOne;
+        SamplingResults alone;
+        SetupSamplingSimd(isa, one, geometry, d1.data(), s1.data(), setupOne);
+        SampleShadowRaysSimd(isa, one, geometry, setupOne, u, alone);
+        ASSERT_EQ(alone.hit[0], batch.hit[i]) << SimdIsaName(isa) << " point " << i;
+        if (batch.hit[i] > 0) {
+          ASSERT_EQ(alone.wx[0], batch.wx[i]) << SimdIsaName(isa) << " point " << i;
+          ASSERT_EQ(alone.pdf[0], batch.pdf[i]) << SimdIsaName(isa) << " point " << i;
+          ASSERT_EQ(alone.valueG[0], batch.valueG[i]) << SimdIsaName(isa) << " point " << i;
+        }
+      }
+    }
+  }
+}
+
+double Mean(const Image& image) {
+  double sum = 0;
+  for (size_t i = 0; i < image.PixelCount() * 3; ++i) sum += image.Data()[i];
+  return sum / double(image.PixelCount() * 3);
+}
+
+// A ratio frame on the SIMD sampling against the scalar one (PENUMBRA_ISA=scalar): U_N and S_N
+// per image within a tight bound (the samples are the same numbers through float instead of
+// double, so the means agree far closer than the noise), and every SIMD ISA renders the same bits.
+TEST(SamplingSimd, RatioFrameMatchesTheScalarPathOnEveryIsa) {
+  for (const char* file : {"/scenes/glossy/glossy.gltf", "/scenes/many-lights/many_lights.gltf"}) {
+    const Scene scene = LoadScene(std::string(PENUMBRA_SOURCE_DIR) + file);
+    LightingOptions options;
+    options.spp = 4;
+    options.isa = SimdIsa::Scalar;
+    const test::LightingRender scalar = test::RenderLightingPass(scene, 96, 64, options);
+    const double un = Mean(scalar.buffers.unshadowedEstimate), sn = Mean(scalar.buffers.shadowedEstimate);
+    ASSERT_GT(un, 0);
+    std::optional<test::LightingRender> first;
+    for (SimdIsa isa : SupportedSimdIsas()) {
+      if (isa == SimdIsa::Scalar) continue;
+      options.isa = isa;
+      test::LightingRender simd = test::RenderLightingPass(scene, 96, 64, options);
+      const double simdUn = Mean(simd.buffers.unshadowedEstimate), simdSn = Mean(simd.buffers.shadowedEstimate);
+      std::printf("[ figures  ] %s %s: mean U_N %.6g vs scalar %.6g, S_N %.6g vs %.6g\n", file, SimdIsaName(isa), simdUn, un,
+                  simdSn, sn);
+      EXPECT_NEAR(simdUn, un, 2e-3 * un) << file << " " << SimdIsaName(isa);
+      EXPECT_NEAR(simdSn, sn, 2e-3 * un) << file << " " << SimdIsaName(isa);
+      if (!first) {
+        first = std::move(simd);
+        continue;
+      }
+      const size_t values = simd.buffers.unshadowedEstimate.PixelCount() * 3;
+      for (size_t i = 0; i < values; ++i) {
+        ASSERT_EQ(simd.buffers.unshadowedEstimate.Data()[i], first->buffers.unshadowedEstimate.Data()[i]) << SimdIsaName(isa);
+        ASSERT_EQ(simd.buffers.shadowedEstimate.Data()[i], first->buffers.shadowedEstimate.Data()[i]) << SimdIsaName(isa);
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace penumbra
