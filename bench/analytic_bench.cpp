@@ -1,17 +1,20 @@
 // Analytic (LTC) shading cost: one (pixel, quad light) evaluation on one core, with the
 // exact and the rational edge form, and U alone (shading points set up beforehand) on the
 // scalar reference and on the SIMD kernels of every ISA this CPU runs; and the shadow-ray
-// sampling per (pixel, light). Surfaces are the G-buffer pixels of the glossy scene.
-//   build/penumbra_bench --benchmark_filter='Analytic|ShadowRaySampling'
+// sampling per (pixel, light), scalar and per ISA, and its random numbers. Surfaces are the G-buffer pixels of the glossy scene.
+//   build/penumbra_bench --benchmark_filter='Analytic|ShadowRaySampling|ScreenSampler'
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "penumbra/accel/embree_scene.h"
 #include "penumbra/math/rng.h"
 #include "penumbra/render/analytic.h"
+#include "penumbra/math/screen_sampler.h"
 #include "penumbra/render/analytic_simd.h"
+#include "penumbra/render/sampling_simd.h"
 #include "penumbra/render/camera.h"
 #include "penumbra/render/shadow_ray_mis.h"
 #include "penumbra/scene/loaders.h"
@@ -95,9 +98,9 @@ BENCHMARK(BM_AnalyticShadeIsa)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
 
-// The rest of the lighting pass's work per (pixel, light) at 1 spp, still scalar: the light
-// seen from the point (spherical rectangle), the MIS set-up and one sample with its pdfs and
-// BSDF value (the paper's lobes), U given. The figure the SIMD sampling has to beat.
+// The lighting pass's sampling work per (pixel, light) at 1 spp on the scalar reference: the
+// light seen from the point (spherical rectangle), the MIS set-up and one sample with its pdfs
+// and BSDF value (the paper's lobes), U given.
 void BM_ShadowRaySampling(benchmark::State& state) {
   auto& f = AnalyticFixture::Get();
   const PolygonLight& light = f.scene.lights[0];
@@ -128,6 +131,119 @@ void BM_ShadowRaySampling(benchmark::State& state) {
 }
 
 BENCHMARK(BM_ShadowRaySampling)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+// The same work per ISA: the scalar reference (as BM_ShadowRaySampling), or the SIMD kernels'
+// set-up (SetupSamplingSimd) and one sample (SampleShadowRaysSimd), the per-point SoA inputs
+// and I_D, I_S given (the lighting pass builds them once per tile), the numbers drawn per sample.
+void BM_ShadowRaySamplingIsa(benchmark::State& state) {
+  auto& f = AnalyticFixture::Get();
+  const SimdIsa isa = SimdIsa(state.range(0));
+  if (!IsSimdIsaSupported(isa)) {
+    state.SkipWithError("ISA not supported by this CPU or build");
+    return;
+  }
+  const PolygonLight& light = f.scene.lights[0];
+  const size_t n = f.surfaces.size(), padded = PaddedSimdCount(n);
+  std::vector<AnalyticLightTerms> terms;
+  std::vector<Bsdf> bsdfs;
+  std::vector<Vec3f> woLocal;
+  SamplingPoints points;
+  points.Resize(n);
+  std::vector<float> iD(padded), iS(padded);
+  for (size_t i = 0; i < n; ++i) {
+    const SurfacePoint& s = f.surfaces[i];
+    const AnalyticShader shader(s);
+    terms.push_back(shader.Shade(light));
+    bsdfs.emplace_back(s.bsdf);
+    woLocal.push_back(s.shading.ToLocal(s.wo));
+    points.Set(i, s, woLocal.back(), shader.DiffuseAlbedo(), shader.SpecularAlbedo());
+    iD[i] = terms[i].diffuseIntegral;
+    iS[i] = terms[i].specularIntegral;
+  }
+  points.Pad();
+  const SamplingLight geometry(light);
+  SamplingSetup setup;
+  SamplingNumbers numbers;
+  numbers.Resize(padded);
+  SamplingResults results;
+  Rng rng(1);
+  float sum = 0;
+  for (auto _ : state) {
+    if (isa == SimdIsa::Scalar) {
+      for (size_t i = 0; i < n; ++i) {
+        const SurfacePoint& s = f.surfaces[i];
+        const LightFromPoint view(light, s.position);
+        const ShadowRayMis mis(s, bsdfs[i], woLocal[i], light, view, terms[i]);
+        const float uStrategy = rng.Uniform();
+        const Vec2f u{rng.Uniform(), rng.Uniform()};
+        if (const auto sample = mis.Sample(uStrategy, u)) sum += sample->pdf;
+      }
+    } else {
+      for (size_t i = 0; i < n; ++i) {
+        numbers.strategy[i] = rng.Uniform();
+        numbers.u0[i] = rng.Uniform();
+        numbers.u1[i] = rng.Uniform();
+      }
+      SetupSamplingSimd(isa, points, geometry, iD.data(), iS.data(), setup);
+      SampleShadowRaysSimd(isa, points, geometry, setup, numbers, results);
+      sum += results.pdf[0];
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+  state.counters["ns/eval"] = benchmark::Counter(double(n), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.SetLabel(SimdIsaName(isa));
+}
+
+BENCHMARK(BM_ShadowRaySamplingIsa)
+    ->Arg(int(SimdIsa::Scalar))
+    ->Arg(int(SimdIsa::Sse4))
+    ->Arg(int(SimdIsa::Avx2))
+    ->Arg(int(SimdIsa::Avx512))
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+
+// The lighting pass's random numbers per (pixel, light, sample): ScreenSampler's Get1D and
+// Get2D (blue noise, the default) per pixel (Arg 0: the scalar path), or per 16x16 tile through
+// the batch calls (Arg 1: the SIMD path).
+void BM_ScreenSamplerNumbers(benchmark::State& state) {
+  const ScreenSampler sampler(SamplerKind::BlueNoise, 0);
+  const bool batch = state.range(0) != 0;
+  std::vector<int> xs, ys;
+  std::vector<float> a(256), b(256), c(256);
+  float sum = 0;
+  uint32_t index = 0;
+  for (auto _ : state) {
+    for (int ty = 0; ty < 180; ty += 16)
+      for (int tx = 0; tx < 320; tx += 16) {
+        if (batch) {
+          xs.clear();
+          ys.clear();
+          for (int y = ty; y < std::min(ty + 16, 180); ++y)
+            for (int x = tx; x < tx + 16; ++x) {
+              xs.push_back(x);
+              ys.push_back(y);
+            }
+          sampler.Get1D(xs.data(), ys.data(), xs.size(), 0, index, 0, c.data());
+          sampler.Get2D(xs.data(), ys.data(), xs.size(), 0, index, 1, a.data(), b.data());
+          sum += a[0] + b[1] + c[2];
+          continue;
+        }
+        for (int y = ty; y < std::min(ty + 16, 180); ++y)
+          for (int x = tx; x < tx + 16; ++x) {
+            sum += sampler.Get1D(x, y, 0, index, 0);
+            const Vec2f u = sampler.Get2D(x, y, 0, index, 1);
+            sum += u.x + u.y;
+          }
+      }
+    ++index;
+    benchmark::DoNotOptimize(sum);
+  }
+  state.counters["ns/eval"] = benchmark::Counter(320.0 * 180.0, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.SetLabel(batch ? "per tile" : "per pixel");
+}
+
+BENCHMARK(BM_ScreenSamplerNumbers)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 }  // namespace
 }  // namespace penumbra

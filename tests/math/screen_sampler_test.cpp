@@ -56,6 +56,31 @@ TEST(ScreenSampler, ValuesLieInTheUnitSquareAndGet1DIsTheFirstCoordinate) {
   }
 }
 
+// The batch calls give the per-pixel calls' values, bit for bit, for every kind.
+TEST(ScreenSampler, BatchCallsMatchPerPixelCalls) {
+  std::vector<int> xs, ys;
+  for (int y = -3; y < 40; y += 3)
+    for (int x = 5; x < 70; x += 7) {
+      xs.push_back(x);
+      ys.push_back(y * 11);
+    }
+  for (SamplerKind kind : {SamplerKind::BlueNoise, SamplerKind::Sobol, SamplerKind::White}) {
+    const ScreenSampler sampler(kind, 17);
+    for (uint32_t sample : {0u, 1u, 6u, 1000u})
+      for (uint32_t dimension : {0u, 1u, 3u}) {
+        std::vector<float> a(xs.size()), b(xs.size()), c(xs.size());
+        sampler.Get2D(xs.data(), ys.data(), xs.size(), 5, sample, dimension, a.data(), b.data());
+        sampler.Get1D(xs.data(), ys.data(), xs.size(), 5, sample, dimension, c.data());
+        for (size_t i = 0; i < xs.size(); ++i) {
+          const Vec2f u = sampler.Get2D(xs[i], ys[i], 5, sample, dimension);
+          ASSERT_EQ(a[i], u.x) << SamplerKindName(kind) << " pixel " << i;
+          ASSERT_EQ(b[i], u.y) << SamplerKindName(kind) << " pixel " << i;
+          ASSERT_EQ(c[i], sampler.Get1D(xs[i], ys[i], 5, sample, dimension)) << SamplerKindName(kind) << " pixel " << i;
+        }
+      }
+  }
+}
+
 TEST(ScreenSampler, IsDeterministicAndSeeded) {
   for (SamplerKind kind : AllKinds) {
     const ScreenSampler a(kind, 5), b(kind, 5), c(kind, 6);

@@ -236,13 +236,11 @@ TEST(SamplingSimd, EveryIsaMatchesTheScalarMixtureLaneByLane) {
             auto note = [&](double& w, double e, std::string& where) {
               if (e <= w) return;
               w = e;
-              char text[512];
-              std::snprintf(text, sizeof text, "light %zu point %zu: strategy %s, S %.3g, pdf %.6g vs %.6g DEBUG %.9g %.9g %.9g %.9g %.9g u %.9g %.9g wi %g %g %g vs %g %g %g P_brdf %.9g", l, i,
-                            numbers.strategy[i] < setup[SamplingSetup::LobeProbability][i] ? "lobe" : "light",
-                            setup[SamplingSetup::SolidAngle][i], out.pdf[i], r->pdf,
-                            setup[SamplingSetup::X0][i], setup[SamplingSetup::Y0][i], setup[SamplingSetup::Z0][i],
-                            setup[SamplingSetup::X1][i]- setup[SamplingSetup::X0][i], setup[SamplingSetup::Y1][i]- setup[SamplingSetup::Y0][i],
-                            numbers.u0[i], numbers.u1[i], wi.x, wi.y, wi.z, r->wi.x, r->wi.y, r->wi.z, mis.LobeProbability());
+              char text[256];
+              std::snprintf(text, sizeof text, "light %zu point %zu (%s sample, solid angle %.3g): pdf %.7g vs %.7g, wi (%g %g %g) vs (%g %g %g)",
+                            l, i, numbers.strategy[i] < setup[SamplingSetup::LobeProbability][i] ? "lobe" : "light",
+                            setup[SamplingSetup::SolidAngle][i], out.pdf[i], r->pdf, wi.x, wi.y, wi.z, r->wi.x, r->wi.y,
+                            r->wi.z);
               where = text;
             };
             // The scalar density and value at the kernel's own direction.

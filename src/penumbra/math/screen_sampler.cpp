@@ -87,4 +87,36 @@ float ScreenSampler::Get1D(int x, int y, uint32_t stream, uint32_t sample, uint3
   return BitsToUnitFloat(px ^ texture_->FixedPointValue(x + mask.offsetX, y + mask.offsetY, mask.channel));
 }
 
+void ScreenSampler::Get2D(const int* x, const int* y, size_t n, uint32_t stream, uint32_t sample, uint32_t dimension,
+                          float* outX, float* outY) const {
+  if (kind_ != SamplerKind::BlueNoise) {
+    for (size_t i = 0; i < n; ++i) {
+      const Vec2f u = Get2D(x[i], y[i], stream, sample, dimension);
+      outX[i] = u.x;
+      outY[i] = u.y;
+    }
+    return;
+  }
+  const BlueNoiseMask mask = MaskFor(seed_, stream, dimension, texture_->Channels());
+  const Point2u p = ScrambledSobol2D(mask.scrambleKey, sample);
+  const int channelY = mask.channel + 1 == texture_->Channels() ? 0 : mask.channel + 1;
+  for (size_t i = 0; i < n; ++i) {
+    const int tx = x[i] + mask.offsetX, ty = y[i] + mask.offsetY;
+    outX[i] = BitsToUnitFloat(p.x ^ texture_->FixedPointValue(tx, ty, mask.channel));
+    outY[i] = BitsToUnitFloat(p.y ^ texture_->FixedPointValue(tx, ty, channelY));
+  }
+}
+
+void ScreenSampler::Get1D(const int* x, const int* y, size_t n, uint32_t stream, uint32_t sample, uint32_t dimension,
+                          float* out) const {
+  if (kind_ != SamplerKind::BlueNoise) {
+    for (size_t i = 0; i < n; ++i) out[i] = Get1D(x[i], y[i], stream, sample, dimension);
+    return;
+  }
+  const BlueNoiseMask mask = MaskFor(seed_, stream, dimension, texture_->Channels());
+  const uint32_t px = ScrambledSobolX(mask.scrambleKey, ShuffledSobolIndex(mask.scrambleKey, sample));
+  for (size_t i = 0; i < n; ++i)
+    out[i] = BitsToUnitFloat(px ^ texture_->FixedPointValue(x[i] + mask.offsetX, y[i] + mask.offsetY, mask.channel));
+}
+
 }  // namespace penumbra

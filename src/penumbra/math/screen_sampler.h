@@ -47,6 +47,7 @@
 // Get2D/Get1D are const, thread-safe, allocation-free and cost a few hashes: they are called
 // per pixel, per light, per sample in the lighting pass.
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -79,6 +80,13 @@ class ScreenSampler {
   Vec2f Get2D(int x, int y, uint32_t stream, uint32_t sample, uint32_t dimension) const;
   // The first coordinate of that pair.
   float Get1D(int x, int y, uint32_t stream, uint32_t sample, uint32_t dimension) const;
+  // Get2D and Get1D at the n pixels (x[i], y[i]) for one (stream, sample, dimension): the same
+  // values, with the part that does not depend on the pixel (BlueNoise: the scrambled Sobol
+  // point and the mask's placement) computed once.
+  void Get2D(const int* x, const int* y, size_t n, uint32_t stream, uint32_t sample, uint32_t dimension, float* outX,
+             float* outY) const;
+  void Get1D(const int* x, const int* y, size_t n, uint32_t stream, uint32_t sample, uint32_t dimension,
+             float* out) const;
 
  private:
   SamplerKind kind_;

@@ -33,15 +33,17 @@ enum Output { U, UN, SN, PerLightRatio, AverageVisibility, HardShadow, Probabili
 
 // Per-thread state for one tile, reused from tile to tile: no allocation once grown.
 struct TileWork {
-  // The tile's valid pixels.
+  // The tile's valid pixels, and their coordinates.
   std::vector<uint32_t> pixel;
+  std::vector<int> pixelX, pixelY;
   std::vector<SurfacePoint> surface;
   std::vector<Vec3f> woLocal;
   std::vector<AnalyticShader> shader;
   std::vector<Bsdf> bsdf;
   AnalyticPoints simdPoints;  // the shaders in SoA form, for the SIMD kernels
   AnalyticTermsSoA simdTerms;
-  SamplingPoints samplingPoints;  // the SIMD sampling's per-point inputs
+  SamplingPoints samplingPoints;  // the SIMD sampling's per-point inputs, once per tile
+  bool samplingPointsSet = false;
   SamplingSetup samplingSetup;
   SamplingNumbers samplingNumbers;
   SamplingResults samplingResults;
@@ -107,8 +109,15 @@ void ShadeTile(SimdIsa isa, const PolygonLight& light, const LightGeometry* geom
 // Samples first..last-1 of every pixel with U_l > 0 by the SIMD kernel (the paper's mixture on a
 // rectangle): the same numbers as ShadowRayMis in the scalar path, one sample index per call.
 void SampleBatchSimd(SimdIsa isa, const SamplingLight& light, const ScreenSampler& sampler, uint32_t l,
-                     uint32_t firstSample, int first, int last, int width, TileWork& w) {
+                     uint32_t firstSample, int first, int last, TileWork& w) {
   const size_t n = w.pixel.size();
+  if (!w.samplingPointsSet) {
+    w.samplingPoints.Resize(n);
+    for (size_t k = 0; k < n; ++k)
+      w.samplingPoints.Set(k, w.surface[k], w.woLocal[k], w.shader[k].DiffuseAlbedo(), w.shader[k].SpecularAlbedo());
+    w.samplingPoints.Pad();
+    w.samplingPointsSet = true;
+  }
   if (first == 0) {
     SetupSamplingSimd(isa, w.samplingPoints, light, w.simdTerms.diffuseIntegral.data(),
                       w.simdTerms.specularIntegral.data(), w.samplingSetup);
@@ -125,17 +134,8 @@ void SampleBatchSimd(SimdIsa isa, const SamplingLight& light, const ScreenSample
   const SamplingResults& r = w.samplingResults;
   for (int j = first; j < last; ++j) {
     const uint32_t index = firstSample + uint32_t(j);
-    for (size_t k = 0; k < n; ++k) {
-      if (!(MaxComponent(w.terms[k].unshadowed) > 0)) {
-        u.strategy[k] = u.u0[k] = u.u1[k] = 0;
-        continue;
-      }
-      const int x = int(w.pixel[k] % uint32_t(width)), y = int(w.pixel[k] / uint32_t(width));
-      u.strategy[k] = sampler.Get1D(x, y, l, index, 0);
-      const Vec2f u2 = sampler.Get2D(x, y, l, index, 1);
-      u.u0[k] = u2.x;
-      u.u1[k] = u2.y;
-    }
+    sampler.Get1D(w.pixelX.data(), w.pixelY.data(), n, l, index, 0, u.strategy.data());
+    sampler.Get2D(w.pixelX.data(), w.pixelY.data(), n, l, index, 1, u.u0.data(), u.u1.data());
     SampleShadowRaysSimd(isa, w.samplingPoints, light, w.samplingSetup, u, w.samplingResults);
     for (size_t k = 0; k < n; ++k) {
       if (!(MaxComponent(w.terms[k].unshadowed) > 0)) continue;
@@ -220,6 +220,8 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
 
     // The tile's shading points, their BSDFs and the light-independent part of the LTC.
     w.pixel.clear();
+    w.pixelX.clear();
+    w.pixelY.clear();
     w.surface.clear();
     w.woLocal.clear();
     w.shader.clear();
@@ -229,6 +231,8 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
         const size_t i = g.Index(x, y);
         if (!g.valid[i]) continue;
         w.pixel.push_back(uint32_t(i));
+        w.pixelX.push_back(x);
+        w.pixelY.push_back(y);
         w.surface.push_back(g.Surface(i));
         const SurfacePoint& s = w.surface.back();
         w.woLocal.push_back(s.shading.ToLocal(s.wo));
@@ -240,12 +244,7 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
       w.simdPoints.Resize(n);
       for (size_t k = 0; k < n; ++k) w.simdPoints.Set(k, w.shader[k]);
       w.simdPoints.Pad();
-      if (!conditioned) {
-        w.samplingPoints.Resize(n);
-        for (size_t k = 0; k < n; ++k)
-          w.samplingPoints.Set(k, w.surface[k], w.woLocal[k], w.shader[k].DiffuseAlbedo(), w.shader[k].SpecularAlbedo());
-        w.samplingPoints.Pad();
-      }
+      w.samplingPointsSet = false;
     }
     w.terms.resize(n);
     if (conditioned) w.clipped.resize(n);
@@ -300,49 +299,50 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
         w.rayWeight.clear();
         w.hardRays.clear();
         w.hardOwner.clear();
-        if (simdSampling)
-          SampleBatchSimd(options.isa, samplingLights[l], sampler, l, options.firstSample, first, last, width, w);
-        else
-        for (size_t k = 0; k < n; ++k) {
-          const AnalyticLightTerms& t = w.terms[k];
-          if (!(MaxComponent(t.unshadowed) > 0)) continue;
-          const SurfacePoint& s = w.surface[k];
-          const LightFromPoint view(light, s.position);
-          // The conditioned variant's lobe samplers, for the lobes the material has.
-          std::optional<LtcPolygonSampler> diffuseLobe, specularLobe;
-          ConditionedLobes lobes;
-          if (conditioned) {
-            const AnalyticShader& shader = w.shader[k];
-            const ClippedLight& c = w.clipped[k];
-            lobes.ltcFrame = &shader.LtcFrame();
-            if (Luminance(shader.DiffuseAlbedo()) > 0 && t.diffuseIntegral > 0)
-              lobes.diffuse = &diffuseLobe.emplace(Ltc(), c.vertices, c.count, light.TwoSided(),
-                                                   shader.GeometricNormalLtc(), t.diffuseIntegral, ConditionedTries);
-            if (shader.HasSpecular() && Luminance(shader.SpecularAlbedo()) > 0 && t.specularIntegral > 0)
-              lobes.specular = &specularLobe.emplace(shader.SpecularLtc(), c.vertices, c.count, light.TwoSided(),
-                                                     shader.GeometricNormalLtc(), t.specularIntegral, ConditionedTries);
-          }
-          const ShadowRayMis mis(s, w.bsdf[k], w.woLocal[k], light, view, t, conditioned ? &lobes : nullptr);
-          if (first == 0) {
-            const float weight = Luminance(t.unshadowed);
-            w.lobeProbabilitySum[k] += weight * mis.LobeProbability();
-            w.weightSum[k] += weight;
-          }
-          const int x = int(w.pixel[k] % uint32_t(width)), y = int(w.pixel[k] / uint32_t(width));
-          for (int j = first; j < last; ++j) {
-            const uint32_t index = options.firstSample + uint32_t(j);
-            const float uStrategy = sampler.Get1D(x, y, l, index, 0);
-            const Vec2f u = sampler.Get2D(x, y, l, index, 1);
-            ++w.raysCast[k];
-            const auto sample = mis.Sample(uStrategy, u, HashKey(options.seed, w.pixel[k], (uint64_t(l) << 32) | index));
-            if (!sample || !sample->hitsLight) continue;
-            ++w.raysHit[k];
-            w.unshadowedEstimate[k] += sample->value;
-            w.hitWeight[k] += 1 / sample->pdf;
-            w.rays.push_back(ShadowRay(s, sample->wi, sample->distance));
-            w.rayOwner.push_back(uint32_t(k));
-            w.rayValue.push_back(sample->value);
-            w.rayWeight.push_back(1 / sample->pdf);
+        if (simdSampling) {
+          SampleBatchSimd(options.isa, samplingLights[l], sampler, l, options.firstSample, first, last, w);
+        } else {
+          for (size_t k = 0; k < n; ++k) {
+            const AnalyticLightTerms& t = w.terms[k];
+            if (!(MaxComponent(t.unshadowed) > 0)) continue;
+            const SurfacePoint& s = w.surface[k];
+            const LightFromPoint view(light, s.position);
+            // The conditioned variant's lobe samplers, for the lobes the material has.
+            std::optional<LtcPolygonSampler> diffuseLobe, specularLobe;
+            ConditionedLobes lobes;
+            if (conditioned) {
+              const AnalyticShader& shader = w.shader[k];
+              const ClippedLight& c = w.clipped[k];
+              lobes.ltcFrame = &shader.LtcFrame();
+              if (Luminance(shader.DiffuseAlbedo()) > 0 && t.diffuseIntegral > 0)
+                lobes.diffuse = &diffuseLobe.emplace(Ltc(), c.vertices, c.count, light.TwoSided(),
+                                                     shader.GeometricNormalLtc(), t.diffuseIntegral, ConditionedTries);
+              if (shader.HasSpecular() && Luminance(shader.SpecularAlbedo()) > 0 && t.specularIntegral > 0)
+                lobes.specular = &specularLobe.emplace(shader.SpecularLtc(), c.vertices, c.count, light.TwoSided(),
+                                                       shader.GeometricNormalLtc(), t.specularIntegral, ConditionedTries);
+            }
+            const ShadowRayMis mis(s, w.bsdf[k], w.woLocal[k], light, view, t, conditioned ? &lobes : nullptr);
+            if (first == 0) {
+              const float weight = Luminance(t.unshadowed);
+              w.lobeProbabilitySum[k] += weight * mis.LobeProbability();
+              w.weightSum[k] += weight;
+            }
+            const int x = int(w.pixel[k] % uint32_t(width)), y = int(w.pixel[k] / uint32_t(width));
+            for (int j = first; j < last; ++j) {
+              const uint32_t index = options.firstSample + uint32_t(j);
+              const float uStrategy = sampler.Get1D(x, y, l, index, 0);
+              const Vec2f u = sampler.Get2D(x, y, l, index, 1);
+              ++w.raysCast[k];
+              const auto sample = mis.Sample(uStrategy, u, HashKey(options.seed, w.pixel[k], (uint64_t(l) << 32) | index));
+              if (!sample || !sample->hitsLight) continue;
+              ++w.raysHit[k];
+              w.unshadowedEstimate[k] += sample->value;
+              w.hitWeight[k] += 1 / sample->pdf;
+              w.rays.push_back(ShadowRay(s, sample->wi, sample->distance));
+              w.rayOwner.push_back(uint32_t(k));
+              w.rayValue.push_back(sample->value);
+              w.rayWeight.push_back(1 / sample->pdf);
+            }
           }
         }
         if (options.hardShadows && first == 0)

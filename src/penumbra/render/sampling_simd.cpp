@@ -311,13 +311,12 @@ HalfVector Half(D d, V3 wo, V3 wi) {
 }
 
 // Bsdf::SpecularPDF: D_wo(h) / (4 wo.h).
-V SpecularPdf(D d, const Material& m, V3 wi, const HalfVector& hv) {
+V SpecularPdf(D d, const Material& m, const HalfVector& hv) {
   const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
   const V woh = Dot(m.wo, hv.h);
   const V g1 = hn::Div(one, hn::Add(one, GgxLambda(d, m.alpha, m.wo.z)));
   const V visible = hn::Div(hn::Mul(hn::Mul(g1, hn::Max(zero, woh)), GgxD(d, m.alpha, hv.h)), m.wo.z);
   const V pdf = hn::Div(visible, hn::Mul(hn::Set(d, 4.0f), woh));
-  (void)wi;
   return hn::IfThenElseZero(hn::And(hv.valid, hn::Gt(woh, zero)), pdf);
 }
 
@@ -373,7 +372,7 @@ void SampleBatch(const SamplingPoints& points, const SamplingLight& light, const
   // uStrategy < P_brdf P_diff (without a division), else the light.
   const auto lobe = hn::Lt(uStrategy, lobeP);
   const auto diffuse = hn::Or(hn::Ge(pDiff, one), hn::And(hn::Gt(pDiff, zero), hn::Lt(uStrategy, hn::Mul(lobeP, pDiff))));
-  const auto cosineLanes = hn::And(lobe, diffuse), specularLanes = hn::AndNot(diffuse, lobe);
+  const auto specularLanes = hn::AndNot(diffuse, lobe);
 
   // The lobe sample, in the shading frame, then in the world.
   V3 wiLobe = SampleCosine(d, ux, uy);
@@ -425,7 +424,7 @@ void SampleBatch(const SamplingPoints& points, const SamplingLight& light, const
   const V cosinePdf = hn::IfThenElseZero(hn::Gt(wl.z, zero), hn::Mul(wl.z, hn::Set(d, InvPi)));
   V lobePdf = hn::IfThenElseZero(hn::Gt(pDiff, zero), hn::Mul(pDiff, cosinePdf));
   lobePdf = hn::Add(lobePdf, hn::IfThenElseZero(hn::Lt(pDiff, one),
-                                                hn::Mul(hn::Sub(one, pDiff), SpecularPdf(d, m, wl, hv))));
+                                                hn::Mul(hn::Sub(one, pDiff), SpecularPdf(d, m, hv))));
   lobePdf = hn::IfThenElseZero(hn::Gt(wl.z, zero), lobePdf);
   const V pdf = hn::Add(hn::Mul(lightW, lightPdf), hn::IfThenElseZero(hn::Gt(lobeP, zero), hn::Mul(lobeP, lobePdf)));
   const auto drawn = SelectMask(lobe, lobeValid, lightValid);
@@ -561,10 +560,10 @@ void SamplingResults::Resize(size_t padded) {
 }
 
 namespace {
-SimdIsa Runnable(SimdIsa isa) { return IsSimdIsaSupported(isa) ? isa : SupportedSimdIsas().back(); }
-}  // namespace
 
-namespace {
+// Never run an instruction set the CPU lacks (that would be SIGILL, not a slow path).
+SimdIsa Runnable(SimdIsa isa) { return IsSimdIsaSupported(isa) ? isa : SupportedSimdIsas().back(); }
+
 // The NeedsDouble lanes' rectangles in double, as LightFromPoint: their solid angle, the choice
 // of area sampling, and the mixture's weights where the light turns out invisible.
 void SetupGrazingLanes(const SamplingPoints& points, const SamplingLight& light, SamplingSetup& out) {
@@ -585,10 +584,9 @@ void SetupGrazingLanes(const SamplingPoints& points, const SamplingLight& light,
     }
   }
 }
-}  // namespace
-namespace {
+
 void SetupSamplingKernel(SimdIsa isa, const SamplingPoints& points, const SamplingLight& light,
-                       const float* diffuseIntegral, const float* specularIntegral, SamplingSetup& out) {
+                         const float* diffuseIntegral, const float* specularIntegral, SamplingSetup& out) {
   switch (Runnable(isa)) {
 #if HWY_TARGETS & HWY_AVX3
     case SimdIsa::Avx512: return N_AVX3::SetupSampling(points, light, diffuseIntegral, specularIntegral, out);
@@ -604,22 +602,11 @@ void SetupSamplingKernel(SimdIsa isa, const SamplingPoints& points, const Sampli
   HWY_STATIC_DISPATCH(SetupSampling)(points, light, diffuseIntegral, specularIntegral, out);
 }
 
-}  // namespace
 
-void SetupSamplingSimd(SimdIsa isa, const SamplingPoints& points, const SamplingLight& light,
-                       const float* diffuseIntegral, const float* specularIntegral, SamplingSetup& out) {
-  out.Resize(PaddedSimdCount(points.count));
-  if (points.count == 0) return;
-  SetupSamplingKernel(isa, points, light, diffuseIntegral, specularIntegral, out);
-  SetupGrazingLanes(points, light, out);
-}
-
-namespace {
 // The light samples of the lanes the float spherical rectangle cannot take (NeedsDouble), by the
 // scalar SphericalRectangle (double), as LightFromPoint.
-void SampleGrazingLanes(const SamplingPoints& points, const SamplingLight& light, const SamplingSetup& setup,
-                        const SamplingNumbers& numbers, SamplingResults& out) {
-  (void)light;
+void SampleGrazingLanes(const SamplingPoints& points, const SamplingSetup& setup, const SamplingNumbers& numbers,
+                        SamplingResults& out) {
   for (size_t i = 0; i < points.count; ++i) {
     if (!(setup[SamplingSetup::NeedsDouble][i] > 0) || setup[SamplingSetup::AreaSampling][i] > 0 ||
         numbers.strategy[i] < setup[SamplingSetup::LobeProbability][i])
@@ -630,11 +617,20 @@ void SampleGrazingLanes(const SamplingPoints& points, const SamplingLight& light
 }
 }  // namespace
 
+
+void SetupSamplingSimd(SimdIsa isa, const SamplingPoints& points, const SamplingLight& light,
+                       const float* diffuseIntegral, const float* specularIntegral, SamplingSetup& out) {
+  out.Resize(PaddedSimdCount(points.count));
+  if (points.count == 0) return;
+  SetupSamplingKernel(isa, points, light, diffuseIntegral, specularIntegral, out);
+  SetupGrazingLanes(points, light, out);
+}
+
 void SampleShadowRaysSimd(SimdIsa isa, const SamplingPoints& points, const SamplingLight& light,
                           const SamplingSetup& setup, const SamplingNumbers& numbers, SamplingResults& out) {
   out.Resize(PaddedSimdCount(points.count));
   if (points.count == 0) return;
-  SampleGrazingLanes(points, light, setup, numbers, out);
+  SampleGrazingLanes(points, setup, numbers, out);
   switch (Runnable(isa)) {
 #if HWY_TARGETS & HWY_AVX3
     case SimdIsa::Avx512: return N_AVX3::SampleShadowRays(points, light, setup, numbers, out);
