@@ -360,6 +360,10 @@ TEST(SamplingSimd, RatioFrameMatchesTheScalarPathOnEveryIsa) {
                   simdSn, sn);
       EXPECT_NEAR(simdUn, un, 2e-3 * un) << file << " " << SimdIsaName(isa);
       EXPECT_NEAR(simdSn, sn, 2e-3 * un) << file << " " << SimdIsaName(isa);
+      // The kernel ran: float and double round differently somewhere in the image.
+      EXPECT_NE(0, std::memcmp(simd.buffers.unshadowedEstimate.Data(), scalar.buffers.unshadowedEstimate.Data(),
+                               simd.buffers.unshadowedEstimate.PixelCount() * 3 * sizeof(float)))
+          << file << " " << SimdIsaName(isa);
       if (!first) {
         first = std::move(simd);
         continue;

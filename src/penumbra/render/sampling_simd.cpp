@@ -375,7 +375,9 @@ void SampleBatch(const SamplingPoints& points, const SamplingLight& light, const
   const auto specularLanes = hn::AndNot(diffuse, lobe);
 
   // The lobe sample, in the shading frame, then in the world.
-  V3 wiLobe = SampleCosine(d, ux, uy);
+  // Each sampler runs only where a lane of the batch uses it; the others' lanes are ignored.
+  V3 wiLobe{zero, zero, zero};
+  if (!hn::AllFalse(d, hn::And(lobe, diffuse))) wiLobe = SampleCosine(d, ux, uy);
   if (!hn::AllFalse(d, specularLanes))
     wiLobe = Select3(specularLanes, SampleSpecular(d, m.wo, m.alpha, ux, uy), wiLobe);
   const auto lobeValid = hn::Gt(wiLobe.z, zero);
@@ -383,7 +385,8 @@ void SampleBatch(const SamplingPoints& points, const SamplingLight& light, const
 
   // The light sample (PolygonLight::SampleTowards): the point, its direction and distance.
   const auto lightLanes = hn::Not(lobe);
-  V3 point = SampleByArea(d, light, ux, uy);
+  V3 point = p;
+  if (!hn::AllFalse(d, hn::And(byArea, lightLanes))) point = SampleByArea(d, light, ux, uy);
   const auto spherical = hn::AndNot(byArea, lightLanes);
   const auto doubled = hn::And(spherical, hn::Gt(hn::LoadU(d, setup[SamplingSetup::NeedsDouble] + i), zero));
   const auto singled = hn::AndNot(doubled, spherical);
@@ -407,8 +410,9 @@ void SampleBatch(const SamplingPoints& points, const SamplingLight& light, const
 
   // A lobe sample looks for the light, and asks the light's density.
   const V3 wi = Select3(lobe, lobeWorld, lightWorld);
-  M lobeHits;
-  const V tHit = IntersectRectangle(d, light, p, wi, lobeHits);
+  M lobeHits = hn::Lt(one, zero);
+  V tHit = zero;
+  if (!hn::AllFalse(d, lobe)) tHit = IntersectRectangle(d, light, p, wi, lobeHits);
   const V cosLightHit = hn::Abs(Dot(n, wi));
   const V lobeLightPdf = hn::IfThenElse(
       byArea, hn::IfThenElseZero(hn::Gt(cosLightHit, zero), hn::Div(hn::Mul(tHit, tHit), hn::Mul(hn::Set(d, light.area), cosLightHit))),
