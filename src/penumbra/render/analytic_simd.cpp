@@ -300,11 +300,7 @@ void AnalyticPoints::Set(size_t i, const AnalyticShader& s) {
   for (int f = 0; f < FieldCount; ++f) field[f][i] = values[f];
 }
 
-void AnalyticPoints::Pad() {
-  if (count == 0) return;
-  for (auto& f : field)
-    for (size_t i = count; i < f.size(); ++i) f[i] = f[count - 1];
-}
+void AnalyticPoints::Pad() { PadFields(field, count); }
 
 void AnalyticTermsSoA::Resize(size_t padded) {
   diffuseIntegral.resize(padded);

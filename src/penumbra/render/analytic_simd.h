@@ -33,6 +33,15 @@ namespace penumbra {
 inline constexpr size_t MaxSimdLanes = 16;
 inline size_t PaddedSimdCount(size_t n) { return (n + MaxSimdLanes - 1) / MaxSimdLanes * MaxSimdLanes; }
 
+// Fills the padding of structure-of-arrays fields (each padded to PaddedSimdCount(count)) with
+// the last point, so that the lanes past 'count' compute something finite and are ignored.
+template <typename Fields>
+void PadFields(Fields& fields, size_t count) {
+  if (count == 0) return;
+  for (auto& f : fields)
+    for (size_t i = count; i < f.size(); ++i) f[i] = f[count - 1];
+}
+
 // A light's geometry as the kernels read it (computed once per light and frame).
 struct LightGeometry {
   int count = 0;  // vertices

@@ -541,11 +541,7 @@ void SamplingPoints::Set(size_t i, const SurfacePoint& s, Vec3f woLocal, Vec3f d
   for (int f = 0; f < FieldCount; ++f) field[f][i] = values[f];
 }
 
-void SamplingPoints::Pad() {
-  if (count == 0) return;
-  for (auto& f : field)
-    for (size_t i = count; i < f.size(); ++i) f[i] = f[count - 1];
-}
+void SamplingPoints::Pad() { PadFields(field, count); }
 
 void SamplingSetup::Resize(size_t padded) {
   for (auto& f : field) f.resize(padded);
