@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cstdint>
+#include <thread>
+#include <vector>
 #include <fstream>
 #include <numeric>
 #include <sstream>
@@ -21,12 +24,38 @@ TEST(PixelMemory, SmallAndLargeBlocksHoldWhatIsWritten) {
   }
 }
 
-TEST(PixelMemory, LargeBlocksStartOnAHugePageBoundary) {
-  void* block = AllocatePixelMemory(LargeBlockBytes);
-  EXPECT_EQ(uintptr_t(block) % HugePageBytes, 0u);
-  FreePixelMemory(block, LargeBlockBytes);
-  PixelVector<float> image(size_t(1) << 20);
-  EXPECT_EQ(uintptr_t(image.data()) % HugePageBytes, 0u);
+// Large blocks are page-aligned and packed one after the other, so that neighbouring buffers
+// share huge pages; the largest have mappings of their own, on a huge-page boundary.
+TEST(PixelMemory, LargeBlocksArePackedAndPageAligned) {
+  const size_t bytes = LargeBlockBytes + 100;
+  void* a = AllocatePixelMemory(bytes);
+  void* b = AllocatePixelMemory(bytes);
+  EXPECT_EQ(uintptr_t(a) % 4096, 0u);
+  EXPECT_EQ(uintptr_t(b) % 4096, 0u);
+  const size_t stride = (bytes + 4095) / 4096 * 4096;
+  EXPECT_TRUE(uintptr_t(b) == uintptr_t(a) + stride || uintptr_t(b) % HugePageBytes == 0);  // or a new region
+  FreePixelMemory(a, bytes);
+  FreePixelMemory(b, bytes);
+  PixelVector<float> huge(size_t(40) << 20);  // 160 MB: its own mapping
+  EXPECT_EQ(uintptr_t(huge.data()) % HugePageBytes, 0u);
+}
+
+// Blocks freed and allocated again, from several threads at once, never overlap: each thread
+// fills its blocks with its own pattern and finds it intact.
+TEST(PixelMemory, ConcurrentBlocksDoNotOverlap) {
+  std::vector<std::thread> threads;
+  std::atomic<int> damaged{0};
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([t, &damaged] {
+      for (int round = 0; round < 20; ++round) {
+        std::vector<PixelVector<uint32_t>> blocks;
+        for (int k = 0; k < 6; ++k) blocks.emplace_back(size_t(70000 + 30000 * k), uint32_t(t * 1000 + round * 10 + k));
+        for (int k = 0; k < 6; ++k)
+          for (uint32_t v : blocks[size_t(k)]) damaged += v != uint32_t(t * 1000 + round * 10 + k);
+      }
+    });
+  for (std::thread& thread : threads) thread.join();
+  EXPECT_EQ(damaged.load(), 0);
 }
 
 TEST(PixelMemory, GrowingAndCopyingKeepTheContents) {
