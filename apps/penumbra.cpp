@@ -279,7 +279,7 @@ int RunRender(const RenderArgs& args) {
   CheckOutputPaths(outputs);
   stats.passes.push_back({"load", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - loadStart).count()});
   if (scene.lights.empty()) Warn(args.scene + ": the scene has no area lights; the image will be black but for emitters");
-  // Fix: name the scene file in the message, as every other error does.
+  // The message names the scene file, as every other error does.
   Camera camera;
   try {
     camera = SelectCamera(scene, args.camera);

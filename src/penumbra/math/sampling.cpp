@@ -50,7 +50,7 @@ std::optional<SphericalSample> SampleSphericalTriangle(Vec3f p, Vec3f a, Vec3f b
   if (!(area > 1e-7f)) return std::nullopt;
 
   // Arvo 1995: choose the sub-triangle A B C' of area A' = u.x * area, C' on arc AC.
-  // Fix: Arvo's cos(b') = ((v t - u s) cos(alpha) - v) / ((v s + u t) sin(alpha)), with
+  // Arvo's cos(b') = ((v t - u s) cos(alpha) - v) / ((v s + u t) sin(alpha)), with
   // u = t - cos(alpha), t = cos(A' - alpha), cancels catastrophically in float when alpha is
   // near pi (a triangle seen at a grazing angle): samples piled up at vertex A. The same
   // quantities are computed here without cancellation: with c = arc AB,

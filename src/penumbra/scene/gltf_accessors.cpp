@@ -80,9 +80,9 @@ const uint8_t* GltfAccessors::ViewData(int viewIndex, size_t byteOffset, size_t 
   stride = strided && view.byteStride ? view.byteStride : elementSize;
   if (stride < elementSize) Fail(what + ": byteStride smaller than the element size");
   if (count == 0) return nullptr;
-  // Fix: counts and offsets come from the file as 64-bit values, and the sums and products
-  // this check used to form could wrap around (count 2^62 + 1 passed it and then threw
-  // std::length_error). Compare by subtraction and division instead, which cannot overflow.
+  // Counts and offsets come from the file as 64-bit values, and sums and products of them can
+  // wrap around (count 2^62 + 1 would pass and then throw std::length_error): compare by
+  // subtraction and division, which cannot overflow.
   const size_t bufferSize = buffer.data.size();
   const bool inBounds = view.byteLength <= bufferSize && view.byteOffset <= bufferSize - view.byteLength &&
                         byteOffset <= view.byteLength && elementSize <= view.byteLength - byteOffset &&

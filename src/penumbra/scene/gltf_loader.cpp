@@ -126,7 +126,7 @@ void GltfReader::ReadTextures(Scene& scene) {
     if (t.source >= int(model_.images.size())) Fail("texture " + std::to_string(i) + " has no valid image source");
     const tinygltf::Image& image = model_.images[t.source];
     const std::string name = "image " + std::to_string(t.source) + (image.uri.empty() ? "" : " ('" + image.uri + "')");
-    // Fix: tinygltf only warns when an image file cannot be read; say so rather than
+    // tinygltf only warns when an image file cannot be read; say so rather than
     // "could not be decoded", which suggests a corrupt file. tinygltf takes a data: URI of a
     // type it does not know (image/webp, image/ktx2) for a file name: do not quote it whole.
     if (image.image.empty() &&
@@ -442,7 +442,7 @@ Scene GltfReader::Read() {
     for (size_t i = 0; i < model_.nodes.size(); ++i)
       if (!isChild[i]) roots.push_back(int(i));
   }
-  // Fix: glTF gives a node at most one parent. Without this check a chain of n nodes that
+  // glTF gives a node at most one parent. Without this check a chain of n nodes that
   // each list the next one twice as a child is visited 2^n times and the loader hangs
   // (VisitNode's cycle check does not see it: there is no cycle).
   std::vector<int> parents(model_.nodes.size(), 0);
@@ -457,7 +457,7 @@ Scene GltfReader::Read() {
   return scene;
 }
 
-// Fix: checks the GLB container before tinygltf reads it. tinygltf 2.7.0 checks the BIN
+// Checks the GLB container before tinygltf reads it. tinygltf 2.7.0 checks the BIN
 // chunk's length against the file without its 8-byte chunk header, so a BIN chunk that
 // claims up to 8 bytes more than the file holds is read past the end of the file data;
 // and its message for a truncated file is only "Invalid glTF binary.".
@@ -623,8 +623,8 @@ Scene LoadGltf(const std::string& path) {
   images.model = &model;
   loader.SetImageLoader(ImageDecoder::Decode, &images);
   std::string err, warn;
-  // Fix: the extension is compared case-insensitively, like LoadScene does (a .GLB file
-  // used to be parsed as JSON).
+  // The extension is compared case-insensitively, like LoadScene does (a .GLB file is binary
+  // glTF, not JSON).
   std::string ext = std::filesystem::path(path).extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   const bool binary = ext == ".glb";

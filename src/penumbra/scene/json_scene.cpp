@@ -134,13 +134,13 @@ Scene JsonSceneReader::Read() {
   if (root.contains("mesh")) {
     if (!root["mesh"].is_string()) Fail("\"mesh\" must be a file name");
     const std::filesystem::path mesh = std::filesystem::path(file_).parent_path() / root["mesh"].get<std::string>();
-    // Fix: compare the extension case-insensitively, as LoadScene does: a scene.JSON that
-    // named itself recursed until the stack overflowed.
+    // The extension is compared case-insensitively, as LoadScene does, so that a scene.JSON
+    // naming itself is caught (it would recurse until the stack overflowed).
     std::string ext = mesh.extension().string();
     for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
     if (ext == ".json") Fail("\"mesh\" must name a glTF or OBJ file, not another JSON scene");
-    // Fix: errors in the mesh file also name this scene file (the message used to name only
-    // the mesh, which the user may never have typed).
+    // Errors in the mesh file also name this scene file (the user may never have typed the
+    // mesh's name).
     try {
       scene = LoadScene(mesh.string());
     } catch (const InputError& e) {
@@ -189,7 +189,7 @@ Scene JsonSceneReader::Read() {
     const json& r = root["resolution"];
     if (!r.is_array() || r.size() != 2 || !r[0].is_number_integer() || !r[1].is_number_integer())
       Fail("\"resolution\" must be [width, height]");
-    // Fix: read 64-bit; converting straight to int wrapped 4294967297 round to 1.
+    // Read as 64-bit: converting straight to int would wrap 4294967297 round to 1.
     const int64_t w = r[0].get<int64_t>(), h = r[1].get<int64_t>();
     if (w < 1 || h < 1 || w > 16384 || h > 16384) Fail("resolution must be between 1 and 16384 pixels a side");
     scene.resolution = std::make_pair(int(w), int(h));

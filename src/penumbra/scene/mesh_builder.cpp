@@ -230,9 +230,9 @@ void BuildEmissiveLights(Scene& scene, const std::string& file) {
       const std::string name = material.name + "#" + std::to_string(lightIndex);
       scene.lights.emplace_back(polygon, radiance[t], material.doubleSided, name);
     } catch (const std::invalid_argument& e) {
-      // Fix: a triangle AppendPrimitive kept (non-zero area) can still be too thin for
-      // PolygonLight (area below 1e-12 of its extent squared); that used to fail the whole
-      // load. Such a sliver emits nothing measurable: keep it as plain geometry, warn once.
+      // A triangle AppendPrimitive kept (non-zero area) can still be too thin for
+      // PolygonLight (area below 1e-12 of its extent squared). Such a sliver emits nothing
+      // measurable: keep it as plain geometry and warn once, rather than fail the load.
       if (rejected++ == 0) firstRejection = "material '" + material.name + "': " + e.what();
       continue;
     }

@@ -157,10 +157,9 @@ Scene LoadObj(const std::string& path) {
     while (!err.empty() && err.back() == '\n') err.pop_back();
     throw InputError(path, "not a valid OBJ file: " + (err.empty() ? std::string("unknown error") : err));
   }
-  // Fix: tinyobjloader only warns about faces that name vertices past the end of the file
-  // and drops such quads and polygons, so the scene loaded without them (a triangle got the
-  // error below). Make every out-of-range vertex index an error, and the same for normals
-  // and texture coordinates.
+  // tinyobjloader only warns about faces that name vertices past the end of the file and
+  // drops such quads and polygons (a triangle gets the error below): every out-of-range
+  // vertex index is an error here, and the same for normals and texture coordinates.
   if (warning.find("Vertex indices out of bounds") != std::string::npos ||
       warning.find("Face with invalid vertex index") != std::string::npos)
     throw InputError(path, "a face has a vertex index out of range (the file has " +
