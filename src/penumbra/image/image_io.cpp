@@ -7,6 +7,7 @@
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
 #include <ImfStdIO.h>
+#include <ImfThreading.h>
 #include <ImfTileDescriptionAttribute.h>
 #include <ImfVersion.h>
 #include <png.h>
@@ -16,6 +17,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <mutex>
+#include <thread>
 
 #include "penumbra/scene/texture.h"
 #include "penumbra/util/error.h"
@@ -25,6 +28,13 @@
 namespace penumbra {
 
 namespace {
+
+// OpenEXR compresses and decompresses its line blocks on its own thread pool, which is empty
+// by default: ZIP then takes ~18 ms for a 256x256 RGB float image on one core, ~12 ms on two.
+void UseExrThreads() {
+  static std::once_flag once;
+  std::call_once(once, [] { Imf::setGlobalThreadCount(int(std::max(1u, std::thread::hardware_concurrency()))); });
+}
 
 std::string Extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
@@ -44,7 +54,8 @@ std::string TooManyPixels(int64_t w, int64_t h) {
 // (a 0-byte file and no exception).
 class MemoryOStream : public Imf::OStream {
  public:
-  MemoryOStream() : Imf::OStream("memory") {}
+  // 'expected': the bytes the file will likely take (reserved up front: no regrowth).
+  explicit MemoryOStream(size_t expected) : Imf::OStream("memory") { bytes_.reserve(expected); }
   void write(const char c[], int n) override {
     if (position_ + size_t(n) > bytes_.size()) bytes_.resize(position_ + size_t(n));
     std::copy(c, c + n, bytes_.begin() + std::ptrdiff_t(position_));
@@ -52,10 +63,10 @@ class MemoryOStream : public Imf::OStream {
   }
   uint64_t tellp() override { return position_; }
   void seekp(uint64_t pos) override { position_ = size_t(pos); }
-  const std::vector<char>& Bytes() const { return bytes_; }
+  const PixelVector<char>& Bytes() const { return bytes_; }
 
  private:
-  std::vector<char> bytes_;
+  PixelVector<char> bytes_;
   size_t position_ = 0;
 };
 
@@ -173,8 +184,11 @@ void WriteExrInto(OutputFile& file, const std::vector<ImageLayer>& layers) {
       }
     }
     header.compression() = Imf::ZIP_COMPRESSION;
-    MemoryOStream stream;
+    size_t samples = 0;  // ZIP rarely grows float data: the raw size and a header's worth
+    for (const ImageLayer& layer : layers) samples += layer.image->PixelCount() * size_t(layer.image->Channels());
+    MemoryOStream stream(samples * sizeof(float) + 65536);
     {
+      UseExrThreads();
       Imf::OutputFile out(stream, header);
       out.setFrameBuffer(frame);
       out.writePixels(h);
@@ -272,6 +286,7 @@ Image ReadExr(const std::string& path) {
     Imf::StdIFStream stream(path.c_str());
     CheckExrHeader(path, ReadExrHeader(stream), fileBytes);
     stream.seekg(0);
+    UseExrThreads();
     Imf::InputFile in(stream);
     const Imath::Box2i dw = in.header().dataWindow();
     const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
