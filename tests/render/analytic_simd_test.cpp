@@ -32,11 +32,7 @@ namespace {
 constexpr float AbsoluteTolerance = 1e-6f;
 constexpr float RelativeTolerance = 1e-5f;
 
-Vec3f UniformSphere(Rng& rng) {
-  const float z = 1 - 2 * rng.Uniform(), phi = TwoPi * rng.Uniform();
-  const float r = std::sqrt(std::max(0.0f, 1 - z * z));
-  return {r * std::cos(phi), r * std::sin(phi), z};
-}
+using test::UniformSphere;
 
 // A regular polygon of 'count' vertices about 'center', winding counter-clockwise about
 // 'normal' (so it emits along 'normal').
@@ -62,15 +58,7 @@ BsdfParams RandomMaterial(Rng& rng) {
 // A shading point at 'p' with geometric normal 'ng', the shading normal bent from it by up to
 // 'bend', viewed from 'wo' (flipped onto ng's side).
 SurfacePoint MakeSurface(Vec3f p, Vec3f ng, Vec3f wo, float bend, Rng& rng) {
-  SurfacePoint s;
-  s.position = p;
-  s.ng = Normalize(ng);
-  Vec3f n = s.ng;
-  if (bend > 0) n = Normalize(s.ng + UniformSphere(rng) * bend);
-  if (Dot(n, s.ng) <= 0) n = s.ng;
-  s.shading = Frame::FromZ(n);
-  s.wo = Dot(wo, s.ng) < 0 ? -wo : wo;
-  s.wo = Normalize(s.wo);
+  SurfacePoint s = test::BentSurface(p, ng, wo, bend, rng);
   s.bsdf = RandomMaterial(rng);
   return s;
 }

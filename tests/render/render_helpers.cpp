@@ -1,5 +1,10 @@
 #include "render_helpers.h"
 
+#include <algorithm>
+#include <cmath>
+
+#include "penumbra/math/constants.h"
+
 #include "penumbra/render/analytic.h"
 #include "penumbra/render/camera.h"
 #include "penumbra/scene/loaders.h"
@@ -24,6 +29,24 @@ void AddQuad(Scene& scene, std::vector<Vec3f> corners, uint32_t material, const 
   data.positions = std::move(corners);
   data.indices = {0, 1, 2, 0, 2, 3};
   AppendPrimitive(scene, data, Transform{}, material, object, "test", name);
+}
+
+Vec3f UniformSphere(Rng& rng) {
+  const float z = 1 - 2 * rng.Uniform(), phi = TwoPi * rng.Uniform();
+  const float r = std::sqrt(std::max(0.0f, 1 - z * z));
+  return {r * std::cos(phi), r * std::sin(phi), z};
+}
+
+SurfacePoint BentSurface(Vec3f p, Vec3f ng, Vec3f wo, float bend, Rng& rng) {
+  SurfacePoint s;
+  s.position = p;
+  s.ng = Normalize(ng);
+  Vec3f n = s.ng;
+  if (bend > 0) n = Normalize(s.ng + UniformSphere(rng) * bend);
+  if (Dot(n, s.ng) <= 0) n = s.ng;
+  s.shading = Frame::FromZ(n);
+  s.wo = Normalize(Dot(wo, s.ng) < 0 ? -wo : wo);
+  return s;
 }
 
 Image RenderAnalyticImage(const Scene& scene, int width, int height) {

@@ -6,6 +6,7 @@
 
 #include "penumbra/accel/embree_scene.h"
 #include "penumbra/image/image.h"
+#include "penumbra/math/rng.h"
 #include "penumbra/render/gbuffer.h"
 #include "penumbra/render/lighting.h"
 #include "penumbra/render/reference.h"
@@ -18,6 +19,13 @@ Material LambertMaterial(Vec3f albedo, const std::string& name = "lambert");
 
 // Appends the quad 'corners' (two triangles 0 1 2, 0 2 3) as a new object named 'name'.
 void AddQuad(Scene& scene, std::vector<Vec3f> corners, uint32_t material, const std::string& name);
+
+// A direction uniform on the unit sphere.
+Vec3f UniformSphere(Rng& rng);
+
+// A shading point at 'p' with geometric normal 'ng', its shading normal bent from it at random
+// by up to 'bend', seen from 'wo' (flipped onto ng's side); its BSDF is the caller's to set.
+SurfacePoint BentSurface(Vec3f p, Vec3f ng, Vec3f wo, float bend, Rng& rng);
 
 // Renders 'scene' with --method analytic (G-buffer + LTC) from its first camera.
 Image RenderAnalyticImage(const Scene& scene, int width, int height);

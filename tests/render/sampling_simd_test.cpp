@@ -40,11 +40,7 @@ constexpr double PdfTolerance = 5e-3;            // relative, against the scalar
 constexpr double SameDirectionTolerance = 1e-4;  // relative: pdf and f L cos / q against the scalar ones at the same direction
 constexpr double DisagreeFraction = 2e-3;        // lanes whose outcome differs
 
-Vec3f UniformSphere(Rng& rng) {
-  const float z = 1 - 2 * rng.Uniform(), phi = TwoPi * rng.Uniform();
-  const float r = std::sqrt(std::max(0.0f, 1 - z * z));
-  return {r * std::cos(phi), r * std::sin(phi), z};
-}
+using test::UniformSphere;
 
 // A rectangle of half sizes (a, b) about 'center', emitting along 'normal'.
 PolygonLight Rectangle(Vec3f center, Vec3f normal, float a, float b, bool twoSided = false, float rotation = 0) {
@@ -66,14 +62,7 @@ BsdfParams Material(Rng& rng, int kind) {
 }
 
 SurfacePoint MakeSurface(Vec3f p, Vec3f ng, Vec3f wo, float bend, Rng& rng, int kind) {
-  SurfacePoint s;
-  s.position = p;
-  s.ng = Normalize(ng);
-  Vec3f n = s.ng;
-  if (bend > 0) n = Normalize(s.ng + UniformSphere(rng) * bend);
-  if (Dot(n, s.ng) <= 0) n = s.ng;
-  s.shading = Frame::FromZ(n);
-  s.wo = Normalize(Dot(wo, s.ng) < 0 ? -wo : wo);
+  SurfacePoint s = test::BentSurface(p, ng, wo, bend, rng);
   s.bsdf = Material(rng, kind);
   return s;
 }
