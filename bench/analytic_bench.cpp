@@ -56,6 +56,12 @@ void BM_AnalyticPixelQuad(benchmark::State& state) {
 
 BENCHMARK(BM_AnalyticPixelQuad)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
+// The ISA benchmarks' arguments: every instruction set (unsupported ones skip), medians of 5.
+void EveryIsa(benchmark::internal::Benchmark* b) {
+  for (const SimdIsa isa : {SimdIsa::Scalar, SimdIsa::Sse4, SimdIsa::Avx2, SimdIsa::Avx512}) b->Arg(int(isa));
+  b->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+}
+
 // U of one light at every surface, shaders (and their SoA form) built beforehand: the part of
 // the lighting pass's "analytic" phase that runs once per (pixel, light).
 void BM_AnalyticShadeIsa(benchmark::State& state) {
@@ -89,14 +95,7 @@ void BM_AnalyticShadeIsa(benchmark::State& state) {
   state.SetLabel(SimdIsaName(isa));
 }
 
-BENCHMARK(BM_AnalyticShadeIsa)
-    ->Arg(int(SimdIsa::Scalar))
-    ->Arg(int(SimdIsa::Sse4))
-    ->Arg(int(SimdIsa::Avx2))
-    ->Arg(int(SimdIsa::Avx512))
-    ->Unit(benchmark::kMillisecond)
-    ->Repetitions(5)
-    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_AnalyticShadeIsa)->Apply(EveryIsa);
 
 // The lighting pass's sampling work per (pixel, light) at 1 spp on the scalar reference: the
 // light seen from the point (spherical rectangle), the MIS set-up and one sample with its pdfs
@@ -194,14 +193,7 @@ void BM_ShadowRaySamplingIsa(benchmark::State& state) {
   state.SetLabel(SimdIsaName(isa));
 }
 
-BENCHMARK(BM_ShadowRaySamplingIsa)
-    ->Arg(int(SimdIsa::Scalar))
-    ->Arg(int(SimdIsa::Sse4))
-    ->Arg(int(SimdIsa::Avx2))
-    ->Arg(int(SimdIsa::Avx512))
-    ->Unit(benchmark::kMillisecond)
-    ->Repetitions(5)
-    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_ShadowRaySamplingIsa)->Apply(EveryIsa);
 
 // The lighting pass's random numbers per (pixel, light, sample): ScreenSampler's Get1D and
 // Get2D (blue noise, the default) per pixel (Arg 0: the scalar path), or per 16x16 tile through
