@@ -96,8 +96,8 @@ std::vector<float> EstimateNoise(const std::function<float(int, int)>& ratio, in
   return noise;
 }
 
-// The noise at which σ = saturate(1.5·noise)·R reaches the pass-through limit of 0.5 pixel.
-float PassThroughNoise(int radius) { return 0.5f / (1.5f * radius); }
+// The noise at which σ = saturate(s·noise)·R reaches the pass-through limit of 0.5 pixel.
+float PassThroughNoise(int radius) { return 0.5f / (DenoiseOptions{}.noiseScale * float(radius)); }
 
 TEST(DenoiseNoiseEstimate, ZeroOnAConstantRatio) {
   const int w = 48, h = 40;
@@ -279,7 +279,11 @@ void ExpectSidesDoNotMix(const char* what, const GBuffer& g, const std::function
     });
   };
   const Inputs a = make(0.9f), b = make(0.05f);
-  ShadowDenoiser denoiser(DenoiseOptions{});
+  // The talk's noise scale, at which most of this noise is filtered: the test needs the
+  // filter's cross-edge weights at work.
+  DenoiseOptions options;
+  options.noiseScale = 1.5f;
+  ShadowDenoiser denoiser(options);
   DenoisedShadows outA, outB;
   denoiser.Denoise(g, a.unshadowed, a.shadowed, a.estimate, 3, outA, DenoiseOutputs::All());
   denoiser.Denoise(g, b.unshadowed, b.shadowed, b.estimate, 3, outB, DenoiseOutputs::All());
@@ -539,6 +543,9 @@ TEST(DenoiseOptionsTest, ValidationRejectsImpossibleValues) {
   rejects([](DenoiseOptions& o) { o.radius = -3; }, "radius");
   rejects([](DenoiseOptions& o) { o.radius = MaxDenoiseRadius + 1; }, "radius");
   rejects([](DenoiseOptions& o) { o.noiseRadius = 1; }, "noise_radius");
+  rejects([](DenoiseOptions& o) { o.noiseScale = 0; }, "noise_scale");
+  rejects([](DenoiseOptions& o) { o.noiseScale = std::nanf(""); }, "noise_scale");
+  rejects([](DenoiseOptions& o) { o.noiseScale = 17; }, "noise_scale");
   rejects([](DenoiseOptions& o) { o.lineCount = 0; }, "lines");
   rejects([](DenoiseOptions& o) { o.lineCount = MaxNoiseLines + 1; }, "lines");
   rejects([](DenoiseOptions& o) { o.depthWeight = -1; }, "depth_weight");
@@ -551,11 +558,12 @@ TEST(DenoiseOptionsTest, ParsesJsonAndNamesTheFileInErrors) {
   using nlohmann::json;
   EXPECT_EQ(DenoiseOptionsFromJson(json::object(), "scene.json"), DenoiseOptions{});
   const DenoiseOptions o = DenoiseOptionsFromJson(
-      json::parse(R"({"radius": 5, "noise_radius": 6, "lines": 3, "depth_weight": 2.5, "normal_weight": 0,
+      json::parse(R"({"radius": 5, "noise_scale": 1.5, "noise_radius": 6, "lines": 3, "depth_weight": 2.5, "normal_weight": 0,
                       "plane_weight": 7, "analytic_weight": 0.25})"),
       "scene.json");
   EXPECT_EQ(o.radius, 5);
   EXPECT_EQ(o.noiseRadius, 6);
+  EXPECT_EQ(o.noiseScale, 1.5f);
   EXPECT_EQ(o.lineCount, 3);
   EXPECT_EQ(o.depthWeight, 2.5f);
   EXPECT_EQ(o.normalWeight, 0.0f);

@@ -28,6 +28,8 @@ void CheckWeight(const char* name, float value) {
 void DenoiseOptions::Validate() const {
   CheckRange("radius", radius, 1, MaxDenoiseRadius);
   CheckRange("noise_radius", noiseRadius, 2, MaxNoiseRadius);
+  if (!(noiseScale > 0 && noiseScale <= 16))
+    throw std::invalid_argument("denoise noise_scale must be in (0, 16], got " + std::to_string(noiseScale));
   CheckRange("lines", lineCount, 1, MaxNoiseLines);
   CheckWeight("depth_weight", depthWeight);
   CheckWeight("normal_weight", normalWeight);
@@ -55,6 +57,7 @@ DenoiseOptions DenoiseOptionsFromJson(const nlohmann::json& object, const std::s
   for (const auto& [key, value] : object.items()) {
     if (key == "radius") readInt(key, o.radius);
     else if (key == "noise_radius") readInt(key, o.noiseRadius);
+    else if (key == "noise_scale") readFloat(key, o.noiseScale);
     else if (key == "lines") readInt(key, o.lineCount);
     else if (key == "depth_weight") readFloat(key, o.depthWeight);
     else if (key == "normal_weight") readFloat(key, o.normalWeight);
@@ -62,7 +65,8 @@ DenoiseOptions DenoiseOptionsFromJson(const nlohmann::json& object, const std::s
     else if (key == "analytic_weight") readFloat(key, o.analyticWeight);
     else
       fail("unknown key '" + key +
-           "' (radius, noise_radius, lines, depth_weight, normal_weight, plane_weight, analytic_weight)");
+           "' (radius, noise_scale, noise_radius, lines, depth_weight, normal_weight, plane_weight, "
+           "analytic_weight)");
   }
   try {
     o.Validate();
@@ -74,6 +78,7 @@ DenoiseOptions DenoiseOptionsFromJson(const nlohmann::json& object, const std::s
 
 nlohmann::json DenoiseOptionsToJson(const DenoiseOptions& o) {
   return {{"radius", o.radius},
+          {"noise_scale", o.noiseScale},
           {"noise_radius", o.noiseRadius},
           {"lines", o.lineCount},
           {"depth_weight", o.depthWeight},

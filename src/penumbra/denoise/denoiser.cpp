@@ -204,7 +204,7 @@ void ShadowDenoiser::Run(const GBuffer& g, const Image& unshadowed, const Image&
   noiseEstimator_.Estimate(ratio_, options_.noiseRadius, options_.lineCount, seed, rawNoise_);
   timings.noise = MsSince(start);
 
-  // Pass 2: 3×3 box blur of the estimate, then each pixel's σ = saturate(1.5·noise)·R
+  // Pass 2: 3×3 box blur of the estimate, then each pixel's σ = saturate(s·noise)·R (s = noiseScale)
   // (· the caller's per-pixel filter scale), 0 where it passes through (σ <= 0.5:
   // no shadow noise there).
   start = Clock::now();
@@ -216,7 +216,7 @@ void ShadowDenoiser::Run(const GBuffer& g, const Image& unshadowed, const Image&
     float* __restrict sigma = sigma_.data() + size_t(y) * width;
     const float* __restrict history = filterScale ? filterScale + size_t(y) * width : nullptr;
     for (int x = 0; x < width; ++x) {
-      const float scaled = 1.5f * noise[x];
+      const float scaled = options_.noiseScale * noise[x];
       float s = SelectBits(LaneMask(scaled < 1.0f), scaled, 1.0f) * R;
       if (history) s *= history[x];
       sigma[x] = KeepBits(LaneMask((valid[x] != 0) & (s > 0.5f)), s);
