@@ -279,11 +279,7 @@ void ExpectSidesDoNotMix(const char* what, const GBuffer& g, const std::function
     });
   };
   const Inputs a = make(0.9f), b = make(0.05f);
-  // The talk's noise scale, at which most of this noise is filtered: the test needs the
-  // filter's cross-edge weights at work.
-  DenoiseOptions options;
-  options.noiseScale = 1.5f;
-  ShadowDenoiser denoiser(options);
+  ShadowDenoiser denoiser(DenoiseOptions{});
   DenoisedShadows outA, outB;
   denoiser.Denoise(g, a.unshadowed, a.shadowed, a.estimate, 3, outA, DenoiseOutputs::All());
   denoiser.Denoise(g, b.unshadowed, b.shadowed, b.estimate, 3, outB, DenoiseOutputs::All());
@@ -558,12 +554,12 @@ TEST(DenoiseOptionsTest, ParsesJsonAndNamesTheFileInErrors) {
   using nlohmann::json;
   EXPECT_EQ(DenoiseOptionsFromJson(json::object(), "scene.json"), DenoiseOptions{});
   const DenoiseOptions o = DenoiseOptionsFromJson(
-      json::parse(R"({"radius": 5, "noise_scale": 1.5, "noise_radius": 6, "lines": 3, "depth_weight": 2.5, "normal_weight": 0,
+      json::parse(R"({"radius": 5, "noise_scale": 1, "noise_radius": 6, "lines": 3, "depth_weight": 2.5, "normal_weight": 0,
                       "plane_weight": 7, "analytic_weight": 0.25})"),
       "scene.json");
   EXPECT_EQ(o.radius, 5);
   EXPECT_EQ(o.noiseRadius, 6);
-  EXPECT_EQ(o.noiseScale, 1.5f);
+  EXPECT_EQ(o.noiseScale, 1.0f);
   EXPECT_EQ(o.lineCount, 3);
   EXPECT_EQ(o.depthWeight, 2.5f);
   EXPECT_EQ(o.normalWeight, 0.0f);

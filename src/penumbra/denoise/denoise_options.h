@@ -1,7 +1,7 @@
 #pragma once
 // Parameters of the shadow denoiser (docs/denoiser.md), with the defaults the project
 // measured, their validation, and their JSON form:
-//   {"radius": 4, "noise_scale": 1, "noise_radius": 8, "lines": 4,
+//   {"radius": 4, "noise_scale": 1.5, "noise_radius": 8, "lines": 4,
 //    "depth_weight": 16, "normal_weight": 16, "plane_weight": 16, "analytic_weight": 1}
 // Every key is optional; an unknown key is an error.
 
@@ -17,10 +17,11 @@ struct DenoiseOptions {
   // is near R there: R trades noise for blur. 4 had the lowest error against the reference
   // on the bundled scenes at 512 and at 960 pixels wide (docs/denoiser.md).
   int radius = 4;
-  // s: how the noise estimate maps to the radius. 1.5 (the talk's) saturates σ at R in most
-  // penumbrae at 1-2 spp; 1 blurs contact shadows less and measured lower error on four of
-  // five scenes (docs/denoiser.md, "Noise scale").
-  float noiseScale = 1;
+  // s: how the noise estimate maps to the radius (the talk's 1.5). It saturates σ at R in
+  // most penumbrae at 1-2 spp; 1 blurs contact shadows less and lowers single frames' error
+  // on four of five scenes measured, but leaves accumulated frames noisier (docs/denoiser.md,
+  // "Noise scale").
+  float noiseScale = 1.5f;
   // R_e: half length of each noise-estimation line, in samples (2·R_e + 1 samples a line).
   // Longer lines tell a hard edge from noise better (the edge's share falls as 1/sqrt(R_e)).
   int noiseRadius = 8;
