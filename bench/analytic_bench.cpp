@@ -7,6 +7,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <optional>
 #include <vector>
 
 #include "penumbra/accel/embree_scene.h"
@@ -57,6 +58,14 @@ void BM_AnalyticPixelQuad(benchmark::State& state) {
 BENCHMARK(BM_AnalyticPixelQuad)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 // The ISA benchmarks' arguments: every instruction set (unsupported ones skip), medians of 5.
+// The ISA of an EveryIsa run, or nothing (the run skipped) where this CPU or build lacks it.
+std::optional<SimdIsa> BenchmarkedIsa(benchmark::State& state) {
+  const SimdIsa isa = SimdIsa(state.range(0));
+  if (IsSimdIsaSupported(isa)) return isa;
+  state.SkipWithError("ISA not supported by this CPU or build");
+  return std::nullopt;
+}
+
 void EveryIsa(benchmark::internal::Benchmark* b) {
   for (const SimdIsa isa : {SimdIsa::Scalar, SimdIsa::Sse4, SimdIsa::Avx2, SimdIsa::Avx512}) b->Arg(int(isa));
   b->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
@@ -66,11 +75,9 @@ void EveryIsa(benchmark::internal::Benchmark* b) {
 // the lighting pass's "analytic" phase that runs once per (pixel, light).
 void BM_AnalyticShadeIsa(benchmark::State& state) {
   auto& f = AnalyticFixture::Get();
-  const SimdIsa isa = SimdIsa(state.range(0));
-  if (!IsSimdIsaSupported(isa)) {
-    state.SkipWithError("ISA not supported by this CPU or build");
-    return;
-  }
+  const std::optional<SimdIsa> found = BenchmarkedIsa(state);
+  if (!found) return;
+  const SimdIsa isa = *found;
   const PolygonLight& light = f.scene.lights[0];
   std::vector<AnalyticShader> shaders;
   for (const SurfacePoint& s : f.surfaces) shaders.emplace_back(s);
@@ -136,11 +143,9 @@ BENCHMARK(BM_ShadowRaySampling)->Unit(benchmark::kMillisecond)->Repetitions(5)->
 // and I_D, I_S given (the lighting pass builds them once per tile), the numbers drawn per sample.
 void BM_ShadowRaySamplingIsa(benchmark::State& state) {
   auto& f = AnalyticFixture::Get();
-  const SimdIsa isa = SimdIsa(state.range(0));
-  if (!IsSimdIsaSupported(isa)) {
-    state.SkipWithError("ISA not supported by this CPU or build");
-    return;
-  }
+  const std::optional<SimdIsa> found = BenchmarkedIsa(state);
+  if (!found) return;
+  const SimdIsa isa = *found;
   const PolygonLight& light = f.scene.lights[0];
   const size_t n = f.surfaces.size(), padded = PaddedSimdCount(n);
   std::vector<AnalyticLightTerms> terms;
