@@ -182,6 +182,43 @@ TEST(AnalyticSimd, EveryIsaMatchesTheScalarShaderLaneByLane) {
 
 // The result of a lane does not depend on the lanes beside it (nor, hence, on the ISA's width
 // or on the tile a pixel lands in): one point alone gives what it gives in a batch.
+// SetupAnalyticSimd (the per-point set-up, from the G-buffer's fields) against AnalyticShader's
+// constructor and AnalyticPoints::Set: the same float operations in the same order, so every
+// field is bit-identical, on every ISA. The points: every case above plus normal incidence,
+// views below the shading horizon, materials without a specular lobe and extreme roughness.
+TEST(AnalyticSimd, SetupMatchesTheScalarShaderBitForBit) {
+  std::vector<SurfacePoint> points;
+  for (const Case& c : Cases()) points.insert(points.end(), c.points.begin(), c.points.end());
+  Rng rng(3);
+  for (int i = 0; i < 64; ++i) {
+    SurfacePoint s = MakeSurface(UniformSphere(rng), UniformSphere(rng), UniformSphere(rng), 0.4f, rng);
+    switch (i % 4) {
+      case 0: s.wo = s.shading.z; break;                                   // normal incidence
+      case 1: s.wo = -s.wo; break;                                         // may be below the horizon
+      case 2: s.bsdf.f0 = s.bsdf.f90 = Vec3f{0}; break;                    // no specular lobe
+      default: s.bsdf.alpha = i % 8 == 3 ? MinGgxAlpha : 1.0f; break;      // roughness at the table's ends
+    }
+    points.push_back(s);
+  }
+  const GBuffer g = test::GBufferOf(points);
+  const size_t n = points.size();
+  AnalyticPoints expected;
+  expected.Resize(n);
+  for (size_t i = 0; i < n; ++i) expected.Set(i, AnalyticShader(g.Surface(i)));
+  SurfacePoints in;
+  in.Resize(n);
+  for (size_t i = 0; i < n; ++i) in.Set(i, g, i);
+  in.Pad();
+  for (SimdIsa isa : SupportedSimdIsas()) {
+    AnalyticPoints out;
+    SetupAnalyticSimd(isa, in, out);
+    ASSERT_EQ(out.count, n);
+    for (int f = 0; f < AnalyticPoints::FieldCount; ++f)
+      for (size_t i = 0; i < n; ++i)
+        ASSERT_EQ(out.field[f][i], expected.field[f][i]) << SimdIsaName(isa) << " field " << f << " point " << i;
+  }
+}
+
 TEST(AnalyticSimd, ALaneDoesNotDependOnItsNeighbours) {
   const Case c = RandomCase();
   std::vector<AnalyticShader> shaders;

@@ -49,6 +49,26 @@ SurfacePoint BentSurface(Vec3f p, Vec3f ng, Vec3f wo, float bend, Rng& rng) {
   return s;
 }
 
+GBuffer GBufferOf(const std::vector<SurfacePoint>& points) {
+  GBuffer g;
+  g.width = int(points.size());
+  g.height = 1;
+  for (const SurfacePoint& s : points) {
+    g.valid.push_back(1);
+    g.position.push_back(s.position);
+    g.geometricNormal.push_back(s.ng);
+    g.shadingNormal.push_back(s.shading.z);
+    g.wo.push_back(s.wo);
+    g.depth.push_back(s.depth);
+    g.bsdf.push_back(s.bsdf);
+    g.emitted.push_back(s.emitted);
+    g.albedo.push_back(s.albedo);
+    g.object.push_back(s.object);
+    g.material.push_back(s.material);
+  }
+  return g;
+}
+
 Image RenderAnalyticImage(const Scene& scene, int width, int height) {
   EmbreeDevice device;
   const EmbreeScene accel(device, scene);

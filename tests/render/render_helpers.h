@@ -26,6 +26,8 @@ Vec3f UniformSphere(Rng& rng);
 // A shading point at 'p' with geometric normal 'ng', its shading normal bent from it at random
 // by up to 'bend', seen from 'wo' (flipped onto ng's side); its BSDF is the caller's to set.
 SurfacePoint BentSurface(Vec3f p, Vec3f ng, Vec3f wo, float bend, Rng& rng);
+// A one-row G-buffer holding these surface points (their shading frames' z as the normal).
+GBuffer GBufferOf(const std::vector<SurfacePoint>& points);
 
 // Renders 'scene' with --method analytic (G-buffer + LTC) from its first camera.
 Image RenderAnalyticImage(const Scene& scene, int width, int height);

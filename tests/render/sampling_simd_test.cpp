@@ -269,6 +269,42 @@ TEST(SamplingSimd, EveryIsaMatchesTheScalarMixtureLaneByLane) {
 }
 
 // A lane's result does not depend on the lanes beside it: one point alone gives the same bits.
+// SetSamplingPointsSimd (from the G-buffer's fields) against SamplingPoints::Set: bit-identical
+// on every ISA, on every case's points plus normal incidence and views below the horizon.
+TEST(SamplingSimd, PointSetupMatchesTheScalarSetBitForBit) {
+  std::vector<SurfacePoint> points;
+  for (const Case& c : Cases()) points.insert(points.end(), c.points.begin(), c.points.end());
+  Rng rng(5);
+  for (int i = 0; i < 32; ++i) {
+    SurfacePoint s = MakeSurface(UniformSphere(rng), UniformSphere(rng), UniformSphere(rng), 0.4f, rng, i % 3);
+    if (i % 2) s.wo = s.shading.z;
+    else s.wo = -s.wo;
+    points.push_back(s);
+  }
+  const GBuffer g = test::GBufferOf(points);
+  const size_t n = points.size();
+  SamplingPoints expected;
+  expected.Resize(n);
+  SurfacePoints in;
+  in.Resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const SurfacePoint s = g.Surface(i);
+    const AnalyticShader shader(s);
+    expected.Set(i, s, s.shading.ToLocal(s.wo), shader.DiffuseAlbedo(), shader.SpecularAlbedo());
+    in.Set(i, g, i);
+  }
+  in.Pad();
+  for (SimdIsa isa : SupportedSimdIsas()) {
+    AnalyticPoints analytic;
+    SetupAnalyticSimd(isa, in, analytic);
+    SamplingPoints out;
+    SetSamplingPointsSimd(isa, in, analytic, out);
+    for (int f = 0; f < SamplingPoints::FieldCount; ++f)
+      for (size_t i = 0; i < n; ++i)
+        ASSERT_EQ(out.field[f][i], expected.field[f][i]) << SimdIsaName(isa) << " field " << f << " point " << i;
+  }
+}
+
 TEST(SamplingSimd, ALaneDoesNotDependOnItsNeighbours) {
   const Case c = RandomCase();
   const Inputs all = MakeInputs(c);

@@ -5,11 +5,16 @@
 
 #include "penumbra/render/analytic_simd.h"
 
+#include <cstddef>
+
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "penumbra/render/analytic_simd.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
+#include "penumbra/render/frame_simd-inl.h"
+
+#include "penumbra/ltc/ltc_table.h"
 #include "penumbra/math/constants.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -237,7 +242,131 @@ void ShadeBatch(D d, const AnalyticPoints& pts, const LightGeometry& light, size
   }
 }
 
+
+// One batch of SetupAnalyticSimd: AnalyticShader's constructor, operation for operation.
+void SetupBatch(D d, const SurfacePoints& in, size_t i, AnalyticPoints& out) {
+  using DI = hn::RebindToSigned<D>;
+  const DI di;
+  auto load = [&](SurfacePoints::Field f) { return hn::LoadU(d, in[f] + i); };
+  auto store = [&](AnalyticPoints::Field f, V v) { hn::StoreU(v, d, out.field[f].data() + i); };
+  const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
+  store(AnalyticPoints::Px, load(SurfacePoints::Px));
+  store(AnalyticPoints::Py, load(SurfacePoints::Py));
+  store(AnalyticPoints::Pz, load(SurfacePoints::Pz));
+
+  // LtcShadingFrame(n, wo): x along wo's part orthogonal to n (orthogonalised twice), y = n x x;
+  // Frame::FromZ(n) (Duff et al. 2017) at normal incidence.
+  const V nx = load(SurfacePoints::Nsx), ny = load(SurfacePoints::Nsy), nz = load(SurfacePoints::Nsz);
+  const V wox = load(SurfacePoints::Wox), woy = load(SurfacePoints::Woy), woz = load(SurfacePoints::Woz);
+  const V nDotWo = Dot3(nx, ny, nz, wox, woy, woz);
+  V tx = hn::Sub(wox, hn::Mul(nx, nDotWo)), ty = hn::Sub(woy, hn::Mul(ny, nDotWo)), tz = hn::Sub(woz, hn::Mul(nz, nDotWo));
+  const auto normalIncidence = hn::Lt(Dot3(tx, ty, tz, tx, ty, tz), hn::Set(d, 1e-12f));
+  const V nDotT = Dot3(nx, ny, nz, tx, ty, tz);
+  tx = hn::Sub(tx, hn::Mul(nx, nDotT));
+  ty = hn::Sub(ty, hn::Mul(ny, nDotT));
+  tz = hn::Sub(tz, hn::Mul(nz, nDotT));
+  const V inverseLength = hn::Div(one, hn::Sqrt(Dot3(tx, ty, tz, tx, ty, tz)));
+  V xx = hn::Mul(tx, inverseLength), xy = hn::Mul(ty, inverseLength), xz = hn::Mul(tz, inverseLength);
+  V yx = hn::Sub(hn::Mul(ny, xz), hn::Mul(nz, xy)), yy = hn::Sub(hn::Mul(nz, xx), hn::Mul(nx, xz)),
+    yz = hn::Sub(hn::Mul(nx, xy), hn::Mul(ny, xx));
+  {
+    V fxx, fxy, fxz, fyx, fyy, fyz;
+    FrameFromZ(d, nx, ny, nz, fxx, fxy, fxz, fyx, fyy, fyz);
+    xx = hn::IfThenElse(normalIncidence, fxx, xx);
+    xy = hn::IfThenElse(normalIncidence, fxy, xy);
+    xz = hn::IfThenElse(normalIncidence, fxz, xz);
+    yx = hn::IfThenElse(normalIncidence, fyx, yx);
+    yy = hn::IfThenElse(normalIncidence, fyy, yy);
+    yz = hn::IfThenElse(normalIncidence, fyz, yz);
+  }
+  store(AnalyticPoints::T1x, xx);
+  store(AnalyticPoints::T1y, xy);
+  store(AnalyticPoints::T1z, xz);
+  store(AnalyticPoints::T2x, yx);
+  store(AnalyticPoints::T2y, yy);
+  store(AnalyticPoints::T2z, yz);
+  store(AnalyticPoints::Nx, nx);
+  store(AnalyticPoints::Ny, ny);
+  store(AnalyticPoints::Nz, nz);
+  const V gx = load(SurfacePoints::Ngx), gy = load(SurfacePoints::Ngy), gz = load(SurfacePoints::Ngz);
+  store(AnalyticPoints::GnX, Dot3(gx, gy, gz, xx, xy, xz));
+  store(AnalyticPoints::GnY, Dot3(gx, gy, gz, yx, yy, yz));
+  store(AnalyticPoints::GnZ, Dot3(gx, gy, gz, nx, ny, nz));
+
+  // Nothing when the viewer is below the shading horizon (Bsdf::EvalDiffuse).
+  const V cosThetaO = hn::Min(hn::Max(nDotWo, zero), one);
+  const auto front = hn::Gt(cosThetaO, zero);
+  store(AnalyticPoints::DiffuseR, hn::IfThenElseZero(front, load(SurfacePoints::DiffuseR)));
+  store(AnalyticPoints::DiffuseG, hn::IfThenElseZero(front, load(SurfacePoints::DiffuseG)));
+  store(AnalyticPoints::DiffuseB, hn::IfThenElseZero(front, load(SurfacePoints::DiffuseB)));
+  const V f0[3] = {load(SurfacePoints::F0R), load(SurfacePoints::F0G), load(SurfacePoints::F0B)};
+  const V f90[3] = {load(SurfacePoints::F90R), load(SurfacePoints::F90G), load(SurfacePoints::F90B)};
+  const V maxF0 = hn::Max(f0[0], hn::Max(f0[1], f0[2])), maxF90 = hn::Max(f90[0], hn::Max(f90[1], f90[2]));
+  const auto hasSpecular = hn::And(hn::Or(hn::Gt(maxF90, zero), hn::Gt(maxF0, zero)), front);
+
+  // LookupGgxLtc(sqrt(alpha), cos theta_o): bilinear in the table (IndexCoordinate, Mix).
+  const int size = GgxLtcTableSize();
+  auto indexCoordinate = [&](V p, hn::Vec<DI>& i0, V& t) {
+    const V f = hn::Mul(hn::Min(hn::Max(hn::IfThenZeroElse(hn::IsNaN(p), p), zero), one), hn::Set(d, float(size - 1)));
+    i0 = hn::Min(hn::ConvertTo(di, f), hn::Set(di, size - 2));
+    t = hn::Sub(f, hn::ConvertTo(d, i0));
+  };
+  hn::Vec<DI> ri, vi;
+  V rt, vt;
+  indexCoordinate(hn::Sqrt(load(SurfacePoints::Alpha)), ri, rt);
+  indexCoordinate(hn::Sqrt(hn::Max(hn::Sub(one, cosThetaO), zero)), vi, vt);
+  constexpr int Stride = int(sizeof(LtcTableRecord) / sizeof(float));
+  static_assert(sizeof(LtcTableRecord) == Stride * sizeof(float), "LtcTableRecord: floats only");
+  const float* table = &GgxLtcTableEntry(0, 0).inv11;
+  const auto entry = hn::Mul(hn::Add(hn::Mul(ri, hn::Set(di, size)), vi), hn::Set(di, Stride));
+  const auto entryRow = hn::Add(entry, hn::Set(di, size * Stride));
+  const auto next = hn::Set(di, Stride);
+  auto mix = [&](V a, V b, V t) { return hn::Add(hn::Mul(hn::Sub(one, t), a), hn::Mul(t, b)); };
+  auto lookup = [&](size_t fieldOffset) {  // offsetof the field in LtcTableRecord
+    const float* base = table + fieldOffset / sizeof(float);
+    const V lo = mix(hn::GatherIndex(d, base, entry), hn::GatherIndex(d, base, hn::Add(entry, next)), vt);
+    const V hi = mix(hn::GatherIndex(d, base, entryRow), hn::GatherIndex(d, base, hn::Add(entryRow, next)), vt);
+    return mix(lo, hi, rt);
+  };
+  const V inv11 = lookup(offsetof(LtcTableRecord, inv11)), inv13 = lookup(offsetof(LtcTableRecord, inv13)),
+          inv31 = lookup(offsetof(LtcTableRecord, inv31)), inv33 = lookup(offsetof(LtcTableRecord, inv33));
+  const V magnitude = lookup(offsetof(LtcTableRecord, magnitude)), fresnel = lookup(offsetof(LtcTableRecord, fresnel));
+  const V cosineWeight = lookup(offsetof(LtcTableRecord, cosineWeight));
+  // M = (M^-1)^-1 (LtcMatrix::Inverse), only its last row, and the LTC's mass above the horizon
+  // (Ltc::HorizonFraction).
+  const V inverseDet = hn::Div(one, hn::Sub(hn::Mul(inv11, inv33), hn::Mul(inv13, inv31)));
+  const V m31 = hn::Mul(hn::Neg(inv31), inverseDet), m33 = hn::Mul(inv11, inverseDet);
+  const V horizonLength = hn::Sqrt(hn::Add(hn::Mul(m31, m31), hn::Mul(m33, m33)));
+  const V horizon = hn::IfThenElse(hn::Gt(horizonLength, zero),
+                                   hn::Mul(hn::Set(d, 0.5f), hn::Add(one, hn::Div(m33, horizonLength))), one);
+  // Without a specular lobe: the identity LTC and LtcLookup's defaults.
+  store(AnalyticPoints::Inv11, hn::IfThenElse(hasSpecular, inv11, one));
+  store(AnalyticPoints::Inv13, hn::IfThenElseZero(hasSpecular, inv13));
+  store(AnalyticPoints::Inv22, one);
+  store(AnalyticPoints::Inv31, hn::IfThenElseZero(hasSpecular, inv31));
+  store(AnalyticPoints::Inv33, hn::IfThenElse(hasSpecular, inv33, one));
+  store(AnalyticPoints::Hor31, hn::IfThenElseZero(hasSpecular, m31));
+  store(AnalyticPoints::Hor33, hn::IfThenElse(hasSpecular, m33, one));
+  store(AnalyticPoints::HasSpecular, hn::IfThenElseZero(hasSpecular, one));
+  // E_S = F0 (A - B) + F90 B (LtcLookup::SpecularAlbedo).
+  const V albedoWeight = hn::Sub(magnitude, fresnel);
+  const AnalyticPoints::Field specularAlbedo[3] = {AnalyticPoints::SpecularR, AnalyticPoints::SpecularG,
+                                                   AnalyticPoints::SpecularB};
+  for (int c = 0; c < 3; ++c)
+    store(specularAlbedo[c],
+          hn::IfThenElseZero(hasSpecular, hn::Add(hn::Mul(f0[c], albedoWeight), hn::Mul(f90[c], fresnel))));
+  store(AnalyticPoints::LtcScale, hn::IfThenElse(hasSpecular, hn::Div(hn::Sub(one, cosineWeight), horizon), one));
+  store(AnalyticPoints::CosineWeight, hn::IfThenElseZero(hasSpecular, cosineWeight));
+}
+
 }  // namespace
+
+void SetupAnalytic(const SurfacePoints& in, AnalyticPoints& out) {
+  const D d;
+  const size_t lanes = hn::Lanes(d);
+  const size_t padded = PaddedSimdCount(in.count);
+  for (size_t i = 0; i < padded; i += lanes) SetupBatch(d, in, i, out);
+}
 
 void ShadeAnalytic(const AnalyticPoints& points, const LightGeometry& light, AnalyticTermsSoA& out) {
   const D d;
@@ -302,10 +431,45 @@ void AnalyticPoints::Set(size_t i, const AnalyticShader& s) {
 
 void AnalyticPoints::Pad() { PadFields(field, count); }
 
+void SurfacePoints::Resize(size_t n) {
+  count = n;
+  for (auto& f : field) f.resize(PaddedSimdCount(n));
+}
+
+void SurfacePoints::Set(size_t i, const GBuffer& g, size_t pixel) {
+  const Vec3f p = g.position[pixel], ng = g.geometricNormal[pixel], ns = g.shadingNormal[pixel], wo = g.wo[pixel];
+  const BsdfParams& b = g.bsdf[pixel];
+  const float values[FieldCount] = {p.x,         p.y,         p.z,         ng.x,    ng.y,    ng.z,    ns.x,   ns.y,
+                                    ns.z,        wo.x,        wo.y,        wo.z,    b.alpha, b.diffuse.x, b.diffuse.y,
+                                    b.diffuse.z, b.f0.x,      b.f0.y,      b.f0.z,  b.f90.x, b.f90.y, b.f90.z};
+  for (int f = 0; f < FieldCount; ++f) field[f][i] = values[f];
+}
+
+void SurfacePoints::Pad() { PadFields(field, count); }
+
 void AnalyticTermsSoA::Resize(size_t padded) {
   diffuseIntegral.resize(padded);
   specularIntegral.resize(padded);
   for (auto& u : unshadowed) u.resize(padded);
+}
+
+void SetupAnalyticSimd(SimdIsa isa, const SurfacePoints& in, AnalyticPoints& out) {
+  out.Resize(in.count);
+  if (in.count == 0) return;
+  if (!IsSimdIsaSupported(isa)) isa = SupportedSimdIsas().back();
+  switch (isa) {
+#if HWY_TARGETS & HWY_AVX3
+    case SimdIsa::Avx512: return N_AVX3::SetupAnalytic(in, out);
+#endif
+#if HWY_TARGETS & HWY_AVX2
+    case SimdIsa::Avx2: return N_AVX2::SetupAnalytic(in, out);
+#endif
+#if HWY_TARGETS & HWY_SSE4
+    case SimdIsa::Sse4: return N_SSE4::SetupAnalytic(in, out);
+#endif
+    default: break;
+  }
+  HWY_STATIC_DISPATCH(SetupAnalytic)(in, out);
 }
 
 void ShadeAnalyticSimd(SimdIsa isa, const AnalyticPoints& points, const LightGeometry& light, AnalyticTermsSoA& out) {

@@ -25,6 +25,7 @@
 
 #include "penumbra/lights/polygon_light.h"
 #include "penumbra/render/analytic.h"
+#include "penumbra/render/gbuffer.h"
 #include "penumbra/util/simd_isa.h"
 
 namespace penumbra {
@@ -79,7 +80,40 @@ struct AnalyticPoints {
   void Set(size_t i, const AnalyticShader& shader);
   void Pad();
   const float* operator[](Field f) const { return field[f].data(); }
+  Vec3f DiffuseAlbedo(size_t i) const { return {field[DiffuseR][i], field[DiffuseG][i], field[DiffuseB][i]}; }
+  Vec3f SpecularAlbedo(size_t i) const { return {field[SpecularR][i], field[SpecularG][i], field[SpecularB][i]}; }
 };
+
+// Shading points as the G-buffer stores them, SoA, padded like AnalyticPoints: the input of
+// SetupAnalyticSimd, read once per tile (the shading normal, its frame not yet built).
+struct SurfacePoints {
+  enum Field {
+    Px, Py, Pz,                       // position
+    Ngx, Ngy, Ngz,                    // geometric normal
+    Nsx, Nsy, Nsz,                    // shading normal
+    Wox, Woy, Woz,                    // towards the viewer
+    Alpha,                            // GGX alpha
+    DiffuseR, DiffuseG, DiffuseB,     // BsdfParams
+    F0R, F0G, F0B, F90R, F90G, F90B,
+    FieldCount
+  };
+  size_t count = 0;
+  std::vector<float> field[FieldCount];
+
+  void Resize(size_t n);
+  void Set(size_t i, const GBuffer& g, size_t pixel);
+  void Pad();
+  const float* operator[](Field f) const { return field[f].data(); }
+  Vec3f Position(size_t i) const { return {field[Px][i], field[Py][i], field[Pz][i]}; }
+  Vec3f GeometricNormal(size_t i) const { return {field[Ngx][i], field[Ngy][i], field[Ngz][i]}; }
+};
+
+// AnalyticShader's constructor followed by AnalyticPoints::Set, for every point at once on
+// 'isa' (Scalar: the baseline target's kernel): the LTC frame, the table lookup (bilinear, by
+// gathers), M from M^-1, the horizon fraction and the lobes' albedos, in the scalar code's order
+// of float operations, so the fields are bit-identical to the scalar path's
+// (tests/render/analytic_simd_test.cpp). 'out' is resized to in.count.
+void SetupAnalyticSimd(SimdIsa isa, const SurfacePoints& in, AnalyticPoints& out);
 
 // The kernels' results per point, padded like AnalyticPoints.
 struct AnalyticTermsSoA {

@@ -53,18 +53,19 @@ void RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera& c
   g.camera = camera;
   g.subpixel = subpixel;
   const size_t n = size_t(width) * height;
-  // assign() keeps the capacity: the second frame of a size reuses the first's memory.
-  g.valid.assign(n, 0);
-  g.position.assign(n, Vec3f{0});
-  g.geometricNormal.assign(n, Vec3f{0});
-  g.shadingNormal.assign(n, Vec3f{0});
-  g.wo.assign(n, Vec3f{0});
-  g.depth.assign(n, std::numeric_limits<float>::infinity());
-  g.bsdf.assign(n, BsdfParams{});
-  g.emitted.assign(n, Vec3f{0});
-  g.albedo.assign(n, Vec3f{0});
-  g.object.assign(n, NoHit);
-  g.material.assign(n, NoHit);
+  // resize() keeps the memory of a frame of the same size: a frame loop allocates and clears
+  // nothing, since the tiles below write every pixel (a miss gets the defaults).
+  g.valid.resize(n);
+  g.position.resize(n);
+  g.geometricNormal.resize(n);
+  g.shadingNormal.resize(n);
+  g.wo.resize(n);
+  g.depth.resize(n);
+  g.bsdf.resize(n);
+  g.emitted.resize(n);
+  g.albedo.resize(n);
+  g.object.resize(n);
+  g.material.resize(n);
 
   const CameraRays cameraRays(camera, width, height);
   constexpr int TileSize = 16;
@@ -81,9 +82,16 @@ void RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera& c
     w.hits.resize(w.rays.size());
     accel.IntersectCamera(w.rays, w.hits);
     for (size_t k = 0; k < w.rays.size(); ++k) {
-      if (w.hits[k].triangle == NoHit) continue;
-      const SurfacePoint s = ResolveSurface(scene, w.rays[k], w.hits[k]);
       const size_t i = w.pixels[k];
+      if (w.hits[k].triangle == NoHit) {
+        g.valid[i] = 0;
+        g.position[i] = g.geometricNormal[i] = g.shadingNormal[i] = g.wo[i] = g.emitted[i] = g.albedo[i] = Vec3f{0};
+        g.depth[i] = std::numeric_limits<float>::infinity();
+        g.bsdf[i] = BsdfParams{};
+        g.object[i] = g.material[i] = NoHit;
+        continue;
+      }
+      const SurfacePoint s = ResolveSurface(scene, w.rays[k], w.hits[k]);
       g.valid[i] = 1;
       g.position[i] = s.position;
       g.geometricNormal[i] = s.ng;

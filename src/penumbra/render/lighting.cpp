@@ -36,11 +36,14 @@ struct TileWork {
   // The tile's valid pixels, and their coordinates.
   std::vector<uint32_t> pixel;
   std::vector<int> pixelX, pixelY;
+  SurfacePoints points;  // their G-buffer fields, SoA
+  // The scalar path's per-point state (the scalar ISA, the conditioned variant, or a light the
+  // SIMD sampling does not handle).
   std::vector<SurfacePoint> surface;
   std::vector<Vec3f> woLocal;
   std::vector<AnalyticShader> shader;
   std::vector<Bsdf> bsdf;
-  AnalyticPoints simdPoints;  // the shaders in SoA form, for the SIMD kernels
+  AnalyticPoints simdPoints;  // AnalyticShader's state in SoA form, for the SIMD kernels
   AnalyticTermsSoA simdTerms;
   SamplingPoints samplingPoints;  // the SIMD sampling's per-point inputs, once per tile
   bool samplingPointsSet = false;
@@ -71,9 +74,9 @@ struct TileWork {
   double analyticMs = 0, samplingMs = 0, traceMs = 0, compositeMs = 0;
 };
 
-Ray ShadowRay(const SurfacePoint& s, Vec3f wi, float distance) {
+Ray ShadowRay(Vec3f position, Vec3f ng, Vec3f wi, float distance) {
   Ray r;
-  r.origin = OffsetRayOrigin(s.position, s.ng, wi);
+  r.origin = OffsetRayOrigin(position, ng, wi);
   r.direction = wi;
   r.tnear = 0;
   r.tfar = distance * (1 - ShadowRayShortening);
@@ -84,7 +87,7 @@ Ray ShadowRay(const SurfacePoint& s, Vec3f wi, float distance) {
 // U_l and the lobes' hit probabilities at every pixel of the tile: by the SIMD kernels, or by
 // the scalar reference when isa is Scalar. The conditioned lobes also need the clipped light.
 void ShadeTile(SimdIsa isa, const PolygonLight& light, const LightGeometry* geometry, bool conditioned, TileWork& w) {
-  const size_t n = w.shader.size();
+  const size_t n = w.pixel.size();
   if (isa == SimdIsa::Scalar) {
     for (size_t k = 0; k < n; ++k) w.terms[k] = w.shader[k].Shade(light, conditioned ? &w.clipped[k] : nullptr);
     return;
@@ -95,8 +98,8 @@ void ShadeTile(SimdIsa isa, const PolygonLight& light, const LightGeometry* geom
     t.unshadowed = {w.simdTerms.unshadowed[0][k], w.simdTerms.unshadowed[1][k], w.simdTerms.unshadowed[2][k]};
     t.diffuseIntegral = w.simdTerms.diffuseIntegral[k];
     t.specularIntegral = w.simdTerms.specularIntegral[k];
-    t.diffuseAlbedo = w.shader[k].DiffuseAlbedo();
-    t.specularAlbedo = w.shader[k].SpecularAlbedo();
+    t.diffuseAlbedo = w.simdPoints.DiffuseAlbedo(k);
+    t.specularAlbedo = w.simdPoints.SpecularAlbedo(k);
     if (conditioned) {
       if (MaxComponent(t.unshadowed) > 0)
         w.shader[k].ClipLight(light, w.clipped[k]);
@@ -112,10 +115,7 @@ void SampleBatchSimd(SimdIsa isa, const SamplingLight& light, const ScreenSample
                      uint32_t firstSample, int first, int last, TileWork& w) {
   const size_t n = w.pixel.size();
   if (!w.samplingPointsSet) {
-    w.samplingPoints.Resize(n);
-    for (size_t k = 0; k < n; ++k)
-      w.samplingPoints.Set(k, w.surface[k], w.woLocal[k], w.shader[k].DiffuseAlbedo(), w.shader[k].SpecularAlbedo());
-    w.samplingPoints.Pad();
+    SetSamplingPointsSimd(isa, w.points, w.simdPoints, w.samplingPoints);
     w.samplingPointsSet = true;
   }
   if (first == 0) {
@@ -145,7 +145,8 @@ void SampleBatchSimd(SimdIsa isa, const SamplingLight& light, const ScreenSample
       const Vec3f value{r.valueR[k], r.valueG[k], r.valueB[k]};
       w.unshadowedEstimate[k] += value;
       w.hitWeight[k] += 1 / r.pdf[k];
-      w.rays.push_back(ShadowRay(w.surface[k], Vec3f{r.wx[k], r.wy[k], r.wz[k]}, r.distance[k]));
+      w.rays.push_back(ShadowRay(w.points.Position(k), w.points.GeometricNormal(k), Vec3f{r.wx[k], r.wy[k], r.wz[k]},
+                                 r.distance[k]));
       w.rayOwner.push_back(uint32_t(k));
       w.rayValue.push_back(value);
       w.rayWeight.push_back(1 / r.pdf[k]);
@@ -211,6 +212,9 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
     for (const PolygonLight& light : scene.lights) geometry.emplace_back(light);
   if (options.isa != SimdIsa::Scalar && !conditioned)
     for (const PolygonLight& light : scene.lights) samplingLights.emplace_back(light);
+  // The scalar per-point state is built only where something needs it.
+  bool scalarPoints = options.isa == SimdIsa::Scalar || conditioned;
+  for (const uint32_t l : lights) scalarPoints = scalarPoints || !SimdSamplingSupports(scene.lights[l]);
   ProgressBar progress("lighting", uint64_t(TileCount(width, height, TileSize)), options.progressBar);
 
   ParallelForTiles(width, height, TileSize, [&](const Tile& tile) {
@@ -218,14 +222,10 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
     TileWork& w = workers.local();
     auto t0 = Clock::now();
 
-    // The tile's shading points, their BSDFs and the light-independent part of the LTC.
+    // The tile's shading points and the light-independent part of the LTC.
     w.pixel.clear();
     w.pixelX.clear();
     w.pixelY.clear();
-    w.surface.clear();
-    w.woLocal.clear();
-    w.shader.clear();
-    w.bsdf.clear();
     for (int y = tile.y0; y < tile.y1; ++y)
       for (int x = tile.x0; x < tile.x1; ++x) {
         const size_t i = g.Index(x, y);
@@ -233,19 +233,27 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
         w.pixel.push_back(uint32_t(i));
         w.pixelX.push_back(x);
         w.pixelY.push_back(y);
-        w.surface.push_back(g.Surface(i));
+      }
+    const size_t n = w.pixel.size();
+    w.points.Resize(n);
+    for (size_t k = 0; k < n; ++k) w.points.Set(k, g, w.pixel[k]);
+    w.points.Pad();
+    if (options.isa != SimdIsa::Scalar) {
+      SetupAnalyticSimd(options.isa, w.points, w.simdPoints);
+      w.samplingPointsSet = false;
+    }
+    w.surface.clear();
+    w.woLocal.clear();
+    w.shader.clear();
+    w.bsdf.clear();
+    if (scalarPoints)
+      for (size_t k = 0; k < n; ++k) {
+        w.surface.push_back(g.Surface(w.pixel[k]));
         const SurfacePoint& s = w.surface.back();
         w.woLocal.push_back(s.shading.ToLocal(s.wo));
         w.shader.emplace_back(s);
         w.bsdf.emplace_back(s.bsdf);
       }
-    const size_t n = w.pixel.size();
-    if (options.isa != SimdIsa::Scalar) {
-      w.simdPoints.Resize(n);
-      for (size_t k = 0; k < n; ++k) w.simdPoints.Set(k, w.shader[k]);
-      w.simdPoints.Pad();
-      w.samplingPointsSet = false;
-    }
     w.terms.resize(n);
     if (conditioned) w.clipped.resize(n);
     w.unshadowedEstimate.resize(n);
@@ -267,7 +275,7 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
       if (options.tileCulling) {
         bool reaches = false;
         for (size_t k = 0; k < n && !reaches; ++k)
-          reaches = LightCanReach(light, w.surface[k].position, w.surface[k].ng);
+          reaches = LightCanReach(light, w.points.Position(k), w.points.GeometricNormal(k));
         if (!reaches) {
           ++w.culledTileLights;
           continue;
@@ -338,7 +346,7 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
               ++w.raysHit[k];
               w.unshadowedEstimate[k] += sample->value;
               w.hitWeight[k] += 1 / sample->pdf;
-              w.rays.push_back(ShadowRay(s, sample->wi, sample->distance));
+              w.rays.push_back(ShadowRay(s.position, s.ng, sample->wi, sample->distance));
               w.rayOwner.push_back(uint32_t(k));
               w.rayValue.push_back(sample->value);
               w.rayWeight.push_back(1 / sample->pdf);
@@ -348,11 +356,11 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
         if (options.hardShadows && first == 0)
           for (size_t k = 0; k < n; ++k) {
             if (!(MaxComponent(w.terms[k].unshadowed) > 0)) continue;
-            const SurfacePoint& s = w.surface[k];
-            const Vec3f d = light.Centroid() - s.position;
+            const Vec3f position = w.points.Position(k), ng = w.points.GeometricNormal(k);
+            const Vec3f d = light.Centroid() - position;
             const float distance = Length(d);
-            if (distance > 0 && Dot(d, s.ng) > 0) {
-              w.hardRays.push_back(ShadowRay(s, d / distance, distance));
+            if (distance > 0 && Dot(d, ng) > 0) {
+              w.hardRays.push_back(ShadowRay(position, ng, d / distance, distance));
               w.hardOwner.push_back(uint32_t(k));
             }
           }
@@ -404,7 +412,9 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
 
     t0 = Clock::now();
     for (size_t k = 0; k < n; ++k) {
-      const float diffuse = Luminance(w.shader[k].DiffuseAlbedo()), specular = Luminance(w.shader[k].SpecularAlbedo());
+      const bool scalar = options.isa == SimdIsa::Scalar;
+      const float diffuse = Luminance(scalar ? w.shader[k].DiffuseAlbedo() : w.simdPoints.DiffuseAlbedo(k));
+      const float specular = Luminance(scalar ? w.shader[k].SpecularAlbedo() : w.simdPoints.SpecularAlbedo(k));
       w.sums[Probabilities][k] = {w.weightSum[k] > 0 ? w.lobeProbabilitySum[k] / w.weightSum[k] : 0,
                                   diffuse + specular > 0 ? diffuse / (diffuse + specular) : 1,
                                   w.raysCast[k] > 0 ? float(w.raysHit[k]) / float(w.raysCast[k]) : 0};

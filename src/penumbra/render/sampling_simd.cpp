@@ -9,6 +9,8 @@
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
+#include "penumbra/render/frame_simd-inl.h"
+
 #include "penumbra/math/constants.h"
 #include "penumbra/math/sampling.h"
 
@@ -467,7 +469,57 @@ void SampleBatch(const SamplingPoints& points, const SamplingLight& light, const
   hn::StoreU(value[2], d, out.valueB.data() + i);
 }
 
+
+// SamplingPoints::Set over one batch: the G-buffer's fields, the shading frame Frame::FromZ(ns),
+// wo in it, and P_diff from the lobes' albedos E_D, E_S of AnalyticPoints, in the scalar order.
+void SetPointsBatch(D d, const SurfacePoints& in, const AnalyticPoints& analytic, size_t i, SamplingPoints& out) {
+  auto load = [&](SurfacePoints::Field f) { return hn::LoadU(d, in[f] + i); };
+  auto store = [&](SamplingPoints::Field f, V v) { hn::StoreU(v, d, out.field[f].data() + i); };
+  const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
+  const SurfacePoints::Field copied[] = {SurfacePoints::Px,       SurfacePoints::Py,       SurfacePoints::Pz,
+                                         SurfacePoints::Ngx,      SurfacePoints::Ngy,      SurfacePoints::Ngz,
+                                         SurfacePoints::DiffuseR, SurfacePoints::DiffuseG, SurfacePoints::DiffuseB,
+                                         SurfacePoints::F0R,      SurfacePoints::F0G,      SurfacePoints::F0B,
+                                         SurfacePoints::F90R,     SurfacePoints::F90G,     SurfacePoints::F90B,
+                                         SurfacePoints::Alpha};
+  const SamplingPoints::Field to[] = {SamplingPoints::Px,       SamplingPoints::Py,       SamplingPoints::Pz,
+                                      SamplingPoints::Ngx,      SamplingPoints::Ngy,      SamplingPoints::Ngz,
+                                      SamplingPoints::DiffuseR, SamplingPoints::DiffuseG, SamplingPoints::DiffuseB,
+                                      SamplingPoints::F0R,      SamplingPoints::F0G,      SamplingPoints::F0B,
+                                      SamplingPoints::F90R,     SamplingPoints::F90G,     SamplingPoints::F90B,
+                                      SamplingPoints::Alpha};
+  for (size_t k = 0; k < sizeof(to) / sizeof(to[0]); ++k) store(to[k], load(copied[k]));
+  const V3 n{load(SurfacePoints::Nsx), load(SurfacePoints::Nsy), load(SurfacePoints::Nsz)};
+  V3 x, y;
+  FrameFromZ(d, n.x, n.y, n.z, x.x, x.y, x.z, y.x, y.y, y.z);
+  const V frame[9] = {x.x, x.y, x.z, y.x, y.y, y.z, n.x, n.y, n.z};
+  for (int k = 0; k < 9; ++k) store(SamplingPoints::Field(SamplingPoints::Sxx + k), frame[k]);
+  const V3 wo{load(SurfacePoints::Wox), load(SurfacePoints::Woy), load(SurfacePoints::Woz)};
+  store(SamplingPoints::Wox, Dot(wo, x));
+  store(SamplingPoints::Woy, Dot(wo, y));
+  store(SamplingPoints::Woz, Dot(wo, n));
+  const V f0 = hn::Max(load(SurfacePoints::F0R), hn::Max(load(SurfacePoints::F0G), load(SurfacePoints::F0B)));
+  const V f90 = hn::Max(load(SurfacePoints::F90R), hn::Max(load(SurfacePoints::F90G), load(SurfacePoints::F90B)));
+  store(SamplingPoints::HasSpecular, hn::IfThenElseZero(hn::Or(hn::Gt(f90, zero), hn::Gt(f0, zero)), one));
+  // P_diff = E_D / (E_D + E_S) in luminance (Rec. 709), as ShadowRayMis.
+  auto luminance = [&](AnalyticPoints::Field r, AnalyticPoints::Field g, AnalyticPoints::Field b) {
+    return hn::Add(hn::Add(hn::Mul(hn::Set(d, 0.2126f), hn::LoadU(d, analytic[r] + i)),
+                           hn::Mul(hn::Set(d, 0.7152f), hn::LoadU(d, analytic[g] + i))),
+                   hn::Mul(hn::Set(d, 0.0722f), hn::LoadU(d, analytic[b] + i)));
+  };
+  const V diffuse = luminance(AnalyticPoints::DiffuseR, AnalyticPoints::DiffuseG, AnalyticPoints::DiffuseB);
+  const V specular = luminance(AnalyticPoints::SpecularR, AnalyticPoints::SpecularG, AnalyticPoints::SpecularB);
+  const V total = hn::Add(diffuse, specular);
+  store(SamplingPoints::DiffuseProbability,
+        hn::IfThenElse(hn::Gt(total, zero), Clamp(hn::Div(diffuse, total), zero, one), one));
+}
+
 }  // namespace
+
+void SetSamplingPoints(const SurfacePoints& in, const AnalyticPoints& analytic, SamplingPoints& out) {
+  const size_t lanes = hn::Lanes(D());
+  for (size_t i = 0; i < PaddedSimdCount(in.count); i += lanes) SetPointsBatch(D(), in, analytic, i, out);
+}
 
 void SetupSampling(const SamplingPoints& points, const SamplingLight& light, const float* diffuseIntegral,
                    const float* specularIntegral, SamplingSetup& out) {
@@ -617,6 +669,24 @@ void SampleGrazingLanes(const SamplingPoints& points, const SamplingSetup& setup
 }
 }  // namespace
 
+
+void SetSamplingPointsSimd(SimdIsa isa, const SurfacePoints& in, const AnalyticPoints& analytic, SamplingPoints& out) {
+  out.Resize(in.count);
+  if (in.count == 0) return;
+  switch (Runnable(isa)) {
+#if HWY_TARGETS & HWY_AVX3
+    case SimdIsa::Avx512: return N_AVX3::SetSamplingPoints(in, analytic, out);
+#endif
+#if HWY_TARGETS & HWY_AVX2
+    case SimdIsa::Avx2: return N_AVX2::SetSamplingPoints(in, analytic, out);
+#endif
+#if HWY_TARGETS & HWY_SSE4
+    case SimdIsa::Sse4: return N_SSE4::SetSamplingPoints(in, analytic, out);
+#endif
+    default: break;
+  }
+  HWY_STATIC_DISPATCH(SetSamplingPoints)(in, analytic, out);
+}
 
 void SetupSamplingSimd(SimdIsa isa, const SamplingPoints& points, const SamplingLight& light,
                        const float* diffuseIntegral, const float* specularIntegral, SamplingSetup& out) {

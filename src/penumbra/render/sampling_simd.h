@@ -115,6 +115,11 @@ struct SamplingResults {
   void Resize(size_t padded);
 };
 
+// SamplingPoints::Set for every point at once on 'isa', from the G-buffer's fields and the
+// lobes' albedos E_D, E_S that SetupAnalyticSimd computed for the same points: bit-identical to
+// the scalar Set (tests/render/sampling_simd_test.cpp). 'out' is resized to in.count.
+void SetSamplingPointsSimd(SimdIsa isa, const SurfacePoints& in, const AnalyticPoints& analytic, SamplingPoints& out);
+
 // The set-up for every point: diffuseIntegral, specularIntegral are I_D, I_S (AnalyticTermsSoA).
 void SetupSamplingSimd(SimdIsa isa, const SamplingPoints& points, const SamplingLight& light,
                        const float* diffuseIntegral, const float* specularIntegral, SamplingSetup& out);
