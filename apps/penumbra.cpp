@@ -85,6 +85,7 @@ struct RenderArgs {
   std::string scene;
   std::string method = "reference";
   int spp = 0;  // 0: the method's default (64 for reference, 1 per light otherwise)
+  int rayBudget = 0;  // 0: off (LightingOptions::rayBudget)
   std::string resolution;
   std::string output;
   uint64_t seed = 0;
@@ -179,6 +180,7 @@ FrameOptions MakeFrameOptions(const RenderArgs& args, Method method, LightRatio 
   options.shadowSampling = ParseShadowSampling(args.shadowSampling);
   options.hardShadows = method == Method::HardShadow;
   options.tileCulling = !args.noTileCulling;
+  options.rayBudget = args.rayBudget;
   options.progressBar = !args.quiet;
   return frame;
 }
@@ -226,6 +228,11 @@ int RunRender(const RenderArgs& args) {
     throw UsageError("--edge-samples is an option of single frames (--frames anti-aliases by its jitter)");
   if (method == Method::Analytic && args.spp > 0)
     throw UsageError("--method analytic takes no samples: leave out --spp");
+  if (args.rayBudget > 0) {
+    if (args.spp > 0) throw UsageError("--ray-budget K replaces --spp: K shadow rays per pixel over all lights");
+    if (!UsesLightingPass(method)) throw UsageError("--ray-budget is an option of --method ratio and stochastic");
+    UsageCheck([&] { CheckRayBudget(method, lightRatio, args.rayBudget); });
+  }
   if (args.noDenoise && method != Method::Ratio)
     throw UsageError("--no-denoise is an option of --method ratio (denoised by default)");
   if (args.denoise && method != Method::Stochastic)
@@ -399,6 +406,7 @@ struct BenchArgs {
   std::string shadowSampling = "paper";
   bool noDenoise = false;
   int edgeSamples = FrameOptions{}.edgeSamples;
+  int rayBudget = 0;
   int camera = -1;
   int threads = 0;
   std::string json;
@@ -437,6 +445,8 @@ int RunBench(const BenchArgs& args) {
   options.shadowSampling = ParseShadowSampling(args.shadowSampling);
   options.denoise = !args.noDenoise;
   options.edgeSamples = args.edgeSamples;
+  options.rayBudget = args.rayBudget;
+  if (args.rayBudget > 0 && args.spp != 1) throw UsageError("--ray-budget K replaces --spp");
   TrackCommandLineInputs({args.scene});
   CheckOutputPaths({args.json});
 
@@ -574,6 +584,11 @@ int main(int argc, char** argv) {
                      "lighting-pass methods, default 1)")
       ->check(Integer<int>(1, 1 << 20))
       ->group("Sampling");
+  render->add_option("--ray-budget", args.rayBudget,
+                     "Ratio and stochastic: K shadow rays per pixel in all, each choosing its light in proportion "
+                     "to the light's analytic U (instead of --spp rays per light; docs/methods.md)")
+      ->check(Integer<int>(1, 1024))
+      ->group("Sampling");
   render->add_option("--sampler", args.sampler,
                      "Random numbers of the lighting pass: blue-noise (Sobol, decorrelated across pixels by a "
                      "blue-noise mask), sobol (independent per pixel) or white")
@@ -706,6 +721,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   bench->add_flag("--no-denoise", benchArgs.noDenoise, "Time the raw ratio, without the shadow denoiser");
   bench->add_option("--edge-samples", benchArgs.edgeSamples, "Sub-pixel rays per geometric-edge pixel (0: off; see render --help)")
+      ->check(Integer<int>(0, 1024))
+      ->capture_default_str();
+  bench->add_option("--ray-budget", benchArgs.rayBudget,
+                    "Shadow rays per pixel over all lights, chosen by U (0: --spp per light; see render --help)")
       ->check(Integer<int>(0, 1024))
       ->capture_default_str();
   bench->add_option("--camera,-c", benchArgs.camera, "Index of the scene camera")->check(Integer<int>(0, 1 << 20));

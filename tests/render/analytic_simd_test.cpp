@@ -206,9 +206,7 @@ TEST(AnalyticSimd, SetupMatchesTheScalarShaderBitForBit) {
   expected.Resize(n);
   for (size_t i = 0; i < n; ++i) expected.Set(i, AnalyticShader(g.Surface(i)));
   SurfacePoints in;
-  in.Resize(n);
-  for (size_t i = 0; i < n; ++i) in.Set(i, g, i);
-  in.Pad();
+  in.Gather(g, test::AllPixels(g));
   for (SimdIsa isa : SupportedSimdIsas()) {
     AnalyticPoints out;
     SetupAnalyticSimd(isa, in, out);

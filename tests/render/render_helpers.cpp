@@ -69,6 +69,12 @@ GBuffer GBufferOf(const std::vector<SurfacePoint>& points) {
   return g;
 }
 
+std::vector<uint32_t> AllPixels(const GBuffer& g) {
+  std::vector<uint32_t> pixels(size_t(g.width) * g.height);
+  for (size_t i = 0; i < pixels.size(); ++i) pixels[i] = uint32_t(i);
+  return pixels;
+}
+
 Image RenderAnalyticImage(const Scene& scene, int width, int height) {
   EmbreeDevice device;
   const EmbreeScene accel(device, scene);

@@ -28,6 +28,8 @@ Vec3f UniformSphere(Rng& rng);
 SurfacePoint BentSurface(Vec3f p, Vec3f ng, Vec3f wo, float bend, Rng& rng);
 // A one-row G-buffer holding these surface points (their shading frames' z as the normal).
 GBuffer GBufferOf(const std::vector<SurfacePoint>& points);
+// The indices of all of its pixels, in order.
+std::vector<uint32_t> AllPixels(const GBuffer& g);
 
 // Renders 'scene' with --method analytic (G-buffer + LTC) from its first camera.
 Image RenderAnalyticImage(const Scene& scene, int width, int height);

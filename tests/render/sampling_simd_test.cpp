@@ -286,14 +286,12 @@ TEST(SamplingSimd, PointSetupMatchesTheScalarSetBitForBit) {
   SamplingPoints expected;
   expected.Resize(n);
   SurfacePoints in;
-  in.Resize(n);
+  in.Gather(g, test::AllPixels(g));
   for (size_t i = 0; i < n; ++i) {
     const SurfacePoint s = g.Surface(i);
     const AnalyticShader shader(s);
     expected.Set(i, s, s.shading.ToLocal(s.wo), shader.DiffuseAlbedo(), shader.SpecularAlbedo());
-    in.Set(i, g, i);
   }
-  in.Pad();
   for (SimdIsa isa : SupportedSimdIsas()) {
     AnalyticPoints analytic;
     SetupAnalyticSimd(isa, in, analytic);

@@ -81,6 +81,7 @@ std::vector<BenchRow> RunFrameBench(const Scene& scene, const EmbreeScene& accel
       frame.edgeSamples = options.edgeSamples;
       LightingOptions& lighting = frame.lighting;
       lighting.spp = options.spp;
+      lighting.rayBudget = options.rayBudget;
       lighting.seed = options.seed;
       lighting.sampler = options.sampler;
       lighting.shadowSampling = options.shadowSampling;

@@ -34,7 +34,8 @@ struct BenchOptions {
   SamplerKind sampler = SamplerKind::BlueNoise;
   ShadowSampling shadowSampling = ShadowSampling::Paper;
   bool denoise = true;  // the ratio's shadow denoiser
-  int edgeSamples = FrameOptions{}.edgeSamples;  // sub-pixel rays per edge pixel (0: off)
+  int edgeSamples = FrameOptions{}.edgeSamples;
+  int rayBudget = 0;  // LightingOptions::rayBudget  // sub-pixel rays per edge pixel (0: off)
   DenoiseOptions denoiser;
   Camera camera;
 };

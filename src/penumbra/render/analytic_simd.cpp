@@ -431,21 +431,40 @@ void AnalyticPoints::Set(size_t i, const AnalyticShader& s) {
 
 void AnalyticPoints::Pad() { PadFields(field, count); }
 
-void SurfacePoints::Resize(size_t n) {
-  count = n;
-  for (auto& f : field) f.resize(PaddedSimdCount(n));
+void SurfacePoints::Gather(const GBuffer& g, std::span<const uint32_t> pixels) {
+  count = pixels.size();
+  for (auto& f : field) f.resize(PaddedSimdCount(count));
+  // Field by field: each loop reads one G-buffer plane and writes one array.
+  auto vectors = [&](const PixelVector<Vec3f>& plane, Field x) {
+    float* fx = field[x].data();
+    float* fy = field[x + 1].data();
+    float* fz = field[x + 2].data();
+    for (size_t k = 0; k < count; ++k) {
+      const Vec3f v = plane[pixels[k]];
+      fx[k] = v.x;
+      fy[k] = v.y;
+      fz[k] = v.z;
+    }
+  };
+  vectors(g.position, Px);
+  vectors(g.geometricNormal, Ngx);
+  vectors(g.shadingNormal, Nsx);
+  vectors(g.wo, Wox);
+  float* alpha = field[Alpha].data();
+  float* rgb[9];
+  for (int c = 0; c < 9; ++c) rgb[c] = field[DiffuseR + c].data();
+  for (size_t k = 0; k < count; ++k) {
+    const BsdfParams& b = g.bsdf[pixels[k]];
+    alpha[k] = b.alpha;
+    const Vec3f colours[3] = {b.diffuse, b.f0, b.f90};
+    for (int c = 0; c < 3; ++c) {
+      rgb[3 * c][k] = colours[c].x;
+      rgb[3 * c + 1][k] = colours[c].y;
+      rgb[3 * c + 2][k] = colours[c].z;
+    }
+  }
+  PadFields(field, count);
 }
-
-void SurfacePoints::Set(size_t i, const GBuffer& g, size_t pixel) {
-  const Vec3f p = g.position[pixel], ng = g.geometricNormal[pixel], ns = g.shadingNormal[pixel], wo = g.wo[pixel];
-  const BsdfParams& b = g.bsdf[pixel];
-  const float values[FieldCount] = {p.x,         p.y,         p.z,         ng.x,    ng.y,    ng.z,    ns.x,   ns.y,
-                                    ns.z,        wo.x,        wo.y,        wo.z,    b.alpha, b.diffuse.x, b.diffuse.y,
-                                    b.diffuse.z, b.f0.x,      b.f0.y,      b.f0.z,  b.f90.x, b.f90.y, b.f90.z};
-  for (int f = 0; f < FieldCount; ++f) field[f][i] = values[f];
-}
-
-void SurfacePoints::Pad() { PadFields(field, count); }
 
 void AnalyticTermsSoA::Resize(size_t padded) {
   diffuseIntegral.resize(padded);

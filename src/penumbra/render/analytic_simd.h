@@ -100,9 +100,9 @@ struct SurfacePoints {
   size_t count = 0;
   std::vector<float> field[FieldCount];
 
-  void Resize(size_t n);
-  void Set(size_t i, const GBuffer& g, size_t pixel);
-  void Pad();
+  // The G-buffer's fields of these pixels, in this order (resized and padded; no allocation
+  // once grown).
+  void Gather(const GBuffer& g, std::span<const uint32_t> pixels);
   const float* operator[](Field f) const { return field[f].data(); }
   Vec3f Position(size_t i) const { return {field[Px][i], field[Py][i], field[Pz][i]}; }
   Vec3f GeometricNormal(size_t i) const { return {field[Ngx][i], field[Ngy][i], field[Ngz][i]}; }

@@ -27,6 +27,9 @@ void Accumulate(Image& sum, const Image& add) {
 FrameRenderer::FrameRenderer(const FrameOptions& options) : options_(options), denoiser_(options.denoiser) {
   if (!UsesLightingPass(options.method))
     throw std::invalid_argument("method '" + MethodName(options.method) + "' does not use the lighting pass");
+  CheckRayBudget(options.method, options.lightRatio, options.lighting.rayBudget);
+  // A denoised frame reads U, U_N and S_N only; the other buffers are AOVs.
+  if (Denoised() && !options_.aovs) options_.lighting.allOutputs = false;
 }
 
 bool FrameRenderer::Denoised() const {

@@ -69,6 +69,17 @@ struct TileWork {
   std::vector<Ray> hardRays;
   std::vector<uint32_t> hardOwner;
   std::vector<uint8_t> hardOccluded;
+  // The ray budget: the tile's lights with some U_l > 0, their terms per pixel ([light * n + k]),
+  // the pixels' cumulative luminance over those lights, and one batch's choices grouped by light.
+  std::vector<uint32_t> budgetLights;
+  std::vector<AnalyticLightTerms> budgetTerms;
+  std::vector<float> budgetCdf;
+  std::vector<uint32_t> choiceLight, choiceCount, choiceStart, choiceNext, choicePixel, choiceSample;
+  std::vector<float> choiceProbability;
+  std::vector<uint32_t> groupedPixel, groupedSample;
+  std::vector<float> groupedProbability;
+  SamplingPoints chosenPoints;  // the chosen pixels' rows of samplingPoints
+  std::vector<float> chosenDiffuseIntegral, chosenSpecularIntegral;
   // Counters and per-phase thread time.
   uint64_t shadowRays = 0, tileLights = 0, culledTileLights = 0;
   double analyticMs = 0, samplingMs = 0, traceMs = 0, compositeMs = 0;
@@ -83,6 +94,34 @@ Ray ShadowRay(Vec3f position, Vec3f ng, Vec3f wi, float distance) {
   return r;
 }
 
+
+// The scalar reference's sampler for pixel k and one light: ShadowRayMis and, for the conditioned
+// variant (clipped: the light as AnalyticShader clipped it), the lobe samplers it points to.
+struct ScalarMis {
+  LightFromPoint view;
+  std::optional<LtcPolygonSampler> diffuseLobe, specularLobe;
+  ConditionedLobes lobes;
+  std::optional<ShadowRayMis> mis;
+
+  ScalarMis(const TileWork& w, size_t k, const PolygonLight& light, const AnalyticLightTerms& t,
+            const ClippedLight* clipped)
+      : view(light, w.surface[k].position) {
+    if (clipped) {
+      const AnalyticShader& shader = w.shader[k];
+      lobes.ltcFrame = &shader.LtcFrame();
+      if (Luminance(shader.DiffuseAlbedo()) > 0 && t.diffuseIntegral > 0)
+        lobes.diffuse = &diffuseLobe.emplace(Ltc(), clipped->vertices, clipped->count, light.TwoSided(),
+                                             shader.GeometricNormalLtc(), t.diffuseIntegral, ConditionedTries);
+      if (shader.HasSpecular() && Luminance(shader.SpecularAlbedo()) > 0 && t.specularIntegral > 0)
+        lobes.specular = &specularLobe.emplace(shader.SpecularLtc(), clipped->vertices, clipped->count,
+                                               light.TwoSided(), shader.GeometricNormalLtc(), t.specularIntegral,
+                                               ConditionedTries);
+    }
+    mis.emplace(w.surface[k], w.bsdf[k], w.woLocal[k], light, view, t, clipped ? &lobes : nullptr);
+  }
+  ScalarMis(const ScalarMis&) = delete;
+  ScalarMis& operator=(const ScalarMis&) = delete;
+};
 
 // U_l and the lobes' hit probabilities at every pixel of the tile: by the SIMD kernels, or by
 // the scalar reference when isa is Scalar. The conditioned lobes also need the clipped light.
@@ -154,6 +193,230 @@ void SampleBatchSimd(SimdIsa isa, const SamplingLight& light, const ScreenSample
   }
 }
 
+// The pass-wide inputs of a tile's sampling.
+struct PassInputs {
+  const Scene& scene;
+  const LightingOptions& options;
+  const ScreenSampler& sampler;
+  const std::vector<LightGeometry>& geometry;
+  const std::vector<SamplingLight>& samplingLights;  // empty: no SIMD sampling
+  bool conditioned;
+};
+
+// The sampler stream of the ray budget's light choices (no light has this index).
+constexpr uint32_t LightChoiceStream = 0xffffffffu;
+
+// The ray budget, first half: U_l of every light at every pixel of the tile (summed into U), and
+// the per-pixel cumulative luminance of the lights' U_l, the selection pmf's CDF.
+void ShadeBudgetLights(const PassInputs& in, const std::vector<uint32_t>& lights, TileWork& w) {
+  const size_t n = w.pixel.size();
+  w.budgetLights.clear();
+  w.budgetTerms.clear();
+  for (const uint32_t l : lights) {
+    const PolygonLight& light = in.scene.lights[l];
+    ++w.tileLights;
+    bool reaches = !in.options.tileCulling;
+    for (size_t k = 0; k < n && !reaches; ++k)
+      reaches = LightCanReach(light, w.points.Position(k), w.points.GeometricNormal(k));
+    if (!reaches) {
+      ++w.culledTileLights;
+      continue;
+    }
+    ShadeTile(in.options.isa, light, in.geometry.empty() ? nullptr : &in.geometry[l], false, w);
+    bool lit = false;
+    for (size_t k = 0; k < n; ++k) {
+      w.sums[U][k] += w.terms[k].unshadowed;
+      lit = lit || Luminance(w.terms[k].unshadowed) > 0;
+    }
+    if (!lit) continue;
+    w.budgetLights.push_back(l);
+    w.budgetTerms.insert(w.budgetTerms.end(), w.terms.begin(), w.terms.begin() + ptrdiff_t(n));
+  }
+  const size_t count = w.budgetLights.size();
+  w.budgetCdf.resize(count * n);
+  for (size_t k = 0; k < n; ++k) {
+    float sum = 0;
+    for (size_t t = 0; t < count; ++t) {
+      sum += std::max(Luminance(w.budgetTerms[t * n + k].unshadowed), 0.0f);
+      w.budgetCdf[t * n + k] = sum;
+    }
+  }
+}
+
+// The ray budget's choice for pixel k with number u in [0, 1): the first light whose cumulative
+// luminance exceeds u times the total (never one of luminance 0), and its probability.
+uint32_t ChooseLight(const TileWork& w, size_t k, float u, float& probability) {
+  const size_t n = w.pixel.size(), count = w.budgetLights.size();
+  const float total = w.budgetCdf[(count - 1) * n + k];
+  const float target = u * total;
+  size_t lo = 0, hi = count - 1;  // the answer lies in [lo, hi]
+  while (lo < hi) {
+    const size_t mid = (lo + hi) / 2;
+    if (w.budgetCdf[mid * n + k] > target)
+      hi = mid;
+    else
+      lo = mid + 1;
+  }
+  const float below = lo > 0 ? w.budgetCdf[(lo - 1) * n + k] : 0.0f;
+  probability = (w.budgetCdf[lo * n + k] - below) / total;
+  return uint32_t(lo);
+}
+
+// The ray budget, second half: samples first..last-1 of every pixel, each choosing its light
+// (ChooseLight), grouped by light and drawn by that light's sampler (the SIMD kernel on the
+// chosen pixels' rows, or ShadowRayMis); values divided by the choice's probability.
+void SampleBudgetBatch(const PassInputs& in, int first, int last, TileWork& w) {
+  const size_t n = w.pixel.size(), count = w.budgetLights.size();
+  if (count == 0) return;
+  const LightingOptions& options = in.options;
+  // The choices, counted per light, then grouped by light (a counting sort).
+  w.choiceCount.assign(count, 0);
+  w.choicePixel.clear();
+  w.choiceSample.clear();
+  w.choiceProbability.clear();
+  w.choiceLight.clear();
+  for (size_t k = 0; k < n; ++k) {
+    if (!(w.budgetCdf[(count - 1) * n + k] > 0)) continue;
+    for (int j = first; j < last; ++j) {
+      const uint32_t index = options.firstSample + uint32_t(j);
+      float probability = 0;
+      const uint32_t t = ChooseLight(w, k, in.sampler.Get1D(w.pixelX[k], w.pixelY[k], LightChoiceStream, index, 0),
+                                     probability);
+      w.choicePixel.push_back(uint32_t(k));
+      w.choiceSample.push_back(index);
+      w.choiceProbability.push_back(probability);
+      w.choiceLight.push_back(t);
+      ++w.choiceCount[t];
+    }
+  }
+  const size_t choices = w.choicePixel.size();
+  w.groupedPixel.resize(choices);
+  w.groupedSample.resize(choices);
+  w.groupedProbability.resize(choices);
+  std::vector<uint32_t>& start = w.choiceStart;
+  start.assign(count + 1, 0);
+  for (size_t t = 0; t < count; ++t) start[t + 1] = start[t] + w.choiceCount[t];
+  w.choiceNext.assign(start.begin(), start.end() - 1);
+  for (size_t c = 0; c < choices; ++c) {
+    const uint32_t slot = w.choiceNext[w.choiceLight[c]]++;
+    w.groupedPixel[slot] = w.choicePixel[c];
+    w.groupedSample[slot] = w.choiceSample[c];
+    w.groupedProbability[slot] = w.choiceProbability[c];
+  }
+
+  auto addSample = [&](uint32_t k, float probability, Vec3f value, float pdf, Vec3f wi, float distance) {
+    ++w.raysHit[k];
+    const Vec3f weighted = value * (1 / probability);
+    w.unshadowedEstimate[k] += weighted;
+    w.hitWeight[k] += 1 / (pdf * probability);
+    w.rays.push_back(ShadowRay(w.points.Position(k), w.points.GeometricNormal(k), wi, distance));
+    w.rayOwner.push_back(k);
+    w.rayValue.push_back(weighted);
+    w.rayWeight.push_back(1 / (pdf * probability));
+  };
+  for (size_t t = 0; t < count; ++t) {
+    const size_t begin = start[t], end = start[t + 1], m = end - begin;
+    if (m == 0) continue;
+    const uint32_t l = w.budgetLights[t];
+    const PolygonLight& polygon = in.scene.lights[l];
+    for (size_t c = begin; c < end; ++c) ++w.raysCast[w.groupedPixel[c]];
+    if (!in.samplingLights.empty() && SimdSamplingSupports(polygon)) {
+      // The chosen pixels' rows, their integrals and numbers, through the SIMD kernels.
+      if (!w.samplingPointsSet) {
+        SetSamplingPointsSimd(options.isa, w.points, w.simdPoints, w.samplingPoints);
+        w.samplingPointsSet = true;
+      }
+      SamplingPoints& rows = w.chosenPoints;
+      rows.Resize(m);
+      w.chosenDiffuseIntegral.resize(PaddedSimdCount(m));
+      w.chosenSpecularIntegral.resize(PaddedSimdCount(m));
+      w.samplingNumbers.Resize(PaddedSimdCount(m));
+      for (size_t r = 0; r < m; ++r) {
+        const uint32_t k = w.groupedPixel[begin + r], index = w.groupedSample[begin + r];
+        for (int f = 0; f < SamplingPoints::FieldCount; ++f) rows.field[f][r] = w.samplingPoints.field[f][k];
+        const AnalyticLightTerms& terms = w.budgetTerms[t * n + k];
+        w.chosenDiffuseIntegral[r] = terms.diffuseIntegral;
+        w.chosenSpecularIntegral[r] = terms.specularIntegral;
+        w.samplingNumbers.strategy[r] = in.sampler.Get1D(w.pixelX[k], w.pixelY[k], l, index, 0);
+        const Vec2f u = in.sampler.Get2D(w.pixelX[k], w.pixelY[k], l, index, 1);
+        w.samplingNumbers.u0[r] = u.x;
+        w.samplingNumbers.u1[r] = u.y;
+      }
+      rows.Pad();
+      for (size_t r = m; r < PaddedSimdCount(m); ++r) {
+        w.chosenDiffuseIntegral[r] = w.chosenDiffuseIntegral[m - 1];
+        w.chosenSpecularIntegral[r] = w.chosenSpecularIntegral[m - 1];
+        w.samplingNumbers.strategy[r] = w.samplingNumbers.strategy[m - 1];
+        w.samplingNumbers.u0[r] = w.samplingNumbers.u0[m - 1];
+        w.samplingNumbers.u1[r] = w.samplingNumbers.u1[m - 1];
+      }
+      const SamplingLight& simdLight = in.samplingLights[l];
+      SetupSamplingSimd(options.isa, rows, simdLight, w.chosenDiffuseIntegral.data(), w.chosenSpecularIntegral.data(),
+                        w.samplingSetup);
+      SampleShadowRaysSimd(options.isa, rows, simdLight, w.samplingSetup, w.samplingNumbers, w.samplingResults);
+      const SamplingResults& out = w.samplingResults;
+      const float* lobe = w.samplingSetup[SamplingSetup::LobeProbability];
+      for (size_t r = 0; r < m; ++r) {
+        const uint32_t k = w.groupedPixel[begin + r];
+        w.lobeProbabilitySum[k] += lobe[r];
+        w.weightSum[k] += 1;
+        if (out.hit[r] > 0)
+          addSample(k, w.groupedProbability[begin + r], Vec3f{out.valueR[r], out.valueG[r], out.valueB[r]}, out.pdf[r],
+                    Vec3f{out.wx[r], out.wy[r], out.wz[r]}, out.distance[r]);
+      }
+    } else {
+      for (size_t c = begin; c < end; ++c) {
+        const uint32_t k = w.groupedPixel[c], index = w.groupedSample[c];
+        const AnalyticLightTerms& terms = w.budgetTerms[t * n + k];
+        ClippedLight clipped;
+        if (in.conditioned) w.shader[k].ClipLight(polygon, clipped);
+        const ScalarMis scalar(w, k, polygon, terms, in.conditioned ? &clipped : nullptr);
+        w.lobeProbabilitySum[k] += scalar.mis->LobeProbability();
+        w.weightSum[k] += 1;
+        const float uStrategy = in.sampler.Get1D(w.pixelX[k], w.pixelY[k], l, index, 0);
+        const Vec2f u = in.sampler.Get2D(w.pixelX[k], w.pixelY[k], l, index, 1);
+        const auto sample = scalar.mis->Sample(uStrategy, u, HashKey(options.seed, w.pixel[k], (uint64_t(l) << 32) | index));
+        if (sample && sample->hitsLight)
+          addSample(k, w.groupedProbability[c], sample->value, sample->pdf, sample->wi, sample->distance);
+      }
+    }
+  }
+}
+
+// Visibility of the batch's rays (in packets), and their S_N terms.
+void TraceBatch(const EmbreeScene& accel, const LightingOptions& options, const Tile& tile, TileWork& w) {
+  auto t0 = Clock::now();
+  w.occluded.assign(w.rays.size(), 0);
+  if (!w.rays.empty()) accel.Occluded(w.rays, w.occluded);
+  w.hardOccluded.assign(w.hardRays.size(), 0);
+  if (!w.hardRays.empty()) accel.Occluded(w.hardRays, w.hardOccluded);
+  w.shadowRays += w.rays.size() + w.hardRays.size();
+  w.traceMs += MillisecondsSince(t0);
+  if (options.rayLog) {
+    auto& log = (*options.rayLog)[size_t(tile.index)];
+    log.insert(log.end(), w.rays.begin(), w.rays.end());
+    log.insert(log.end(), w.hardRays.begin(), w.hardRays.end());
+  }
+  t0 = Clock::now();
+  for (size_t r = 0; r < w.rays.size(); ++r) {
+    if (w.occluded[r]) continue;
+    w.shadowedEstimate[w.rayOwner[r]] += w.rayValue[r];
+    w.visibleWeight[w.rayOwner[r]] += w.rayWeight[r];
+  }
+  for (size_t r = 0; r < w.hardRays.size(); ++r)
+    if (!w.hardOccluded[r]) w.hardVisibility[w.hardOwner[r]] = 1;
+  w.compositeMs += MillisecondsSince(t0);
+}
+
+void ClearBatch(TileWork& w) {
+  w.rays.clear();
+  w.rayOwner.clear();
+  w.rayValue.clear();
+  w.rayWeight.clear();
+  w.hardRays.clear();
+  w.hardOwner.clear();
+}
+
 // U_l S_N,l / U_N,l per channel; 1 where no sample reached the light.
 Vec3f PerLightRatioTerm(Vec3f u, Vec3f sn, Vec3f un) {
   auto channel = [](float u, float s, float n) { return n > 0 ? u * (s / n) : u; };
@@ -190,8 +453,20 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
   Image* const images[OutputCount] = {&out.unshadowed,        &out.unshadowedEstimate, &out.shadowedEstimate,
                                       &out.perLightRatio,     &out.averageVisibility,  &out.hardShadow,
                                       &out.probabilities};
-  for (Image* image : images)
-    if (image->Width() != width || image->Height() != height || image->Channels() != 3) *image = Image(width, height, 3);
+  if (options.rayBudget > 0 && (options.spp != 1 || options.hardShadows))
+    throw std::invalid_argument("the ray budget takes spp 1 and no hard shadows");
+  // U, U_N and S_N always; the others only when asked for (LightingOptions::allOutputs) and,
+  // under a ray budget, the probabilities only (the other three are per-light terms).
+  bool written[OutputCount];
+  for (int o = 0; o < OutputCount; ++o)
+    written[o] = o <= SN || (options.allOutputs && (options.rayBudget == 0 || o == Probabilities));
+  for (int o = 0; o < OutputCount; ++o) {
+    Image& image = *images[o];
+    if (!written[o])
+      image = Image();
+    else if (image.Width() != width || image.Height() != height || image.Channels() != 3)
+      image = Image(width, height, 3);
+  }
   if (options.rayLog) {
     options.rayLog->resize(size_t(TileCount(width, height, TileSize)));
     for (auto& tileRays : *options.rayLog) tileRays.clear();
@@ -216,6 +491,8 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
   bool scalarPoints = options.isa == SimdIsa::Scalar || conditioned;
   for (const uint32_t l : lights) scalarPoints = scalarPoints || !SimdSamplingSupports(scene.lights[l]);
   ProgressBar progress("lighting", uint64_t(TileCount(width, height, TileSize)), options.progressBar);
+  const PassInputs inputs{scene, options, sampler, geometry, samplingLights, conditioned};
+  const std::vector<uint32_t> noLights;  // the per-light loop's, under a ray budget
 
   ParallelForTiles(width, height, TileSize, [&](const Tile& tile) {
     EnableFlushToZero();
@@ -235,9 +512,7 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
         w.pixelY.push_back(y);
       }
     const size_t n = w.pixel.size();
-    w.points.Resize(n);
-    for (size_t k = 0; k < n; ++k) w.points.Set(k, g, w.pixel[k]);
-    w.points.Pad();
+    w.points.Gather(g, w.pixel);
     if (options.isa != SimdIsa::Scalar) {
       SetupAnalyticSimd(options.isa, w.points, w.simdPoints);
       w.samplingPointsSet = false;
@@ -268,7 +543,29 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
     w.raysHit.assign(n, 0);
     w.analyticMs += MillisecondsSince(t0);
 
-    for (const uint32_t l : lights) {
+    for (size_t k = 0; k < n; ++k) {
+      w.unshadowedEstimate[k] = w.shadowedEstimate[k] = Vec3f{0};
+      w.hitWeight[k] = w.visibleWeight[k] = w.hardVisibility[k] = 0;
+    }
+    if (options.rayBudget > 0) {
+      // K rays per pixel over all lights (LightingOptions::rayBudget).
+      t0 = Clock::now();
+      ShadeBudgetLights(inputs, lights, w);
+      w.analyticMs += MillisecondsSince(t0);
+      for (int first = 0; first < options.rayBudget; first += SampleBatch) {
+        t0 = Clock::now();
+        ClearBatch(w);
+        SampleBudgetBatch(inputs, first, std::min(options.rayBudget, first + SampleBatch), w);
+        w.samplingMs += MillisecondsSince(t0);
+        TraceBatch(accel, options, tile, w);
+      }
+      const float inverseBudget = 1.0f / float(options.rayBudget);
+      for (size_t k = 0; k < n; ++k) {
+        w.sums[UN][k] = w.unshadowedEstimate[k] * inverseBudget;
+        w.sums[SN][k] = w.shadowedEstimate[k] * inverseBudget;
+      }
+    }
+    for (const uint32_t l : options.rayBudget > 0 ? noLights : lights) {
       const PolygonLight& light = scene.lights[l];
       ++w.tileLights;
       // Tile light culling: a light that cannot reach any pixel of the tile has U = 0 there.
@@ -301,12 +598,7 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
       for (int first = 0; first < spp; first += SampleBatch) {
         const int last = std::min(spp, first + SampleBatch);
         t0 = Clock::now();
-        w.rays.clear();
-        w.rayOwner.clear();
-        w.rayValue.clear();
-        w.rayWeight.clear();
-        w.hardRays.clear();
-        w.hardOwner.clear();
+        ClearBatch(w);
         if (simdSampling) {
           SampleBatchSimd(options.isa, samplingLights[l], sampler, l, options.firstSample, first, last, w);
         } else {
@@ -314,22 +606,8 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
             const AnalyticLightTerms& t = w.terms[k];
             if (!(MaxComponent(t.unshadowed) > 0)) continue;
             const SurfacePoint& s = w.surface[k];
-            const LightFromPoint view(light, s.position);
-            // The conditioned variant's lobe samplers, for the lobes the material has.
-            std::optional<LtcPolygonSampler> diffuseLobe, specularLobe;
-            ConditionedLobes lobes;
-            if (conditioned) {
-              const AnalyticShader& shader = w.shader[k];
-              const ClippedLight& c = w.clipped[k];
-              lobes.ltcFrame = &shader.LtcFrame();
-              if (Luminance(shader.DiffuseAlbedo()) > 0 && t.diffuseIntegral > 0)
-                lobes.diffuse = &diffuseLobe.emplace(Ltc(), c.vertices, c.count, light.TwoSided(),
-                                                     shader.GeometricNormalLtc(), t.diffuseIntegral, ConditionedTries);
-              if (shader.HasSpecular() && Luminance(shader.SpecularAlbedo()) > 0 && t.specularIntegral > 0)
-                lobes.specular = &specularLobe.emplace(shader.SpecularLtc(), c.vertices, c.count, light.TwoSided(),
-                                                       shader.GeometricNormalLtc(), t.specularIntegral, ConditionedTries);
-            }
-            const ShadowRayMis mis(s, w.bsdf[k], w.woLocal[k], light, view, t, conditioned ? &lobes : nullptr);
+            const ScalarMis scalar(w, k, light, t, conditioned ? &w.clipped[k] : nullptr);
+            const ShadowRayMis& mis = *scalar.mis;
             if (first == 0) {
               const float weight = Luminance(t.unshadowed);
               w.lobeProbabilitySum[k] += weight * mis.LobeProbability();
@@ -366,30 +644,7 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
           }
         w.samplingMs += MillisecondsSince(t0);
 
-        // Visibility of every ray of the batch, in packets.
-        t0 = Clock::now();
-        w.occluded.assign(w.rays.size(), 0);
-        if (!w.rays.empty()) accel.Occluded(w.rays, w.occluded);
-        w.hardOccluded.assign(w.hardRays.size(), 0);
-        if (!w.hardRays.empty()) accel.Occluded(w.hardRays, w.hardOccluded);
-        w.shadowRays += w.rays.size() + w.hardRays.size();
-        w.traceMs += MillisecondsSince(t0);
-        if (options.rayLog) {
-          auto& log = (*options.rayLog)[size_t(tile.index)];
-          log.insert(log.end(), w.rays.begin(), w.rays.end());
-          log.insert(log.end(), w.hardRays.begin(), w.hardRays.end());
-        }
-
-        // The S_N terms.
-        t0 = Clock::now();
-        for (size_t r = 0; r < w.rays.size(); ++r) {
-          if (w.occluded[r]) continue;
-          w.shadowedEstimate[w.rayOwner[r]] += w.rayValue[r];
-          w.visibleWeight[w.rayOwner[r]] += w.rayWeight[r];
-        }
-        for (size_t r = 0; r < w.hardRays.size(); ++r)
-          if (!w.hardOccluded[r]) w.hardVisibility[w.hardOwner[r]] = 1;
-        w.compositeMs += MillisecondsSince(t0);
+        TraceBatch(accel, options, tile, w);
       }
 
       // This light's share of every method's image.
@@ -426,6 +681,7 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
         const size_t i = g.Index(x, y);
         const bool valid = next < n && w.pixel[next] == i;
         for (int o = 0; o < OutputCount; ++o) {
+          if (!written[o]) continue;
           const Vec3f v = valid ? w.sums[o][next] : Vec3f{0};
           float* p = images[o]->Data() + i * 3;
           p[0] = v.x;

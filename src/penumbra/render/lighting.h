@@ -40,6 +40,14 @@ struct LightingOptions {
   ShadowSampling shadowSampling = ShadowSampling::Paper;
   bool hardShadows = false;  // also trace one ray per light towards its centroid
   bool tileCulling = true;   // skip lights that light no pixel of a tile
+  // The ray budget (0: off, the paper's N = spp rays per light per pixel): K shadow rays per
+  // pixel in all, whatever the light count, each choosing its light l with probability
+  // p_l = Lum(U_l) / sum Lum(U_l') and then sampled by the paper's mixture within it (its value
+  // divided by p_l). spp must be 1. Only U, U_N, S_N and the probabilities are written.
+  int rayBudget = 0;
+  // false: only U, U_N and S_N (what the denoised ratio and stochastic frames read); the other
+  // LightingBuffers are left empty (0 x 0), which saves their memory traffic.
+  bool allOutputs = true;
   SimdIsa isa = DefaultSimdIsa();  // U by the SIMD kernels on this ISA, or by the scalar reference
   std::vector<uint32_t> lights;  // the lights to render; empty: all of them
   bool progressBar = false;

@@ -41,6 +41,16 @@ LightRatio ParseLightRatio(const std::string& name) {
 
 bool UsesLightingPass(Method method) { return method != Method::Reference && method != Method::Analytic; }
 
+void CheckRayBudget(Method method, LightRatio lightRatio, int rayBudget) {
+  if (rayBudget == 0) return;
+  if (rayBudget < 0) throw std::invalid_argument("the ray budget must be 0 (off) or at least 1 ray per pixel");
+  const bool summedRatio = method == Method::Ratio && lightRatio == LightRatio::Summed;
+  if (!summedRatio && method != Method::Stochastic)
+    throw std::invalid_argument("a ray budget shares its rays among the lights: it serves the summed ratio and the "
+                                "stochastic estimate, not method '" + MethodName(method) +
+                                (method == Method::Ratio ? "' with the per-light ratio" : "'"));
+}
+
 Image ShadowRatio(const LightingBuffers& b) {
   const Image& s = b.shadowedEstimate;
   const Image& u = b.unshadowedEstimate;

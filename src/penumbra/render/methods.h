@@ -30,6 +30,10 @@ Method ParseMethod(const std::string& name);
 std::string MethodName(Method method);
 LightRatio ParseLightRatio(const std::string& name);  // "summed", "per-light"
 bool UsesLightingPass(Method method);
+// Throws std::invalid_argument unless the method reads only U, U_N and S_N, what the lighting
+// pass writes under a ray budget (LightingOptions::rayBudget): the summed ratio or the
+// stochastic estimate. No-op for a budget of 0.
+void CheckRayBudget(Method method, LightRatio lightRatio, int rayBudget);
 
 // One channel of S_N / U_N, 1 where U_N = 0 (no sample reached a light).
 inline float RatioChannel(float shadowed, float estimate) { return estimate > 0 ? shadowed / estimate : 1; }

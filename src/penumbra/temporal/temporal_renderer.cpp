@@ -75,6 +75,7 @@ void TemporalOptions::Validate() const {
   if (m == Method::Ratio && frame.lightRatio == LightRatio::PerLight)
     throw std::invalid_argument("the per-light ratio has no temporal accumulation: use the summed ratio");
   if (frame.lighting.spp < 1) throw std::invalid_argument("spp must be at least 1");
+  CheckRayBudget(m, frame.lightRatio, frame.lighting.rayBudget);
   if (historyLimit < 0) throw std::invalid_argument("the history limit must be 0 (unlimited) or at least 1 frame");
   if (!(planeTolerance > 0 && std::isfinite(planeTolerance)))
     throw std::invalid_argument("the plane tolerance must be positive");
