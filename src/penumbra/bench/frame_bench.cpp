@@ -87,7 +87,6 @@ std::vector<BenchRow> RunFrameBench(const Scene& scene, const EmbreeScene& accel
       lighting.shadowSampling = options.shadowSampling;
       lighting.lights.resize(size_t(lights));
       std::iota(lighting.lights.begin(), lighting.lights.end(), 0u);
-      lighting.rayLog = &shadowRays;
 
       BenchRow row;
       row.width = width;
@@ -97,6 +96,15 @@ std::vector<BenchRow> RunFrameBench(const Scene& scene, const EmbreeScene& accel
       std::map<std::string, std::vector<double>> samples;
       std::vector<std::string> order;
       FrameRenderer renderer(frame);  // reused: frames after the first allocate nothing
+      {
+        // One untimed frame logs its shadow rays, for the raw timing below (every frame casts the
+        // same rays: the seed and sample indices do not change); the timed frames copy nothing.
+        FrameOptions logging = frame;
+        logging.lighting.rayLog = &shadowRays;
+        RenderStats stats;
+        RenderGBuffer(scene, accel, options.camera, width, height, g, stats);
+        FrameRenderer(logging).Render(scene, accel, g, stats);
+      }
       for (int f = 0; f < frames; ++f) {
         RenderStats stats;
         RenderGBuffer(scene, accel, options.camera, width, height, g, stats);

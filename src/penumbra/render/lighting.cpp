@@ -80,6 +80,7 @@ struct TileWork {
   std::vector<float> groupedProbability;
   SamplingPoints chosenPoints;  // the chosen pixels' rows of samplingPoints
   std::vector<float> chosenDiffuseIntegral, chosenSpecularIntegral;
+  std::vector<int> chosenX, chosenY;
   // Counters and per-phase thread time.
   uint64_t shadowRays = 0, tileLights = 0, culledTileLights = 0;
   double analyticMs = 0, samplingMs = 0, traceMs = 0, compositeMs = 0;
@@ -275,13 +276,17 @@ void SampleBudgetBatch(const PassInputs& in, int first, int last, TileWork& w) {
   w.choiceSample.clear();
   w.choiceProbability.clear();
   w.choiceLight.clear();
-  for (size_t k = 0; k < n; ++k) {
-    if (!(w.budgetCdf[(count - 1) * n + k] > 0)) continue;
-    for (int j = first; j < last; ++j) {
-      const uint32_t index = options.firstSample + uint32_t(j);
+  // Sample-major, so that each light's choices come in runs of one sample index (for the
+  // sampler's batched numbers below).
+  w.samplingNumbers.Resize(PaddedSimdCount(n));
+  for (int j = first; j < last; ++j) {
+    const uint32_t index = options.firstSample + uint32_t(j);
+    float* u = w.samplingNumbers.strategy.data();
+    in.sampler.Get1D(w.pixelX.data(), w.pixelY.data(), n, LightChoiceStream, index, 0, u);
+    for (size_t k = 0; k < n; ++k) {
+      if (!(w.budgetCdf[(count - 1) * n + k] > 0)) continue;
       float probability = 0;
-      const uint32_t t = ChooseLight(w, k, in.sampler.Get1D(w.pixelX[k], w.pixelY[k], LightChoiceStream, index, 0),
-                                     probability);
+      const uint32_t t = ChooseLight(w, k, u[k], probability);
       w.choicePixel.push_back(uint32_t(k));
       w.choiceSample.push_back(index);
       w.choiceProbability.push_back(probability);
@@ -331,16 +336,26 @@ void SampleBudgetBatch(const PassInputs& in, int first, int last, TileWork& w) {
       w.chosenDiffuseIntegral.resize(PaddedSimdCount(m));
       w.chosenSpecularIntegral.resize(PaddedSimdCount(m));
       w.samplingNumbers.Resize(PaddedSimdCount(m));
+      w.chosenX.resize(m);
+      w.chosenY.resize(m);
       for (size_t r = 0; r < m; ++r) {
-        const uint32_t k = w.groupedPixel[begin + r], index = w.groupedSample[begin + r];
+        const uint32_t k = w.groupedPixel[begin + r];
         for (int f = 0; f < SamplingPoints::FieldCount; ++f) rows.field[f][r] = w.samplingPoints.field[f][k];
         const AnalyticLightTerms& terms = w.budgetTerms[t * n + k];
         w.chosenDiffuseIntegral[r] = terms.diffuseIntegral;
         w.chosenSpecularIntegral[r] = terms.specularIntegral;
-        w.samplingNumbers.strategy[r] = in.sampler.Get1D(w.pixelX[k], w.pixelY[k], l, index, 0);
-        const Vec2f u = in.sampler.Get2D(w.pixelX[k], w.pixelY[k], l, index, 1);
-        w.samplingNumbers.u0[r] = u.x;
-        w.samplingNumbers.u1[r] = u.y;
+        w.chosenX[r] = w.pixelX[k];
+        w.chosenY[r] = w.pixelY[k];
+      }
+      // The light's numbers, one batched call per run of rows with the same sample index.
+      for (size_t r = 0; r < m;) {
+        const uint32_t index = w.groupedSample[begin + r];
+        size_t end = r + 1;
+        while (end < m && w.groupedSample[begin + end] == index) ++end;
+        SamplingNumbers& u = w.samplingNumbers;
+        in.sampler.Get1D(&w.chosenX[r], &w.chosenY[r], end - r, l, index, 0, &u.strategy[r]);
+        in.sampler.Get2D(&w.chosenX[r], &w.chosenY[r], end - r, l, index, 1, &u.u0[r], &u.u1[r]);
+        r = end;
       }
       rows.Pad();
       for (size_t r = m; r < PaddedSimdCount(m); ++r) {
