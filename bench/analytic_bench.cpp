@@ -1,8 +1,9 @@
 // Analytic (LTC) shading cost: one (pixel, quad light) evaluation on one core, with the
 // exact and the rational edge form, and U alone (shading points set up beforehand) on the
 // scalar reference and on the SIMD kernels of every ISA this CPU runs; and the shadow-ray
-// sampling per (pixel, light), scalar and per ISA, and its random numbers. Surfaces are the G-buffer pixels of the glossy scene.
-//   build/penumbra_bench --benchmark_filter='Analytic|ShadowRaySampling|ScreenSampler'
+// sampling per (pixel, light), scalar and per ISA, and its random numbers; and the per-pixel
+// set-up of both. Surfaces are the G-buffer pixels of the glossy scene.
+//   build/penumbra_bench --benchmark_filter='Analytic|PointSetup|ShadowRaySampling|ScreenSampler'
 
 #include <benchmark/benchmark.h>
 
@@ -25,15 +26,20 @@ namespace {
 
 struct AnalyticFixture {
   Scene scene;
+  GBuffer gbuffer;
+  std::vector<uint32_t> pixels;  // the valid ones
   std::vector<SurfacePoint> surfaces;
   AnalyticFixture() {
     scene = LoadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/glossy/glossy.gltf");
     EmbreeDevice device;
     const EmbreeScene accel(device, scene);
     RenderStats stats;
-    const GBuffer g = RenderGBuffer(scene, accel, SelectCamera(scene, -1), 320, 180, stats);
-    for (size_t i = 0; i < g.valid.size(); ++i)
-      if (g.valid[i]) surfaces.push_back(g.Surface(i));
+    gbuffer = RenderGBuffer(scene, accel, SelectCamera(scene, -1), 320, 180, stats);
+    for (size_t i = 0; i < gbuffer.valid.size(); ++i)
+      if (gbuffer.valid[i]) {
+        pixels.push_back(uint32_t(i));
+        surfaces.push_back(gbuffer.Surface(i));
+      }
   }
   static AnalyticFixture& Get() {
     static AnalyticFixture f;
@@ -103,6 +109,44 @@ void BM_AnalyticShadeIsa(benchmark::State& state) {
 }
 
 BENCHMARK(BM_AnalyticShadeIsa)->Apply(EveryIsa);
+
+// The lighting pass's per-pixel set-up, once per pixel whatever the light count: from the
+// G-buffer to the SoA inputs of the U and sampling kernels. Scalar: the surface point, the
+// AnalyticShader (frames, LTC lookup) and both SoA Sets; SIMD: Gather, SetupAnalyticSimd and
+// SetSamplingPointsSimd (bit-identical results).
+void BM_PointSetupIsa(benchmark::State& state) {
+  auto& f = AnalyticFixture::Get();
+  const std::optional<SimdIsa> found = BenchmarkedIsa(state);
+  if (!found) return;
+  const SimdIsa isa = *found;
+  const size_t n = f.pixels.size();
+  SurfacePoints in;
+  AnalyticPoints analytic;
+  SamplingPoints sampling;
+  analytic.Resize(n);
+  sampling.Resize(n);
+  for (auto _ : state) {
+    if (isa == SimdIsa::Scalar) {
+      for (size_t k = 0; k < n; ++k) {
+        const SurfacePoint s = f.gbuffer.Surface(f.pixels[k]);
+        const AnalyticShader shader(s);
+        analytic.Set(k, shader);
+        sampling.Set(k, s, s.shading.ToLocal(s.wo), shader.DiffuseAlbedo(), shader.SpecularAlbedo());
+      }
+    } else {
+      in.Gather(f.gbuffer, f.pixels);
+      SetupAnalyticSimd(isa, in, analytic);
+      SetSamplingPointsSimd(isa, in, analytic, sampling);
+    }
+    benchmark::DoNotOptimize(analytic.field[0].data());
+    benchmark::DoNotOptimize(sampling.field[0].data());
+  }
+  state.counters["ns/pixel"] = benchmark::Counter(double(n), benchmark::Counter::kIsIterationInvariantRate |
+                                                                 benchmark::Counter::kInvert);
+  state.SetLabel(SimdIsaName(isa));
+}
+
+BENCHMARK(BM_PointSetupIsa)->Apply(EveryIsa);
 
 // The lighting pass's sampling work per (pixel, light) at 1 spp on the scalar reference: the
 // light seen from the point (spherical rectangle), the MIS set-up and one sample with its pdfs
