@@ -107,23 +107,34 @@ Image RenderAnalytic(const Scene& scene, const GBuffer& g, RenderStats& stats, S
     std::vector<SurfacePoint> surface;
     std::vector<Vec3f> sum;
     AnalyticScratch scratch;
+    SurfacePoints points;
   };
   tbb::enumerable_thread_specific<TileWork> workers;
   ParallelForTiles(g.width, g.height, 16, [&](const Tile& tile) {
     EnableFlushToZero();
     TileWork& w = workers.local();
     w.pixel.clear();
-    w.surface.clear();
     for (int y = tile.y0; y < tile.y1; ++y)
-      for (int x = tile.x0; x < tile.x1; ++x) {
-        const size_t i = g.Index(x, y);
-        if (!g.valid[i]) continue;
-        w.pixel.push_back(uint32_t(i));
-        w.surface.push_back(g.Surface(i));
+      for (int x = tile.x0; x < tile.x1; ++x)
+        if (g.valid[g.Index(x, y)]) w.pixel.push_back(uint32_t(g.Index(x, y)));
+    const size_t n = w.pixel.size();
+    w.sum.resize(n);
+    if (isa == SimdIsa::Scalar) {
+      w.surface.clear();
+      for (const uint32_t i : w.pixel) w.surface.push_back(g.Surface(i));
+      ShadePoints(scene, geometry, isa, w.surface, w.sum, w.scratch);
+    } else {
+      // The set-up and U of every light by the kernels, emission added.
+      w.points.Gather(g, w.pixel);
+      SetupAnalyticSimd(isa, w.points, w.scratch.points);
+      for (size_t k = 0; k < n; ++k) w.sum[k] = g.emitted[w.pixel[k]];
+      for (const LightGeometry& light : geometry) {
+        ShadeAnalyticSimd(isa, w.scratch.points, light, w.scratch.terms);
+        const auto& u = w.scratch.terms.unshadowed;
+        for (size_t k = 0; k < n; ++k) w.sum[k] += Vec3f{u[0][k], u[1][k], u[2][k]};
       }
-    w.sum.resize(w.pixel.size());
-    ShadePoints(scene, geometry, isa, w.surface, w.sum, w.scratch);
-    for (size_t k = 0; k < w.pixel.size(); ++k)
+    }
+    for (size_t k = 0; k < n; ++k)
       image.SetRgb(int(w.pixel[k] % uint32_t(g.width)), int(w.pixel[k] / uint32_t(g.width)), w.sum[k]);
   });
   stats.passes.push_back(
