@@ -97,6 +97,16 @@ TEST_F(CliTest, EdgeSamplesOutOfRangeOrOnTheWrongMethod) {
                    {"--edge-samples", "--frames"});
 }
 
+TEST_F(CliTest, RayBudgetWithSppOrOnTheWrongMethod) {
+  ExpectUsageError({"render", kScene, "-o", "out.png", "-m", "ratio", "--ray-budget", "0"}, {"--ray-budget"});
+  ExpectUsageError({"render", kScene, "-o", "out.png", "-m", "ratio", "--ray-budget", "4", "--spp", "2"},
+                   {"--ray-budget", "--spp"});
+  ExpectUsageError({"render", kScene, "-o", "out.png", "-m", "reference", "--ray-budget", "4"}, {"--ray-budget"});
+  ExpectUsageError({"render", kScene, "-o", "out.png", "-m", "hard-shadow", "--ray-budget", "4"}, {"hard-shadow"});
+  ExpectUsageError({"render", kScene, "-o", "out.png", "-m", "ratio", "--light-ratio", "per-light", "--ray-budget", "4"},
+                   {"per-light"});
+}
+
 TEST_F(CliTest, ZeroWidthResolution) {
   ExpectUsageError({"render", kScene, "-o", "out.png", "--resolution", "0x10"}, {"--resolution", "between 1x1"});
 }
