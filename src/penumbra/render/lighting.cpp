@@ -197,11 +197,15 @@ void SampleBatchSimd(SimdIsa isa, const SamplingLight& light, const ScreenSample
 // The pass-wide inputs of a tile's sampling.
 struct PassInputs {
   const Scene& scene;
+  const EmbreeScene& accel;
+  const GBuffer& g;
   const LightingOptions& options;
   const ScreenSampler& sampler;
   const std::vector<LightGeometry>& geometry;
   const std::vector<SamplingLight>& samplingLights;  // empty: no SIMD sampling
   bool conditioned;
+  bool scalarPoints;  // some light needs the scalar per-point state
+  int spp;
 };
 
 // The sampler stream of the ray budget's light choices (no light has this index).
@@ -438,6 +442,222 @@ Vec3f PerLightRatioTerm(Vec3f u, Vec3f sn, Vec3f un) {
   return {channel(u.x, sn.x, un.x), channel(u.y, sn.y, un.y), channel(u.z, sn.z, un.z)};
 }
 
+// The tile's shading points (its valid pixels), the light-independent part of the LTC (the SIMD
+// set-up, or the scalar per-point state where a scalar path needs it) and zeroed sums.
+void SetUpTile(const PassInputs& in, const Tile& tile, TileWork& w) {
+  const GBuffer& g = in.g;
+  const LightingOptions& options = in.options;
+  const bool conditioned = in.conditioned;
+  auto t0 = Clock::now();
+  w.pixel.clear();
+  w.pixelX.clear();
+  w.pixelY.clear();
+  for (int y = tile.y0; y < tile.y1; ++y)
+    for (int x = tile.x0; x < tile.x1; ++x) {
+      const size_t i = g.Index(x, y);
+      if (!g.valid[i]) continue;
+      w.pixel.push_back(uint32_t(i));
+      w.pixelX.push_back(x);
+      w.pixelY.push_back(y);
+    }
+  const size_t n = w.pixel.size();
+  w.points.Gather(g, w.pixel);
+  if (options.isa != SimdIsa::Scalar) {
+    SetupAnalyticSimd(options.isa, w.points, w.simdPoints);
+    w.samplingPointsSet = false;
+  }
+  w.surface.clear();
+  w.woLocal.clear();
+  w.shader.clear();
+  w.bsdf.clear();
+  if (in.scalarPoints)
+    for (size_t k = 0; k < n; ++k) {
+      w.surface.push_back(g.Surface(w.pixel[k]));
+      const SurfacePoint& s = w.surface.back();
+      w.woLocal.push_back(s.shading.ToLocal(s.wo));
+      w.shader.emplace_back(s);
+      w.bsdf.emplace_back(s.bsdf);
+    }
+  w.terms.resize(n);
+  if (conditioned) w.clipped.resize(n);
+  w.unshadowedEstimate.resize(n);
+  w.shadowedEstimate.resize(n);
+  w.hitWeight.resize(n);
+  w.visibleWeight.resize(n);
+  w.hardVisibility.resize(n);
+  for (auto& sum : w.sums) sum.assign(n, Vec3f{0});
+  w.lobeProbabilitySum.assign(n, 0);
+  w.weightSum.assign(n, 0);
+  w.raysCast.assign(n, 0);
+  w.raysHit.assign(n, 0);
+  w.analyticMs += MillisecondsSince(t0);
+}
+
+// The ray budget's sampling of the tile: K rays per pixel over all lights.
+void SampleTileWithBudget(const PassInputs& in, const std::vector<uint32_t>& lights, const Tile& tile, TileWork& w) {
+  const LightingOptions& options = in.options;
+  const size_t n = w.pixel.size();
+  for (size_t k = 0; k < n; ++k) {
+    w.unshadowedEstimate[k] = w.shadowedEstimate[k] = Vec3f{0};
+    w.hitWeight[k] = w.visibleWeight[k] = 0;
+  }
+  auto t0 = Clock::now();
+  ShadeBudgetLights(in, lights, w);
+  w.analyticMs += MillisecondsSince(t0);
+  for (int first = 0; first < options.rayBudget; first += SampleBatch) {
+    t0 = Clock::now();
+    ClearBatch(w);
+    SampleBudgetBatch(in, first, std::min(options.rayBudget, first + SampleBatch), w);
+    w.samplingMs += MillisecondsSince(t0);
+    TraceBatch(in.accel, options, tile, w);
+  }
+  const float inverseBudget = 1.0f / float(options.rayBudget);
+  for (size_t k = 0; k < n; ++k) {
+    w.sums[UN][k] = w.unshadowedEstimate[k] * inverseBudget;
+    w.sums[SN][k] = w.shadowedEstimate[k] * inverseBudget;
+  }
+}
+
+// Samples first..last-1 of light l at every pixel with U_l > 0, by the scalar reference
+// (ShadowRayMis): lights the SIMD kernel does not handle, the conditioned variant, the scalar ISA.
+void SampleBatchScalar(const PassInputs& in, uint32_t l, int first, int last, TileWork& w) {
+  const PolygonLight& light = in.scene.lights[l];
+  const LightingOptions& options = in.options;
+  for (size_t k = 0; k < w.pixel.size(); ++k) {
+    const AnalyticLightTerms& t = w.terms[k];
+    if (!(MaxComponent(t.unshadowed) > 0)) continue;
+    const SurfacePoint& s = w.surface[k];
+    const ScalarMis scalar(w, k, light, t, in.conditioned ? &w.clipped[k] : nullptr);
+    const ShadowRayMis& mis = *scalar.mis;
+    if (first == 0) {
+      const float weight = Luminance(t.unshadowed);
+      w.lobeProbabilitySum[k] += weight * mis.LobeProbability();
+      w.weightSum[k] += weight;
+    }
+    for (int j = first; j < last; ++j) {
+      const uint32_t index = options.firstSample + uint32_t(j);
+      const float uStrategy = in.sampler.Get1D(w.pixelX[k], w.pixelY[k], l, index, 0);
+      const Vec2f u = in.sampler.Get2D(w.pixelX[k], w.pixelY[k], l, index, 1);
+      ++w.raysCast[k];
+      const auto sample = mis.Sample(uStrategy, u, HashKey(options.seed, w.pixel[k], (uint64_t(l) << 32) | index));
+      if (!sample || !sample->hitsLight) continue;
+      ++w.raysHit[k];
+      w.unshadowedEstimate[k] += sample->value;
+      w.hitWeight[k] += 1 / sample->pdf;
+      w.rays.push_back(ShadowRay(s.position, s.ng, sample->wi, sample->distance));
+      w.rayOwner.push_back(uint32_t(k));
+      w.rayValue.push_back(sample->value);
+      w.rayWeight.push_back(1 / sample->pdf);
+    }
+  }
+}
+
+// One ray per pixel towards light l's centroid (the hard-shadow method).
+void AddHardShadowRays(const PolygonLight& light, TileWork& w) {
+  for (size_t k = 0; k < w.pixel.size(); ++k) {
+    if (!(MaxComponent(w.terms[k].unshadowed) > 0)) continue;
+    const Vec3f position = w.points.Position(k), ng = w.points.GeometricNormal(k);
+    const Vec3f d = light.Centroid() - position;
+    const float distance = Length(d);
+    if (distance > 0 && Dot(d, ng) > 0) {
+      w.hardRays.push_back(ShadowRay(position, ng, d / distance, distance));
+      w.hardOwner.push_back(uint32_t(k));
+    }
+  }
+}
+
+// The paper's sampling of one light over the tile: U_l, N = spp rays per pixel (in batches of
+// at most SampleBatch samples, so that the tile's rays take bounded memory for any N; the same
+// samples, keyed by index, in any batching), their visibility, and the light's share of every
+// method's image.
+void SampleTileLight(const PassInputs& in, uint32_t l, const Tile& tile, TileWork& w) {
+  const PolygonLight& light = in.scene.lights[l];
+  const LightingOptions& options = in.options;
+  const size_t n = w.pixel.size();
+  ++w.tileLights;
+  // Tile light culling: a light that cannot reach any pixel of the tile has U = 0 there.
+  if (options.tileCulling) {
+    bool reaches = false;
+    for (size_t k = 0; k < n && !reaches; ++k)
+      reaches = LightCanReach(light, w.points.Position(k), w.points.GeometricNormal(k));
+    if (!reaches) {
+      ++w.culledTileLights;
+      return;
+    }
+  }
+  // The paper's mixture on a rectangle runs in the SIMD kernel; other lights, the conditioned
+  // variant and the scalar ISA in ShadowRayMis.
+  const bool simdSampling = !in.samplingLights.empty() && SimdSamplingSupports(light);
+  auto t0 = Clock::now();
+  ShadeTile(options.isa, light, in.geometry.empty() ? nullptr : &in.geometry[l], in.conditioned, w);
+  w.analyticMs += MillisecondsSince(t0);
+
+  for (size_t k = 0; k < n; ++k) {
+    w.unshadowedEstimate[k] = w.shadowedEstimate[k] = Vec3f{0};
+    w.hitWeight[k] = w.visibleWeight[k] = w.hardVisibility[k] = 0;
+  }
+  for (int first = 0; first < in.spp; first += SampleBatch) {
+    const int last = std::min(in.spp, first + SampleBatch);
+    t0 = Clock::now();
+    ClearBatch(w);
+    if (simdSampling)
+      SampleBatchSimd(options.isa, in.samplingLights[l], in.sampler, l, options.firstSample, first, last, w);
+    else
+      SampleBatchScalar(in, l, first, last, w);
+    if (options.hardShadows && first == 0) AddHardShadowRays(light, w);
+    w.samplingMs += MillisecondsSince(t0);
+    TraceBatch(in.accel, options, tile, w);
+  }
+
+  // This light's share of every method's image.
+  t0 = Clock::now();
+  const float inverseSpp = 1.0f / float(in.spp);
+  for (size_t k = 0; k < n; ++k) {
+    const Vec3f u = w.terms[k].unshadowed;
+    if (!(MaxComponent(u) > 0)) continue;
+    const Vec3f un = w.unshadowedEstimate[k] * inverseSpp, sn = w.shadowedEstimate[k] * inverseSpp;
+    w.sums[U][k] += u;
+    w.sums[UN][k] += un;
+    w.sums[SN][k] += sn;
+    w.sums[PerLightRatio][k] += PerLightRatioTerm(u, sn, un);
+    const float visibility = w.hitWeight[k] > 0 ? w.visibleWeight[k] / w.hitWeight[k] : 1;
+    w.sums[AverageVisibility][k] += u * visibility;
+    w.sums[HardShadow][k] += u * w.hardVisibility[k];
+  }
+  w.compositeMs += MillisecondsSince(t0);
+}
+
+// The probabilities AOV, then the tile's outputs written once: its valid pixels (in row order,
+// like w.pixel) and zeros elsewhere.
+void WriteTile(const PassInputs& in, const Tile& tile, Image* const* images, const bool* written, TileWork& w) {
+  const size_t n = w.pixel.size();
+  const bool scalar = in.options.isa == SimdIsa::Scalar;
+  auto t0 = Clock::now();
+  for (size_t k = 0; k < n; ++k) {
+    const float diffuse = Luminance(scalar ? w.shader[k].DiffuseAlbedo() : w.simdPoints.DiffuseAlbedo(k));
+    const float specular = Luminance(scalar ? w.shader[k].SpecularAlbedo() : w.simdPoints.SpecularAlbedo(k));
+    w.sums[Probabilities][k] = {w.weightSum[k] > 0 ? w.lobeProbabilitySum[k] / w.weightSum[k] : 0,
+                                diffuse + specular > 0 ? diffuse / (diffuse + specular) : 1,
+                                w.raysCast[k] > 0 ? float(w.raysHit[k]) / float(w.raysCast[k]) : 0};
+  }
+  size_t next = 0;
+  for (int y = tile.y0; y < tile.y1; ++y)
+    for (int x = tile.x0; x < tile.x1; ++x) {
+      const size_t i = in.g.Index(x, y);
+      const bool valid = next < n && w.pixel[next] == i;
+      for (int o = 0; o < OutputCount; ++o) {
+        if (!written[o]) continue;
+        const Vec3f v = valid ? w.sums[o][next] : Vec3f{0};
+        float* p = images[o]->Data() + i * 3;
+        p[0] = v.x;
+        p[1] = v.y;
+        p[2] = v.z;
+      }
+      next += valid;
+    }
+  w.compositeMs += MillisecondsSince(t0);
+}
+
 }  // namespace
 
 ShadowSampling ParseShadowSampling(const std::string& name) {
@@ -506,206 +726,17 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
   bool scalarPoints = options.isa == SimdIsa::Scalar || conditioned;
   for (const uint32_t l : lights) scalarPoints = scalarPoints || !SimdSamplingSupports(scene.lights[l]);
   ProgressBar progress("lighting", uint64_t(TileCount(width, height, TileSize)), options.progressBar);
-  const PassInputs inputs{scene, options, sampler, geometry, samplingLights, conditioned};
-  const std::vector<uint32_t> noLights;  // the per-light loop's, under a ray budget
+  const PassInputs inputs{scene, accel, g, options, sampler, geometry, samplingLights, conditioned, scalarPoints, spp};
 
   ParallelForTiles(width, height, TileSize, [&](const Tile& tile) {
     EnableFlushToZero();
     TileWork& w = workers.local();
-    auto t0 = Clock::now();
-
-    // The tile's shading points and the light-independent part of the LTC.
-    w.pixel.clear();
-    w.pixelX.clear();
-    w.pixelY.clear();
-    for (int y = tile.y0; y < tile.y1; ++y)
-      for (int x = tile.x0; x < tile.x1; ++x) {
-        const size_t i = g.Index(x, y);
-        if (!g.valid[i]) continue;
-        w.pixel.push_back(uint32_t(i));
-        w.pixelX.push_back(x);
-        w.pixelY.push_back(y);
-      }
-    const size_t n = w.pixel.size();
-    w.points.Gather(g, w.pixel);
-    if (options.isa != SimdIsa::Scalar) {
-      SetupAnalyticSimd(options.isa, w.points, w.simdPoints);
-      w.samplingPointsSet = false;
-    }
-    w.surface.clear();
-    w.woLocal.clear();
-    w.shader.clear();
-    w.bsdf.clear();
-    if (scalarPoints)
-      for (size_t k = 0; k < n; ++k) {
-        w.surface.push_back(g.Surface(w.pixel[k]));
-        const SurfacePoint& s = w.surface.back();
-        w.woLocal.push_back(s.shading.ToLocal(s.wo));
-        w.shader.emplace_back(s);
-        w.bsdf.emplace_back(s.bsdf);
-      }
-    w.terms.resize(n);
-    if (conditioned) w.clipped.resize(n);
-    w.unshadowedEstimate.resize(n);
-    w.shadowedEstimate.resize(n);
-    w.hitWeight.resize(n);
-    w.visibleWeight.resize(n);
-    w.hardVisibility.resize(n);
-    for (auto& sum : w.sums) sum.assign(n, Vec3f{0});
-    w.lobeProbabilitySum.assign(n, 0);
-    w.weightSum.assign(n, 0);
-    w.raysCast.assign(n, 0);
-    w.raysHit.assign(n, 0);
-    w.analyticMs += MillisecondsSince(t0);
-
-    for (size_t k = 0; k < n; ++k) {
-      w.unshadowedEstimate[k] = w.shadowedEstimate[k] = Vec3f{0};
-      w.hitWeight[k] = w.visibleWeight[k] = w.hardVisibility[k] = 0;
-    }
-    if (options.rayBudget > 0) {
-      // K rays per pixel over all lights (LightingOptions::rayBudget).
-      t0 = Clock::now();
-      ShadeBudgetLights(inputs, lights, w);
-      w.analyticMs += MillisecondsSince(t0);
-      for (int first = 0; first < options.rayBudget; first += SampleBatch) {
-        t0 = Clock::now();
-        ClearBatch(w);
-        SampleBudgetBatch(inputs, first, std::min(options.rayBudget, first + SampleBatch), w);
-        w.samplingMs += MillisecondsSince(t0);
-        TraceBatch(accel, options, tile, w);
-      }
-      const float inverseBudget = 1.0f / float(options.rayBudget);
-      for (size_t k = 0; k < n; ++k) {
-        w.sums[UN][k] = w.unshadowedEstimate[k] * inverseBudget;
-        w.sums[SN][k] = w.shadowedEstimate[k] * inverseBudget;
-      }
-    }
-    for (const uint32_t l : options.rayBudget > 0 ? noLights : lights) {
-      const PolygonLight& light = scene.lights[l];
-      ++w.tileLights;
-      // Tile light culling: a light that cannot reach any pixel of the tile has U = 0 there.
-      if (options.tileCulling) {
-        bool reaches = false;
-        for (size_t k = 0; k < n && !reaches; ++k)
-          reaches = LightCanReach(light, w.points.Position(k), w.points.GeometricNormal(k));
-        if (!reaches) {
-          ++w.culledTileLights;
-          continue;
-        }
-      }
-
-      // The paper's mixture on a rectangle runs in the SIMD kernel; other lights, the
-      // conditioned variant and the scalar ISA in ShadowRayMis.
-      const bool simdSampling = !samplingLights.empty() && SimdSamplingSupports(light);
-
-      // U_l and the lobes' hit probabilities.
-      t0 = Clock::now();
-      ShadeTile(options.isa, light, geometry.empty() ? nullptr : &geometry[l], conditioned, w);
-      w.analyticMs += MillisecondsSince(t0);
-
-      // N directions per pixel from the MIS mixture, the U_N terms, the rays and their
-      // visibility, in batches of at most SampleBatch samples per pixel, so that the tile's
-      // rays take bounded memory for any N (the same samples, keyed by index, in any batching).
-      for (size_t k = 0; k < n; ++k) {
-        w.unshadowedEstimate[k] = w.shadowedEstimate[k] = Vec3f{0};
-        w.hitWeight[k] = w.visibleWeight[k] = w.hardVisibility[k] = 0;
-      }
-      for (int first = 0; first < spp; first += SampleBatch) {
-        const int last = std::min(spp, first + SampleBatch);
-        t0 = Clock::now();
-        ClearBatch(w);
-        if (simdSampling) {
-          SampleBatchSimd(options.isa, samplingLights[l], sampler, l, options.firstSample, first, last, w);
-        } else {
-          for (size_t k = 0; k < n; ++k) {
-            const AnalyticLightTerms& t = w.terms[k];
-            if (!(MaxComponent(t.unshadowed) > 0)) continue;
-            const SurfacePoint& s = w.surface[k];
-            const ScalarMis scalar(w, k, light, t, conditioned ? &w.clipped[k] : nullptr);
-            const ShadowRayMis& mis = *scalar.mis;
-            if (first == 0) {
-              const float weight = Luminance(t.unshadowed);
-              w.lobeProbabilitySum[k] += weight * mis.LobeProbability();
-              w.weightSum[k] += weight;
-            }
-            const int x = int(w.pixel[k] % uint32_t(width)), y = int(w.pixel[k] / uint32_t(width));
-            for (int j = first; j < last; ++j) {
-              const uint32_t index = options.firstSample + uint32_t(j);
-              const float uStrategy = sampler.Get1D(x, y, l, index, 0);
-              const Vec2f u = sampler.Get2D(x, y, l, index, 1);
-              ++w.raysCast[k];
-              const auto sample = mis.Sample(uStrategy, u, HashKey(options.seed, w.pixel[k], (uint64_t(l) << 32) | index));
-              if (!sample || !sample->hitsLight) continue;
-              ++w.raysHit[k];
-              w.unshadowedEstimate[k] += sample->value;
-              w.hitWeight[k] += 1 / sample->pdf;
-              w.rays.push_back(ShadowRay(s.position, s.ng, sample->wi, sample->distance));
-              w.rayOwner.push_back(uint32_t(k));
-              w.rayValue.push_back(sample->value);
-              w.rayWeight.push_back(1 / sample->pdf);
-            }
-          }
-        }
-        if (options.hardShadows && first == 0)
-          for (size_t k = 0; k < n; ++k) {
-            if (!(MaxComponent(w.terms[k].unshadowed) > 0)) continue;
-            const Vec3f position = w.points.Position(k), ng = w.points.GeometricNormal(k);
-            const Vec3f d = light.Centroid() - position;
-            const float distance = Length(d);
-            if (distance > 0 && Dot(d, ng) > 0) {
-              w.hardRays.push_back(ShadowRay(position, ng, d / distance, distance));
-              w.hardOwner.push_back(uint32_t(k));
-            }
-          }
-        w.samplingMs += MillisecondsSince(t0);
-
-        TraceBatch(accel, options, tile, w);
-      }
-
-      // This light's share of every method's image.
-      t0 = Clock::now();
-      const float inverseSpp = 1.0f / float(spp);
-      for (size_t k = 0; k < n; ++k) {
-        const Vec3f u = w.terms[k].unshadowed;
-        if (!(MaxComponent(u) > 0)) continue;
-        const Vec3f un = w.unshadowedEstimate[k] * inverseSpp, sn = w.shadowedEstimate[k] * inverseSpp;
-        w.sums[U][k] += u;
-        w.sums[UN][k] += un;
-        w.sums[SN][k] += sn;
-        w.sums[PerLightRatio][k] += PerLightRatioTerm(u, sn, un);
-        const float visibility = w.hitWeight[k] > 0 ? w.visibleWeight[k] / w.hitWeight[k] : 1;
-        w.sums[AverageVisibility][k] += u * visibility;
-        w.sums[HardShadow][k] += u * w.hardVisibility[k];
-      }
-      w.compositeMs += MillisecondsSince(t0);
-    }
-
-    t0 = Clock::now();
-    for (size_t k = 0; k < n; ++k) {
-      const bool scalar = options.isa == SimdIsa::Scalar;
-      const float diffuse = Luminance(scalar ? w.shader[k].DiffuseAlbedo() : w.simdPoints.DiffuseAlbedo(k));
-      const float specular = Luminance(scalar ? w.shader[k].SpecularAlbedo() : w.simdPoints.SpecularAlbedo(k));
-      w.sums[Probabilities][k] = {w.weightSum[k] > 0 ? w.lobeProbabilitySum[k] / w.weightSum[k] : 0,
-                                  diffuse + specular > 0 ? diffuse / (diffuse + specular) : 1,
-                                  w.raysCast[k] > 0 ? float(w.raysHit[k]) / float(w.raysCast[k]) : 0};
-    }
-    // Write the tile once: its valid pixels (in row order, like w.pixel) and zeros elsewhere.
-    size_t next = 0;
-    for (int y = tile.y0; y < tile.y1; ++y)
-      for (int x = tile.x0; x < tile.x1; ++x) {
-        const size_t i = g.Index(x, y);
-        const bool valid = next < n && w.pixel[next] == i;
-        for (int o = 0; o < OutputCount; ++o) {
-          if (!written[o]) continue;
-          const Vec3f v = valid ? w.sums[o][next] : Vec3f{0};
-          float* p = images[o]->Data() + i * 3;
-          p[0] = v.x;
-          p[1] = v.y;
-          p[2] = v.z;
-        }
-        next += valid;
-      }
-    w.compositeMs += MillisecondsSince(t0);
+    SetUpTile(inputs, tile, w);
+    if (options.rayBudget > 0)
+      SampleTileWithBudget(inputs, lights, tile, w);
+    else
+      for (const uint32_t l : lights) SampleTileLight(inputs, l, tile, w);
+    WriteTile(inputs, tile, images, written, w);
     progress.Advance(1);
   });
   progress.Done();
