@@ -406,7 +406,7 @@ struct BenchArgs {
   std::string shadowSampling = "paper";
   bool noDenoise = false;
   int edgeSamples = FrameOptions{}.edgeSamples;
-  int rayBudget = 0;
+  std::string rayBudgets = "0";
   int camera = -1;
   int threads = 0;
   std::string json;
@@ -445,8 +445,15 @@ int RunBench(const BenchArgs& args) {
   options.shadowSampling = ParseShadowSampling(args.shadowSampling);
   options.denoise = !args.noDenoise;
   options.edgeSamples = args.edgeSamples;
-  options.rayBudget = args.rayBudget;
-  if (args.rayBudget > 0 && args.spp != 1) throw UsageError("--ray-budget K replaces --spp");
+  options.rayBudgets.clear();
+  for (const std::string& k : SplitList(args.rayBudgets)) {
+    char* end = nullptr;
+    const long budget = std::strtol(k.c_str(), &end, 10);
+    if (k.empty() || *end != 0 || budget < 0 || budget > 1024)
+      throw UsageError("--ray-budget must be a comma-separated list of budgets from 0 to 1024, not '" + args.rayBudgets + "'");
+    if (budget > 0 && args.spp != 1) throw UsageError("--ray-budget K replaces --spp");
+    options.rayBudgets.push_back(int(budget));
+  }
   TrackCommandLineInputs({args.scene});
   CheckOutputPaths({args.json});
 
@@ -723,9 +730,9 @@ int main(int argc, char** argv) {
   bench->add_option("--edge-samples", benchArgs.edgeSamples, "Sub-pixel rays per geometric-edge pixel (0: off; see render --help)")
       ->check(Integer<int>(0, 1024))
       ->capture_default_str();
-  bench->add_option("--ray-budget", benchArgs.rayBudget,
-                    "Shadow rays per pixel over all lights, chosen by U (0: --spp per light; see render --help)")
-      ->check(Integer<int>(0, 1024))
+  bench->add_option("--ray-budget", benchArgs.rayBudgets,
+                    "Shadow rays per pixel over all lights, chosen by U, comma-separated: a row each (0: --spp "
+                    "per light; see render --help)")
       ->capture_default_str();
   bench->add_option("--camera,-c", benchArgs.camera, "Index of the scene camera")->check(Integer<int>(0, 1 << 20));
   bench->add_option("--threads,-t", benchArgs.threads, "Worker threads (default: all cores)")->check(Integer<int>(1, 1024));

@@ -269,6 +269,18 @@ TEST_F(CliTest, LightingPassMethodsAndTheirAovs) {
     for (const char* pass : {"gbuffer", "analytic", "sampling", "shadow_rays", "composite", "denoise_noise",
                              "denoise_filter_h", "denoise_filter_v", "denoise_composite"})
       EXPECT_TRUE(row["passes"].contains(pass)) << pass;
+    EXPECT_EQ(row["ray_budget"], 0);
+  }
+  // Both strategies in one run: a row per ray budget, the budget's rows casting K rays per pixel.
+  {
+    const CliResult r = Run({"bench", scene, "-r", "32x16", "--lights", "1", "--ray-budget", "0,3", "--repeats", "1",
+                             "--warmup", "0", "--json", "budget.json", "-q"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    const nlohmann::json rows = nlohmann::json::parse(ReadAll(work() / "budget.json"))["rows"];
+    ASSERT_EQ(rows.size(), 2u);
+    EXPECT_EQ(rows[0]["ray_budget"], 0);
+    EXPECT_EQ(rows[1]["ray_budget"], 3);
+    EXPECT_GT(rows[1]["rays"]["shadow"].get<double>(), 2 * rows[0]["rays"]["shadow"].get<double>());
   }
   fs::remove_all(work());
   fs::create_directories(work());
@@ -279,6 +291,8 @@ TEST_F(CliTest, LightingPassMethodsAndTheirAovs) {
   ExpectUsageError({"bench", scene, "--lights", "1,x"}, {"--lights"});
   ExpectPenumbraError({"bench", scene, "--lights", "3"}, {"glossy.gltf", "fewer than"});
   ExpectUsageError({"bench", scene, "-r", "10"}, {"--resolution"});
+  ExpectUsageError({"bench", scene, "--ray-budget", "4,-1"}, {"--ray-budget"});
+  ExpectUsageError({"bench", scene, "--ray-budget", "4", "--spp", "2"}, {"--ray-budget", "--spp"});
 }
 
 }  // namespace

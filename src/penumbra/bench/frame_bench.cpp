@@ -42,6 +42,14 @@ double TimeTiles(const std::vector<std::vector<Ray>>& tiles, Cast cast) {
   return MillisecondsSince(t0);
 }
 
+// The rows of one resolution: every light count, each with every ray budget.
+std::vector<std::pair<int, int>> RowsOf(const std::vector<int>& lightCounts, const std::vector<int>& rayBudgets) {
+  std::vector<std::pair<int, int>> rows;
+  for (const int lights : lightCounts)
+    for (const int budget : rayBudgets) rows.emplace_back(lights, budget);
+  return rows;
+}
+
 }  // namespace
 
 double BenchRow::PassMs(const std::string& name) const {
@@ -73,7 +81,8 @@ std::vector<BenchRow> RunFrameBench(const Scene& scene, const EmbreeScene& accel
       TileCameraRays(camera, tile, width, cameraRays[size_t(tile.index)], tilePixels);
     });
 
-    for (const int lights : lightCounts) {
+    for (const std::pair<int, int>& key : RowsOf(lightCounts, options.rayBudgets)) {
+      const int lights = key.first, rayBudget = key.second;  // plain variables, as above
       FrameOptions frame;
       frame.method = Method::Ratio;
       frame.denoise = options.denoise;
@@ -81,7 +90,7 @@ std::vector<BenchRow> RunFrameBench(const Scene& scene, const EmbreeScene& accel
       frame.edgeSamples = options.edgeSamples;
       LightingOptions& lighting = frame.lighting;
       lighting.spp = options.spp;
-      lighting.rayBudget = options.rayBudget;
+      lighting.rayBudget = rayBudget;
       lighting.seed = options.seed;
       lighting.sampler = options.sampler;
       lighting.shadowSampling = options.shadowSampling;
@@ -93,6 +102,7 @@ std::vector<BenchRow> RunFrameBench(const Scene& scene, const EmbreeScene& accel
       row.height = height;
       row.lights = lights;
       row.spp = options.spp;
+      row.rayBudget = rayBudget;
       std::map<std::string, std::vector<double>> samples;
       std::vector<std::string> order;
       FrameRenderer renderer(frame);  // reused: frames after the first allocate nothing
@@ -161,21 +171,23 @@ double BenchRow::DenoiseMs() const {
 std::string BenchTable(const std::vector<BenchRow>& rows) {
   std::string out;
   char line[512];
-  std::snprintf(line, sizeof line, "%-10s %6s %9s %9s %9s %9s %9s %9s %9s %9s | %9s %9s %9s %7s\n", "resolution",
-                "lights", "gbuffer", "analytic", "sampling", "shadow", "composite", "denoise", "edges", "total", "raw cam",
+  std::snprintf(line, sizeof line, "%-10s %6s %6s %9s %9s %9s %9s %9s %9s %9s %9s | %9s %9s %9s %7s\n", "resolution",
+                "lights", "budget", "gbuffer", "analytic", "sampling", "shadow", "composite", "denoise", "edges", "total", "raw cam",
                 "raw shad", "(stream)", "x raw");
   out += line;
   for (const BenchRow& r : rows) {
     char resolution[32];
     std::snprintf(resolution, sizeof resolution, "%dx%d", r.width, r.height);
-    std::snprintf(line, sizeof line, "%-10s %6d %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f | %9.1f %9.1f %9.1f %7.2f\n",
-                  resolution, r.lights, r.PassMs("gbuffer"), r.PassMs("analytic"), r.PassMs("sampling"),
+    const std::string budget = r.rayBudget > 0 ? std::to_string(r.rayBudget) : "-";
+    std::snprintf(line, sizeof line, "%-10s %6d %6s %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f | %9.1f %9.1f %9.1f %7.2f\n",
+                  resolution, r.lights, budget.c_str(), r.PassMs("gbuffer"), r.PassMs("analytic"), r.PassMs("sampling"),
                   r.PassMs("shadow_rays"), r.PassMs("composite"), r.DenoiseMs(), r.PassMs("edge_aa"), r.totalMs, r.rawCameraMs,
                   r.rawShadowPacketMs, r.rawShadowStreamMs, r.EmbreeRawMs() > 0 ? r.totalMs / r.EmbreeRawMs() : 0.0);
     out += line;
   }
   out += "milliseconds, medians over frames; denoise = the sum of the denoise_* passes (JSON has each);\n"
          "edges = the edge anti-aliasing pass (its sub-pixel rays are not in raw cam);\n"
+         "budget = --ray-budget's rays per pixel over all lights (-: --spp rays per light);\n"
          "x raw = total / (raw camera + raw shadow packets): the same rays cast bare\n";
   return out;
 }
@@ -191,6 +203,7 @@ std::string BenchJson(const std::vector<BenchRow>& rows, const std::string& scen
     row["resolution"] = {r.width, r.height};
     row["lights"] = r.lights;
     row["spp"] = r.spp;
+    row["ray_budget"] = r.rayBudget;
     nlohmann::json passes = nlohmann::json::object();
     for (const PassTiming& p : r.passes) passes[p.name] = p.milliseconds;
     row["passes"] = passes;

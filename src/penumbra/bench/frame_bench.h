@@ -3,7 +3,7 @@
 // cost cast bare through Embree, measured in the same run on the same machine, so that every
 // figure is also a ratio to the ray-casting limit (docs/design.md section 4).
 //
-// For each resolution and light count (the scene's first k lights), after warm-up frames,
+// For each resolution, light count (the scene's first k lights) and ray budget, after warm-up frames,
 // 'repeats' frames of the (denoised) ratio estimator are rendered into reused buffers (no
 // allocation per frame) and each pass's median is kept. Then the frame's own rays are cast again with nothing else to do: the
 // G-buffer's camera rays (coherent 16-packets), and every shadow ray the lighting pass traced,
@@ -34,14 +34,16 @@ struct BenchOptions {
   SamplerKind sampler = SamplerKind::BlueNoise;
   ShadowSampling shadowSampling = ShadowSampling::Paper;
   bool denoise = true;  // the ratio's shadow denoiser
-  int edgeSamples = FrameOptions{}.edgeSamples;
-  int rayBudget = 0;  // LightingOptions::rayBudget  // sub-pixel rays per edge pixel (0: off)
+  int edgeSamples = FrameOptions{}.edgeSamples;  // sub-pixel rays per edge pixel (0: off)
+  // Rows per light count: LightingOptions::rayBudget (0: spp rays per light, the paper's).
+  std::vector<int> rayBudgets{0};
   DenoiseOptions denoiser;
   Camera camera;
 };
 
 struct BenchRow {
   int width = 0, height = 0, lights = 0, spp = 0;
+  int rayBudget = 0;               // 0: spp rays per light
   std::vector<PassTiming> passes;  // median milliseconds per pass, in frame order
   double totalMs = 0;              // sum of the pass medians
   uint64_t cameraRays = 0, shadowRays = 0;
