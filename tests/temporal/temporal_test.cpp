@@ -325,7 +325,7 @@ TEST(Temporal, DenoiserPassesConvergedPixelsThrough) {
   size_t changed = 0;
   for (size_t k = 0; k < passed.composite.PixelCount() * 3; ++k) {
     if (!r.gbuffer.valid[k / 3] || b.unshadowedEstimate.Data()[k] < 1e-4f) continue;
-    const float raw = b.unshadowed.Data()[k] * RatioChannel(b.shadowedEstimate.Data()[k], b.unshadowedEstimate.Data()[k]);
+    const float raw = b.unshadowed.Data()[k] * RatioChannel(b.shadowedEstimate.Data()[k], b.unshadowedEstimate.Data()[k], b.unshadowed.Data()[k]);
     EXPECT_NEAR(passed.composite.Data()[k], raw, 1e-5f * raw + 1e-7f) << k;
     changed += std::abs(filtered.composite.Data()[k] - raw) > 1e-3f * raw;
   }

@@ -55,10 +55,6 @@ void ParallelRows(int height, F&& body) {
   });
 }
 
-inline float GuardedRatio(float shadowed, float estimate, float unshadowed) {
-  return estimate > RatioGuard * unshadowed ? shadowed / estimate : 1.0f;
-}
-
 void CheckSize(const Image& image, int width, int height, const char* name) {
   if (image.Width() != width || image.Height() != height || image.Channels() != 3)
     throw std::invalid_argument(std::string("ShadowDenoiser: the ") + name + " image is " +
@@ -320,7 +316,7 @@ Image ShadowRatio(const Image& unshadowed, const Image& shadowedDen, const Image
   const float* e = estimateDen.Data();
   const float* u = unshadowed.Data();
   float* r = ratio.Data();
-  for (size_t i = 0; i < 3 * ratio.PixelCount(); ++i) r[i] = GuardedRatio(s[i], e[i], u[i]);
+  for (size_t i = 0; i < 3 * ratio.PixelCount(); ++i) r[i] = RatioChannel(s[i], e[i], u[i]);
   return ratio;
 }
 

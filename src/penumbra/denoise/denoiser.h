@@ -22,6 +22,7 @@
 #include "penumbra/denoise/denoise_options.h"
 #include "penumbra/denoise/noise_estimate.h"
 #include "penumbra/image/image.h"
+#include "penumbra/render/ratio.h"
 #include "penumbra/render/stats.h"
 
 namespace penumbra {
@@ -103,13 +104,7 @@ class ShadowDenoiser {
   tbb::enumerable_thread_specific<TileWorker> workers_;
 };
 
-// Where the denoised U_N is at most this fraction of the analytic U (per channel) the ratio
-// is taken as 1: no sample reached the light there, so nothing is known of its visibility.
-// Relative to U, so that a scene's image scales with its radiance (a scene 1e-6 as bright
-// renders the same image 1e-6 as bright; tested).
-inline constexpr float RatioGuard = 1e-4f;
-
-// S_den/U_den per channel, 1 where U_den <= RatioGuard · U.
+// S_den/U_den per channel, 1 where U_den <= RatioGuard · U (render/ratio.h).
 Image ShadowRatio(const Image& unshadowed, const Image& shadowedDen, const Image& estimateDen);
 // U · S_den/U_den per channel with the same guard (emission not included).
 Image CompositeRatio(const Image& unshadowed, const Image& shadowedDen, const Image& estimateDen);

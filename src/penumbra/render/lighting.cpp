@@ -12,6 +12,7 @@
 #include "penumbra/math/rng.h"
 #include "penumbra/render/analytic.h"
 #include "penumbra/render/analytic_simd.h"
+#include "penumbra/render/ratio.h"
 #include "penumbra/render/sampling_simd.h"
 #include "penumbra/render/shadow_ray_mis.h"
 #include "penumbra/util/parallel.h"
@@ -436,9 +437,9 @@ void ClearBatch(TileWork& w) {
   w.hardOwner.clear();
 }
 
-// U_l S_N,l / U_N,l per channel; 1 where no sample reached the light.
+// U_l S_N,l / U_N,l per channel (RatioChannel).
 Vec3f PerLightRatioTerm(Vec3f u, Vec3f sn, Vec3f un) {
-  auto channel = [](float u, float s, float n) { return n > 0 ? u * (s / n) : u; };
+  auto channel = [](float u, float s, float n) { return u * RatioChannel(s, n, u); };
   return {channel(u.x, sn.x, un.x), channel(u.y, sn.y, un.y), channel(u.z, sn.z, un.z)};
 }
 

@@ -1,4 +1,5 @@
 #include "penumbra/render/methods.h"
+#include "penumbra/render/ratio.h"
 
 #include <stdexcept>
 
@@ -55,7 +56,9 @@ Image ShadowRatio(const LightingBuffers& b) {
   const Image& s = b.shadowedEstimate;
   const Image& u = b.unshadowedEstimate;
   Image ratio(s.Width(), s.Height(), 3);
-  for (size_t i = 0; i < s.PixelCount() * 3; ++i) ratio.Data()[i] = RatioChannel(s.Data()[i], u.Data()[i]);
+  const Image& analytic = b.unshadowed;
+  for (size_t i = 0; i < s.PixelCount() * 3; ++i)
+    ratio.Data()[i] = RatioChannel(s.Data()[i], u.Data()[i], analytic.Data()[i]);
   return ratio;
 }
 
@@ -81,7 +84,7 @@ Image ComposeMethod(Method method, LightRatio lightRatio, const LightingBuffers&
     float* out = image.Data() + i * 3;
     for (int c = 0; c < 3; ++c) {
       const size_t k = i * 3 + c;
-      const float light = direct ? direct->Data()[k] : unshadowed[k] * RatioChannel(shadowed[k], estimate[k]);
+      const float light = direct ? direct->Data()[k] : unshadowed[k] * RatioChannel(shadowed[k], estimate[k], unshadowed[k]);
       out[c] = light + e[c];
     }
   }

@@ -35,11 +35,8 @@ bool UsesLightingPass(Method method);
 // stochastic estimate. No-op for a budget of 0.
 void CheckRayBudget(Method method, LightRatio lightRatio, int rayBudget);
 
-// One channel of S_N / U_N, 1 where U_N = 0 (no sample reached a light).
-inline float RatioChannel(float shadowed, float estimate) { return estimate > 0 ? shadowed / estimate : 1; }
-
-// S_N / U_N per channel, 1 where U_N = 0 (no sample reached a light): the "correct soft
-// shadow" image of the talk, raw.
+// S_N / U_N per channel (RatioChannel, render/ratio.h): the "correct soft shadow" image of the
+// talk, raw.
 Image ShadowRatio(const LightingBuffers& buffers);
 
 // The image of a lighting-pass method (Ratio, Stochastic, AverageVisibility, HardShadow),

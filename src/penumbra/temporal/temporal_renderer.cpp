@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "penumbra/render/methods.h"
+#include "penumbra/render/ratio.h"
 #include "penumbra/temporal/filter_scale.h"
 #include "penumbra/temporal/jitter.h"
 #include "penumbra/util/timer.h"
@@ -294,7 +295,7 @@ void TemporalRenderer::Compose(uint64_t seed, RenderStats& stats) {
       const bool filtered = denoised && g.valid[i];
       float light = 0;
       switch (method) {
-        case Method::Ratio: light = filtered ? denoised[k] : u[k] * RatioChannel(s[k], un[k]); break;
+        case Method::Ratio: light = filtered ? denoised[k] : u[k] * RatioChannel(s[k], un[k], u[k]); break;
         case Method::Stochastic: light = filtered ? denoised[k] : s[k]; break;
         default: light = resolved[k]; break;
       }
@@ -311,7 +312,8 @@ std::vector<std::pair<std::string, Image>> TemporalRenderer::Aovs() const {
   aovs.emplace_back("shadowed_estimate", history_.shadowedEstimate);
   Image ratio(width, height, 3);
   for (size_t k = 0; k < ratio.PixelCount() * 3; ++k)
-    ratio.Data()[k] = RatioChannel(history_.shadowedEstimate.Data()[k], history_.unshadowedEstimate.Data()[k]);
+    ratio.Data()[k] = RatioChannel(history_.shadowedEstimate.Data()[k], history_.unshadowedEstimate.Data()[k],
+                                   history_.unshadowed.Data()[k]);
   aovs.emplace_back("shadow_ratio", std::move(ratio));
   if (Denoised() && options_.frame.method == Method::Ratio) {
     Image denoised(width, height, 3);
