@@ -207,6 +207,7 @@ struct PassInputs {
   bool conditioned;
   bool scalarPoints;  // some light needs the scalar per-point state
   int spp;
+  bool perLightOutputs;  // the per-light ratio, average visibility and hard shadow are written
 };
 
 // The sampler stream of the ray budget's light choices (no light has this index).
@@ -620,6 +621,7 @@ void SampleTileLight(const PassInputs& in, uint32_t l, const Tile& tile, TileWor
     w.sums[U][k] += u;
     w.sums[UN][k] += un;
     w.sums[SN][k] += sn;
+    if (!in.perLightOutputs) continue;
     w.sums[PerLightRatio][k] += PerLightRatioTerm(u, sn, un);
     const float visibility = w.hitWeight[k] > 0 ? w.visibleWeight[k] / w.hitWeight[k] : 1;
     w.sums[AverageVisibility][k] += u * visibility;
@@ -727,7 +729,8 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
   bool scalarPoints = options.isa == SimdIsa::Scalar || conditioned;
   for (const uint32_t l : lights) scalarPoints = scalarPoints || !SimdSamplingSupports(scene.lights[l]);
   ProgressBar progress("lighting", uint64_t(TileCount(width, height, TileSize)), options.progressBar);
-  const PassInputs inputs{scene, accel, g, options, sampler, geometry, samplingLights, conditioned, scalarPoints, spp};
+  const PassInputs inputs{scene,        accel,         g,   options,           sampler, geometry, samplingLights,
+                          conditioned,  scalarPoints,  spp, written[PerLightRatio]};
 
   ParallelForTiles(width, height, TileSize, [&](const Tile& tile) {
     EnableFlushToZero();
