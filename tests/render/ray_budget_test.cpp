@@ -114,14 +114,33 @@ test::SeedStatistics Seeds(const Scene& scene, int w, int h, int count, const st
 // U_N and S_N under a budget of 8 rays and with the paper's 4 rays per light estimate the same
 // sums over lights: the image means agree within 4 sigma and no more than 0.5 % of the pixel
 // channels differ by 4.5 sigma (Bonferroni-like slack for ~1000 channels), on a scene of three
-// lights (rectangles and a triangle) with an occluder, and on the bundled 16-light room.
+// lights (rectangles and a triangle) with an occluder, on the bundled 16-light room, and on the
+// scalar paths (the scalar ISA; the conditioned lobe samples).
 TEST(RayBudget, EstimatesAreUnbiased) {
   const int w = 24, h = 16, seeds = 16;
-  for (const char* name : {"three-lights", "many-lights"}) {
-    const Scene scene = std::string(name) == "three-lights" ? ThreeLights(true) : LoadBundled("many-lights/many_lights.gltf");
+  struct Variant {
+    const char* name;
+    bool manyLights;
+    SimdIsa isa;
+    ShadowSampling sampling;
+  };
+  for (const Variant v : {Variant{"three-lights", false, DefaultSimdIsa(), ShadowSampling::Paper},
+                          Variant{"many-lights", true, DefaultSimdIsa(), ShadowSampling::Paper},
+                          Variant{"three-lights scalar", false, SimdIsa::Scalar, ShadowSampling::Paper},
+                          Variant{"three-lights conditioned", false, DefaultSimdIsa(), ShadowSampling::Conditioned}}) {
+    const char* name = v.name;
+    const Scene scene = v.manyLights ? LoadBundled("many-lights/many_lights.gltf") : ThreeLights(true);
     for (const bool shadowed : {false, true}) {
-      const test::SeedStatistics budget = Seeds(scene, w, h, seeds, [](uint64_t s) { return Budget(8, s); }, shadowed);
-      const test::SeedStatistics perLight = Seeds(scene, w, h, seeds, [](uint64_t s) { return PerLight(4, s); }, shadowed);
+      const test::SeedStatistics budget = Seeds(scene, w, h, seeds, [&](uint64_t s) {
+        LightingOptions o = Budget(8, s, v.isa);
+        o.shadowSampling = v.sampling;
+        return o;
+      }, shadowed);
+      const test::SeedStatistics perLight = Seeds(scene, w, h, seeds, [&](uint64_t s) {
+        LightingOptions o = PerLight(4, s);
+        o.shadowSampling = v.sampling;
+        return o;
+      }, shadowed);
       double diff = 0, var = 0;
       int counted = 0, beyond = 0;
       for (size_t i = 0; i < budget.mean.PixelCount() * 3; ++i) {
