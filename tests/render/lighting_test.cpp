@@ -112,22 +112,7 @@ ZScores Compare(const test::SeedStatistics& a, int aSeeds, const test::SeedStati
 // Mean and variance over seeds of a lighting-pass image (f picks it from the buffers).
 template <typename F>
 test::SeedStatistics LightingSeeds(const Scene& scene, int w, int h, int spp, int count, F pick) {
-  Image sum(w, h, 3), sumSq(w, h, 3);
-  for (int k = 0; k < count; ++k) {
-    const test::LightingRender r = test::RenderLightingPass(scene, w, h, Options(spp, 500 + k));
-    const Image img = pick(r);
-    for (size_t i = 0; i < img.PixelCount() * 3; ++i) {
-      sum.Data()[i] += img.Data()[i];
-      sumSq.Data()[i] += img.Data()[i] * img.Data()[i];
-    }
-  }
-  test::SeedStatistics s{Image(w, h, 3), Image(w, h, 3)};
-  for (size_t i = 0; i < sum.PixelCount() * 3; ++i) {
-    const double m = sum.Data()[i] / count;
-    s.mean.Data()[i] = float(m);
-    s.variance.Data()[i] = float(std::max(0.0, (sumSq.Data()[i] - count * m * m) / (count - 1)));
-  }
-  return s;
+  return test::SeedStatisticsOf(count, [&](int k) { return pick(test::RenderLightingPass(scene, w, h, Options(spp, 500 + k))); });
 }
 
 // U_N converges to the reference without shadows and S_N to the reference with them: both

@@ -93,22 +93,10 @@ TEST(RayBudget, WithoutOccludersTheRatioIsAnalytic) {
 // Mean and variance over seeds of U_N or S_N.
 test::SeedStatistics Seeds(const Scene& scene, int w, int h, int count, const std::function<LightingOptions(uint64_t)>& options,
                            bool shadowed) {
-  Image sum(w, h, 3), sumSq(w, h, 3);
-  for (int k = 0; k < count; ++k) {
+  return test::SeedStatisticsOf(count, [&](int k) {
     const test::LightingRender r = test::RenderLightingPass(scene, w, h, options(700 + k));
-    const Image& img = shadowed ? r.buffers.shadowedEstimate : r.buffers.unshadowedEstimate;
-    for (size_t i = 0; i < img.PixelCount() * 3; ++i) {
-      sum.Data()[i] += img.Data()[i];
-      sumSq.Data()[i] += img.Data()[i] * img.Data()[i];
-    }
-  }
-  test::SeedStatistics s{Image(w, h, 3), Image(w, h, 3)};
-  for (size_t i = 0; i < sum.PixelCount() * 3; ++i) {
-    const double m = sum.Data()[i] / count;
-    s.mean.Data()[i] = float(m);
-    s.variance.Data()[i] = float(std::max(0.0, (sumSq.Data()[i] - count * m * m) / (count - 1)));
-  }
-  return s;
+    return shadowed ? r.buffers.shadowedEstimate : r.buffers.unshadowedEstimate;
+  });
 }
 
 // U_N and S_N under a budget of 8 rays and with the paper's 4 rays per light estimate the same

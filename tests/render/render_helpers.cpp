@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "penumbra/math/constants.h"
 
@@ -105,33 +106,35 @@ Image RenderReferenceFile(const std::string& path, int width, int height, const 
   return RenderReferenceImage(LoadScene(path), width, height, options);
 }
 
+SeedStatistics SeedStatisticsOf(int count, const std::function<Image(int)>& render) {
+  Image sum, sumSq;
+  for (int k = 0; k < count; ++k) {
+    const Image img = render(k);
+    if (k == 0) sum = sumSq = Image(img.Width(), img.Height(), img.Channels());
+    for (size_t i = 0; i < img.PixelCount() * size_t(img.Channels()); ++i) {
+      sum.Data()[i] += img.Data()[i];
+      sumSq.Data()[i] += img.Data()[i] * img.Data()[i];
+    }
+  }
+  SeedStatistics s{Image(sum.Width(), sum.Height(), sum.Channels()), Image(sum.Width(), sum.Height(), sum.Channels())};
+  for (size_t i = 0; i < sum.PixelCount() * size_t(sum.Channels()); ++i) {
+    const double m = sum.Data()[i] / count;
+    s.mean.Data()[i] = float(m);
+    s.variance.Data()[i] = float(std::max(0.0, (sumSq.Data()[i] - count * m * m) / (count - 1)));
+  }
+  return s;
+}
+
 SeedStatistics RenderSeeds(const Scene& scene, int width, int height, ReferenceOptions options, int count) {
   EmbreeDevice device;
   const EmbreeScene accel(device, scene);
   const Camera camera = SelectCamera(scene, -1);
   options.progressBar = false;
-  Image sum(width, height, 3), sumSq(width, height, 3);
-  for (int k = 0; k < count; ++k) {
+  return SeedStatisticsOf(count, [&](int k) {
     options.seed = 1000 + k;
     RenderStats stats;
-    const Image img = RenderReference(scene, accel, camera, width, height, options, stats);
-    for (int y = 0; y < height; ++y)
-      for (int x = 0; x < width; ++x)
-        for (int c = 0; c < 3; ++c) {
-          const float v = img.At(x, y, c);
-          sum.At(x, y, c) += v;
-          sumSq.At(x, y, c) += v * v;
-        }
-  }
-  SeedStatistics s{Image(width, height, 3), Image(width, height, 3)};
-  for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x)
-      for (int c = 0; c < 3; ++c) {
-        const double m = sum.At(x, y, c) / count;
-        s.mean.At(x, y, c) = float(m);
-        s.variance.At(x, y, c) = float(std::max(0.0, (sumSq.At(x, y, c) - count * m * m) / (count - 1)));
-      }
-  return s;
+    return RenderReference(scene, accel, camera, width, height, options, stats);
+  });
 }
 
 }  // namespace penumbra::test

@@ -1,6 +1,7 @@
 #pragma once
 // Shared helpers for whole-render tests.
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -53,5 +54,7 @@ struct SeedStatistics {
   Image mean, variance;
 };
 SeedStatistics RenderSeeds(const Scene& scene, int width, int height, ReferenceOptions options, int count);
+// Per-pixel mean and variance (of one image) of render(k) for k = 0 .. count - 1.
+SeedStatistics SeedStatisticsOf(int count, const std::function<Image(int)>& render);
 
 }  // namespace penumbra::test
