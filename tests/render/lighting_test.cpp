@@ -24,24 +24,11 @@ Scene LoadBundled(const std::string& name) { return LoadScene(std::string(PENUMB
 // optionally a floating square that casts a soft shadow, and a second light facing up
 // (which lights nothing on the floor: tile light culling skips it).
 Scene FloorScene(bool occluder, bool upwardLight = false) {
-  Scene scene;
-  Material floor = test::LambertMaterial(Vec3f(0.6f, 0.5f, 0.4f), "floor");
-  floor.specular = 1;
-  floor.roughness = 0.35f;
-  scene.materials.push_back(floor);
-  test::AddQuad(scene, {{-2, 0, -2}, {-2, 0, 2}, {2, 0, 2}, {2, 0, -2}}, 0, "floor");
-  if (occluder) test::AddQuad(scene, {{-0.3f, 0.6f, -0.3f}, {-0.3f, 0.6f, 0.3f}, {0.3f, 0.6f, 0.3f}, {0.3f, 0.6f, -0.3f}}, 0, "blocker");
+  Scene scene = test::GlossyFloorScene(occluder);
   scene.lights.emplace_back(std::vector<Vec3f>{{-0.5f, 1.5f, -0.5f}, {0.5f, 1.5f, -0.5f}, {0.5f, 1.5f, 0.5f}, {-0.5f, 1.5f, 0.5f}},
                             Vec3f{4, 4, 3.5f}, false, "down");
   if (upwardLight)
     scene.lights.emplace_back(std::vector<Vec3f>{{1, 2, 1}, {1, 2, 1.5f}, {1.5f, 2, 1.5f}, {1.5f, 2, 1}}, Vec3f(3), false, "up");
-  Camera camera;
-  camera.position = {0, 2.5f, 3};
-  camera.forward = Normalize(Vec3f{0, -2.5f, -3});
-  camera.right = {1, 0, 0};
-  camera.up = Cross(camera.right, camera.forward);
-  camera.yfov = 0.9f;
-  scene.cameras.push_back(camera);
   scene.ComputeBounds();
   return scene;
 }

@@ -38,6 +38,25 @@ Vec3f UniformSphere(Rng& rng) {
   return {r * std::cos(phi), r * std::sin(phi), z};
 }
 
+Scene GlossyFloorScene(bool occluder) {
+  Scene scene;
+  Material floor = LambertMaterial(Vec3f(0.6f, 0.5f, 0.4f), "floor");
+  floor.specular = 1;
+  floor.roughness = 0.35f;
+  scene.materials.push_back(floor);
+  AddQuad(scene, {{-2, 0, -2}, {-2, 0, 2}, {2, 0, 2}, {2, 0, -2}}, 0, "floor");
+  if (occluder) AddQuad(scene, {{-0.3f, 0.6f, -0.3f}, {-0.3f, 0.6f, 0.3f}, {0.3f, 0.6f, 0.3f}, {0.3f, 0.6f, -0.3f}}, 0, "blocker");
+  Camera camera;
+  camera.position = {0, 2.5f, 3};
+  camera.forward = Normalize(Vec3f{0, -2.5f, -3});
+  camera.right = {1, 0, 0};
+  camera.up = Cross(camera.right, camera.forward);
+  camera.yfov = 0.9f;
+  scene.cameras.push_back(camera);
+  scene.ComputeBounds();
+  return scene;
+}
+
 SurfacePoint BentSurface(Vec3f p, Vec3f ng, Vec3f wo, float bend, Rng& rng) {
   SurfacePoint s;
   s.position = p;

@@ -21,6 +21,11 @@ Material LambertMaterial(Vec3f albedo, const std::string& name = "lambert");
 // Appends the quad 'corners' (two triangles 0 1 2, 0 2 3) as a new object named 'name'.
 void AddQuad(Scene& scene, std::vector<Vec3f> corners, uint32_t material, const std::string& name);
 
+// A glossy floor (y = 0, roughness 0.35) seen from above at an angle, optionally with a
+// floating square above it (y = 0.6) that casts a soft shadow; no lights (add them, then
+// ComputeBounds).
+Scene GlossyFloorScene(bool occluder);
+
 // A direction uniform on the unit sphere.
 Vec3f UniformSphere(Rng& rng);
 
