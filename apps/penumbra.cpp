@@ -424,19 +424,27 @@ std::vector<std::string> SplitList(const std::string& text) {
   return items;
 }
 
+// A comma-separated list of integers from lo to hi ('what' names them in the error).
+std::vector<int> ParseIntegerList(const std::string& text, const std::string& option, const std::string& what, long lo,
+                                  long hi) {
+  std::vector<int> values;
+  for (const std::string& k : SplitList(text)) {
+    char* end = nullptr;
+    const long value = std::strtol(k.c_str(), &end, 10);
+    if (k.empty() || *end != 0 || value < lo || value > hi)
+      throw UsageError(option + " must be a comma-separated list of " + what + " from " + std::to_string(lo) + " to " +
+                       std::to_string(hi) + ", not '" + text + "'");
+    values.push_back(int(value));
+  }
+  return values;
+}
+
 int RunBench(const BenchArgs& args) {
   SetQuiet(args.quiet);
   BenchOptions options;
   options.resolutions.clear();
   for (const std::string& r : SplitList(args.resolutions)) options.resolutions.push_back(ParseResolution(r));
-  options.lightCounts.clear();
-  for (const std::string& k : SplitList(args.lights)) {
-    char* end = nullptr;
-    const long count = std::strtol(k.c_str(), &end, 10);
-    if (k.empty() || *end != 0 || count < 1 || count > 4096)
-      throw UsageError("--lights must be a comma-separated list of counts from 1 to 4096, not '" + args.lights + "'");
-    options.lightCounts.push_back(int(count));
-  }
+  options.lightCounts = ParseIntegerList(args.lights, "--lights", "counts", 1, 4096);
   options.spp = args.spp;
   options.repeats = args.repeats;
   options.warmup = args.warmup;
@@ -445,15 +453,9 @@ int RunBench(const BenchArgs& args) {
   options.shadowSampling = ParseShadowSampling(args.shadowSampling);
   options.denoise = !args.noDenoise;
   options.edgeSamples = args.edgeSamples;
-  options.rayBudgets.clear();
-  for (const std::string& k : SplitList(args.rayBudgets)) {
-    char* end = nullptr;
-    const long budget = std::strtol(k.c_str(), &end, 10);
-    if (k.empty() || *end != 0 || budget < 0 || budget > 1024)
-      throw UsageError("--ray-budget must be a comma-separated list of budgets from 0 to 1024, not '" + args.rayBudgets + "'");
+  options.rayBudgets = ParseIntegerList(args.rayBudgets, "--ray-budget", "budgets", 0, 1024);
+  for (const int budget : options.rayBudgets)
     if (budget > 0 && args.spp != 1) throw UsageError("--ray-budget K replaces --spp");
-    options.rayBudgets.push_back(int(budget));
-  }
   TrackCommandLineInputs({args.scene});
   CheckOutputPaths({args.json});
 
