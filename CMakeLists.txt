@@ -68,6 +68,43 @@ add_executable(penumbra apps/penumbra.cpp)
 target_link_libraries(penumbra PRIVATE penumbra_lib CLI11::CLI11)
 set_target_properties(penumbra PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
+# `penumbra view` (docs/viewer.md): GLFW and OpenGL 3.3 for the window, Dear ImGui for the
+# panel (Debian's libglfw3-dev and libimgui-dev, whose GLFW and OpenGL 3 backends ship as
+# sources in its documentation folder and are compiled here). AUTO builds it when they are
+# found, ON requires them (scripts/test.sh, CI), OFF leaves it out.
+set(PENUMBRA_VIEWER AUTO CACHE STRING "Build the interactive viewer `penumbra view`: AUTO, ON or OFF")
+set_property(CACHE PENUMBRA_VIEWER PROPERTY STRINGS AUTO ON OFF)
+set(PENUMBRA_HAVE_VIEWER OFF)
+if(NOT PENUMBRA_VIEWER STREQUAL "OFF")
+  find_package(glfw3 3.3 QUIET)
+  set(OpenGL_GL_PREFERENCE GLVND)
+  find_package(OpenGL QUIET)
+  find_path(IMGUI_INCLUDE_DIR imgui.h PATH_SUFFIXES imgui)
+  find_library(IMGUI_LIBRARY imgui)
+  find_path(IMGUI_BACKEND_DIR imgui_impl_glfw.cpp PATHS /usr/share/doc/libimgui-dev/examples/backends NO_DEFAULT_PATH)
+  if(glfw3_FOUND AND OPENGL_FOUND AND IMGUI_INCLUDE_DIR AND IMGUI_LIBRARY AND IMGUI_BACKEND_DIR)
+    set(PENUMBRA_HAVE_VIEWER ON)
+  elseif(PENUMBRA_VIEWER STREQUAL "ON")
+    message(FATAL_ERROR "PENUMBRA_VIEWER=ON needs GLFW 3.3, OpenGL and Dear ImGui with its backend sources "
+                        "(scripts/install-deps.sh installs libglfw3-dev and libimgui-dev)")
+  else()
+    message(STATUS "penumbra view: not built (GLFW, OpenGL or Dear ImGui not found; scripts/install-deps.sh)")
+  endif()
+endif()
+if(PENUMBRA_HAVE_VIEWER)
+  add_library(penumbra_imgui_backends STATIC ${IMGUI_BACKEND_DIR}/imgui_impl_glfw.cpp
+                                             ${IMGUI_BACKEND_DIR}/imgui_impl_opengl3.cpp)
+  target_compile_options(penumbra_imgui_backends PRIVATE -w)  # not our code
+  target_include_directories(penumbra_imgui_backends PUBLIC ${IMGUI_INCLUDE_DIR} ${IMGUI_INCLUDE_DIR}/backends)
+  target_link_libraries(penumbra_imgui_backends PUBLIC ${IMGUI_LIBRARY} glfw OpenGL::GL ${CMAKE_DL_LIBS})
+  target_sources(penumbra PRIVATE apps/view/view_app.cpp apps/view/gl_frame.cpp apps/view/view_input.cpp
+                                  apps/view/view_panel.cpp)
+  target_link_libraries(penumbra PRIVATE penumbra_imgui_backends)
+  message(STATUS "penumbra view: built (Dear ImGui backends from ${IMGUI_BACKEND_DIR})")
+else()
+  target_sources(penumbra PRIVATE apps/view/view_unavailable.cpp)
+endif()
+
 # The LTC fitter: writes src/penumbra/ltc/ltc_table_data.inc (see apps/ltc_fit.cpp).
 add_executable(ltc-fit apps/ltc_fit.cpp)
 target_link_libraries(ltc-fit PRIVATE penumbra_lib CLI11::CLI11)

@@ -42,6 +42,7 @@
 #include "penumbra/util/parse_number.h"
 #include "penumbra/util/progress.h"
 #include "penumbra/util/simd_isa.h"
+#include "view/view_command.h"
 
 using namespace penumbra;
 
@@ -775,6 +776,57 @@ int main(int argc, char** argv) {
   compare->add_option("--threshold", compareArgs.threshold, "Exit with status 2 when the metric fails this threshold")
       ->group("Pass/fail");
 
+  ViewArgs viewArgs;
+  std::string viewResolution;
+  CLI::App* view = app.add_subcommand(
+      "view", "Open a window on a scene: fly through it, move its lights, watch the ratio estimator's soft shadows "
+              "update live (docs/viewer.md). Mouse: left drag orbits, shift + left or middle drag pans, the wheel "
+              "dollies, right drag looks around, ctrl + left drag moves the selected light. Keys: W A S D and "
+              "Page Up / Down fly, F frames the scene, C prints the camera, P saves a PNG, E an EXR, H hides the "
+              "panel, Esc quits");
+  view->add_option("scene", viewArgs.scene, "Scene file: .gltf, .glb, .obj or .json")->required();
+  view->add_option("--method,-m", viewArgs.method,
+                   "ratio, stochastic, average-visibility, hard-shadow, analytic or reference (progressive)")
+      ->check(CLI::IsMember({"ratio", "stochastic", "average-visibility", "hard-shadow", "analytic", "reference"}))
+      ->capture_default_str()
+      ->group("Method");
+  view->add_option("--spp,-s", viewArgs.spp, "Shadow rays per light per pixel and frame")
+      ->check(Integer<int>(1, 1024))
+      ->capture_default_str()
+      ->group("Method");
+  view->add_flag("--no-denoise", viewArgs.noDenoise, "ratio: raw; stochastic: without the denoiser (its default)")
+      ->group("Method");
+  view->add_flag("--no-accumulate", viewArgs.noAccumulate, "Every frame alone (no temporal accumulation)")->group("Method");
+  view->add_option("--aov", viewArgs.aov,
+                   "What to show: colour, u, ratio-raw, ratio-denoised, noise, filter-radius, probabilities, history, "
+                   "albedo, normal, depth")
+      ->capture_default_str()
+      ->group("Display");
+  view->add_option("--exposure", viewArgs.exposure, "Exposure in stops")->check(Finite)->capture_default_str()->group("Display");
+  view->add_option("--resolution,-r", viewResolution, "Window and image size WxH (default: the scene's, else 512 wide)")
+      ->group("Camera");
+  view->add_option("--camera,-c", viewArgs.camera, "Index of the scene camera to start from (default: the first)")
+      ->check(Integer<int>(0, 1 << 20))
+      ->group("Camera");
+  view->add_option("--save-camera", viewArgs.saveCamera, "At exit, write the camera as a --camera-path JSON file")
+      ->group("Camera");
+  view->add_option("--frames,-k", viewArgs.frames,
+                   "Render K frames (each shown), then exit; with a still camera the last is `penumbra render "
+                   "--method ratio --frames K`")
+      ->check(Integer<int>(1, 65536))
+      ->group("Scripted");
+  view->add_option("--screenshot", viewArgs.screenshot, "With --frames: write the last frame as shown, without the UI (.png)")
+      ->group("Scripted");
+  view->add_option("--ui-screenshot", viewArgs.uiScreenshot, "With --frames: write the whole window with its UI (.png)")
+      ->group("Scripted");
+  view->add_option("--script", viewArgs.script,
+                   "Replay recorded input (camera moves, light edits, settings, keys at given frames; docs/viewer.md)")
+      ->group("Scripted");
+  view->add_option("--threads,-t", viewArgs.threads, "Worker threads (default: all cores)")
+      ->check(Integer<int>(1, 1024))
+      ->group("Performance");
+  view->add_flag("--quiet,-q", viewArgs.quiet, "No messages but errors")->group("Output");
+
   // One error format for every user error (README, "Errors and exit status"): one
   // "penumbra: error:" line; status 2 for usage errors, 1 for bad input or failed I/O.
   try {
@@ -791,6 +843,10 @@ int main(int argc, char** argv) {
     if (compare->parsed()) return RunCompare(compareArgs);
     if (bench->parsed()) return RunBench(benchArgs);
     if (study->parsed()) return RunStudyCommand(studyArgs);
+    if (view->parsed()) {
+      if (!viewResolution.empty()) viewArgs.size = ParseResolution(viewResolution);
+      return RunView(viewArgs);
+    }
   } catch (const UsageError& e) {
     std::fprintf(stderr, "penumbra: error: %s\n", e.what());
     return 2;

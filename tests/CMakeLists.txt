@@ -5,7 +5,8 @@ target_link_libraries(penumbra_tests PRIVATE penumbra_lib GTest::gtest_main)
 target_compile_definitions(penumbra_tests PRIVATE
   PENUMBRA_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  PENUMBRA_CLI="$<TARGET_FILE:penumbra>")
+  PENUMBRA_CLI="$<TARGET_FILE:penumbra>"
+  PENUMBRA_HAVE_VIEWER=$<BOOL:${PENUMBRA_HAVE_VIEWER}>)
 add_dependencies(penumbra_tests penumbra)
 include(GoogleTest)
 gtest_discover_tests(penumbra_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)

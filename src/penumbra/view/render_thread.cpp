@@ -1,0 +1,76 @@
+#include "penumbra/view/render_thread.h"
+
+#include <exception>
+
+#include "penumbra/view/view_renderer.h"
+
+namespace penumbra {
+
+RenderThread::RenderThread(const Scene& loaded, const ViewState& initial, bool lockstep)
+    : loaded_(loaded), lockstep_(lockstep), state_(initial), thread_([this] { Run(); }) {}
+
+RenderThread::~RenderThread() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  thread_.join();
+}
+
+void RenderThread::Update(const ViewState& state) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    state_ = state;
+    ++version_;
+  }
+  wake_.notify_all();
+}
+
+void RenderThread::Advance(const ViewState& state) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    state_ = state;
+    ++version_;
+    ++allowed_;
+  }
+  wake_.notify_all();
+}
+
+std::string RenderThread::Error() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return error_;
+}
+
+void RenderThread::Run() {
+  try {
+    ViewRenderer renderer(loaded_, device_);
+    uint64_t seen = 0, posted = 0;
+    bool idle = false;
+    std::unique_ptr<ViewFrame> last;
+    for (;;) {
+      ViewState state;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        wake_.wait(lock, [&] { return stop_ || (lockstep_ ? posted < allowed_ : (version_ != seen || !idle)); });
+        if (stop_) return;
+        state = state_;
+        seen = version_;
+      }
+      auto frame = std::make_unique<ViewFrame>();
+      idle = !renderer.Render(state, *frame);
+      if (idle) {
+        if (!lockstep_ || !last) continue;
+        *frame = *last;  // lock-step: every step shows a frame
+      }
+      if (lockstep_) last = std::make_unique<ViewFrame>(*frame);
+      mailbox_.Post(std::move(frame));
+      ++posted;
+    }
+  } catch (const std::exception& e) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    error_ = e.what();
+  }
+}
+
+}  // namespace penumbra
