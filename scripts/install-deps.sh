@@ -18,6 +18,11 @@ packages=(
   libcli11-dev libgtest-dev libbenchmark-dev
   libhwy-dev  # Google Highway: SIMD kernels with runtime ISA dispatch (render/analytic_simd.cpp)
   chromium  # headless, for the test that opens penumbra study's report (tests/study)
+  # `penumbra view` (docs/viewer.md): GLFW, OpenGL and Dear ImGui (whose GLFW and OpenGL 3
+  # backend sources in /usr/share/doc/libimgui-dev are compiled by CMake), and for its
+  # headless tests an X server in memory with Mesa's software OpenGL (llvmpipe)
+  libglfw3-dev libgl-dev libimgui-dev
+  xvfb xauth libgl1-mesa-dri
 )
 # Optional: the fuzz targets in fuzz/ (clang 14 with AddressSanitizer, UBSan and libFuzzer).
 fuzz_packages=(clang libfuzzer-14-dev)

@@ -124,6 +124,37 @@ class RateMeter {
   double rate_ = 0;
 };
 
+// What the frames cost, for the summary of a --frames run (docs/viewer.md, "Measured").
+class FrameTiming {
+ public:
+  void Add(const ViewFrame& frame) {
+    if (count_++ == 0) first_ = std::chrono::steady_clock::now();
+    last_ = std::chrono::steady_clock::now();
+    renderMs_ += frame.milliseconds;
+    if (frame.lightsChanged) {
+      lightLatencyMs_ += frame.latencyMs;
+      ++lightEdits_;
+    }
+  }
+  std::string Summary() const {
+    char text[256];
+    const double seconds = std::chrono::duration<double>(last_ - first_).count();
+    std::snprintf(text, sizeof text, "%.1f ms per frame rendered, %.2f frames/s shown after the first", renderMs_ / std::max(count_, 1),
+                  count_ > 1 ? (count_ - 1) / seconds : 0.0);
+    std::string summary = text;
+    if (lightEdits_ > 0) {
+      std::snprintf(text, sizeof text, "; a light edit to its first frame: %.1f ms", lightLatencyMs_ / lightEdits_);
+      summary += text;
+    }
+    return summary;
+  }
+
+ private:
+  int count_ = 0, lightEdits_ = 0;
+  double renderMs_ = 0, lightLatencyMs_ = 0;
+  std::chrono::steady_clock::time_point first_, last_;
+};
+
 }  // namespace
 
 int RunView(const ViewArgs& args) {
@@ -191,6 +222,7 @@ int RunView(const ViewArgs& args) {
   std::unique_ptr<ViewFrame> frame;
   PanelInfo info;
   RateMeter renderRate, uiRate;
+  FrameTiming timing;
   int selectedLight = scene.lights.empty() ? -1 : 0;
   bool showUi = true, quit = false;
   int stepsShown = 0, finishing = -1;  // finishing: UI frames left before the screenshots
@@ -220,7 +252,10 @@ int RunView(const ViewArgs& args) {
     if (auto next = renderer.Mailbox().Take()) {
       frame = std::move(next);
       display.Upload(frame->display);
-      if (frame->rendered) renderRate.Tick();
+      if (frame->rendered) {
+        renderRate.Tick();
+        timing.Add(*frame);
+      }
       newFrame = true;
       ++stepsShown;
     }
@@ -301,7 +336,7 @@ int RunView(const ViewArgs& args) {
   if (!args.saveCamera.empty()) WriteTextFileAtomically(args.saveCamera, CameraPathJson(state.camera));
   if (args.frames > 0 && frame)
     Info("penumbra view: " + std::to_string(stepsShown) + " frames, the last " + std::to_string(frame->accumulated) +
-         " accumulated");
+         " accumulated; " + timing.Summary());
   return 0;
 }
 

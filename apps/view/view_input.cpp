@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "penumbra/render/camera.h"
+
 namespace penumbra {
 
 namespace {
@@ -27,7 +29,7 @@ void ViewInput::OnKey(GLFWwindow* window, int key, int, int action, int) {
 
 std::vector<int> ViewInput::TakeKeys() { return std::move(keys_); }
 
-void ViewInput::Apply(ViewState& state, int selectedLight, const Scene& scene, double dt, float sceneSize,
+void ViewInput::Apply(ViewState& state, int& selectedLight, const Scene& scene, double dt, float sceneSize,
                       bool uiWantsMouse, bool uiWantsKeyboard) {
   double x, y;
   glfwGetCursorPos(window_, &x, &y);
@@ -42,6 +44,7 @@ void ViewInput::Apply(ViewState& state, int selectedLight, const Scene& scene, d
   const bool ctrl = glfwGetKey(window_, GLFW_KEY_LEFT_CONTROL) == GLFW_PRESS ||
                     glfwGetKey(window_, GLFW_KEY_RIGHT_CONTROL) == GLFW_PRESS;
   // A drag belongs to the view only if it started outside the panel.
+  const bool wasDragging = dragging_;
   if (!(left || middle || right)) dragging_ = false;
   else if (!dragging_ && !uiWantsMouse) dragging_ = true;
   int width, height;
@@ -62,6 +65,19 @@ void ViewInput::Apply(ViewState& state, int selectedLight, const Scene& scene, d
       state.camera.Look(dx * RadiansPerPixel, -dy * RadiansPerPixel);
     }
   }
+  // A click (the left button down and up without moving) picks the light under the cursor.
+  if (left && !wasLeft_) {
+    pressX_ = x;
+    pressY_ = y;
+    moved_ = false;
+  }
+  if (left && std::abs(x - pressX_) + std::abs(y - pressY_) > 3) moved_ = true;
+  if (!left && wasLeft_ && !moved_ && wasDragging) {
+    const Ray ray = CameraRays(state.camera.Get(), width, height).Generate(float(x), float(y));
+    const int picked = PickLight(scene, state.lights, ray.origin, ray.direction);
+    if (picked >= 0) selectedLight = picked;
+  }
+  wasLeft_ = left;
   if (wheel_ != 0 && !uiWantsMouse) state.camera.Dolly(float(wheel_));
   wheel_ = 0;
   if (uiWantsKeyboard) return;

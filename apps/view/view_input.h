@@ -3,6 +3,7 @@
 //   left drag: orbit about the target        shift + left or middle drag: pan
 //   wheel: dolly                              right drag: look around (fly)
 //   W A S D, Page Up / Page Down: fly forward, left, back, right, up, down
+//   left click (no drag): pick the light under the cursor
 //   ctrl + left drag: move the selected light in the view plane
 // Keys that act once (F, P, E, H, C, Esc) are queued for the UI loop.
 
@@ -21,7 +22,7 @@ class ViewInput {
   explicit ViewInput(GLFWwindow* window);
   // Applies this frame's drags, wheel and held keys to 'state'; 'dt' seconds since the last
   // call; 'sceneSize' scales the fly speed; the UI's capture flags mask what it consumes.
-  void Apply(ViewState& state, int selectedLight, const Scene& scene, double dt, float sceneSize, bool uiWantsMouse,
+  void Apply(ViewState& state, int& selectedLight, const Scene& scene, double dt, float sceneSize, bool uiWantsMouse,
              bool uiWantsKeyboard);
   // The keys pressed (GLFW key codes) since the last call.
   std::vector<int> TakeKeys();
@@ -32,6 +33,8 @@ class ViewInput {
   GLFWwindow* window_;
   double lastX_ = 0, lastY_ = 0;
   bool dragging_ = false;
+  double pressX_ = 0, pressY_ = 0;  // where the left button went down
+  bool wasLeft_ = false, moved_ = false;
   double wheel_ = 0;
   std::vector<int> keys_;
 };

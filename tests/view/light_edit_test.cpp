@@ -119,3 +119,21 @@ TEST(LightEdit, ImpossibleEditsThrow) {
 
 }  // namespace
 }  // namespace penumbra
+
+namespace penumbra {
+namespace {
+
+TEST(LightEdit, PickFindsTheNearestEditedLight) {
+  Scene scene;
+  scene.lights.emplace_back(std::vector<Vec3f>{{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}}, Vec3f(1), false, "far");
+  scene.lights.emplace_back(std::vector<Vec3f>{{-1, -1, 2}, {1, -1, 2}, {1, 1, 2}, {-1, 1, 2}}, Vec3f(1), false, "near");
+  std::vector<LightEdit> edits = IdentityEdits(scene);
+  const Vec3f eye{0, 0, 5}, down{0, 0, -1};
+  EXPECT_EQ(PickLight(scene, edits, eye, down), 1);
+  edits[1].translation = {3, 0, 0};  // moved out of the way
+  EXPECT_EQ(PickLight(scene, edits, eye, down), 0);
+  EXPECT_EQ(PickLight(scene, edits, eye, {0, 0, 1}), -1);
+}
+
+}  // namespace
+}  // namespace penumbra

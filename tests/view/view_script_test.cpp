@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "penumbra/math/constants.h"
 #include "penumbra/render/camera.h"
 #include "penumbra/scene/loaders.h"
 #include "penumbra/util/error.h"
@@ -54,7 +55,7 @@ TEST(ViewScript, OrbitEventIsTheCameraControl) {
   ViewState scripted = State(scene), direct = State(scene);
   ApplyScriptEvent(ViewScript::Parse(R"({"events": [{"frame": 0, "orbit": [30, -10]}]})", "s", scene).events[0], scene,
                    scripted);
-  direct.camera.Orbit(30 * 3.14159265f / 180, -10 * 3.14159265f / 180);
+  direct.camera.Orbit(30 * (Pi / 180), -10 * (Pi / 180));
   EXPECT_TRUE(scripted.camera == direct.camera);
 }
 

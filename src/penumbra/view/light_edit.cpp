@@ -116,4 +116,25 @@ Scene ApplyLightEdits(const Scene& loaded, const std::vector<LightEdit>& edits) 
   return scene;
 }
 
+int PickLight(const Scene& loaded, const std::vector<LightEdit>& edits, Vec3f origin, Vec3f direction) {
+  int picked = -1;
+  float nearest = INFINITY;
+  for (size_t l = 0; l < loaded.lights.size() && l < edits.size(); ++l) {
+    const PolygonLight& light = loaded.lights[l];
+    std::vector<Vec3f> vertices;
+    for (Vec3f v : light.Vertices()) vertices.push_back(EditedPoint(edits[l], light.Centroid(), v));
+    try {
+      const PolygonLight edited(vertices, Vec3f{1}, true);
+      const std::optional<float> t = edited.Intersect(origin, direction);
+      if (t && *t < nearest) {
+        nearest = *t;
+        picked = int(l);
+      }
+    } catch (const std::invalid_argument&) {
+      // An edit ApplyLightEdits would refuse: nothing to pick.
+    }
+  }
+  return picked;
+}
+
 }  // namespace penumbra

@@ -44,4 +44,9 @@ Vec3f EditedPoint(const LightEdit& edit, Vec3f centroid, Vec3f p);
 // light invalid (scale <= 0, a radiance that is negative or not finite).
 Scene ApplyLightEdits(const Scene& loaded, const std::vector<LightEdit>& edits);
 
+// The light of 'loaded' under 'edits' that the ray from 'origin' along the unit 'direction'
+// hits first (from either side), or -1: what a click picks. Other geometry is not tested (a
+// light behind a wall is picked too).
+int PickLight(const Scene& loaded, const std::vector<LightEdit>& edits, Vec3f origin, Vec3f direction);
+
 }  // namespace penumbra

@@ -23,6 +23,7 @@ void RenderThread::Update(const ViewState& state) {
     std::lock_guard<std::mutex> lock(mutex_);
     state_ = state;
     ++version_;
+    handedOver_ = std::chrono::steady_clock::now();
   }
   wake_.notify_all();
 }
@@ -33,6 +34,7 @@ void RenderThread::Advance(const ViewState& state) {
     state_ = state;
     ++version_;
     ++allowed_;
+    handedOver_ = std::chrono::steady_clock::now();
   }
   wake_.notify_all();
 }
@@ -50,12 +52,14 @@ void RenderThread::Run() {
     std::unique_ptr<ViewFrame> last;
     for (;;) {
       ViewState state;
+      std::chrono::steady_clock::time_point handedOver;
       {
         std::unique_lock<std::mutex> lock(mutex_);
         wake_.wait(lock, [&] { return stop_ || (lockstep_ ? posted < allowed_ : (version_ != seen || !idle)); });
         if (stop_) return;
         state = state_;
         seen = version_;
+        handedOver = handedOver_;
       }
       auto frame = std::make_unique<ViewFrame>();
       idle = !renderer.Render(state, *frame);
@@ -63,6 +67,8 @@ void RenderThread::Run() {
         if (!lockstep_ || !last) continue;
         *frame = *last;  // lock-step: every step shows a frame
       }
+      frame->latencyMs =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - handedOver).count();
       if (lockstep_) last = std::make_unique<ViewFrame>(*frame);
       mailbox_.Post(std::move(frame));
       ++posted;

@@ -8,6 +8,7 @@
 // the UI called Advance for it, so that every frame is shown and script events land on
 // exact frames; a frame with nothing new to render is then posted again as it was.
 
+#include <chrono>
 #include <condition_variable>
 #include <memory>
 #include <mutex>
@@ -46,6 +47,7 @@ class RenderThread {
   std::condition_variable wake_;
   ViewState state_;
   uint64_t version_ = 1;
+  std::chrono::steady_clock::time_point handedOver_ = std::chrono::steady_clock::now();  // of state_
   uint64_t allowed_ = 1;  // lock-step: frames the UI has let it render
   bool stop_ = false;
   std::string error_;

@@ -56,9 +56,9 @@ void ViewCamera::Touch() {
 
 void ViewCamera::Orbit(float azimuth, float elevation) {
   Touch();
-  // The eye's offset from the target turns; turning the eye to its right is a negative
-  // azimuth of the offset about +y, raising it a positive elevation of the offset.
-  eye_ = target_ + Turn(eye_ - target_, -azimuth, elevation);
+  // The eye's offset from the target turns: towards the camera's right is a positive
+  // azimuth of the offset about +y (atan2(x, z)), raising it a positive elevation.
+  eye_ = target_ + Turn(eye_ - target_, azimuth, elevation);
 }
 
 void ViewCamera::Look(float azimuth, float elevation) {

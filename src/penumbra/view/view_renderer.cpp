@@ -125,6 +125,7 @@ bool ViewRenderer::Render(const ViewState& state, ViewFrame& frame) {
   const bool render = change >= ViewChange::Restart || accumulated_ < limit;
   if (!render && change == ViewChange::None) return false;
   frame.stats = RenderStats{};
+  frame.lightsChanged = last_ && LightsChanged(*last_, state);
   if (render) {
     if (change >= ViewChange::Restart) Restart(state, change);
     const auto [width, height] = ScaledSize(state.width, state.height, state.settings.resolutionScale);

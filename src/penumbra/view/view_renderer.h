@@ -32,6 +32,8 @@ struct ViewFrame {
   uint64_t index = 0;       // frames rendered by this renderer, 0-based
   int accumulated = 0;      // frames in the current accumulation (1 after a restart)
   bool rendered = false;    // false: only re-encoded (a display change)
+  bool lightsChanged = false;  // the first frame after a light edit
+  double latencyMs = 0;     // from the hand-over of its state (RenderThread) to its post
   RenderStats stats;        // this frame's passes
   double milliseconds = 0;  // wall time of the frame, encoding included
 };
