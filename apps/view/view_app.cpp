@@ -217,7 +217,8 @@ int RunView(const ViewArgs& args) {
        std::to_string(width) + "x" + std::to_string(height) + ", OpenGL " +
        reinterpret_cast<const char*>(glGetString(GL_VERSION)));
 
-  RenderThread renderer(scene, state, scripted);
+  // The UI sleeps between redraws (at most 60 a second) unless input or a frame wakes it.
+  RenderThread renderer(scene, state, scripted, [] { glfwPostEmptyEvent(); });
   ViewState sent = state;
   std::unique_ptr<ViewFrame> frame;
   PanelInfo info;
@@ -246,7 +247,8 @@ int RunView(const ViewArgs& args) {
   };
 
   while (!quit && !glfwWindowShouldClose(window.Get())) {
-    glfwPollEvents();
+    if (finishing >= 0) glfwPollEvents();
+    else glfwWaitEventsTimeout(1.0 / 60);
     if (const std::string error = renderer.Error(); !error.empty()) throw std::runtime_error("view: " + error);
     bool newFrame = false;
     if (auto next = renderer.Mailbox().Take()) {
@@ -331,7 +333,6 @@ int RunView(const ViewArgs& args) {
       renderer.Update(state);
       sent = state;
     }
-    if (!scripted && !newFrame) glfwWaitEventsTimeout(0.002);
   }
   if (!args.saveCamera.empty()) WriteTextFileAtomically(args.saveCamera, CameraPathJson(state.camera));
   if (args.frames > 0 && frame)

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "penumbra/image/error_image.h"
 #include "penumbra/scene/texture.h"
 
@@ -69,29 +72,35 @@ DisplayImage ToDisplay(const Image& image, DisplayKind kind, float exposure) {
   const float scale = std::exp2(exposure);
   std::pair<float, float> range{0, 1};
   if (kind == DisplayKind::Scalar) range = FiniteRange(image, true);
-  for (size_t k = 0; k < image.PixelCount(); ++k) {
-    uint8_t* o = &out.rgba[4 * k];
-    const Vec3f v = image.Rgb(int(k % out.width), int(k / out.width));
-    switch (kind) {
-      case DisplayKind::Radiance:
-        for (int c = 0; c < 3; ++c) o[c] = EncodeSrgb8(v[c] * scale);
-        break;
-      case DisplayKind::Reflectance:
-        for (int c = 0; c < 3; ++c) o[c] = EncodeSrgb8(v[c]);
-        break;
-      case DisplayKind::Vector:
-        for (int c = 0; c < 3; ++c) o[c] = Unit8(0.5f * v[c] + 0.5f);
-        break;
-      case DisplayKind::UnitScalar:
-      case DisplayKind::Scalar: {
-        const float value = MeanOfChannels(image, k);
-        const bool skip = kind == DisplayKind::Scalar && (value == 0 || !std::isfinite(value));  // depth's background
-        const Vec3f colour = skip ? Vec3f{0} : FalseColour(value, range.first, range.second);
-        for (int c = 0; c < 3; ++c) o[c] = Unit8(colour[c]);
-        break;
+  // Rows in parallel: at 1920x1080 the encoding is a noticeable share of a frame.
+  tbb::parallel_for(tbb::blocked_range<int>(0, out.height, 16), [&](const tbb::blocked_range<int>& rows) {
+    for (int y = rows.begin(); y < rows.end(); ++y)
+      for (int x = 0; x < out.width; ++x) {
+        const size_t k = size_t(y) * out.width + x;
+        uint8_t* o = &out.rgba[4 * k];
+        const Vec3f v = image.Rgb(x, y);
+        switch (kind) {
+          case DisplayKind::Radiance:
+            for (int c = 0; c < 3; ++c) o[c] = EncodeSrgb8(v[c] * scale);
+            break;
+          case DisplayKind::Reflectance:
+            for (int c = 0; c < 3; ++c) o[c] = EncodeSrgb8(v[c]);
+            break;
+          case DisplayKind::Vector:
+            for (int c = 0; c < 3; ++c) o[c] = Unit8(0.5f * v[c] + 0.5f);
+            break;
+          case DisplayKind::UnitScalar:
+          case DisplayKind::Scalar: {
+            const float value = MeanOfChannels(image, k);
+            // Depth's background (infinite) and pixels without a value stay black.
+            const bool skip = kind == DisplayKind::Scalar && (value == 0 || !std::isfinite(value));
+            const Vec3f colour = skip ? Vec3f{0} : FalseColour(value, range.first, range.second);
+            for (int c = 0; c < 3; ++c) o[c] = Unit8(colour[c]);
+            break;
+          }
+        }
       }
-    }
-  }
+  });
   return out;
 }
 

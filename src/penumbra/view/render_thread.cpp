@@ -6,8 +6,8 @@
 
 namespace penumbra {
 
-RenderThread::RenderThread(const Scene& loaded, const ViewState& initial, bool lockstep)
-    : loaded_(loaded), lockstep_(lockstep), state_(initial), thread_([this] { Run(); }) {}
+RenderThread::RenderThread(const Scene& loaded, const ViewState& initial, bool lockstep, std::function<void()> posted)
+    : loaded_(loaded), lockstep_(lockstep), posted_(std::move(posted)), state_(initial), thread_([this] { Run(); }) {}
 
 RenderThread::~RenderThread() {
   {
@@ -49,7 +49,6 @@ void RenderThread::Run() {
     ViewRenderer renderer(loaded_, device_);
     uint64_t seen = 0, posted = 0;
     bool idle = false;
-    std::unique_ptr<ViewFrame> last;
     for (;;) {
       ViewState state;
       std::chrono::steady_clock::time_point handedOver;
@@ -62,20 +61,21 @@ void RenderThread::Run() {
         handedOver = handedOver_;
       }
       auto frame = std::make_unique<ViewFrame>();
-      idle = !renderer.Render(state, *frame);
-      if (idle) {
-        if (!lockstep_ || !last) continue;
-        *frame = *last;  // lock-step: every step shows a frame
-      }
+      // Lock-step: every step shows a frame, the last one again when there is nothing new.
+      idle = !renderer.Render(state, *frame, lockstep_);
+      if (idle) continue;
       frame->latencyMs =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - handedOver).count();
-      if (lockstep_) last = std::make_unique<ViewFrame>(*frame);
       mailbox_.Post(std::move(frame));
       ++posted;
+      if (posted_) posted_();
     }
   } catch (const std::exception& e) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    error_ = e.what();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      error_ = e.what();
+    }
+    if (posted_) posted_();
   }
 }
 

@@ -6,10 +6,11 @@
 //
 // In lock-step mode (scripted runs: --frames, --script) it renders frame k + 1 only after
 // the UI called Advance for it, so that every frame is shown and script events land on
-// exact frames; a frame with nothing new to render is then posted again as it was.
+// exact frames; with nothing new to render, the last frame is posted again.
 
 #include <chrono>
 #include <condition_variable>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -24,8 +25,10 @@ namespace penumbra {
 
 class RenderThread {
  public:
-  // 'loaded' must outlive the thread. Starts rendering 'initial' at once.
-  RenderThread(const Scene& loaded, const ViewState& initial, bool lockstep);
+  // 'loaded' must outlive the thread. Starts rendering 'initial' at once. 'posted', if
+  // given, is called on the render thread after each post (the UI's wake-up: it sleeps
+  // between its redraws).
+  RenderThread(const Scene& loaded, const ViewState& initial, bool lockstep, std::function<void()> posted = {});
   ~RenderThread();  // stops after the frame in progress and joins
   RenderThread(const RenderThread&) = delete;
   RenderThread& operator=(const RenderThread&) = delete;
@@ -43,6 +46,7 @@ class RenderThread {
   const Scene& loaded_;
   EmbreeDevice device_;
   const bool lockstep_;
+  const std::function<void()> posted_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;
   ViewState state_;

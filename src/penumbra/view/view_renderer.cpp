@@ -118,12 +118,12 @@ Image ViewRenderer::Buffer(ViewAov aov) const {
   }
 }
 
-bool ViewRenderer::Render(const ViewState& state, ViewFrame& frame) {
+bool ViewRenderer::Render(const ViewState& state, ViewFrame& frame, bool reshow) {
   const auto start = std::chrono::steady_clock::now();
   const ViewChange change = last_ ? ClassifyChange(*last_, state) : ViewChange::Rebuild;
   const int limit = state.settings.method == ViewMethod::Analytic ? 1 : state.settings.maxFrames;
   const bool render = change >= ViewChange::Restart || accumulated_ < limit;
-  if (!render && change == ViewChange::None) return false;
+  if (!render && change == ViewChange::None && !(reshow && last_)) return false;
   frame.stats = RenderStats{};
   frame.lightsChanged = last_ && LightsChanged(*last_, state);
   if (render) {
@@ -142,7 +142,10 @@ bool ViewRenderer::Render(const ViewState& state, ViewFrame& frame) {
   Image shown = HasAov(state.settings.method, state.settings.aov) ? Buffer(state.settings.aov) : Image{};
   const ViewAov aov = shown.PixelCount() > 0 ? state.settings.aov : ViewAov::Colour;
   if (shown.PixelCount() == 0) shown = image_;
+  const auto encodeStart = std::chrono::steady_clock::now();
   frame.display = ToDisplay(shown, DisplayKindOf(aov), state.settings.exposure);
+  frame.stats.AddPass("view_encode",
+                      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - encodeStart).count());
   frame.linear = std::move(shown);
   frame.colour = image_;
   frame.accumulated = accumulated_;

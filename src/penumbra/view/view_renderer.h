@@ -50,8 +50,9 @@ class ViewRenderer {
   ~ViewRenderer();
 
   // The next frame of 'state' into 'frame'. Returns false, leaving 'frame' alone, when
-  // nothing changed and the accumulation is done (maxFrames, or analytic's one frame).
-  bool Render(const ViewState& state, ViewFrame& frame);
+  // nothing changed and the accumulation is done (maxFrames, or analytic's one frame),
+  // unless 'reshow': then the last frame is encoded again (rendered = false).
+  bool Render(const ViewState& state, ViewFrame& frame, bool reshow = false);
   // The scene as edited by the last state's light edits.
   const Scene& EditedScene() const { return scene_; }
 
