@@ -252,6 +252,7 @@ int RunView(const ViewArgs& args) {
     if (const std::string error = renderer.Error(); !error.empty()) throw std::runtime_error("view: " + error);
     bool newFrame = false;
     if (auto next = renderer.Mailbox().Take()) {
+      if (frame) renderer.Mailbox().Recycle(std::move(frame));
       frame = std::move(next);
       display.Upload(frame->display);
       if (frame->rendered) {
@@ -265,6 +266,15 @@ int RunView(const ViewArgs& args) {
     info.renderFps = renderRate.Rate();
     info.uiFps = uiRate.Rate();
     uiRate.Tick();
+
+    // A resized window renders at its new size (not while scripted: the size is the test's).
+    int windowWidth, windowHeight;
+    glfwGetWindowSize(window.Get(), &windowWidth, &windowHeight);
+    if (!scripted && windowWidth > 0 && windowHeight > 0) {
+      state.width = windowWidth;
+      state.height = windowHeight;
+    }
+    const float aspect = float(state.width) / float(state.height);
 
     // Input: the mouse and held keys, then the keys that act once.
     const auto now = std::chrono::steady_clock::now();
@@ -280,7 +290,7 @@ int RunView(const ViewArgs& args) {
       if (showUi && io.WantCaptureKeyboard && key != GLFW_KEY_ESCAPE) continue;
       if (key == GLFW_KEY_ESCAPE) quit = true;
       if (key == GLFW_KEY_H) showUi = !showUi;
-      if (key == GLFW_KEY_F) state.camera.Frame(scene.boundsMin, scene.boundsMax, float(width) / float(height));
+      if (key == GLFW_KEY_F) state.camera.Frame(scene.boundsMin, scene.boundsMax, aspect);
       if (key == GLFW_KEY_P) save('P');
       if (key == GLFW_KEY_E) save('E');
       if (key == GLFW_KEY_C) printCamera();
@@ -290,7 +300,7 @@ int RunView(const ViewArgs& args) {
       if (actions.savePng) save('P');
       if (actions.saveExr) save('E');
       if (actions.printCamera) printCamera();
-      if (actions.frameScene) state.camera.Frame(scene.boundsMin, scene.boundsMax, float(width) / float(height));
+      if (actions.frameScene) state.camera.Frame(scene.boundsMin, scene.boundsMax, aspect);
       if (actions.sceneCamera >= 0) {
         const Camera& c = scene.cameras[actions.sceneCamera];
         state.camera = ViewCamera(c, PivotDistance(c, scene.boundsMin, scene.boundsMax));

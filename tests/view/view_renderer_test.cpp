@@ -129,6 +129,19 @@ TEST(FrameMailbox, TheLatestFrameWins) {
   EXPECT_EQ(box.Posted(), 3u);
 }
 
+TEST(FrameMailbox, FramesAreReused) {
+  FrameMailbox box;
+  auto first = box.Spare();
+  ViewFrame* address = first.get();
+  box.Post(std::move(first));
+  box.Post(box.Spare());           // replaces the first, never taken: it becomes the spare
+  EXPECT_EQ(box.Spare().get(), address);
+  auto shown = box.Take();
+  ViewFrame* shownAddress = shown.get();
+  box.Recycle(std::move(shown));  // the UI gives back what it showed
+  EXPECT_EQ(box.Spare().get(), shownAddress);
+}
+
 TEST(RenderThread, LockStepShowsEveryFrameInOrder) {
   const Scene& scene = Cornell();
   ViewState state = StillView(scene, 24, 16);

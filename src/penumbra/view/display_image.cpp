@@ -66,9 +66,14 @@ uint8_t EncodeSrgb8(float linear) {
 
 DisplayImage ToDisplay(const Image& image, DisplayKind kind, float exposure) {
   DisplayImage out;
+  ToDisplay(image, kind, exposure, out);
+  return out;
+}
+
+void ToDisplay(const Image& image, DisplayKind kind, float exposure, DisplayImage& out) {
   out.width = image.Width();
   out.height = image.Height();
-  out.rgba.assign(image.PixelCount() * 4, 255);
+  out.rgba.resize(image.PixelCount() * 4);
   const float scale = std::exp2(exposure);
   std::pair<float, float> range{0, 1};
   if (kind == DisplayKind::Scalar) range = FiniteRange(image, true);
@@ -79,6 +84,7 @@ DisplayImage ToDisplay(const Image& image, DisplayKind kind, float exposure) {
         const size_t k = size_t(y) * out.width + x;
         uint8_t* o = &out.rgba[4 * k];
         const Vec3f v = image.Rgb(x, y);
+        o[3] = 255;
         switch (kind) {
           case DisplayKind::Radiance:
             for (int c = 0; c < 3; ++c) o[c] = EncodeSrgb8(v[c] * scale);
@@ -101,7 +107,6 @@ DisplayImage ToDisplay(const Image& image, DisplayKind kind, float exposure) {
         }
       }
   });
-  return out;
 }
 
 Image DecodeDisplay(const DisplayImage& display) {

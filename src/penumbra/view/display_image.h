@@ -39,6 +39,8 @@ Vec3f FalseColour(float value, float lo, float hi);
 uint8_t EncodeSrgb8(float linear);
 
 DisplayImage ToDisplay(const Image& image, DisplayKind kind, float exposure);
+// The same into 'out', reusing its memory (a frame loop allocates nothing).
+void ToDisplay(const Image& image, DisplayKind kind, float exposure, DisplayImage& out);
 // The linear image whose PNG (WritePng, exposure 0) has exactly these 8-bit RGB codes: each
 // code sRGB-decoded (every code survives the round trip, tested). Alpha is dropped.
 Image DecodeDisplay(const DisplayImage& image);

@@ -60,10 +60,13 @@ void RenderThread::Run() {
         seen = version_;
         handedOver = handedOver_;
       }
-      auto frame = std::make_unique<ViewFrame>();
+      std::unique_ptr<ViewFrame> frame = mailbox_.Spare();
       // Lock-step: every step shows a frame, the last one again when there is nothing new.
       idle = !renderer.Render(state, *frame, lockstep_);
-      if (idle) continue;
+      if (idle) {
+        mailbox_.Recycle(std::move(frame));
+        continue;
+      }
       frame->latencyMs =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - handedOver).count();
       mailbox_.Post(std::move(frame));

@@ -138,16 +138,19 @@ bool ViewRenderer::Render(const ViewState& state, ViewFrame& frame, bool reshow)
   }
   frame.index = index_ - 1;
   last_ = state;
-  // The shown buffer (the colour where the method has no such AOV).
-  Image shown = HasAov(state.settings.method, state.settings.aov) ? Buffer(state.settings.aov) : Image{};
-  const ViewAov aov = shown.PixelCount() > 0 ? state.settings.aov : ViewAov::Colour;
-  if (shown.PixelCount() == 0) shown = image_;
+  // The shown buffer (the colour where the method has no such AOV). The frame's images are
+  // assigned into its own storage: a recycled frame (FrameMailbox::Spare) allocates nothing.
   const auto encodeStart = std::chrono::steady_clock::now();
-  frame.display = ToDisplay(shown, DisplayKindOf(aov), state.settings.exposure);
+  Image aovImage;
+  const ViewAov wanted = state.settings.aov;
+  if (wanted != ViewAov::Colour && HasAov(state.settings.method, wanted)) aovImage = Buffer(wanted);
+  const bool showAov = aovImage.PixelCount() > 0;
+  const Image& shown = showAov ? aovImage : image_;
+  ToDisplay(shown, DisplayKindOf(showAov ? wanted : ViewAov::Colour), state.settings.exposure, frame.display);
+  frame.linear = shown;
+  frame.colour = image_;
   frame.stats.AddPass("view_encode",
                       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - encodeStart).count());
-  frame.linear = std::move(shown);
-  frame.colour = image_;
   frame.accumulated = accumulated_;
   frame.rendered = render;
   frame.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
