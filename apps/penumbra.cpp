@@ -781,7 +781,7 @@ int main(int argc, char** argv) {
   CLI::App* view = app.add_subcommand(
       "view", "Open a window on a scene: fly through it, move its lights, watch the ratio estimator's soft shadows "
               "update live (docs/viewer.md). Mouse: left drag orbits, shift + left or middle drag pans, the wheel "
-              "dollies, right drag looks around, ctrl + left drag moves the selected light. Keys: W A S D and "
+              "dollies, right drag looks around, a click picks a light, ctrl + left drag moves it and alt + left drag turns it. Keys: W A S D and "
               "Page Up / Down fly, F frames the scene, C prints the camera, P saves a PNG, E an EXR, H hides the "
               "panel, Esc quits");
   view->add_option("scene", viewArgs.scene, "Scene file: .gltf, .glb, .obj or .json")->required();
@@ -794,7 +794,7 @@ int main(int argc, char** argv) {
       ->check(Integer<int>(1, 1024))
       ->capture_default_str()
       ->group("Method");
-  view->add_flag("--no-denoise", viewArgs.noDenoise, "ratio: raw; stochastic: without the denoiser (its default)")
+  view->add_flag("--no-denoise", viewArgs.noDenoise, "Without the shadow denoiser (ratio: the raw ratio; stochastic: S_N alone, as `render --method stochastic`)")
       ->group("Method");
   view->add_flag("--no-accumulate", viewArgs.noAccumulate, "Every frame alone (no temporal accumulation)")->group("Method");
   view->add_option("--aov", viewArgs.aov,

@@ -43,6 +43,9 @@ void ViewInput::Apply(ViewState& state, int& selectedLight, const Scene& scene, 
                      glfwGetKey(window_, GLFW_KEY_RIGHT_SHIFT) == GLFW_PRESS;
   const bool ctrl = glfwGetKey(window_, GLFW_KEY_LEFT_CONTROL) == GLFW_PRESS ||
                     glfwGetKey(window_, GLFW_KEY_RIGHT_CONTROL) == GLFW_PRESS;
+  const bool alt = glfwGetKey(window_, GLFW_KEY_LEFT_ALT) == GLFW_PRESS ||
+                   glfwGetKey(window_, GLFW_KEY_RIGHT_ALT) == GLFW_PRESS;
+  const bool lightSelected = selectedLight >= 0 && selectedLight < int(state.lights.size());
   // A drag belongs to the view only if it started outside the panel.
   const bool wasDragging = dragging_;
   if (!(left || middle || right)) dragging_ = false;
@@ -50,7 +53,11 @@ void ViewInput::Apply(ViewState& state, int& selectedLight, const Scene& scene, 
   int width, height;
   glfwGetWindowSize(window_, &width, &height);
   if (dragging_ && (dx != 0 || dy != 0)) {
-    if (left && ctrl && selectedLight >= 0 && selectedLight < int(state.lights.size())) {
+    if (left && alt && lightSelected) {
+      // Half a degree per pixel.
+      state.lights[selectedLight].yawDegrees += 0.5f * dx;
+      state.lights[selectedLight].pitchDegrees += 0.5f * dy;
+    } else if (left && ctrl && lightSelected) {
       // The light's centroid follows the cursor at its depth.
       const Camera c = state.camera.Get();
       const Vec3f centroid = scene.lights[selectedLight].Centroid() + state.lights[selectedLight].translation;

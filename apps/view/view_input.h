@@ -5,6 +5,7 @@
 //   W A S D, Page Up / Page Down: fly forward, left, back, right, up, down
 //   left click (no drag): pick the light under the cursor
 //   ctrl + left drag: move the selected light in the view plane
+//   alt + left drag: turn the selected light (yaw with x, pitch with y)
 // Keys that act once (F, P, E, H, C, Esc) are queued for the UI loop.
 
 #include <vector>
