@@ -230,14 +230,20 @@ int RunView(const ViewArgs& args) {
   const float sceneSize = Length(scene.boundsMax - scene.boundsMin);
   auto lastTime = std::chrono::steady_clock::now();
 
-  // P: the frame as shown (the AOV in its display colours); E: the shown buffer, linear.
+  // P: the frame as shown (the AOV in its display colours); E: the shown buffer, linear. A
+  // file that cannot be written is reported in the panel and on stderr; the viewer goes on.
   auto save = [&](char key) {
     if (!frame) return;
     const std::string file = SavedName(args.scene, frame->index, key == 'P' ? ".png" : ".exr");
-    if (key == 'P') WriteDisplayPng(file, frame->display);
-    else WriteExr(file, {{"", &frame->linear}});
-    info.message = "wrote " + file;
-    Info(info.message);
+    try {
+      if (key == 'P') WriteDisplayPng(file, frame->display);
+      else WriteExr(file, {{"", &frame->linear}});
+      info.message = "wrote " + file;
+      Info(info.message);
+    } catch (const std::exception& e) {
+      info.message = e.what();
+      Warn(info.message);
+    }
   };
   auto printCamera = [&]() {
     const std::string json = CameraPathJson(state.camera);
@@ -307,8 +313,13 @@ int RunView(const ViewArgs& args) {
       }
       if (actions.saveCamera) {
         const std::string file = std::filesystem::path(args.scene).stem().string() + "_camera.json";
-        WriteTextFileAtomically(file, CameraPathJson(state.camera));
-        info.message = "wrote " + file + " (a --camera-path file)";
+        try {
+          WriteTextFileAtomically(file, CameraPathJson(state.camera));
+          info.message = "wrote " + file + " (a --camera-path file)";
+        } catch (const std::exception& e) {
+          info.message = e.what();
+          Warn(info.message);
+        }
       }
     }
     ImGui::Render();
