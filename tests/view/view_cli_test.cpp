@@ -144,6 +144,8 @@ TEST_F(ViewCliTest, OrbitScriptEndsAtTheSavedCamera) {
 
 TEST_F(ViewCliTest, NoDisplayIsOneClearError) {
   ExpectError(1, {"view", kScene}, {"no display", "DISPLAY", "xvfb-run"}, "unset DISPLAY WAYLAND_DISPLAY");
+  // A display that is named but not there.
+  ExpectError(1, {"view", kScene}, {"cannot open a window", ":12345"}, "unset WAYLAND_DISPLAY; export DISPLAY=:12345");
 }
 
 TEST_F(ViewCliTest, ErrorsAreOneLine) {
