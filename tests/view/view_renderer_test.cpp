@@ -92,6 +92,13 @@ TEST(ViewRenderer, DisplayChangesOnlyReencode) {
     ASSERT_TRUE(viewer.Render(state, frame)) << ViewAovName(ViewAov(k));
     EXPECT_EQ(frame.display.width, 32);
     EXPECT_EQ(frame.linear.PixelCount(), 32u * 24u) << ViewAovName(ViewAov(k));
+    // The buffer itself, not the colour it falls back to.
+    if (ViewAov(k) != ViewAov::Colour && ViewAov(k) != ViewAov::Unshadowed) {
+      double difference = 0;
+      for (size_t p = 0; p < frame.linear.PixelCount(); ++p)
+        difference += std::abs(frame.linear.Data()[p * frame.linear.Channels()] - frame.colour.Data()[3 * p]);
+      EXPECT_GT(difference, 0) << ViewAovName(ViewAov(k));
+    }
   }
 }
 

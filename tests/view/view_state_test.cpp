@@ -56,8 +56,9 @@ TEST(ViewState, RendererOptionsAndSizeRebuild) {
   EXPECT_TRUE(rebuilds([](ViewState& s) { s.settings.denoiser.radius = 2; }));
   EXPECT_TRUE(rebuilds([](ViewState& s) { s.settings.resolutionScale = 0.5f; }));
   EXPECT_TRUE(rebuilds([](ViewState& s) { s.width = 640; }));
-  // The denoiser's AOVs are kept only when shown.
+  // The denoiser's AOVs and the sampling probabilities are kept only when shown.
   EXPECT_TRUE(rebuilds([](ViewState& s) { s.settings.aov = ViewAov::Noise; }));
+  EXPECT_TRUE(rebuilds([](ViewState& s) { s.settings.aov = ViewAov::Probabilities; }));
   // A rebuild wins over a restart.
   EXPECT_TRUE(rebuilds([](ViewState& s) {
     s.settings.spp = 4;

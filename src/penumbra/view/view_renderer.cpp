@@ -37,7 +37,7 @@ TemporalOptions ViewTemporalOptions(const ViewSettings& settings) {
   frame.method = TemporalMethod(settings.method);
   frame.denoise = settings.denoise;
   frame.denoiser = settings.denoiser;
-  frame.aovs = NeedsDenoiserAovs(settings.aov);
+  frame.aovs = NeedsRendererAovs(settings.aov);
   frame.lighting.spp = settings.spp;
   frame.lighting.sampler = settings.sampler;
   frame.lighting.hardShadows = frame.method == Method::HardShadow;

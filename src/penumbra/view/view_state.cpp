@@ -34,7 +34,9 @@ const char* ViewAovName(ViewAov aov) {
   return "?";
 }
 
-bool NeedsDenoiserAovs(ViewAov aov) { return aov == ViewAov::Noise || aov == ViewAov::FilterRadius; }
+bool NeedsRendererAovs(ViewAov aov) {
+  return aov == ViewAov::Noise || aov == ViewAov::FilterRadius || aov == ViewAov::Probabilities;
+}
 
 bool HasAov(ViewMethod method, ViewAov aov) {
   if (aov == ViewAov::Colour || aov == ViewAov::Albedo || aov == ViewAov::Normal || aov == ViewAov::Depth) return true;
@@ -52,9 +54,9 @@ bool LightsChanged(const ViewState& before, const ViewState& after) { return bef
 ViewChange ClassifyChange(const ViewState& before, const ViewState& after) {
   const ViewSettings &a = before.settings, &b = after.settings;
   // What the renderer is built with (its options and the image size).
-  const bool denoiserAovs = NeedsDenoiserAovs(a.aov) != NeedsDenoiserAovs(b.aov);
+  const bool rendererAovs = NeedsRendererAovs(a.aov) != NeedsRendererAovs(b.aov);
   if (a.method != b.method || a.spp != b.spp || a.denoise != b.denoise || a.accumulate != b.accumulate ||
-      a.sampler != b.sampler || !(a.denoiser == b.denoiser) || denoiserAovs ||
+      a.sampler != b.sampler || !(a.denoiser == b.denoiser) || rendererAovs ||
       ScaledSize(before.width, before.height, a.resolutionScale) !=
           ScaledSize(after.width, after.height, b.resolutionScale))
     return ViewChange::Rebuild;

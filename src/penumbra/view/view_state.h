@@ -38,9 +38,9 @@ enum class ViewAov {
 };
 inline constexpr int ViewAovCount = 11;
 const char* ViewAovName(ViewAov aov);
-// Whether the AOV comes from the temporal renderer's denoiser outputs (which it keeps only
-// when asked to: FrameOptions::aovs).
-bool NeedsDenoiserAovs(ViewAov aov);
+// Whether the AOV is one the renderer keeps only when asked to (FrameOptions::aovs): the
+// denoiser's noise estimate and radius, and the lighting pass's sampling probabilities.
+bool NeedsRendererAovs(ViewAov aov);
 // Whether 'method' has the AOV (analytic and reference have the G-buffer's and U only).
 bool HasAov(ViewMethod method, ViewAov aov);
 
