@@ -95,6 +95,8 @@ struct RenderArgs {
   bool pixelCenter = false;
   bool noShadows = false;
   std::string mis = "power";
+  std::string lightSelection;  // empty: the reference's default (analytic)
+  std::optional<float> lightFloor;
   float exposure = 0;
   bool aovs = false;
   std::string sampler = "blue-noise";
@@ -220,6 +222,11 @@ int RunRender(const RenderArgs& args) {
     throw UsageError("--no-shadows and --pixel-center are options of --method reference (the G-buffer "
                                 "methods shade pixel centres and sub-sample edges, --edge-samples; --method "
                                 "analytic is the unshadowed one)");
+  if (method != Method::Reference && (!args.lightSelection.empty() || args.lightFloor))
+    throw UsageError("--light-selection and --light-floor are options of --method reference (the lighting-pass "
+                     "methods shade every light)");
+  if (args.lightFloor && args.lightSelection == "power")
+    throw UsageError("--light-floor is the power pmf's share in --light-selection analytic");
   if (args.edgeSamples && method == Method::Reference)
     throw UsageError("--edge-samples is an option of the G-buffer methods (the reference box-filters every pixel)");
   if (args.edgeSamples && args.frames > 0)
@@ -371,6 +378,8 @@ int RunRender(const RenderArgs& args) {
     ref.pixelCenter = args.pixelCenter;
     ref.shadows = !args.noShadows;
     ref.heuristic = args.mis == "balance" ? MisHeuristic::Balance : MisHeuristic::Power;
+    if (!args.lightSelection.empty()) ref.lightSelection = ParseLightSelection(args.lightSelection);
+    if (args.lightFloor) ref.analyticFloor = *args.lightFloor;
     ref.progressBar = !args.quiet;
     color = RenderReference(scene, accel, camera, width, height, ref, stats);
   }
@@ -568,6 +577,18 @@ int main(int argc, char** argv) {
   render->add_option("--mis", args.mis, "MIS heuristic of the reference renderer")
       ->check(CLI::IsMember({"power", "balance"}))
       ->capture_default_str()
+      ->group("Method");
+  render->add_option("--light-selection", args.lightSelection,
+                     "Reference: the light each sample shades by, chosen in proportion to the analytic unshadowed "
+                     "shading U_l mixed with a floor of the power pmf (analytic, the default), or to luminance x "
+                     "solid angle (power)")
+      ->check(CLI::IsMember({"power", "analytic"}))
+      ->group("Method");
+  render->add_option("--light-floor", args.lightFloor,
+                     "Reference, --light-selection analytic: the power pmf's share e in p = (1 - e) U_l / sum U + e "
+                     "p_power (default 0.1; in (0, 1])")
+      ->check(Finite)
+      ->check(CLI::Range(1e-6, 1.0))
       ->group("Method");
   render->add_option("--spp,-s", args.spp,
                      "Samples per pixel (reference, default 64), or shadow rays per light per pixel (the "

@@ -5,6 +5,9 @@
   glossy/glossy.gltf         rough GGX metal floor, sphere and box occluders, one large tilted light
   two-lights/two_lights.gltf a room with mixed materials and two coloured quad lights
   many-lights/many_lights.gltf a hall lit by 16 small coloured quads (for `penumbra bench`)
+  many-lights/many_lights_64.gltf, many_lights_256.gltf the same hall under 8 x 8 and 16 x 16
+                             grids of smaller lights of the same total power (the reference's
+                             light selection, docs/methods.md)
 
 Buffers are embedded as base64 data URIs, so each scene is one file. Every quad is
 fan-triangulated (0,1,2),(0,2,3); lights emit along their counter-clockwise normal.
@@ -240,8 +243,8 @@ def two_lights():
     w.write(os.path.join(HERE, "two-lights", "two_lights.gltf"))
 
 
-def many_lights():
-    w = GltfWriter("penumbra's many-light hall: 16 small coloured quad lights over glossy and diffuse objects")
+def many_lights_hall(w):
+    """The hall's geometry (walls, floor, pillars, copper), without lights; returns its height."""
     wall = w.material("plaster", base=(0.7, 0.7, 0.68), specular=0.0)
     floor = w.material("polished_stone", base=(0.35, 0.35, 0.38), roughness=0.25)
     copper = w.material("copper", base=(0.95, 0.64, 0.54), metallic=1.0, roughness=0.35)
@@ -256,6 +259,12 @@ def many_lights():
         w.mesh("pillar_%d" % i, box([x, 0.9, -0.9], [0.35, 1.8, 0.35], 15 * i), chalk)
     w.mesh("copper_sphere", None, copper, *(lambda q: (q[1], (q[0], q[2])))(sphere([0.0, 0.5, 0.6], 0.5)))
     w.mesh("copper_box", box([-1.7, 0.3, 0.9], [0.6, 0.6, 0.6], 30), copper)
+    return h
+
+
+def many_lights():
+    w = GltfWriter("penumbra's many-light hall: 16 small coloured quad lights over glossy and diffuse objects")
+    h = many_lights_hall(w)
     # 16 lights in a 4 x 4 grid under the ceiling, facing down, in a cycle of colours; the
     # first k of them light the hall for the bench's k-light rows.
     colours = [(10, 8, 6), (5, 8, 12), (12, 6, 5), (7, 11, 7)]
@@ -268,8 +277,26 @@ def many_lights():
     w.write(os.path.join(HERE, "many-lights", "many_lights.gltf"))
 
 
+def many_lights_grid(k):
+    """The hall under a k x k grid of lights, each 4 / k the side of the 16-light hall's, so that
+    the total emitted power is the same; colours cycle as there."""
+    w = GltfWriter("penumbra's many-light hall: %d small coloured quad lights over glossy and diffuse objects" % (k * k))
+    h = many_lights_hall(w)
+    colours = [(10, 8, 6), (5, 8, 12), (12, 6, 5), (7, 11, 7)]
+    s = 4.0 / k
+    for i in range(k):
+        for j in range(k):
+            x, z = -3.0 + 6.0 * i / (k - 1), -2.25 + 4.5 * j / (k - 1)
+            quad_light(w, "light_%03d" % (i * k + j), [x, h - 0.01, z], [0.5 * s, 0, 0], [0, 0, 0.35 * s],
+                       colours[(i + 3 * j) % 4])
+    w.camera("camera", [0.0, 1.7, 5.4], [0.0, 0.8, -0.5], 50.0, 16 / 9)
+    w.write(os.path.join(HERE, "many-lights", "many_lights_%d.gltf" % (k * k)))
+
+
 if __name__ == "__main__":
     cornell()
     glossy()
     two_lights()
     many_lights()
+    many_lights_grid(8)
+    many_lights_grid(16)

@@ -238,5 +238,142 @@ TEST(ReferenceNoShadows, UnshadowedIsNeverDarkerWithTheSameSamples) {
   EXPECT_GT(brighter, 200) << "the blocks' shadows must disappear";
 }
 
+// ---- Light selection (light_selection.h) ----
+
+const std::string TwoLightsPath = std::string(PENUMBRA_SOURCE_DIR) + "/scenes/two-lights/two_lights.gltf";
+const std::string ManyLights64Path = std::string(PENUMBRA_SOURCE_DIR) + "/scenes/many-lights/many_lights_64.gltf";
+
+// Per-pixel z-scores of the difference of two seed means, from their per-pixel variances.
+struct ZTest {
+  int tested = 0, outliers = 0;
+  double zImage = 0;
+};
+ZTest CompareMeans(const test::SeedStatistics& a, const test::SeedStatistics& b, int renders) {
+  ZTest z;
+  double diffSum = 0, varSum = 0;
+  for (int y = 0; y < a.mean.Height(); ++y)
+    for (int x = 0; x < a.mean.Width(); ++x)
+      for (int c = 0; c < 3; ++c) {
+        const double var = (double(a.variance.At(x, y, c)) + b.variance.At(x, y, c)) / renders;
+        if (!(var > 0)) continue;
+        const double d = double(a.mean.At(x, y, c)) - b.mean.At(x, y, c);
+        ++z.tested;
+        z.outliers += std::abs(d) / std::sqrt(var) > 4.0;
+        diffSum += d;
+        varSum += var;
+      }
+  z.zImage = diffSum / std::sqrt(varSum);
+  return z;
+}
+
+double SumOfVariances(const test::SeedStatistics& s) {
+  double sum = 0;
+  for (int y = 0; y < s.variance.Height(); ++y)
+    for (int x = 0; x < s.variance.Width(); ++x)
+      for (int c = 0; c < 3; ++c) sum += s.variance.At(x, y, c);
+  return sum;
+}
+
+// The analytic selection converges to the same image as the power selection (a per-pixel and
+// an image-wide Z-test of their means over many seeds), with less variance.
+void ExpectAnalyticSelectionUnbiasedAndBetter(const std::string& path, int width, int height) {
+  const Scene scene = LoadScene(path);
+  ReferenceOptions options;
+  options.spp = 16;
+  options.pixelCenter = true;
+  const int renders = 32;
+  options.lightSelection = LightSelection::Power;
+  const test::SeedStatistics power = test::RenderSeeds(scene, width, height, options, renders);
+  options.lightSelection = LightSelection::Analytic;
+  const test::SeedStatistics analytic = test::RenderSeeds(scene, width, height, options, renders);
+  const ZTest z = CompareMeans(analytic, power, renders);
+  ASSERT_GT(z.tested, width * height);
+  // As in ExpectUnbiased: rare-event pixels underestimate their variance, so a few outliers are
+  // allowed; a bias would move many pixels and the image's z.
+  EXPECT_LT(double(z.outliers) / z.tested, 0.006) << z.outliers << " of " << z.tested << " beyond 4 sigma";
+  EXPECT_LT(std::abs(z.zImage), 4.0) << "image mean z-score";
+  const double ratio = SumOfVariances(analytic) / SumOfVariances(power);
+  EXPECT_LT(ratio, 1.0) << "the analytic selection must lower the variance";
+  std::printf("[ figures  ] %s: %d of %d beyond 4 sigma, image z = %.2f, variance analytic / power = %.3f\n",
+              path.c_str(), z.outliers, z.tested, z.zImage, ratio);
+}
+
+TEST(ReferenceLightSelection, AnalyticMatchesPowerOnTwoLights) { ExpectAnalyticSelectionUnbiasedAndBetter(TwoLightsPath, 48, 27); }
+TEST(ReferenceLightSelection, AnalyticMatchesPowerOn64Lights) {
+  ExpectAnalyticSelectionUnbiasedAndBetter(ManyLights64Path, 48, 27);
+}
+
+// A Lambertian floor under nine square lights of different sizes, heights, tilts and colours:
+// the image must match the sum of Lambert's form factors (a Z-test per pixel from the seeds'
+// variance), with either selection and with a floor share e far below the default (the
+// analytic pmf then leans almost wholly on the LTC, here exact: Lambert's formula).
+TEST(ReferenceLightSelection, LambertFloorUnderNineLightsMatchesFormFactors) {
+  const float albedo = 0.7f;
+  Scene scene;
+  scene.materials.push_back(test::LambertMaterial(Vec3f(albedo), "floor"));
+  PrimitiveData plane;
+  plane.positions = {{-4, 0, 4}, {4, 0, 4}, {4, 0, -4}, {-4, 0, -4}};
+  plane.indices = {0, 1, 2, 0, 2, 3};
+  scene.objectNames.push_back("floor");
+  AppendPrimitive(scene, plane, Transform{}, 0, 0, "test", "floor");
+  std::vector<std::vector<Vec3f>> polygons;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      const float cx = -1.2f + 1.2f * i, cz = -1.2f + 1.2f * j, h = 0.6f + 0.25f * (i + j);
+      const float half = 0.05f + 0.1f * ((i * 3 + j) % 4), tilt = 0.3f * (i - 1);
+      // Counter-clockwise seen from below (emits down), tilted about the z axis.
+      std::vector<Vec3f> quad;
+      for (auto [u, v] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) {
+        const float x = half * u, z = half * v;
+        quad.push_back({cx + x * std::cos(tilt), h + x * std::sin(tilt), cz + z});
+      }
+      polygons.push_back(quad);
+      const float r = 1.0f + float(i * 3 + j);
+      scene.lights.emplace_back(quad, Vec3f(r, 10.0f / r, 2.0f), false, "light");
+    }
+  Camera camera;
+  camera.position = {0, 0.5f, 0};
+  camera.forward = {0, -1, 0};
+  camera.up = {0, 0, -1};
+  camera.right = Cross(camera.forward, camera.up);
+  camera.yfov = 2.4f;
+  scene.cameras.push_back(camera);
+  scene.ComputeBounds();
+
+  const int size = 24, renders = 16;
+  const CameraRays rays(camera, size, size);
+  for (auto [selection, floor] : {std::pair{LightSelection::Power, AnalyticSelectionFloor},
+                                  {LightSelection::Analytic, AnalyticSelectionFloor}, {LightSelection::Analytic, 1e-3f}}) {
+    ReferenceOptions options;
+    options.spp = 8;
+    options.pixelCenter = true;
+    options.shadows = false;  // the lights do not shadow each other's light on the floor
+    options.lightSelection = selection;
+    options.analyticFloor = floor;
+    const test::SeedStatistics s = test::RenderSeeds(scene, size, size, options, renders);
+    int tested = 0, outliers = 0;
+    double diffSum = 0, varSum = 0;
+    for (int y = 0; y < size; ++y)
+      for (int x = 0; x < size; ++x) {
+        const Ray r = rays.Generate(x + 0.5f, y + 0.5f);
+        const Vec3f p = r.origin + r.direction * (-r.origin.y / r.direction.y);
+        Vec3f exact{0};
+        for (size_t l = 0; l < polygons.size(); ++l)
+          exact += scene.lights[l].Radiance() * float(albedo * InvPi * PolygonIrradiance(polygons[l], p, {0, 1, 0}));
+        for (int c = 0; c < 3; ++c) {
+          const double var = s.variance.At(x, y, c) / renders;
+          ASSERT_GT(var, 0);
+          const double d = s.mean.At(x, y, c) - exact[c];
+          ++tested;
+          outliers += std::abs(d) / std::sqrt(var) > 4.0;
+          diffSum += d;
+          varSum += var;
+        }
+      }
+    EXPECT_LE(outliers, tested / 200) << LightSelectionName(selection) << " e = " << floor;
+    EXPECT_LT(std::abs(diffSum / std::sqrt(varSum)), 4.0) << LightSelectionName(selection) << " e = " << floor;
+  }
+}
+
 }  // namespace
 }  // namespace penumbra

@@ -1,42 +1,97 @@
 #include "penumbra/render/light_selection.h"
 
+#include <algorithm>
+
+#include "penumbra/render/lighting.h"
+#include <stdexcept>
+
 namespace penumbra {
 
-std::optional<LightChoice> SelectLight(const Scene& scene, Vec3f p, Vec3f ng, float u, LightSelectionScratch& scratch) {
+LightSelection ParseLightSelection(const std::string& name) {
+  if (name == "power") return LightSelection::Power;
+  if (name == "analytic") return LightSelection::Analytic;
+  throw std::invalid_argument("unknown light selection '" + name + "' (power, analytic)");
+}
+
+const char* LightSelectionName(LightSelection selection) {
+  return selection == LightSelection::Power ? "power" : "analytic";
+}
+
+void LightPmf::Build(const Scene& scene, Vec3f p, Vec3f ng, std::span<const float> unshadowed, float floor) {
   const size_t n = scene.lights.size();
-  std::vector<float>& weights = scratch.weights;
-  std::vector<float>& solidAngles = scratch.solidAngles;
-  weights.resize(n);
-  solidAngles.resize(n);
-  float total = 0;
+  probability_.assign(n, 0.0f);
+  solidAngle_.assign(n, 0.0f);
+  candidates_.clear();
+  cumulative_.clear();
+
+  // The power weights: luminance x solid angle, tiny but non-zero where that rounds to 0.
+  float powerTotal = 0, analyticTotal = 0;
   for (size_t i = 0; i < n; ++i) {
     const PolygonLight& light = scene.lights[i];
-    float w = 0;
-    solidAngles[i] = 0;
-    if (light.Faces(p)) {
-      bool above = false;
-      for (const Vec3f& v : light.Vertices()) above = above || Dot(v - p, ng) > 0;
-      if (above) {
-        solidAngles[i] = light.SolidAngle(p);
-        w = Luminance(light.Radiance()) * solidAngles[i];
-      }
-      if (!(w > 0) && above && MaxComponent(light.Radiance()) > 0) w = 1e-12f;  // tiny but possible
-    }
-    weights[i] = w;
-    total += w;
+    if (!(MaxComponent(light.Radiance()) > 0) || !LightCanReach(light, p, ng)) continue;
+    solidAngle_[i] = light.SolidAngle(p);
+    float w = Luminance(light.Radiance()) * solidAngle_[i];
+    if (!(w > 0)) w = 1e-12f;
+    probability_[i] = w;
+    powerTotal += w;
+    if (!unshadowed.empty()) analyticTotal += std::max(unshadowed[i], 0.0f);
+    candidates_.push_back(int(i));
   }
-  if (!(total > 0)) return std::nullopt;
+  if (candidates_.empty()) return;
+
+  // p_l = (1 - e) Y(U_l) / sum Y(U) + e p_power,l (the power pmf alone where U is 0 everywhere).
+  const bool analytic = !unshadowed.empty() && analyticTotal > 0;
+  const float powerShare = analytic ? floor / powerTotal : 1 / powerTotal;
+  const float analyticShare = analytic ? (1 - floor) / analyticTotal : 0;
   float acc = 0;
-  const float target = u * total;
-  for (size_t i = 0; i < n; ++i) {
-    if (weights[i] <= 0) continue;
-    acc += weights[i];
-    if (target < acc || i + 1 == n) return LightChoice{int(i), weights[i] / total, solidAngles[i]};
+  for (int i : candidates_) {
+    const float u = analytic ? std::max(unshadowed[i], 0.0f) : 0.0f;
+    probability_[i] = probability_[i] * powerShare + u * analyticShare;
+    acc += probability_[i];
+    cumulative_.push_back(acc);
   }
-  // Rounding left the target past the last positive weight: take that one.
-  for (size_t i = n; i-- > 0;)
-    if (weights[i] > 0) return LightChoice{int(i), weights[i] / total, solidAngles[i]};
-  return std::nullopt;
+  // Normalise the rounding away, so that Probability() is the frequency Sample() realises.
+  for (int i : candidates_) probability_[i] /= acc;
+  for (float& c : cumulative_) c /= acc;
+}
+
+std::optional<LightChoice> LightPmf::Sample(float u) const {
+  if (candidates_.empty()) return std::nullopt;
+  // The first candidate whose cumulative probability exceeds u; rounding past the last one
+  // takes the last.
+  size_t k = size_t(std::upper_bound(cumulative_.begin(), cumulative_.end(), u) - cumulative_.begin());
+  k = std::min(k, candidates_.size() - 1);
+  const int light = candidates_[k];
+  return LightChoice{light, probability_[light], solidAngle_[light]};
+}
+
+void UnshadowedLuminance(const Scene& scene, std::span<const LightGeometry> geometry, SimdIsa isa,
+                         std::span<const SurfacePoint> points, std::vector<float>& out, UnshadowedScratch& scratch) {
+  const size_t lights = scene.lights.size(), n = points.size();
+  out.assign(n * lights, 0.0f);
+  if (n == 0) return;
+  scratch.shader.clear();
+  for (const SurfacePoint& sp : points) scratch.shader.emplace_back(sp);
+  if (isa != SimdIsa::Scalar) {
+    scratch.points.Resize(n);
+    for (size_t k = 0; k < n; ++k) scratch.points.Set(k, scratch.shader[k]);
+    scratch.points.Pad();
+  }
+  for (size_t l = 0; l < lights; ++l) {
+    const PolygonLight& light = scene.lights[l];
+    // Cull the lights that reach none of the points (most of them where lights are many and
+    // scattered; the check is a few dot products against the kernel's hundred operations).
+    bool reaches = false;
+    for (size_t k = 0; k < n && !reaches; ++k) reaches = LightCanReach(light, points[k].position, points[k].ng);
+    if (!reaches) continue;
+    if (isa == SimdIsa::Scalar) {
+      for (size_t k = 0; k < n; ++k) out[k * lights + l] = Luminance(scratch.shader[k].Shade(light).unshadowed);
+      continue;
+    }
+    ShadeAnalyticSimd(isa, scratch.points, geometry[l], scratch.terms);
+    const auto& u = scratch.terms.unshadowed;
+    for (size_t k = 0; k < n; ++k) out[k * lights + l] = Luminance(Vec3f{u[0][k], u[1][k], u[2][k]});
+  }
 }
 
 }  // namespace penumbra

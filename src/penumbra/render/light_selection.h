@@ -1,15 +1,37 @@
 #pragma once
-// Choosing one light per sample for next-event estimation: in proportion to
-// luminance(radiance) x solid angle at the shading point, zero for lights that face
-// away or lie entirely below the surface. Unbiased: every light that can contribute
-// has a non-zero probability.
+// Choosing one light per sample for next-event estimation in the reference renderer.
+//
+// Two probability mass functions over the scene's lights at a shading point:
+//   power     p_l proportional to luminance(L_l) x solid angle of l, blind to the BSDF;
+//   analytic  p_l = (1 - e) Y(U_l) / sum_k Y(U_k) + e p_power,l,
+// Y the luminance and U_l the light's unshadowed shading in closed form (the LTC terms of
+// AnalyticShader: diffuse and GGX lobes, Heitz et al. 2016), which already weighs the BSDF,
+// the cosine and the light's shape. The power pmf is a floor with the share
+// e = AnalyticSelectionFloor: the LTC is approximate (and U_l is 0 where it clips a light that
+// the true BSDF still sees), so every light that can send anything to the point keeps a
+// non-zero probability and the estimator stays unbiased. Both are 0 exactly for the lights
+// that face away from the point or lie entirely below its geometric horizon.
 
 #include <optional>
+#include <span>
+#include <string>
 #include <vector>
 
+#include "penumbra/render/analytic_simd.h"
+#include "penumbra/render/surface.h"
 #include "penumbra/scene/scene.h"
+#include "penumbra/util/simd_isa.h"
 
 namespace penumbra {
+
+enum class LightSelection { Power, Analytic };
+LightSelection ParseLightSelection(const std::string& name);  // "power", "analytic"
+const char* LightSelectionName(LightSelection selection);
+
+// The share e of the power pmf in the analytic one. Measured on the two-light room and the
+// 64-light hall (docs/methods.md, "Light selection"): e in [0.05, 0.2] are within noise of each
+// other; 0.1 keeps at most a tenfold loss where the LTC underestimates a light.
+inline constexpr float AnalyticSelectionFloor = 0.1f;
 
 struct LightChoice {
   int light = -1;
@@ -17,12 +39,38 @@ struct LightChoice {
   float solidAngle = 0;  // of the chosen light at the shading point
 };
 
-// Scratch space for SelectLight, reused from call to call so that it never allocates
-// once it has grown to the light count.
-struct LightSelectionScratch {
-  std::vector<float> weights, solidAngles;
+// The light-selection pmf at one shading point. Build() once per point, then Sample() and
+// Probability() as often as needed; reused from point to point without allocating once it has
+// grown to the light count.
+class LightPmf {
+ public:
+  // The power pmf at (p, ng); with 'unshadowedLuminance' (Y(U_l) for every light of the scene,
+  // see UnshadowedLuminance) the analytic one with floor share 'floor'.
+  void Build(const Scene& scene, Vec3f p, Vec3f ng, std::span<const float> unshadowedLuminance = {},
+             float floor = AnalyticSelectionFloor);
+  // No light can reach the point.
+  bool Empty() const { return candidates_.empty(); }
+  // The light whose cumulative interval holds u in [0, 1).
+  std::optional<LightChoice> Sample(float u) const;
+  float Probability(int light) const { return probability_[light]; }
+  float SolidAngle(int light) const { return solidAngle_[light]; }
+  // The lights with a non-zero probability, in index order.
+  std::span<const int> Candidates() const { return candidates_; }
+
+ private:
+  std::vector<float> probability_, solidAngle_, cumulative_;  // cumulative_: over candidates_
+  std::vector<int> candidates_;
 };
 
-std::optional<LightChoice> SelectLight(const Scene& scene, Vec3f p, Vec3f ng, float u, LightSelectionScratch& scratch);
+// Y(U_l) of every light at every point: out[k * lights + l] for point k, by the SIMD kernels on
+// 'isa' (geometry: SceneLightGeometry) or by AnalyticShader::Shade (Scalar). Lights that reach
+// none of the points (LightCanReach) are skipped for the batch and get 0.
+struct UnshadowedScratch {
+  std::vector<AnalyticShader> shader;
+  AnalyticPoints points;
+  AnalyticTermsSoA terms;
+};
+void UnshadowedLuminance(const Scene& scene, std::span<const LightGeometry> geometry, SimdIsa isa,
+                         std::span<const SurfacePoint> points, std::vector<float>& out, UnshadowedScratch& scratch);
 
 }  // namespace penumbra

@@ -8,6 +8,7 @@
 
 #include "penumbra/math/sampler.h"
 #include "penumbra/render/camera.h"
+#include "penumbra/render/analytic_simd.h"
 #include "penumbra/render/light_selection.h"
 #include "penumbra/render/surface.h"
 #include "penumbra/util/parallel.h"
@@ -36,7 +37,11 @@ struct TileWork {
   std::vector<Vec3f> shadowValue;
   std::vector<uint32_t> shadowPixel;
   std::vector<uint8_t> occluded;
-  LightSelectionScratch lightScratch;
+  std::vector<SurfacePoint> surfaces;
+  std::vector<uint32_t> surfacePixel;  // pixel index of each surface
+  std::vector<float> unshadowed;       // Y(U_l) per surface and light (analytic selection)
+  UnshadowedScratch unshadowedScratch;
+  LightPmf pmf;
   uint64_t cameraRayCount = 0, shadowRayCount = 0;
   double shadowTraceMs = 0;
 };
@@ -46,6 +51,8 @@ struct TileWork {
 Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera& camera, int width, int height,
                       const ReferenceOptions& options, RenderStats& stats, const ProgressCallback& onPass) {
   const CameraRays cameraRays(camera, width, height);
+  const size_t lightCount = scene.lights.size();
+  const std::vector<LightGeometry> geometry = SceneLightGeometry(scene);
   std::vector<double> sum(size_t(width) * height * 3, 0.0);
   tbb::enumerable_thread_specific<TileWork> workers;
   const int tiles = TileCount(width, height, TileSize);
@@ -74,6 +81,10 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
     accel.IntersectCamera(w.cameraRays, w.hits);
     w.cameraRayCount += w.cameraRays.size();
 
+    // Resolve the surfaces first, so that the analytic terms of all of them and every light
+    // can run in SIMD batches.
+    w.surfaces.clear();
+    w.surfacePixel.clear();
     for (size_t i = 0; i < w.cameraRays.size(); ++i) {
       if (w.hits[i].triangle == NoHit) continue;
       const uint32_t pixel = w.pixelOf[i];
@@ -82,6 +93,15 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
       out[0] += sp.emitted.x;
       out[1] += sp.emitted.y;
       out[2] += sp.emitted.z;
+      w.surfaces.push_back(sp);
+      w.surfacePixel.push_back(pixel);
+    }
+    const bool analytic = options.lightSelection == LightSelection::Analytic;
+    if (analytic) UnshadowedLuminance(scene, geometry, options.isa, w.surfaces, w.unshadowed, w.unshadowedScratch);
+
+    for (size_t k = 0; k < w.surfaces.size(); ++k) {
+      const SurfacePoint& sp = w.surfaces[k];
+      const uint32_t pixel = w.surfacePixel[k];
 
       // The pixel's sample s, continued after the camera jitter (dimension pair 1).
       PixelSampler sampler(HashKey(options.seed, pixel, 0), uint32_t(s));
@@ -91,9 +111,12 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
       const float uLobe = sampler.Get1D();
       const Vec2f uBsdf = sampler.Get2D();
 
-      const auto choice = SelectLight(scene, sp.position, sp.ng, uLight, w.lightScratch);
-      if (!choice) continue;
-      const PolygonLight& light = scene.lights[choice->light];
+      LightPmf& pmf = w.pmf;
+      pmf.Build(scene, sp.position, sp.ng,
+                analytic ? std::span<const float>(w.unshadowed.data() + k * lightCount, lightCount)
+                         : std::span<const float>{},
+                options.analyticFloor);
+      if (pmf.Empty()) continue;
       const Bsdf bsdf(sp.bsdf);
       const Vec3f woLocal = sp.shading.ToLocal(sp.wo);
 
@@ -108,30 +131,36 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
         w.shadowPixel.push_back(pixel);
       };
 
-      // Strategy 1: sample the light by solid angle.
+      // Strategy 1: choose a light from the pmf, then a direction on it by solid angle.
+      const auto choice = pmf.Sample(uLight);
+      const PolygonLight& light = scene.lights[choice->light];
       if (const auto ls = light.Sample(sp.position, uLightSample, choice->solidAngle); ls && MaxComponent(ls->radiance) > 0) {
         const Vec3f wiLocal = sp.shading.ToLocal(ls->wi);
         if (Dot(ls->wi, sp.ng) > 0 && wiLocal.z > 0) {
           const Vec3f f = bsdf.Eval(woLocal, wiLocal);
-          const float weight = MisWeight(options.heuristic, ls->pdf, bsdf.PDF(woLocal, wiLocal));
-          const Vec3f value = f * ls->radiance * (wiLocal.z * weight / (ls->pdf * choice->probability));
+          const float pdfLight = choice->probability * ls->pdf;
+          const float weight = MisWeight(options.heuristic, pdfLight, bsdf.PDF(woLocal, wiLocal));
+          const Vec3f value = f * ls->radiance * (wiLocal.z * weight / pdfLight);
           if (MaxComponent(value) > 0) addShadowRay(ls->wi, ls->distance, value);
         }
       }
-      // Strategy 2: sample the BSDF and keep the directions that reach the chosen light.
+      // Strategy 2: sample the BSDF; the direction counts for every light it meets, each with
+      // its own shadow ray (where lights are triangles of the scene, a nearer light occludes a
+      // farther one, as for the light strategy's rays).
       if (const auto bs = bsdf.Sample(woLocal, uLobe, uBsdf)) {
         const Vec3f wi = sp.shading.FromLocal(bs->wi);
-        if (Dot(wi, sp.ng) > 0) {
-          if (const auto t = light.Intersect(sp.position, wi)) {
-            const Vec3f le = light.EmittedTowards(wi);
-            const float pdfLight = light.PDF(sp.position, wi, choice->solidAngle);
-            if (MaxComponent(le) > 0 && pdfLight > 0) {
-              const float weight = MisWeight(options.heuristic, bs->pdf, pdfLight);
-              const Vec3f value = bs->f * le * (bs->wi.z * weight / (bs->pdf * choice->probability));
-              if (MaxComponent(value) > 0) addShadowRay(wi, *t, value);
-            }
+        if (Dot(wi, sp.ng) > 0)
+          for (int l : pmf.Candidates()) {
+            const PolygonLight& target = scene.lights[l];
+            const auto t = target.Intersect(sp.position, wi);
+            if (!t) continue;
+            const Vec3f le = target.EmittedTowards(wi);
+            if (!(MaxComponent(le) > 0)) continue;
+            const float pdfLight = pmf.Probability(l) * target.PDF(sp.position, wi, pmf.SolidAngle(l));
+            const float weight = MisWeight(options.heuristic, bs->pdf, pdfLight);
+            const Vec3f value = bs->f * le * (bs->wi.z * weight / bs->pdf);
+            if (MaxComponent(value) > 0) addShadowRay(wi, *t, value);
           }
-        }
       }
     }
 

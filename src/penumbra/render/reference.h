@@ -1,15 +1,21 @@
 #pragma once
 // The Monte Carlo reference: shadowed direct illumination from the area lights, no
 // indirect bounces. Per sample: one camera ray (jittered over the pixel: a box filter,
-// or through its centre), one light chosen by SelectLight, and multiple importance
-// sampling (Veach 1997) of that light by solid angle and of the BSDF, each strategy
-// with its own shadow ray. Unbiased for any sample count; deterministic for a seed.
+// or through its centre), then two strategies combined by multiple importance sampling
+// (Veach 1997, Sec. 9.2: the multi-sample model, one sample per strategy), each with its own shadow ray:
+//   light: one light l chosen from the pmf p_l (LightPmf: power or analytic), then a
+//          direction on it by solid angle, pdf p_l q_l(wi);
+//   BSDF:  a direction from the BSDF, pdf q_f(wi), which counts for every light l it meets
+//          (the light strategy's pdf of that direction is p_l q_l(wi)).
+// The weights use the same p_l the light strategy draws with, so any pmf that is positive
+// wherever a light contributes gives an unbiased image. Deterministic for a seed.
 
 #include <cstdint>
 #include <functional>
 
 #include "penumbra/accel/embree_scene.h"
 #include "penumbra/image/image.h"
+#include "penumbra/render/light_selection.h"
 #include "penumbra/render/stats.h"
 #include "penumbra/scene/scene.h"
 
@@ -23,6 +29,11 @@ struct ReferenceOptions {
   bool pixelCenter = false;  // all samples through the pixel centre (no edge antialiasing)
   bool shadows = true;       // false: visibility = 1, the unshadowed truth U
   MisHeuristic heuristic = MisHeuristic::Power;
+  // The light-selection pmf (light_selection.h); 'analyticFloor' the power pmf's share e in
+  // the analytic one.
+  LightSelection lightSelection = LightSelection::Analytic;
+  float analyticFloor = AnalyticSelectionFloor;
+  SimdIsa isa = DefaultSimdIsa();  // of the analytic terms U_l (Scalar: AnalyticShader)
   bool progressBar = true;
 };
 

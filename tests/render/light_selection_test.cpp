@@ -1,0 +1,165 @@
+// The reference renderer's light-selection pmfs (light_selection.h): normalised, positive
+// exactly where a light can contribute, sampled with the frequencies they state (chi-square),
+// and the analytic pmf's U terms equal to AnalyticShader's on every ISA.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "../math/chi2.h"
+#include "penumbra/math/rng.h"
+#include "penumbra/render/analytic.h"
+#include "penumbra/render/light_selection.h"
+#include "penumbra/render/lighting.h"
+#include "penumbra/scene/loaders.h"
+#include "penumbra/util/simd_isa.h"
+#include "render_helpers.h"
+
+namespace penumbra {
+namespace {
+
+const std::string ManyLightsPath = std::string(PENUMBRA_SOURCE_DIR) + "/scenes/many-lights/many_lights_64.gltf";
+const std::string TwoLightsPath = std::string(PENUMBRA_SOURCE_DIR) + "/scenes/two-lights/two_lights.gltf";
+
+// Random shading points inside the scene's bounds, with random normals (some lights behind,
+// some below the horizon, some grazing), bent shading normals and a random glossy BSDF.
+std::vector<SurfacePoint> RandomSurfaces(const Scene& scene, int count, uint64_t seed) {
+  Rng rng(seed);
+  std::vector<SurfacePoint> points;
+  for (int i = 0; i < count; ++i) {
+    const Vec3f t{rng.Uniform(), rng.Uniform(), rng.Uniform()};
+    const Vec3f p = scene.boundsMin + (scene.boundsMax - scene.boundsMin) * t;
+    SurfacePoint sp = test::BentSurface(p, test::UniformSphere(rng), test::UniformSphere(rng), 0.3f, rng);
+    sp.bsdf.diffuse = Vec3f(0.5f * rng.Uniform());
+    sp.bsdf.f0 = Vec3f(0.04f + 0.9f * rng.Uniform());
+    sp.bsdf.f90 = Vec3f(1);
+    sp.bsdf.alpha = std::max(1e-3f, rng.Uniform() * rng.Uniform());
+    points.push_back(sp);
+  }
+  return points;
+}
+
+bool CanContribute(const PolygonLight& light, const SurfacePoint& sp) {
+  return MaxComponent(light.Radiance()) > 0 && LightCanReach(light, sp.position, sp.ng);
+}
+
+// Both pmfs sum to 1 and are positive exactly for the lights that can send light to the point;
+// the analytic one keeps at least the floor's share of the power pmf.
+TEST(LightSelection, PmfIsNormalisedAndPositiveWhereALightContributes) {
+  const Scene scene = LoadScene(ManyLightsPath);
+  const std::vector<SurfacePoint> points = RandomSurfaces(scene, 400, 11);
+  const std::vector<LightGeometry> geometry = SceneLightGeometry(scene);
+  std::vector<float> unshadowed;
+  UnshadowedScratch scratch;
+  UnshadowedLuminance(scene, geometry, DefaultSimdIsa(), points, unshadowed, scratch);
+  const size_t n = scene.lights.size();
+  int nonEmpty = 0, analyticDiffers = 0;
+  LightPmf power, analytic;
+  for (size_t k = 0; k < points.size(); ++k) {
+    const SurfacePoint& sp = points[k];
+    power.Build(scene, sp.position, sp.ng);
+    analytic.Build(scene, sp.position, sp.ng, std::span<const float>(unshadowed.data() + k * n, n));
+    double sumPower = 0, sumAnalytic = 0;
+    bool any = false;
+    for (size_t l = 0; l < n; ++l) {
+      const bool contributes = CanContribute(scene.lights[l], sp);
+      any = any || contributes;
+      EXPECT_EQ(power.Probability(int(l)) > 0, contributes) << "point " << k << " light " << l;
+      EXPECT_EQ(analytic.Probability(int(l)) > 0, contributes) << "point " << k << " light " << l;
+      EXPECT_GE(analytic.Probability(int(l)), AnalyticSelectionFloor * power.Probability(int(l)) * (1 - 1e-5f));
+      sumPower += power.Probability(int(l));
+      sumAnalytic += analytic.Probability(int(l));
+      analyticDiffers += std::abs(analytic.Probability(int(l)) - power.Probability(int(l))) > 1e-3f;
+    }
+    EXPECT_EQ(power.Empty(), !any);
+    EXPECT_EQ(analytic.Empty(), !any);
+    if (!any) continue;
+    ++nonEmpty;
+    EXPECT_NEAR(sumPower, 1.0, 1e-5);
+    EXPECT_NEAR(sumAnalytic, 1.0, 1e-5);
+  }
+  // The draw must be a real test: most points see lights, and the pmfs differ.
+  EXPECT_GT(nonEmpty, 100);
+  EXPECT_GT(analyticDiffers, 100);
+}
+
+// Sample(u) for u uniform draws each light with the probability Probability() states.
+TEST(LightSelection, SampleFrequenciesMatchTheStatedPmfChiSquare) {
+  const Scene scene = LoadScene(ManyLightsPath);
+  const std::vector<SurfacePoint> points = RandomSurfaces(scene, 40, 5);
+  std::vector<float> unshadowed;
+  UnshadowedScratch scratch;
+  UnshadowedLuminance(scene, SceneLightGeometry(scene), DefaultSimdIsa(), points, unshadowed, scratch);
+  const size_t n = scene.lights.size();
+  const int tests = 2 * int(points.size());
+  int tested = 0;
+  for (size_t k = 0; k < points.size(); ++k)
+    for (int analytic = 0; analytic < 2; ++analytic) {
+      LightPmf pmf;
+      pmf.Build(scene, points[k].position, points[k].ng,
+                analytic ? std::span<const float>(unshadowed.data() + k * n, n) : std::span<const float>{});
+      if (pmf.Empty()) continue;
+      const int samples = 200000;
+      std::vector<int64_t> counts(n, 0);
+      Rng rng(100 + k);
+      for (int i = 0; i < samples; ++i) {
+        const auto c = pmf.Sample(rng.Uniform());
+        ASSERT_TRUE(c);
+        ASSERT_GT(c->probability, 0);
+        EXPECT_EQ(c->probability, pmf.Probability(c->light));
+        ++counts[c->light];
+      }
+      // Pearson's statistic over the lights, those expected fewer than 5 times pooled.
+      double chi2 = 0, pooledExpected = 0;
+      int64_t pooledCount = 0;
+      int cells = 0;
+      for (size_t l = 0; l < n; ++l) {
+        const double expected = double(samples) * pmf.Probability(int(l));
+        if (expected == 0) {
+          EXPECT_EQ(counts[l], 0) << "a light of probability 0 was drawn";
+          continue;
+        }
+        if (expected < 5) {
+          pooledExpected += expected;
+          pooledCount += counts[l];
+          continue;
+        }
+        chi2 += (counts[l] - expected) * (counts[l] - expected) / expected;
+        ++cells;
+      }
+      if (pooledExpected > 0) {
+        chi2 += (pooledCount - pooledExpected) * (pooledCount - pooledExpected) / pooledExpected;
+        ++cells;
+      }
+      if (cells < 2) continue;
+      const double p = test::Chi2PValue(chi2, cells - 1);
+      EXPECT_GT(p, test::SidakSignificance(0.01, tests)) << "point " << k << (analytic ? " analytic" : " power");
+      ++tested;
+    }
+  EXPECT_GT(tested, 20);
+}
+
+// The batched U terms (SIMD on every supported ISA) are AnalyticShader's luminances.
+TEST(LightSelection, UnshadowedLuminanceMatchesAnalyticShader) {
+  const Scene scene = LoadScene(TwoLightsPath);
+  const std::vector<SurfacePoint> points = RandomSurfaces(scene, 100, 3);
+  const std::vector<LightGeometry> geometry = SceneLightGeometry(scene);
+  const size_t n = scene.lights.size();
+  for (SimdIsa isa : {SimdIsa::Scalar, SimdIsa::Sse4, SimdIsa::Avx2, SimdIsa::Avx512}) {
+    if (!IsSimdIsaSupported(isa)) continue;
+    std::vector<float> unshadowed;
+    UnshadowedScratch scratch;
+    UnshadowedLuminance(scene, geometry, isa, points, unshadowed, scratch);
+    ASSERT_EQ(unshadowed.size(), points.size() * n);
+    for (size_t k = 0; k < points.size(); ++k) {
+      const AnalyticShader shader(points[k]);
+      for (size_t l = 0; l < n; ++l) {
+        const float expected = Luminance(shader.Shade(scene.lights[l]).unshadowed);
+        EXPECT_NEAR(unshadowed[k * n + l], expected, 1e-6f + 1e-4f * expected) << SimdIsaName(isa) << " " << k << " " << l;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace penumbra
