@@ -97,6 +97,7 @@ struct RenderArgs {
   std::string mis = "power";
   std::string lightSelection;  // empty: the reference's default (analytic)
   std::optional<float> lightFloor;
+  std::string lobeSelection;  // empty: the reference's default (analytic)
   float exposure = 0;
   bool aovs = false;
   std::string sampler = "blue-noise";
@@ -222,11 +223,11 @@ int RunRender(const RenderArgs& args) {
     throw UsageError("--no-shadows and --pixel-center are options of --method reference (the G-buffer "
                                 "methods shade pixel centres and sub-sample edges, --edge-samples; --method "
                                 "analytic is the unshadowed one)");
-  if (method != Method::Reference && (!args.lightSelection.empty() || args.lightFloor))
-    throw UsageError("--light-selection and --light-floor are options of --method reference (the lighting-pass "
-                     "methods shade every light)");
-  if (args.lightFloor && args.lightSelection == "power")
-    throw UsageError("--light-floor is the power pmf's share in --light-selection analytic");
+  if (method != Method::Reference && (!args.lightSelection.empty() || args.lightFloor || !args.lobeSelection.empty()))
+    throw UsageError("--light-selection, --light-floor and --lobe-selection are options of --method reference (the "
+                     "lighting-pass methods shade every light)");
+  if ((args.lightFloor || args.lobeSelection == "analytic") && args.lightSelection == "power")
+    throw UsageError("--light-floor and --lobe-selection analytic need --light-selection analytic (its terms)");
   if (args.edgeSamples && method == Method::Reference)
     throw UsageError("--edge-samples is an option of the G-buffer methods (the reference box-filters every pixel)");
   if (args.edgeSamples && args.frames > 0)
@@ -380,6 +381,7 @@ int RunRender(const RenderArgs& args) {
     ref.heuristic = args.mis == "balance" ? MisHeuristic::Balance : MisHeuristic::Power;
     if (!args.lightSelection.empty()) ref.lightSelection = ParseLightSelection(args.lightSelection);
     if (args.lightFloor) ref.analyticFloor = *args.lightFloor;
+    if (!args.lobeSelection.empty()) ref.analyticLobes = args.lobeSelection == "analytic";
     ref.progressBar = !args.quiet;
     color = RenderReference(scene, accel, camera, width, height, ref, stats);
   }
@@ -589,6 +591,11 @@ int main(int argc, char** argv) {
                      "p_power (default 0.1; in (0, 1])")
       ->check(Finite)
       ->check(CLI::Range(1e-6, 1.0))
+      ->group("Method");
+  render->add_option("--lobe-selection", args.lobeSelection,
+                     "Reference, --light-selection analytic: the BSDF samples' choice of lobe, in proportion to the "
+                     "analytic specular and diffuse shading (analytic, the default) or to the lobes' albedos (albedo)")
+      ->check(CLI::IsMember({"albedo", "analytic"}))
       ->group("Method");
   render->add_option("--spp,-s", args.spp,
                      "Samples per pixel (reference, default 64), or shadow rays per light per pixel (the "

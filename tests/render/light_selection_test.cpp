@@ -1,6 +1,6 @@
 // The reference renderer's light-selection pmfs (light_selection.h): normalised, positive
-// exactly where a light can contribute, sampled with the frequencies they state (chi-square),
-// and the analytic pmf's U terms equal to AnalyticShader's on every ISA.
+// exactly where a light can contribute, sampled with the frequencies they state (chi-square);
+// the analytic terms equal to AnalyticShader's on every ISA; the analytic lobe probability.
 
 #include <gtest/gtest.h>
 
@@ -49,9 +49,10 @@ TEST(LightSelection, PmfIsNormalisedAndPositiveWhereALightContributes) {
   const Scene scene = LoadScene(ManyLightsPath);
   const std::vector<SurfacePoint> points = RandomSurfaces(scene, 400, 11);
   const std::vector<LightGeometry> geometry = SceneLightGeometry(scene);
-  std::vector<float> unshadowed;
+  UnshadowedTerms terms;
   UnshadowedScratch scratch;
-  UnshadowedLuminance(scene, geometry, DefaultSimdIsa(), points, unshadowed, scratch);
+  ComputeUnshadowedTerms(scene, geometry, DefaultSimdIsa(), points, terms, scratch);
+  const std::vector<float>& unshadowed = terms.unshadowed;
   const size_t n = scene.lights.size();
   int nonEmpty = 0, analyticDiffers = 0;
   LightPmf power, analytic;
@@ -87,9 +88,10 @@ TEST(LightSelection, PmfIsNormalisedAndPositiveWhereALightContributes) {
 TEST(LightSelection, SampleFrequenciesMatchTheStatedPmfChiSquare) {
   const Scene scene = LoadScene(ManyLightsPath);
   const std::vector<SurfacePoint> points = RandomSurfaces(scene, 40, 5);
-  std::vector<float> unshadowed;
+  UnshadowedTerms terms;
   UnshadowedScratch scratch;
-  UnshadowedLuminance(scene, SceneLightGeometry(scene), DefaultSimdIsa(), points, unshadowed, scratch);
+  ComputeUnshadowedTerms(scene, SceneLightGeometry(scene), DefaultSimdIsa(), points, terms, scratch);
+  const std::vector<float>& unshadowed = terms.unshadowed;
   const size_t n = scene.lights.size();
   const int tests = 2 * int(points.size());
   int tested = 0;
@@ -139,25 +141,53 @@ TEST(LightSelection, SampleFrequenciesMatchTheStatedPmfChiSquare) {
   EXPECT_GT(tested, 20);
 }
 
-// The batched U terms (SIMD on every supported ISA) are AnalyticShader's luminances.
-TEST(LightSelection, UnshadowedLuminanceMatchesAnalyticShader) {
+// The batched terms (SIMD on every supported ISA) are AnalyticShader's: Y(U_l) per light and
+// the diffuse lobe's share summed over lights.
+TEST(LightSelection, UnshadowedTermsMatchAnalyticShader) {
   const Scene scene = LoadScene(TwoLightsPath);
   const std::vector<SurfacePoint> points = RandomSurfaces(scene, 100, 3);
   const std::vector<LightGeometry> geometry = SceneLightGeometry(scene);
   const size_t n = scene.lights.size();
   for (SimdIsa isa : {SimdIsa::Scalar, SimdIsa::Sse4, SimdIsa::Avx2, SimdIsa::Avx512}) {
     if (!IsSimdIsaSupported(isa)) continue;
-    std::vector<float> unshadowed;
+    UnshadowedTerms terms;
     UnshadowedScratch scratch;
-    UnshadowedLuminance(scene, geometry, isa, points, unshadowed, scratch);
-    ASSERT_EQ(unshadowed.size(), points.size() * n);
+    ComputeUnshadowedTerms(scene, geometry, isa, points, terms, scratch);
+    ASSERT_EQ(terms.unshadowed.size(), points.size() * n);
+    ASSERT_EQ(terms.diffuse.size(), points.size());
+    int withSpecular = 0;
     for (size_t k = 0; k < points.size(); ++k) {
       const AnalyticShader shader(points[k]);
+      double diffuse = 0, total = 0;
       for (size_t l = 0; l < n; ++l) {
-        const float expected = Luminance(shader.Shade(scene.lights[l]).unshadowed);
-        EXPECT_NEAR(unshadowed[k * n + l], expected, 1e-6f + 1e-4f * expected) << SimdIsaName(isa) << " " << k << " " << l;
+        const AnalyticLightTerms t = shader.Shade(scene.lights[l]);
+        const float expected = Luminance(t.unshadowed);
+        EXPECT_NEAR(terms.unshadowed[k * n + l], expected, 1e-6f + 1e-4f * expected) << SimdIsaName(isa) << " " << k;
+        diffuse += Luminance(scene.lights[l].Radiance() * t.diffuseAlbedo) * t.diffuseIntegral;
+        total += expected;
       }
+      EXPECT_NEAR(terms.diffuse[k], diffuse, 1e-6 + 1e-4 * diffuse) << SimdIsaName(isa) << " " << k;
+      EXPECT_LE(terms.diffuse[k], total * (1 + 1e-4) + 1e-7) << "the diffuse lobe's share is part of U";
+      withSpecular += terms.diffuse[k] < 0.9 * total;
     }
+    EXPECT_GT(withSpecular, 10);
+  }
+}
+
+// The analytic lobe probability keeps both lobes wherever the BSDF has both, follows the
+// analytic specular share, and leaves single-lobe BSDFs alone.
+TEST(LightSelection, AnalyticSpecularProbabilityKeepsBothLobes) {
+  const float e = AnalyticSelectionFloor;
+  EXPECT_EQ(AnalyticSpecularProbability(0, 1, 0.2f), 0);  // no specular lobe
+  EXPECT_EQ(AnalyticSpecularProbability(1, 1, 0.2f), 1);  // no diffuse lobe
+  EXPECT_EQ(AnalyticSpecularProbability(0.3f, 0, 0), 0.3f);  // no analytic light: the albedos
+  EXPECT_NEAR(AnalyticSpecularProbability(0.04f, 1, 0), (1 - e) + e * 0.04f, 1e-6f);  // all specular
+  EXPECT_NEAR(AnalyticSpecularProbability(0.04f, 1, 1), e * 0.04f, 1e-6f);            // all diffuse
+  EXPECT_NEAR(AnalyticSpecularProbability(0.5f, 2, 0.5f), (1 - e) * 0.75f + e * 0.5f, 1e-6f);
+  for (float d : {0.0f, 0.3f, 1.0f, 1.5f}) {
+    const float s = AnalyticSpecularProbability(0.2f, 1, d);
+    EXPECT_GT(s, 0);
+    EXPECT_LT(s, 1);
   }
 }
 

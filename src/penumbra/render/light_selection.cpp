@@ -65,10 +65,17 @@ std::optional<LightChoice> LightPmf::Sample(float u) const {
   return LightChoice{light, probability_[light], solidAngle_[light]};
 }
 
-void UnshadowedLuminance(const Scene& scene, std::span<const LightGeometry> geometry, SimdIsa isa,
-                         std::span<const SurfacePoint> points, std::vector<float>& out, UnshadowedScratch& scratch) {
+float AnalyticSpecularProbability(float albedoProbability, float unshadowedTotal, float unshadowedDiffuse) {
+  if (!(albedoProbability > 0 && albedoProbability < 1) || !(unshadowedTotal > 0)) return albedoProbability;
+  const float analytic = Clamp(1 - unshadowedDiffuse / unshadowedTotal, 0, 1);
+  return (1 - AnalyticSelectionFloor) * analytic + AnalyticSelectionFloor * albedoProbability;
+}
+
+void ComputeUnshadowedTerms(const Scene& scene, std::span<const LightGeometry> geometry, SimdIsa isa,
+                            std::span<const SurfacePoint> points, UnshadowedTerms& out, UnshadowedScratch& scratch) {
   const size_t lights = scene.lights.size(), n = points.size();
-  out.assign(n * lights, 0.0f);
+  out.unshadowed.assign(n * lights, 0.0f);
+  out.diffuse.assign(n, 0.0f);
   if (n == 0) return;
   scratch.shader.clear();
   for (const SurfacePoint& sp : points) scratch.shader.emplace_back(sp);
@@ -79,18 +86,26 @@ void UnshadowedLuminance(const Scene& scene, std::span<const LightGeometry> geom
   }
   for (size_t l = 0; l < lights; ++l) {
     const PolygonLight& light = scene.lights[l];
-    // Cull the lights that reach none of the points (most of them where lights are many and
-    // scattered; the check is a few dot products against the kernel's hundred operations).
+    // Cull the lights that reach none of the points (a few dot products against the kernel's
+    // hundreds of operations per point).
     bool reaches = false;
     for (size_t k = 0; k < n && !reaches; ++k) reaches = LightCanReach(light, points[k].position, points[k].ng);
     if (!reaches) continue;
     if (isa == SimdIsa::Scalar) {
-      for (size_t k = 0; k < n; ++k) out[k * lights + l] = Luminance(scratch.shader[k].Shade(light).unshadowed);
+      for (size_t k = 0; k < n; ++k) {
+        const AnalyticLightTerms t = scratch.shader[k].Shade(light);
+        out.unshadowed[k * lights + l] = Luminance(t.unshadowed);
+        out.diffuse[k] += Luminance(light.Radiance() * t.diffuseAlbedo) * t.diffuseIntegral;
+      }
       continue;
     }
     ShadeAnalyticSimd(isa, scratch.points, geometry[l], scratch.terms);
     const auto& u = scratch.terms.unshadowed;
-    for (size_t k = 0; k < n; ++k) out[k * lights + l] = Luminance(Vec3f{u[0][k], u[1][k], u[2][k]});
+    for (size_t k = 0; k < n; ++k) {
+      out.unshadowed[k * lights + l] = Luminance(Vec3f{u[0][k], u[1][k], u[2][k]});
+      out.diffuse[k] +=
+          Luminance(light.Radiance() * scratch.shader[k].DiffuseAlbedo()) * scratch.terms.diffuseIntegral[k];
+    }
   }
 }
 

@@ -33,6 +33,14 @@ const char* LightSelectionName(LightSelection selection);
 // other; 0.1 keeps at most a tenfold loss where the LTC underestimates a light.
 inline constexpr float AnalyticSelectionFloor = 0.1f;
 
+// The BSDF strategy's probability of sampling the specular lobe, from the analytic terms: the
+// specular share of sum_l Y(U_l) (the lobe that carries the light the point receives, e.g. the
+// whole highlight of a small light on a glossy dielectric, where the albedos give it 4 %),
+// mixed with the albedo-based 'albedoProbability' (Bsdf::SpecularProbability) at the share
+// e = AnalyticSelectionFloor, so that both lobes keep being sampled wherever the BSDF has them
+// (0 or 1 stay as they are). Any value in (0, 1) leaves the MIS estimate unbiased.
+float AnalyticSpecularProbability(float albedoProbability, float unshadowedTotal, float unshadowedDiffuse);
+
 struct LightChoice {
   int light = -1;
   float probability = 0;
@@ -62,15 +70,21 @@ class LightPmf {
   std::vector<int> candidates_;
 };
 
-// Y(U_l) of every light at every point: out[k * lights + l] for point k, by the SIMD kernels on
-// 'isa' (geometry: SceneLightGeometry) or by AnalyticShader::Shade (Scalar). Lights that reach
-// none of the points (LightCanReach) are skipped for the batch and get 0.
+// The analytic terms a batch of shading points needs for light and lobe selection: Y(U_l) of
+// every light at every point, unshadowed[k * lights + l] for point k, and per point the
+// diffuse lobe's share summed over lights, diffuse[k] = sum_l Y(L_l E_D) I_D,l (the rest of
+// sum_l Y(U_l) is the specular lobe's). By the SIMD kernels on 'isa' (geometry:
+// SceneLightGeometry) or by AnalyticShader::Shade (Scalar). Lights that reach none of the
+// points (LightCanReach) are skipped for the batch and get 0.
+struct UnshadowedTerms {
+  std::vector<float> unshadowed, diffuse;
+};
 struct UnshadowedScratch {
   std::vector<AnalyticShader> shader;
   AnalyticPoints points;
   AnalyticTermsSoA terms;
 };
-void UnshadowedLuminance(const Scene& scene, std::span<const LightGeometry> geometry, SimdIsa isa,
-                         std::span<const SurfacePoint> points, std::vector<float>& out, UnshadowedScratch& scratch);
+void ComputeUnshadowedTerms(const Scene& scene, std::span<const LightGeometry> geometry, SimdIsa isa,
+                            std::span<const SurfacePoint> points, UnshadowedTerms& out, UnshadowedScratch& scratch);
 
 }  // namespace penumbra

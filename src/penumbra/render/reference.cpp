@@ -28,6 +28,28 @@ float MisWeight(MisHeuristic h, float pdfThis, float pdfOther) {
   return h == MisHeuristic::Power ? 1 / (1 + r * r) : 1 / (1 + r);
 }
 
+// The BSDF strategy: the specular lobe (GGX visible normals) with probability 'specular', else
+// the diffuse one (cosine); Bsdf::Sample with its lobe probability replaced.
+struct LobeMixture {
+  const Bsdf& bsdf;
+  float specular;
+
+  float PDF(Vec3f wo, Vec3f wi) const {
+    float pdf = 0;
+    if (specular > 0) pdf += specular * bsdf.SpecularPDF(wo, wi);
+    if (specular < 1) pdf += (1 - specular) * bsdf.DiffusePDF(wi);
+    return pdf;
+  }
+  std::optional<BsdfSample> Sample(Vec3f wo, float uLobe, Vec2f u) const {
+    if (wo.z <= 0 || (specular <= 0 && Luminance(bsdf.Params().diffuse) <= 0)) return std::nullopt;
+    const Vec3f wi = uLobe < specular ? bsdf.SampleSpecular(wo, u) : bsdf.SampleDiffuse(u);
+    if (wi.z <= 0) return std::nullopt;
+    const float pdf = PDF(wo, wi);
+    if (!(pdf > 0)) return std::nullopt;
+    return BsdfSample{wi, bsdf.Eval(wo, wi), pdf};
+  }
+};
+
 // Per-thread buffers for one tile and one sample index, reused from tile to tile.
 struct TileWork {
   std::vector<Ray> cameraRays;
@@ -39,7 +61,7 @@ struct TileWork {
   std::vector<uint8_t> occluded;
   std::vector<SurfacePoint> surfaces;
   std::vector<uint32_t> surfacePixel;  // pixel index of each surface
-  std::vector<float> unshadowed;       // Y(U_l) per surface and light (analytic selection)
+  UnshadowedTerms terms;               // of the surfaces (analytic selection)
   UnshadowedScratch unshadowedScratch;
   LightPmf pmf;
   uint64_t cameraRayCount = 0, shadowRayCount = 0;
@@ -97,7 +119,7 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
       w.surfacePixel.push_back(pixel);
     }
     const bool analytic = options.lightSelection == LightSelection::Analytic;
-    if (analytic) UnshadowedLuminance(scene, geometry, options.isa, w.surfaces, w.unshadowed, w.unshadowedScratch);
+    if (analytic) ComputeUnshadowedTerms(scene, geometry, options.isa, w.surfaces, w.terms, w.unshadowedScratch);
 
     for (size_t k = 0; k < w.surfaces.size(); ++k) {
       const SurfacePoint& sp = w.surfaces[k];
@@ -111,14 +133,21 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
       const float uLobe = sampler.Get1D();
       const Vec2f uBsdf = sampler.Get2D();
 
+      const std::span<const float> unshadowed =
+          analytic ? std::span<const float>(w.terms.unshadowed.data() + k * lightCount, lightCount)
+                   : std::span<const float>{};
       LightPmf& pmf = w.pmf;
-      pmf.Build(scene, sp.position, sp.ng,
-                analytic ? std::span<const float>(w.unshadowed.data() + k * lightCount, lightCount)
-                         : std::span<const float>{},
-                options.analyticFloor);
+      pmf.Build(scene, sp.position, sp.ng, unshadowed, options.analyticFloor);
       if (pmf.Empty()) continue;
       const Bsdf bsdf(sp.bsdf);
       const Vec3f woLocal = sp.shading.ToLocal(sp.wo);
+      float specularProbability = bsdf.SpecularProbability(woLocal);
+      if (analytic && options.analyticLobes) {
+        float total = 0;
+        for (float u : unshadowed) total += u;
+        specularProbability = AnalyticSpecularProbability(specularProbability, total, w.terms.diffuse[k]);
+      }
+      const LobeMixture lobes{bsdf, specularProbability};
 
       auto addShadowRay = [&](Vec3f wi, float distance, Vec3f value) {
         Ray r;
@@ -139,15 +168,15 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
         if (Dot(ls->wi, sp.ng) > 0 && wiLocal.z > 0) {
           const Vec3f f = bsdf.Eval(woLocal, wiLocal);
           const float pdfLight = choice->probability * ls->pdf;
-          const float weight = MisWeight(options.heuristic, pdfLight, bsdf.PDF(woLocal, wiLocal));
+          const float weight = MisWeight(options.heuristic, pdfLight, lobes.PDF(woLocal, wiLocal));
           const Vec3f value = f * ls->radiance * (wiLocal.z * weight / pdfLight);
           if (MaxComponent(value) > 0) addShadowRay(ls->wi, ls->distance, value);
         }
       }
-      // Strategy 2: sample the BSDF; the direction counts for every light it meets, each with
+      // Strategy 2: sample the BSDF's lobes; the direction counts for every light it meets, each with
       // its own shadow ray (where lights are triangles of the scene, a nearer light occludes a
       // farther one, as for the light strategy's rays).
-      if (const auto bs = bsdf.Sample(woLocal, uLobe, uBsdf)) {
+      if (const auto bs = lobes.Sample(woLocal, uLobe, uBsdf)) {
         const Vec3f wi = sp.shading.FromLocal(bs->wi);
         if (Dot(wi, sp.ng) > 0)
           for (int l : pmf.Candidates()) {

@@ -33,6 +33,9 @@ struct ReferenceOptions {
   // the analytic one.
   LightSelection lightSelection = LightSelection::Analytic;
   float analyticFloor = AnalyticSelectionFloor;
+  // With the analytic selection: the BSDF strategy's lobe probability from the same terms
+  // (AnalyticSpecularProbability), else from the lobes' albedos (Bsdf::SpecularProbability).
+  bool analyticLobes = true;
   SimdIsa isa = DefaultSimdIsa();  // of the analytic terms U_l (Scalar: AnalyticShader)
   bool progressBar = true;
 };
