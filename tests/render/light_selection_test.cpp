@@ -44,7 +44,8 @@ bool CanContribute(const PolygonLight& light, const SurfacePoint& sp) {
 }
 
 // Both pmfs sum to 1 and are positive exactly for the lights that can send light to the point;
-// the analytic one keeps at least the floor's share of the power pmf.
+// the analytic one keeps at least the share e of its floor, the power pmf with the centroid's
+// point-light solid angles.
 TEST(LightSelection, PmfIsNormalisedAndPositiveWhereALightContributes) {
   const Scene scene = LoadScene(ManyLightsPath);
   const std::vector<SurfacePoint> points = RandomSurfaces(scene, 400, 11);
@@ -60,14 +61,26 @@ TEST(LightSelection, PmfIsNormalisedAndPositiveWhereALightContributes) {
     const SurfacePoint& sp = points[k];
     power.Build(scene, sp.position, sp.ng);
     analytic.Build(scene, sp.position, sp.ng, std::span<const float>(unshadowed.data() + k * n, n));
-    double sumPower = 0, sumAnalytic = 0;
+    double sumPower = 0, sumAnalytic = 0, floorTotal = 0;
     bool any = false;
+    std::vector<double> floorWeight(n, 0.0);
+    for (size_t l = 0; l < n; ++l) {
+      const PolygonLight& light = scene.lights[l];
+      if (!CanContribute(light, sp)) continue;
+      const Vec3f c = light.Centroid() - sp.position;
+      const double d = Length(c);
+      floorWeight[l] = Luminance(light.Radiance()) *
+                       std::min(2 * 3.141592653589793, light.Area() * std::abs(Dot(light.Normal(), c)) / (d * d * d));
+      floorTotal += floorWeight[l];
+    }
     for (size_t l = 0; l < n; ++l) {
       const bool contributes = CanContribute(scene.lights[l], sp);
       any = any || contributes;
       EXPECT_EQ(power.Probability(int(l)) > 0, contributes) << "point " << k << " light " << l;
       EXPECT_EQ(analytic.Probability(int(l)) > 0, contributes) << "point " << k << " light " << l;
-      EXPECT_GE(analytic.Probability(int(l)), AnalyticSelectionFloor * power.Probability(int(l)) * (1 - 1e-5f));
+      if (floorTotal > 0) {
+        EXPECT_GE(analytic.Probability(int(l)), AnalyticSelectionFloor * floorWeight[l] / floorTotal * (1 - 1e-4));
+      }
       sumPower += power.Probability(int(l));
       sumAnalytic += analytic.Probability(int(l));
       analyticDiffers += std::abs(analytic.Probability(int(l)) - power.Probability(int(l))) > 1e-3f;

@@ -1,6 +1,9 @@
 #include "penumbra/render/light_selection.h"
 
 #include <algorithm>
+#include <cmath>
+
+#include "penumbra/math/constants.h"
 
 #include "penumbra/render/lighting.h"
 #include <stdexcept>
@@ -19,18 +22,28 @@ const char* LightSelectionName(LightSelection selection) {
 
 void LightPmf::Build(const Scene& scene, Vec3f p, Vec3f ng, std::span<const float> unshadowed, float floor) {
   const size_t n = scene.lights.size();
+  scene_ = &scene;
+  p_ = p;
   probability_.assign(n, 0.0f);
-  solidAngle_.assign(n, 0.0f);
+  solidAngle_.assign(n, unshadowed.empty() ? 0.0f : -1.0f);
   candidates_.clear();
   cumulative_.clear();
 
-  // The power weights: luminance x solid angle, tiny but non-zero where that rounds to 0.
+  // The power weights: luminance x solid angle (exact, or for the floor the centroid's
+  // point-light estimate), tiny but non-zero where that rounds to 0.
   float powerTotal = 0, analyticTotal = 0;
   for (size_t i = 0; i < n; ++i) {
     const PolygonLight& light = scene.lights[i];
     if (!(MaxComponent(light.Radiance()) > 0) || !LightCanReach(light, p, ng)) continue;
-    solidAngle_[i] = light.SolidAngle(p);
-    float w = Luminance(light.Radiance()) * solidAngle_[i];
+    float omega;
+    if (unshadowed.empty()) {
+      omega = solidAngle_[i] = light.SolidAngle(p);
+    } else {
+      const Vec3f toPoint = p - light.Centroid();
+      const float d2 = LengthSquared(toPoint);
+      omega = std::min(TwoPi, light.Area() * std::abs(Dot(light.Normal(), toPoint)) / (d2 * std::sqrt(d2)));
+    }
+    float w = Luminance(light.Radiance()) * omega;
     if (!(w > 0)) w = 1e-12f;
     probability_[i] = w;
     powerTotal += w;
@@ -55,6 +68,11 @@ void LightPmf::Build(const Scene& scene, Vec3f p, Vec3f ng, std::span<const floa
   for (float& c : cumulative_) c /= acc;
 }
 
+float LightPmf::SolidAngle(int light) const {
+  if (solidAngle_[light] < 0) solidAngle_[light] = scene_->lights[light].SolidAngle(p_);
+  return solidAngle_[light];
+}
+
 std::optional<LightChoice> LightPmf::Sample(float u) const {
   if (candidates_.empty()) return std::nullopt;
   // The first candidate whose cumulative probability exceeds u; rounding past the last one
@@ -62,7 +80,7 @@ std::optional<LightChoice> LightPmf::Sample(float u) const {
   size_t k = size_t(std::upper_bound(cumulative_.begin(), cumulative_.end(), u) - cumulative_.begin());
   k = std::min(k, candidates_.size() - 1);
   const int light = candidates_[k];
-  return LightChoice{light, probability_[light], solidAngle_[light]};
+  return LightChoice{light, probability_[light], SolidAngle(light)};
 }
 
 float AnalyticSpecularProbability(float albedoProbability, float unshadowedTotal, float unshadowedDiffuse) {

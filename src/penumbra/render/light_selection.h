@@ -3,14 +3,17 @@
 //
 // Two probability mass functions over the scene's lights at a shading point:
 //   power     p_l proportional to luminance(L_l) x solid angle of l, blind to the BSDF;
-//   analytic  p_l = (1 - e) Y(U_l) / sum_k Y(U_k) + e p_power,l,
+//   analytic  p_l = (1 - e) Y(U_l) / sum_k Y(U_k) + e p_floor,l,
 // Y the luminance and U_l the light's unshadowed shading in closed form (the LTC terms of
 // AnalyticShader: diffuse and GGX lobes, Heitz et al. 2016), which already weighs the BSDF,
-// the cosine and the light's shape. The power pmf is a floor with the share
-// e = AnalyticSelectionFloor: the LTC is approximate (and U_l is 0 where it clips a light that
-// the true BSDF still sees), so every light that can send anything to the point keeps a
-// non-zero probability and the estimator stays unbiased. Both are 0 exactly for the lights
-// that face away from the point or lie entirely below its geometric horizon.
+// the cosine and the light's shape. The floor, with share e = AnalyticSelectionFloor, is the
+// power pmf with each solid angle replaced by that of a point-like light of the same area at
+// the centroid, min(2 pi, A cos(theta_c) / d_c^2) (the exact solid angles, an arctangent per
+// polygon edge, cost more than the LTC terms where lights are many): the LTC is approximate
+// (and U_l is 0 where it clips a light that the true BSDF still sees), so every light that
+// can send anything to the point keeps a non-zero probability and the estimator stays
+// unbiased. Both pmfs are 0 exactly for the lights that face away from the point or lie
+// entirely below its geometric horizon.
 
 #include <optional>
 #include <span>
@@ -61,12 +64,17 @@ class LightPmf {
   // The light whose cumulative interval holds u in [0, 1).
   std::optional<LightChoice> Sample(float u) const;
   float Probability(int light) const { return probability_[light]; }
-  float SolidAngle(int light) const { return solidAngle_[light]; }
+  // The exact solid angle of a candidate light at the point (computed on first use with the
+  // analytic pmf, whose floor does not need it).
+  float SolidAngle(int light) const;
   // The lights with a non-zero probability, in index order.
   std::span<const int> Candidates() const { return candidates_; }
 
  private:
-  std::vector<float> probability_, solidAngle_, cumulative_;  // cumulative_: over candidates_
+  const Scene* scene_ = nullptr;
+  Vec3f p_;
+  std::vector<float> probability_, cumulative_;  // cumulative_: over candidates_
+  mutable std::vector<float> solidAngle_;        // < 0: not computed yet
   std::vector<int> candidates_;
 };
 
