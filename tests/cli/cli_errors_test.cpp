@@ -97,6 +97,19 @@ TEST_F(CliTest, EdgeSamplesOutOfRangeOrOnTheWrongMethod) {
                    {"--edge-samples", "--frames"});
 }
 
+TEST_F(CliTest, LightSelectionOptionsBelongToTheReference) {
+  ExpectUsageError({"render", kScene, "-o", "out.png", "-m", "ratio", "--light-selection", "power"}, {"--light-selection"});
+  ExpectUsageError({"render", kScene, "-o", "out.png", "-m", "ratio", "--lobe-selection", "albedo"}, {"--lobe-selection"});
+  ExpectUsageError({"render", kScene, "-o", "out.png", "--light-selection", "tree"}, {"--light-selection"});
+  ExpectUsageError({"render", kScene, "-o", "out.png", "--light-selection", "power", "--light-floor", "0.2"},
+                   {"--light-floor"});
+  ExpectUsageError({"render", kScene, "-o", "out.png", "--light-selection", "power", "--lobe-selection", "analytic"},
+                   {"--lobe-selection"});
+  ExpectUsageError({"render", kScene, "-o", "out.png", "--light-floor", "0"}, {"--light-floor"});
+  ExpectUsageError({"render", kScene, "-o", "out.png", "--light-floor", "1.5"}, {"--light-floor"});
+  ExpectUsageError({"render", kScene, "-o", "out.png", "--light-floor", "nan"}, {"--light-floor"});
+}
+
 TEST_F(CliTest, ZeroWidthResolution) {
   ExpectUsageError({"render", kScene, "-o", "out.png", "--resolution", "0x10"}, {"--resolution", "between 1x1"});
 }
