@@ -587,8 +587,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"power", "analytic"}))
       ->group("Method");
   render->add_option("--light-floor", args.lightFloor,
-                     "Reference, --light-selection analytic: the power pmf's share e in p = (1 - e) U_l / sum U + e "
-                     "p_power (default 0.1; in (0, 1])")
+                     "Reference, --light-selection analytic: the floor's share e in p = (1 - e) U_l / sum U + e "
+                     "p_floor, p_floor ~ luminance x the light's solid angle as a point light (default 0.1; in (0, 1])")
       ->check(Finite)
       ->check(CLI::Range(1e-6, 1.0))
       ->group("Method");
