@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "penumbra/math/constants.h"
 
@@ -19,6 +20,11 @@ LightSelection ParseLightSelection(const std::string& name) {
 const char* LightSelectionName(LightSelection selection) {
   return selection == LightSelection::Power ? "power" : "analytic";
 }
+
+namespace {
+// Y(U_l) as a weight: negative or non-finite values (never expected of the LTC terms) count 0.
+float UnshadowedWeight(float u) { return u > 0 && u < std::numeric_limits<float>::max() ? u : 0.0f; }
+}  // namespace
 
 void LightPmf::Build(const Scene& scene, Vec3f p, Vec3f ng, std::span<const float> unshadowed, float floor) {
   const size_t n = scene.lights.size();
@@ -47,18 +53,18 @@ void LightPmf::Build(const Scene& scene, Vec3f p, Vec3f ng, std::span<const floa
     if (!(w > 0)) w = 1e-12f;
     probability_[i] = w;
     powerTotal += w;
-    if (!unshadowed.empty()) analyticTotal += std::max(unshadowed[i], 0.0f);
+    if (!unshadowed.empty()) analyticTotal += UnshadowedWeight(unshadowed[i]);
     candidates_.push_back(int(i));
   }
   if (candidates_.empty()) return;
 
-  // p_l = (1 - e) Y(U_l) / sum Y(U) + e p_power,l (the power pmf alone where U is 0 everywhere).
-  const bool analytic = !unshadowed.empty() && analyticTotal > 0;
+  // p_l = (1 - e) Y(U_l) / sum Y(U) + e p_floor,l (the floor alone where U is 0 everywhere).
+  const bool analytic = !unshadowed.empty() && analyticTotal > 0 && std::isfinite(analyticTotal);
   const float powerShare = analytic ? floor / powerTotal : 1 / powerTotal;
   const float analyticShare = analytic ? (1 - floor) / analyticTotal : 0;
   float acc = 0;
   for (int i : candidates_) {
-    const float u = analytic ? std::max(unshadowed[i], 0.0f) : 0.0f;
+    const float u = analytic ? UnshadowedWeight(unshadowed[i]) : 0.0f;
     probability_[i] = probability_[i] * powerShare + u * analyticShare;
     acc += probability_[i];
     cumulative_.push_back(acc);
