@@ -295,13 +295,7 @@ int RunRender(const RenderArgs& args) {
   CheckOutputPaths(outputs);
   stats.passes.push_back({"load", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - loadStart).count()});
   if (scene.lights.empty()) Warn(args.scene + ": the scene has no area lights; the image will be black but for emitters");
-  // The message names the scene file, as every other error does.
-  Camera camera;
-  try {
-    camera = SelectCamera(scene, args.camera);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(args.scene, std::string("--camera: ") + e.what());
-  }
+  const Camera camera = SelectSceneCamera(scene, args.camera, args.scene);
   const auto [width, height] = forcedSize ? *forcedSize : ImageSize(args, scene, camera);
   stats.width = width;
   stats.height = height;
@@ -478,11 +472,7 @@ int RunBench(const BenchArgs& args) {
   const Scene scene = LoadScene(args.scene);
   CheckOutputPaths({args.json});
   if (scene.lights.empty()) throw InputError(args.scene, "the scene has no area lights to benchmark");
-  try {
-    options.camera = SelectCamera(scene, args.camera);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(args.scene, std::string("--camera: ") + e.what());
-  }
+  options.camera = SelectSceneCamera(scene, args.camera, args.scene);
   bool any = false;
   for (int k : options.lightCounts) any = any || k <= int(scene.lights.size());
   if (!any)

@@ -181,12 +181,7 @@ int RunView(const ViewArgs& args) {
   const Scene scene = LoadScene(args.scene);
   CheckOutputPaths(outputs);
   if (scene.lights.empty()) Warn(args.scene + ": the scene has no area lights; the image will be black but for emitters");
-  Camera camera;
-  try {
-    camera = SelectCamera(scene, args.camera);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(args.scene, std::string("--camera: ") + e.what());
-  }
+  const Camera camera = SelectSceneCamera(scene, args.camera, args.scene);
   const ViewScript script = args.script.empty() ? ViewScript{} : ViewScript::Load(args.script, scene);
   const auto [width, height] = ViewSize(args, scene, camera);
 

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "penumbra/util/error.h"
+
 namespace penumbra {
 
 CameraRays::CameraRays(const Camera& camera, int width, int height) : origin_(camera.position), forward_(camera.forward) {
@@ -46,6 +48,14 @@ Camera SelectCamera(const Scene& scene, int index) {
     return scene.cameras[index];
   }
   return scene.cameras.empty() ? DefaultCamera(scene) : scene.cameras.front();
+}
+
+Camera SelectSceneCamera(const Scene& scene, int index, const std::string& sceneFile) {
+  try {
+    return SelectCamera(scene, index);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(sceneFile, std::string("--camera: ") + e.what());
+  }
 }
 
 }  // namespace penumbra

@@ -25,5 +25,8 @@ Camera DefaultCamera(const Scene& scene);
 // The camera the user asked for: index into scene.cameras, or the first, or a default.
 // Throws std::invalid_argument when the index does not exist.
 Camera SelectCamera(const Scene& scene, int index);
+// The same for a scene read from 'sceneFile': a missing index is an InputError naming the file
+// and --camera (the command-line programs' form).
+Camera SelectSceneCamera(const Scene& scene, int index, const std::string& sceneFile);
 
 }  // namespace penumbra
