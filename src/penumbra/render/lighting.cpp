@@ -244,7 +244,8 @@ void ShadeBudgetLights(const PassInputs& in, const std::vector<uint32_t>& lights
   for (size_t k = 0; k < n; ++k) {
     float sum = 0;
     for (size_t t = 0; t < count; ++t) {
-      sum += std::max(Luminance(w.budgetTerms[t * n + k].unshadowed), 0.0f);
+      const float weight = Luminance(w.budgetTerms[t * n + k].unshadowed);
+      sum += weight > 0 ? weight : 0.0f;  // (NaN weighs 0)
       w.budgetCdf[t * n + k] = sum;
     }
   }
@@ -264,8 +265,10 @@ uint32_t ChooseLight(const TileWork& w, size_t k, float u, float& probability) {
     else
       lo = mid + 1;
   }
-  const float below = lo > 0 ? w.budgetCdf[(lo - 1) * n + k] : 0.0f;
-  probability = (w.budgetCdf[lo * n + k] - below) / total;
+  // u just below 1 can round u * total up to the total: never return a light of weight 0.
+  auto below = [&](size_t t) { return t > 0 ? w.budgetCdf[(t - 1) * n + k] : 0.0f; };
+  while (lo > 0 && !(w.budgetCdf[lo * n + k] > below(lo))) --lo;
+  probability = (w.budgetCdf[lo * n + k] - below(lo)) / total;
   return uint32_t(lo);
 }
 
