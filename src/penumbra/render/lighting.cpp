@@ -73,8 +73,9 @@ struct TileWork {
   // The ray budget: the tile's lights with some U_l > 0, their terms per pixel ([light * n + k]),
   // the pixels' cumulative luminance over those lights, and one batch's choices grouped by light.
   std::vector<uint32_t> budgetLights;
-  std::vector<AnalyticLightTerms> budgetTerms;
+  std::vector<float> budgetDiffuse, budgetSpecular;  // I_D, I_S
   std::vector<float> budgetCdf;
+  std::vector<float> luminance;  // Y(U_l) of the light being shaded, per pixel
   std::vector<uint32_t> choiceLight, choiceCount, choiceStart, choiceNext, choicePixel, choiceSample;
   std::vector<float> choiceProbability;
   std::vector<uint32_t> groupedPixel, groupedSample;
@@ -217,8 +218,12 @@ constexpr uint32_t LightChoiceStream = 0xffffffffu;
 // the per-pixel cumulative luminance of the lights' U_l, the selection pmf's CDF.
 void ShadeBudgetLights(const PassInputs& in, const std::vector<uint32_t>& lights, TileWork& w) {
   const size_t n = w.pixel.size();
+  const bool scalar = in.options.isa == SimdIsa::Scalar;
   w.budgetLights.clear();
-  w.budgetTerms.clear();
+  w.budgetDiffuse.clear();
+  w.budgetSpecular.clear();
+  w.budgetCdf.clear();
+  w.luminance.resize(n);
   for (const uint32_t l : lights) {
     const PolygonLight& light = in.scene.lights[l];
     ++w.tileLights;
@@ -229,25 +234,36 @@ void ShadeBudgetLights(const PassInputs& in, const std::vector<uint32_t>& lights
       ++w.culledTileLights;
       continue;
     }
-    ShadeTile(in.options.isa, light, in.geometry.empty() ? nullptr : &in.geometry[l], false, w);
+    // U_l, I_D, I_S in SoA: by the kernels (AnalyticTermsSoA), or from the scalar shader's terms.
+    AnalyticTermsSoA& terms = w.simdTerms;
+    if (scalar) {
+      ShadeTile(SimdIsa::Scalar, light, nullptr, false, w);
+      terms.Resize(PaddedSimdCount(n));
+      for (size_t k = 0; k < n; ++k) {
+        for (int c = 0; c < 3; ++c) terms.unshadowed[c][k] = w.terms[k].unshadowed[c];
+        terms.diffuseIntegral[k] = w.terms[k].diffuseIntegral;
+        terms.specularIntegral[k] = w.terms[k].specularIntegral;
+      }
+    } else {
+      ShadeAnalyticSimd(in.options.isa, w.simdPoints, in.geometry[l], terms);
+    }
     bool lit = false;
     for (size_t k = 0; k < n; ++k) {
-      w.sums[U][k] += w.terms[k].unshadowed;
-      lit = lit || Luminance(w.terms[k].unshadowed) > 0;
+      const Vec3f u{terms.unshadowed[0][k], terms.unshadowed[1][k], terms.unshadowed[2][k]};
+      w.sums[U][k] += u;
+      const float weight = Luminance(u);
+      w.luminance[k] = weight > 0 ? weight : 0.0f;  // (NaN weighs 0)
+      lit = lit || weight > 0;
     }
     if (!lit) continue;
+    // The light's row of I_D, I_S and of the cumulative luminance over the tile's lit lights.
+    const size_t row = w.budgetCdf.size();
     w.budgetLights.push_back(l);
-    w.budgetTerms.insert(w.budgetTerms.end(), w.terms.begin(), w.terms.begin() + ptrdiff_t(n));
-  }
-  const size_t count = w.budgetLights.size();
-  w.budgetCdf.resize(count * n);
-  for (size_t k = 0; k < n; ++k) {
-    float sum = 0;
-    for (size_t t = 0; t < count; ++t) {
-      const float weight = Luminance(w.budgetTerms[t * n + k].unshadowed);
-      sum += weight > 0 ? weight : 0.0f;  // (NaN weighs 0)
-      w.budgetCdf[t * n + k] = sum;
-    }
+    w.budgetDiffuse.insert(w.budgetDiffuse.end(), terms.diffuseIntegral.begin(), terms.diffuseIntegral.begin() + ptrdiff_t(n));
+    w.budgetSpecular.insert(w.budgetSpecular.end(), terms.specularIntegral.begin(),
+                            terms.specularIntegral.begin() + ptrdiff_t(n));
+    w.budgetCdf.resize(row + n);
+    for (size_t k = 0; k < n; ++k) w.budgetCdf[row + k] = (row > 0 ? w.budgetCdf[row - n + k] : 0.0f) + w.luminance[k];
   }
 }
 
@@ -350,9 +366,8 @@ void SampleBudgetBatch(const PassInputs& in, int first, int last, TileWork& w) {
       for (size_t r = 0; r < m; ++r) {
         const uint32_t k = w.groupedPixel[begin + r];
         for (int f = 0; f < SamplingPoints::FieldCount; ++f) rows.field[f][r] = w.samplingPoints.field[f][k];
-        const AnalyticLightTerms& terms = w.budgetTerms[t * n + k];
-        w.chosenDiffuseIntegral[r] = terms.diffuseIntegral;
-        w.chosenSpecularIntegral[r] = terms.specularIntegral;
+        w.chosenDiffuseIntegral[r] = w.budgetDiffuse[t * n + k];
+        w.chosenSpecularIntegral[r] = w.budgetSpecular[t * n + k];
         w.chosenX[r] = w.pixelX[k];
         w.chosenY[r] = w.pixelY[k];
       }
@@ -391,7 +406,12 @@ void SampleBudgetBatch(const PassInputs& in, int first, int last, TileWork& w) {
     } else {
       for (size_t c = begin; c < end; ++c) {
         const uint32_t k = w.groupedPixel[c], index = w.groupedSample[c];
-        const AnalyticLightTerms& terms = w.budgetTerms[t * n + k];
+        // What ShadowRayMis reads of the light's terms: the integrals and the lobes' albedos.
+        AnalyticLightTerms terms;
+        terms.diffuseIntegral = w.budgetDiffuse[t * n + k];
+        terms.specularIntegral = w.budgetSpecular[t * n + k];
+        terms.diffuseAlbedo = w.shader[k].DiffuseAlbedo();
+        terms.specularAlbedo = w.shader[k].SpecularAlbedo();
         ClippedLight clipped;
         if (in.conditioned) w.shader[k].ClipLight(polygon, clipped);
         const ScalarMis scalar(w, k, polygon, terms, in.conditioned ? &clipped : nullptr);
