@@ -90,7 +90,10 @@ test::SeedStatistics Seeds(const Scene& scene, int w, int h, int count, const st
 // sums over lights: the image means agree within 4 sigma and no more than 0.5 % of the pixel
 // channels differ by 4.5 sigma (Bonferroni-like slack for ~1000 channels), on a scene of three
 // lights (rectangles and a triangle) with an occluder, on the bundled 16-light room, and on the
-// scalar paths (the scalar ISA; the conditioned lobe samples).
+// scalar paths (the scalar ISA; the conditioned lobe samples). With white noise: the z-score of
+// the image mean assumes independent pixels, which the blue-noise sampler's shared sequences
+// are not (with it, 64 seeds gave image z from -2.3 to +3.8 depending on the seeds); the
+// estimator's unbiasedness does not depend on the sampler.
 TEST(RayBudget, EstimatesAreUnbiased) {
   const int w = 24, h = 16, seeds = 16;
   struct Variant {
@@ -109,11 +112,13 @@ TEST(RayBudget, EstimatesAreUnbiased) {
       const test::SeedStatistics budget = Seeds(scene, w, h, seeds, [&](uint64_t s) {
         LightingOptions o = Budget(8, s, v.isa);
         o.shadowSampling = v.sampling;
+        o.sampler = SamplerKind::White;
         return o;
       }, shadowed);
       const test::SeedStatistics perLight = Seeds(scene, w, h, seeds, [&](uint64_t s) {
         LightingOptions o = PerLight(4, s);
         o.shadowSampling = v.sampling;
+        o.sampler = SamplerKind::White;
         return o;
       }, shadowed);
       double diff = 0, var = 0;

@@ -74,15 +74,17 @@ struct TileWork {
   // the pixels' cumulative luminance over those lights, and one batch's choices grouped by light.
   std::vector<uint32_t> budgetLights;
   std::vector<float> budgetDiffuse, budgetSpecular;  // I_D, I_S
-  std::vector<float> budgetCdf;
+  std::vector<float> budgetCdf;    // [light * n + k], built light by light
+  std::vector<float> pixelCdf;     // the same, [k * lights + light]: one pixel's contiguous
   std::vector<float> luminance;  // Y(U_l) of the light being shaded, per pixel
   std::vector<uint32_t> choiceLight, choiceCount, choiceStart, choiceNext, choicePixel, choiceSample;
   std::vector<float> choiceProbability;
+  std::vector<float> choiceNumbers[3];  // per choice: the strategy's number and the 2-D sample
   std::vector<uint32_t> groupedPixel, groupedSample;
-  std::vector<float> groupedProbability;
+  std::vector<float> groupedProbability, groupedNumbers[3];
+  std::vector<float> tileNumbers[4];  // one sample index's numbers at every pixel of the tile
   SamplingPoints chosenPoints;  // the chosen pixels' rows of samplingPoints
   std::vector<float> chosenDiffuseIntegral, chosenSpecularIntegral;
-  std::vector<int> chosenX, chosenY;
   // Counters and per-phase thread time.
   uint64_t shadowRays = 0, tileLights = 0, culledTileLights = 0;
   double analyticMs = 0, samplingMs = 0, traceMs = 0, compositeMs = 0;
@@ -211,8 +213,11 @@ struct PassInputs {
   bool perLightOutputs;  // the per-light ratio, average visibility and hard shadow are written
 };
 
-// The sampler stream of the ray budget's light choices (no light has this index).
-constexpr uint32_t LightChoiceStream = 0xffffffffu;
+// The sampler stream of the ray budget (no light has this index): per sample, the pair of
+// dimensions 0 gives the light's choice and the strategy's number, the pair 1 the 2-D sample
+// of the chosen light's mixture, so that the numbers of a sample index come in one batched
+// call for the whole tile.
+constexpr uint32_t BudgetStream = 0xffffffffu;
 
 // The ray budget, first half: U_l of every light at every pixel of the tile (summed into U), and
 // the per-pixel cumulative luminance of the lights' U_l, the selection pmf's CDF.
@@ -265,26 +270,25 @@ void ShadeBudgetLights(const PassInputs& in, const std::vector<uint32_t>& lights
     w.budgetCdf.resize(row + n);
     for (size_t k = 0; k < n; ++k) w.budgetCdf[row + k] = (row > 0 ? w.budgetCdf[row - n + k] : 0.0f) + w.luminance[k];
   }
+  const size_t count = w.budgetLights.size();
+  w.pixelCdf.resize(count * n);
+  for (size_t t = 0; t < count; ++t)
+    for (size_t k = 0; k < n; ++k) w.pixelCdf[k * count + t] = w.budgetCdf[t * n + k];
 }
 
 // The ray budget's choice for pixel k with number u in [0, 1): the first light whose cumulative
 // luminance exceeds u times the total (never one of luminance 0), and its probability.
 uint32_t ChooseLight(const TileWork& w, size_t k, float u, float& probability) {
-  const size_t n = w.pixel.size(), count = w.budgetLights.size();
-  const float total = w.budgetCdf[(count - 1) * n + k];
+  const size_t count = w.budgetLights.size();
+  const float* cdf = &w.pixelCdf[k * count];
+  const float total = cdf[count - 1];
   const float target = u * total;
-  size_t lo = 0, hi = count - 1;  // the answer lies in [lo, hi]
-  while (lo < hi) {
-    const size_t mid = (lo + hi) / 2;
-    if (w.budgetCdf[mid * n + k] > target)
-      hi = mid;
-    else
-      lo = mid + 1;
-  }
+  // The first light whose cumulative luminance exceeds the target.
+  size_t lo = size_t(std::upper_bound(cdf, cdf + count - 1, target) - cdf);
   // u just below 1 can round u * total up to the total: never return a light of weight 0.
-  auto below = [&](size_t t) { return t > 0 ? w.budgetCdf[(t - 1) * n + k] : 0.0f; };
-  while (lo > 0 && !(w.budgetCdf[lo * n + k] > below(lo))) --lo;
-  probability = (w.budgetCdf[lo * n + k] - below(lo)) / total;
+  auto below = [&](size_t t) { return t > 0 ? cdf[t - 1] : 0.0f; };
+  while (lo > 0 && !(cdf[lo] > below(lo))) --lo;
+  probability = (cdf[lo] - below(lo)) / total;
   return uint32_t(lo);
 }
 
@@ -301,21 +305,23 @@ void SampleBudgetBatch(const PassInputs& in, int first, int last, TileWork& w) {
   w.choiceSample.clear();
   w.choiceProbability.clear();
   w.choiceLight.clear();
-  // Sample-major, so that each light's choices come in runs of one sample index (for the
-  // sampler's batched numbers below).
-  w.samplingNumbers.Resize(PaddedSimdCount(n));
+  for (auto& v : w.choiceNumbers) v.clear();
+  for (auto& v : w.tileNumbers) v.resize(n);
   for (int j = first; j < last; ++j) {
     const uint32_t index = options.firstSample + uint32_t(j);
-    float* u = w.samplingNumbers.strategy.data();
-    in.sampler.Get1D(w.pixelX.data(), w.pixelY.data(), n, LightChoiceStream, index, 0, u);
+    float* choice = w.tileNumbers[0].data();
+    in.sampler.Get2D(w.pixelX.data(), w.pixelY.data(), n, BudgetStream, index, 0, choice, w.tileNumbers[1].data());
+    in.sampler.Get2D(w.pixelX.data(), w.pixelY.data(), n, BudgetStream, index, 1, w.tileNumbers[2].data(),
+                     w.tileNumbers[3].data());
     for (size_t k = 0; k < n; ++k) {
-      if (!(w.budgetCdf[(count - 1) * n + k] > 0)) continue;
+      if (!(w.pixelCdf[k * count + count - 1] > 0)) continue;
       float probability = 0;
-      const uint32_t t = ChooseLight(w, k, u[k], probability);
+      const uint32_t t = ChooseLight(w, k, choice[k], probability);
       w.choicePixel.push_back(uint32_t(k));
       w.choiceSample.push_back(index);
       w.choiceProbability.push_back(probability);
       w.choiceLight.push_back(t);
+      for (int d = 0; d < 3; ++d) w.choiceNumbers[d].push_back(w.tileNumbers[1 + d][k]);
       ++w.choiceCount[t];
     }
   }
@@ -323,6 +329,7 @@ void SampleBudgetBatch(const PassInputs& in, int first, int last, TileWork& w) {
   w.groupedPixel.resize(choices);
   w.groupedSample.resize(choices);
   w.groupedProbability.resize(choices);
+  for (auto& v : w.groupedNumbers) v.resize(choices);
   std::vector<uint32_t>& start = w.choiceStart;
   start.assign(count + 1, 0);
   for (size_t t = 0; t < count; ++t) start[t + 1] = start[t] + w.choiceCount[t];
@@ -332,6 +339,7 @@ void SampleBudgetBatch(const PassInputs& in, int first, int last, TileWork& w) {
     w.groupedPixel[slot] = w.choicePixel[c];
     w.groupedSample[slot] = w.choiceSample[c];
     w.groupedProbability[slot] = w.choiceProbability[c];
+    for (int d = 0; d < 3; ++d) w.groupedNumbers[d][slot] = w.choiceNumbers[d][c];
   }
 
   auto addSample = [&](uint32_t k, float probability, Vec3f value, float pdf, Vec3f wi, float distance) {
@@ -361,26 +369,20 @@ void SampleBudgetBatch(const PassInputs& in, int first, int last, TileWork& w) {
       w.chosenDiffuseIntegral.resize(PaddedSimdCount(m));
       w.chosenSpecularIntegral.resize(PaddedSimdCount(m));
       w.samplingNumbers.Resize(PaddedSimdCount(m));
-      w.chosenX.resize(m);
-      w.chosenY.resize(m);
+      const uint32_t* chosen = &w.groupedPixel[begin];
+      for (int f = 0; f < SamplingPoints::FieldCount; ++f) {  // field by field: one gather each
+        const float* from = w.samplingPoints.field[f].data();
+        float* to = rows.field[f].data();
+        for (size_t r = 0; r < m; ++r) to[r] = from[chosen[r]];
+      }
       for (size_t r = 0; r < m; ++r) {
-        const uint32_t k = w.groupedPixel[begin + r];
-        for (int f = 0; f < SamplingPoints::FieldCount; ++f) rows.field[f][r] = w.samplingPoints.field[f][k];
+        const uint32_t k = chosen[r];
         w.chosenDiffuseIntegral[r] = w.budgetDiffuse[t * n + k];
         w.chosenSpecularIntegral[r] = w.budgetSpecular[t * n + k];
-        w.chosenX[r] = w.pixelX[k];
-        w.chosenY[r] = w.pixelY[k];
       }
-      // The light's numbers, one batched call per run of rows with the same sample index.
-      for (size_t r = 0; r < m;) {
-        const uint32_t index = w.groupedSample[begin + r];
-        size_t end = r + 1;
-        while (end < m && w.groupedSample[begin + end] == index) ++end;
-        SamplingNumbers& u = w.samplingNumbers;
-        in.sampler.Get1D(&w.chosenX[r], &w.chosenY[r], end - r, l, index, 0, &u.strategy[r]);
-        in.sampler.Get2D(&w.chosenX[r], &w.chosenY[r], end - r, l, index, 1, &u.u0[r], &u.u1[r]);
-        r = end;
-      }
+      std::copy_n(&w.groupedNumbers[0][begin], m, w.samplingNumbers.strategy.begin());
+      std::copy_n(&w.groupedNumbers[1][begin], m, w.samplingNumbers.u0.begin());
+      std::copy_n(&w.groupedNumbers[2][begin], m, w.samplingNumbers.u1.begin());
       rows.Pad();
       for (size_t r = m; r < PaddedSimdCount(m); ++r) {
         w.chosenDiffuseIntegral[r] = w.chosenDiffuseIntegral[m - 1];
@@ -417,8 +419,8 @@ void SampleBudgetBatch(const PassInputs& in, int first, int last, TileWork& w) {
         const ScalarMis scalar(w, k, polygon, terms, in.conditioned ? &clipped : nullptr);
         w.lobeProbabilitySum[k] += scalar.mis->LobeProbability();
         w.weightSum[k] += 1;
-        const float uStrategy = in.sampler.Get1D(w.pixelX[k], w.pixelY[k], l, index, 0);
-        const Vec2f u = in.sampler.Get2D(w.pixelX[k], w.pixelY[k], l, index, 1);
+        const float uStrategy = w.groupedNumbers[0][c];
+        const Vec2f u{w.groupedNumbers[1][c], w.groupedNumbers[2][c]};
         const auto sample = scalar.mis->Sample(uStrategy, u, HashKey(options.seed, w.pixel[k], (uint64_t(l) << 32) | index));
         if (sample && sample->hitsLight)
           addSample(k, w.groupedProbability[c], sample->value, sample->pdf, sample->wi, sample->distance);
