@@ -155,12 +155,16 @@ namespace {
 // samples, divided among threads, and of the measured size (docs/methods.md, "Cost").
 TEST(CostEstimate, GrowsWithPixelsLightsAndSamples) {
   const double one = EstimatedRenderSeconds(Method::Ratio, 128, 128, 1, 2001, 1, 2);
-  EXPECT_NEAR(one, 128.0 * 128 * 2001 * 280e-9 / 2, 1e-9);
+  EXPECT_NEAR(one, 128.0 * 128 * 2001 * 70e-9 / 2, 1e-9);
   EXPECT_NEAR(EstimatedRenderSeconds(Method::Ratio, 256, 128, 1, 2001, 1, 2), 2 * one, 1e-9);
   EXPECT_NEAR(EstimatedRenderSeconds(Method::Ratio, 128, 128, 1, 2001, 4, 2), 4 * one, 1e-9);
   EXPECT_NEAR(EstimatedRenderSeconds(Method::Ratio, 128, 128, 1, 2001, 1, 1), 2 * one, 1e-9);
-  EXPECT_NEAR(EstimatedRenderSeconds(Method::Ratio, 128, 128, 4, 2001, 1, 2), one * (40 + 4 * 240) / 280.0, 1e-9);
-  EXPECT_NEAR(EstimatedRenderSeconds(Method::Reference, 64, 64, 4, 2001, 1, 2), 64.0 * 64 * 4 * 2001 * 50e-9 / 2, 1e-9);
+  EXPECT_NEAR(EstimatedRenderSeconds(Method::Ratio, 128, 128, 4, 2001, 1, 2), one * (15 + 4 * 55) / 70.0, 1e-9);
+  EXPECT_NEAR(EstimatedRenderSeconds(Method::Reference, 64, 64, 4, 2001, 1, 2), 64.0 * 64 * 4 * 2001 * 45e-9 / 2, 1e-9);
+  // A ray budget: U of every light, then K rays per pixel whatever the light count.
+  const double budget = EstimatedRenderSeconds(Method::Ratio, 128, 128, 1, 2001, 1, 2, 8);
+  EXPECT_NEAR(budget, 128.0 * 128 * (2001 * 15e-9 + 8 * 100e-9) / 2, 1e-9);
+  EXPECT_LT(budget, one);
   EXPECT_LT(EstimatedRenderSeconds(Method::Analytic, 128, 128, 1, 2001, 1, 2), one);
 }
 

@@ -4,13 +4,17 @@
 
 namespace penumbra {
 
-double EstimatedRenderSeconds(Method method, int width, int height, int spp, size_t lights, int frames, int threads) {
-  const double pixelLights = double(width) * double(height) * double(lights) * std::max(frames, 1);
+double EstimatedRenderSeconds(Method method, int width, int height, int spp, size_t lights, int frames, int threads,
+                              int rayBudget) {
+  const double pixels = double(width) * double(height) * std::max(frames, 1);
+  const double pixelLights = pixels * double(lights);
   double nanoseconds = 0;
   switch (method) {
-    case Method::Reference: nanoseconds = pixelLights * 50.0 * spp; break;
-    case Method::Analytic: nanoseconds = pixelLights * 40.0; break;
-    default: nanoseconds = pixelLights * (40.0 + 240.0 * spp); break;
+    case Method::Reference: nanoseconds = pixelLights * 45.0 * spp; break;
+    case Method::Analytic: nanoseconds = pixelLights * 15.0; break;
+    default:
+      nanoseconds = pixelLights * 15.0 + (rayBudget > 0 ? pixels * 100.0 * rayBudget : pixelLights * 55.0 * spp);
+      break;
   }
   return nanoseconds * 1e-9 / std::max(threads, 1);
 }
