@@ -44,8 +44,8 @@ double PolygonIrradiance(const std::vector<Vec3f>& polygon, Vec3f p, Vec3f n) {
   return std::abs(sum) / 2;
 }
 
-// A Lambertian floor (y = 0) under a parallel, downward square light, seen from above.
-Scene PlaneUnderSquareLight(float albedo, Vec3f radiance, std::vector<Vec3f>& lightPolygon) {
+// A Lambertian floor (y = 0), 8 x 8 about the origin, and nothing else.
+Scene LambertFloor(float albedo) {
   Scene scene;
   scene.materials.push_back(test::LambertMaterial(Vec3f(albedo), "floor"));
   PrimitiveData plane;
@@ -53,6 +53,12 @@ Scene PlaneUnderSquareLight(float albedo, Vec3f radiance, std::vector<Vec3f>& li
   plane.indices = {0, 1, 2, 0, 2, 3};
   scene.objectNames.push_back("floor");
   AppendPrimitive(scene, plane, Transform{}, 0, 0, "test", "floor");
+  return scene;
+}
+
+// A Lambertian floor (y = 0) under a parallel, downward square light, seen from above.
+Scene PlaneUnderSquareLight(float albedo, Vec3f radiance, std::vector<Vec3f>& lightPolygon) {
+  Scene scene = LambertFloor(albedo);
 
   // The light: side 1 at height 1, counter-clockwise seen from below (emits down).
   lightPolygon = {{-0.5f, 1, -0.5f}, {0.5f, 1, -0.5f}, {0.5f, 1, 0.5f}, {-0.5f, 1, 0.5f}};
@@ -309,13 +315,7 @@ TEST(ReferenceLightSelection, AnalyticMatchesPowerOn64Lights) {
 // analytic pmf then leans almost wholly on the LTC, here exact: Lambert's formula).
 TEST(ReferenceLightSelection, LambertFloorUnderNineLightsMatchesFormFactors) {
   const float albedo = 0.7f;
-  Scene scene;
-  scene.materials.push_back(test::LambertMaterial(Vec3f(albedo), "floor"));
-  PrimitiveData plane;
-  plane.positions = {{-4, 0, 4}, {4, 0, 4}, {4, 0, -4}, {-4, 0, -4}};
-  plane.indices = {0, 1, 2, 0, 2, 3};
-  scene.objectNames.push_back("floor");
-  AppendPrimitive(scene, plane, Transform{}, 0, 0, "test", "floor");
+  Scene scene = LambertFloor(albedo);
   std::vector<std::vector<Vec3f>> polygons;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
