@@ -99,6 +99,7 @@ struct RenderArgs {
   std::string mis = "power";
   std::string lightSelection;  // empty: the reference's default (analytic)
   std::optional<float> lightFloor;
+  std::optional<int> exactLights;
   std::string lobeSelection;  // empty: the reference's default (analytic)
   float exposure = 0;
   bool aovs = false;
@@ -226,11 +227,13 @@ int RunRender(const RenderArgs& args) {
     throw UsageError("--no-shadows and --pixel-center are options of --method reference (the G-buffer "
                                 "methods shade pixel centres and sub-sample edges, --edge-samples; --method "
                                 "analytic is the unshadowed one)");
-  if (method != Method::Reference && (!args.lightSelection.empty() || args.lightFloor || !args.lobeSelection.empty()))
-    throw UsageError("--light-selection, --light-floor and --lobe-selection are options of --method reference (the "
-                     "lighting-pass methods shade every light)");
-  if ((args.lightFloor || args.lobeSelection == "analytic") && args.lightSelection == "power")
-    throw UsageError("--light-floor and --lobe-selection analytic need --light-selection analytic (its terms)");
+  if (method != Method::Reference &&
+      (!args.lightSelection.empty() || args.lightFloor || args.exactLights || !args.lobeSelection.empty()))
+    throw UsageError("--light-selection, --light-floor, --exact-lights and --lobe-selection are options of --method "
+                     "reference (the lighting-pass methods shade every light)");
+  if ((args.lightFloor || args.exactLights || args.lobeSelection == "analytic") && args.lightSelection == "power")
+    throw UsageError("--light-floor, --exact-lights and --lobe-selection analytic need --light-selection analytic (its "
+                     "terms)");
   if (args.edgeSamples && method == Method::Reference)
     throw UsageError("--edge-samples is an option of the G-buffer methods (the reference box-filters every pixel)");
   if (args.edgeSamples && args.frames > 0)
@@ -383,6 +386,7 @@ int RunRender(const RenderArgs& args) {
     ref.heuristic = args.mis == "balance" ? MisHeuristic::Balance : MisHeuristic::Power;
     if (!args.lightSelection.empty()) ref.lightSelection = ParseLightSelection(args.lightSelection);
     if (args.lightFloor) ref.analyticFloor = *args.lightFloor;
+    if (args.exactLights) ref.exactLights = *args.exactLights;
     if (!args.lobeSelection.empty()) ref.analyticLobes = args.lobeSelection == "analytic";
     ref.progressBar = !args.quiet;
     color = RenderReference(scene, accel, camera, width, height, ref, stats);
@@ -601,6 +605,12 @@ int main(int argc, char** argv) {
                      "p_floor, p_floor ~ luminance x the light's solid angle as a point light (default 0.1; in (0, 1])")
       ->check(Finite)
       ->check(CLI::Range(1e-6, 1.0))
+      ->group("Method");
+  render->add_option("--exact-lights", args.exactLights,
+                     "Reference, --light-selection analytic: how many lights of each tile's list (ranked by their "
+                     "analytic shading at a few of its points) get their LTC terms at every point; the others use "
+                     "calibrated point-light estimates (default 16; docs/methods.md, \"Tile light lists\")")
+      ->check(Integer<int>(1, 65536))
       ->group("Method");
   render->add_option("--lobe-selection", args.lobeSelection,
                      "Reference, --light-selection analytic: the BSDF samples' choice of lobe, in proportion to the "

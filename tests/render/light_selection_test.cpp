@@ -187,6 +187,101 @@ TEST(LightSelection, UnshadowedTermsMatchAnalyticShader) {
   }
 }
 
+// A tile list's pmf at each of its points sums to 1, is positive for every light that can send
+// light to the point and keeps at least the floor's share e of its tile-wide floor weight where
+// LightCanReach holds; with a short list (K = 4 of 64) and with every light exact.
+TEST(TileLightList, PmfIsNormalisedAndPositiveWhereALightContributes) {
+  const Scene scene = LoadScene(ManyLightsPath);
+  // The points of one "tile": spread over the hall, so that the list's ranking and its tail's
+  // calibration are stretched.
+  const std::vector<SurfacePoint> points = RandomSurfaces(scene, 256, 21);
+  const std::vector<LightGeometry> geometry = SceneLightGeometry(scene);
+  for (int exactLights : {4, 1000}) {
+    TileLightList list;
+    UnshadowedScratch scratch;
+    BuildTileLightList(scene, geometry, DefaultSimdIsa(), points, exactLights, AnalyticSelectionFloor, list, scratch);
+    ASSERT_EQ(list.exactCount, std::min<int>(exactLights, int(list.candidates.size())));
+    std::vector<float> tail, floor;
+    int nonEmpty = 0;
+    for (size_t k = 0; k < points.size(); ++k) {
+      const SurfacePoint& sp = points[k];
+      const TilePointPmf pmf(list, k, sp.position, sp.ng, tail, floor);
+      bool any = false;
+      double sum = 0;
+      for (size_t l = 0; l < scene.lights.size(); ++l) {
+        const float p = pmf.Probability(int(l));
+        const bool contributes = CanContribute(scene.lights[l], sp);
+        any = any || contributes;
+        if (contributes) EXPECT_GT(p, 0) << "K " << exactLights << " point " << k << " light " << l;
+        EXPECT_GE(p, 0);
+        sum += p;
+      }
+      if (any) EXPECT_FALSE(pmf.Empty()) << "point " << k;
+      if (pmf.Empty()) continue;
+      ++nonEmpty;
+      EXPECT_NEAR(sum, 1.0, 1e-5) << "K " << exactLights << " point " << k;
+    }
+    EXPECT_GT(nonEmpty, 100);
+  }
+}
+
+// Sample(u) for u uniform draws each light with the probability Probability() states, through
+// the exact terms, the tail's estimates and both floors.
+TEST(TileLightList, SampleFrequenciesMatchTheStatedPmfChiSquare) {
+  const Scene scene = LoadScene(ManyLightsPath);
+  const std::vector<SurfacePoint> points = RandomSurfaces(scene, 64, 9);
+  const std::vector<LightGeometry> geometry = SceneLightGeometry(scene);
+  const size_t n = scene.lights.size();
+  const int tests = 2 * 20;
+  int tested = 0;
+  for (int exactLights : {4, 1000}) {
+    TileLightList list;
+    UnshadowedScratch scratch;
+    BuildTileLightList(scene, geometry, DefaultSimdIsa(), points, exactLights, AnalyticSelectionFloor, list, scratch);
+    std::vector<float> tail, floor;
+    for (size_t k = 0; k < 20; ++k) {
+      const TilePointPmf pmf(list, k, points[k].position, points[k].ng, tail, floor);
+      if (pmf.Empty()) continue;
+      const int samples = 200000;
+      std::vector<int64_t> counts(n, 0);
+      Rng rng(300 + k);
+      for (int i = 0; i < samples; ++i) {
+        const auto c = pmf.Sample(rng.Uniform());
+        ASSERT_TRUE(c);
+        ASSERT_GT(c->probability, 0);
+        EXPECT_EQ(c->probability, pmf.Probability(c->light));
+        ++counts[c->light];
+      }
+      double chi2 = 0, pooledExpected = 0;
+      int64_t pooledCount = 0;
+      int cells = 0;
+      for (size_t l = 0; l < n; ++l) {
+        const double expected = double(samples) * pmf.Probability(int(l));
+        if (expected == 0) {
+          EXPECT_EQ(counts[l], 0) << "a light of probability 0 was drawn";
+          continue;
+        }
+        if (expected < 5) {
+          pooledExpected += expected;
+          pooledCount += counts[l];
+          continue;
+        }
+        chi2 += (counts[l] - expected) * (counts[l] - expected) / expected;
+        ++cells;
+      }
+      if (pooledExpected > 0) {
+        chi2 += (pooledCount - pooledExpected) * (pooledCount - pooledExpected) / pooledExpected;
+        ++cells;
+      }
+      if (cells < 2) continue;
+      EXPECT_GT(test::Chi2PValue(chi2, cells - 1), test::SidakSignificance(0.01, tests))
+          << "K " << exactLights << " point " << k;
+      ++tested;
+    }
+  }
+  EXPECT_GT(tested, 20);
+}
+
 // The analytic lobe probability keeps both lobes wherever the BSDF has both, follows the
 // analytic specular share, and leaves single-lobe BSDFs alone.
 TEST(LightSelection, AnalyticSpecularProbabilityKeepsBothLobes) {

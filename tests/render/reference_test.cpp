@@ -282,9 +282,11 @@ double SumOfVariances(const test::SeedStatistics& s) {
 
 // The analytic selection converges to the same image as the power selection (a per-pixel and
 // an image-wide Z-test of their means over many seeds), with less variance.
-void ExpectAnalyticSelectionUnbiasedAndBetter(const std::string& path, int width, int height) {
+void ExpectAnalyticSelectionUnbiasedAndBetter(const std::string& path, int width, int height,
+                                              int exactLights = DefaultExactLights) {
   const Scene scene = LoadScene(path);
   ReferenceOptions options;
+  options.exactLights = exactLights;
   options.spp = 16;
   options.pixelCenter = true;
   const int renders = 32;
@@ -307,6 +309,10 @@ void ExpectAnalyticSelectionUnbiasedAndBetter(const std::string& path, int width
 TEST(ReferenceLightSelection, AnalyticMatchesPowerOnTwoLights) { ExpectAnalyticSelectionUnbiasedAndBetter(TwoLightsPath, 48, 27); }
 TEST(ReferenceLightSelection, AnalyticMatchesPowerOn64Lights) {
   ExpectAnalyticSelectionUnbiasedAndBetter(ManyLights64Path, 48, 27);
+}
+// Tile lists of 4 exact lights: most of the pmf comes from the tail's calibrated estimates.
+TEST(ReferenceLightSelection, ShortTileListsMatchPowerOn64Lights) {
+  ExpectAnalyticSelectionUnbiasedAndBetter(ManyLights64Path, 48, 27, 4);
 }
 
 // A Lambertian floor under nine square lights of different sizes, heights, tilts and colours:
@@ -342,14 +348,28 @@ TEST(ReferenceLightSelection, LambertFloorUnderNineLightsMatchesFormFactors) {
 
   const int size = 24, renders = 16;
   const CameraRays rays(camera, size, size);
-  for (auto [selection, floor] : {std::pair{LightSelection::Power, AnalyticSelectionFloor},
-                                  {LightSelection::Analytic, AnalyticSelectionFloor}, {LightSelection::Analytic, 1e-3f}}) {
+  // Also with tile lists of 2 exact lights (the tail's estimates carry most of the pmf), and with
+  // shadows on: the lights are not scene geometry, so the BSDF strategy meets them by their
+  // polygons, and nothing shadows the floor.
+  struct Case {
+    LightSelection selection;
+    float floor;
+    int exactLights;
+    bool shadows;
+  };
+  for (const Case c : {Case{LightSelection::Power, AnalyticSelectionFloor, DefaultExactLights, false},
+                       Case{LightSelection::Analytic, AnalyticSelectionFloor, DefaultExactLights, false},
+                       Case{LightSelection::Analytic, 1e-3f, DefaultExactLights, false},
+                       Case{LightSelection::Analytic, AnalyticSelectionFloor, 2, false},
+                       Case{LightSelection::Analytic, AnalyticSelectionFloor, 2, true}}) {
+    const auto [selection, floor, exactLights, shadows] = c;
     ReferenceOptions options;
     options.spp = 8;
     options.pixelCenter = true;
-    options.shadows = false;  // the lights do not shadow each other's light on the floor
+    options.shadows = shadows;
     options.lightSelection = selection;
     options.analyticFloor = floor;
+    options.exactLights = exactLights;
     const test::SeedStatistics s = test::RenderSeeds(scene, size, size, options, renders);
     int tested = 0, outliers = 0;
     double diffSum = 0, varSum = 0;
@@ -370,8 +390,10 @@ TEST(ReferenceLightSelection, LambertFloorUnderNineLightsMatchesFormFactors) {
           varSum += var;
         }
       }
-    EXPECT_LE(outliers, tested / 200) << LightSelectionName(selection) << " e = " << floor;
-    EXPECT_LT(std::abs(diffSum / std::sqrt(varSum)), 4.0) << LightSelectionName(selection) << " e = " << floor;
+    EXPECT_LE(outliers, tested / 200) << LightSelectionName(selection) << " e = " << floor << " K " << exactLights 
+                                      << " shadows " << shadows;
+    EXPECT_LT(std::abs(diffSum / std::sqrt(varSum)), 4.0) << LightSelectionName(selection) << " e = " << floor
+                                                          << " K " << exactLights << " shadows " << shadows;
   }
 }
 

@@ -116,9 +116,17 @@ void EmbreeScene::CullBackFaces(const RTCFilterFunctionNArguments* args) {
 }
 
 void EmbreeScene::IntersectCamera(std::span<const Ray> rays, std::span<RayHit> hits) const {
+  IntersectPackets(rays, hits, true);
+}
+
+void EmbreeScene::Intersect(std::span<const Ray> rays, std::span<RayHit> hits) const {
+  IntersectPackets(rays, hits, false);
+}
+
+void EmbreeScene::IntersectPackets(std::span<const Ray> rays, std::span<RayHit> hits, bool coherent) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  context.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
   for (size_t base = 0; base < rays.size(); base += 16) {
     alignas(64) RTCRayHit16 packet;
     alignas(64) int valid[16];

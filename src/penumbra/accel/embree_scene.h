@@ -62,6 +62,8 @@ class EmbreeScene {
 
   // Closest hits of camera rays, in 16-wide coherent packets (the spans' sizes match).
   void IntersectCamera(std::span<const Ray> rays, std::span<RayHit> hits) const;
+  // Closest hits of incoherent rays (e.g. BSDF samples), in 16-wide packets.
+  void Intersect(std::span<const Ray> rays, std::span<RayHit> hits) const;
   // occluded[i] = 1 when something lies on rays[i] between tnear and tfar (incoherent
   // 16-wide packets).
   void Occluded(std::span<const Ray> rays, std::span<uint8_t> occluded) const;
@@ -73,6 +75,7 @@ class EmbreeScene {
 
  private:
   static void CullBackFaces(const RTCFilterFunctionNArguments* args);
+  void IntersectPackets(std::span<const Ray> rays, std::span<RayHit> hits, bool coherent) const;
   RTCScene scene_ = nullptr;
   const Scene* source_;
   std::vector<uint8_t> singleSided_;  // per triangle

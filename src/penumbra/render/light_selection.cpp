@@ -97,10 +97,18 @@ float AnalyticSpecularProbability(float albedoProbability, float unshadowedTotal
 
 void ComputeUnshadowedTerms(const Scene& scene, std::span<const LightGeometry> geometry, SimdIsa isa,
                             std::span<const SurfacePoint> points, UnshadowedTerms& out, UnshadowedScratch& scratch) {
-  const size_t lights = scene.lights.size(), n = points.size();
-  out.unshadowed.assign(n * lights, 0.0f);
+  std::vector<int> all(scene.lights.size());
+  for (size_t l = 0; l < all.size(); ++l) all[l] = int(l);
+  ComputeUnshadowedTerms(scene, geometry, isa, points, all, out, scratch);
+}
+
+void ComputeUnshadowedTerms(const Scene& scene, std::span<const LightGeometry> geometry, SimdIsa isa,
+                            std::span<const SurfacePoint> points, std::span<const int> lights, UnshadowedTerms& out,
+                            UnshadowedScratch& scratch) {
+  const size_t m = lights.size(), n = points.size();
+  out.unshadowed.assign(n * m, 0.0f);
   out.diffuse.assign(n, 0.0f);
-  if (n == 0) return;
+  if (n == 0 || m == 0) return;
   scratch.shader.clear();
   for (const SurfacePoint& sp : points) scratch.shader.emplace_back(sp);
   if (isa != SimdIsa::Scalar) {
@@ -108,8 +116,8 @@ void ComputeUnshadowedTerms(const Scene& scene, std::span<const LightGeometry> g
     for (size_t k = 0; k < n; ++k) scratch.points.Set(k, scratch.shader[k]);
     scratch.points.Pad();
   }
-  for (size_t l = 0; l < lights; ++l) {
-    const PolygonLight& light = scene.lights[l];
+  for (size_t j = 0; j < m; ++j) {
+    const PolygonLight& light = scene.lights[lights[j]];
     // Cull the lights that reach none of the points (a few dot products against the kernel's
     // hundreds of operations per point).
     bool reaches = false;
@@ -118,19 +126,237 @@ void ComputeUnshadowedTerms(const Scene& scene, std::span<const LightGeometry> g
     if (isa == SimdIsa::Scalar) {
       for (size_t k = 0; k < n; ++k) {
         const AnalyticLightTerms t = scratch.shader[k].Shade(light);
-        out.unshadowed[k * lights + l] = Luminance(t.unshadowed);
+        out.unshadowed[k * m + j] = Luminance(t.unshadowed);
         out.diffuse[k] += Luminance(light.Radiance() * t.diffuseAlbedo) * t.diffuseIntegral;
       }
       continue;
     }
-    ShadeAnalyticSimd(isa, scratch.points, geometry[l], scratch.terms);
+    ShadeAnalyticSimd(isa, scratch.points, geometry[lights[j]], scratch.terms);
     const auto& u = scratch.terms.unshadowed;
     for (size_t k = 0; k < n; ++k) {
-      out.unshadowed[k * lights + l] = Luminance(Vec3f{u[0][k], u[1][k], u[2][k]});
+      out.unshadowed[k * m + j] = Luminance(Vec3f{u[0][k], u[1][k], u[2][k]});
       out.diffuse[k] +=
           Luminance(light.Radiance() * scratch.shader[k].DiffuseAlbedo()) * scratch.terms.diffuseIntegral[k];
     }
   }
+}
+
+namespace {
+
+// Whether some point of the box [lo, hi] lies in front of the light's plane (either side for a
+// two-sided light): the box's extreme corner along the normal.
+bool LightCanReachBox(const PolygonLight& light, Vec3f lo, Vec3f hi) {
+  const Vec3f n = light.Normal(), v = light.Vertices()[0];
+  const Vec3f front{n.x > 0 ? hi.x : lo.x, n.y > 0 ? hi.y : lo.y, n.z > 0 ? hi.z : lo.z};
+  const Vec3f back{n.x > 0 ? lo.x : hi.x, n.y > 0 ? lo.y : hi.y, n.z > 0 ? lo.z : hi.z};
+  const float tolerance = light.PlaneTolerance();
+  return Dot(n, front - v) > tolerance || (light.TwoSided() && Dot(n, back - v) < -tolerance);
+}
+
+// The first index of 'cumulative' (ascending, the last entry the total) whose value exceeds x.
+size_t FindInterval(const std::vector<float>& cumulative, size_t begin, size_t end, float x) {
+  const size_t k = size_t(std::upper_bound(cumulative.begin() + begin, cumulative.begin() + end, x) - cumulative.begin());
+  return std::min(k, end - 1);
+}
+
+}  // namespace
+
+namespace {
+// LightPmf's floor weight: luminance x the point-light solid angle of the centroid,
+// min(2 pi, A |cos| / d^2), tiny but non-zero where that rounds to 0.
+float CentroidFloorWeight(const PolygonLight& light, Vec3f p) {
+  const Vec3f toPoint = p - light.Centroid();
+  const float d2 = LengthSquared(toPoint);
+  const float omega =
+      d2 > 0 ? std::min(TwoPi, light.Area() * std::abs(Dot(light.Normal(), toPoint)) / (d2 * std::sqrt(d2))) : TwoPi;
+  const float w = Luminance(light.Radiance()) * omega;
+  return w > 0 && std::isfinite(w) ? w : 1e-12f;
+}
+
+// The uncalibrated point-light estimate Y(L) A cos(theta_l) cos(theta_p) / d^2 of a light's
+// centroid c (normal n) at p.
+float PointLightEstimate(Vec3f c, Vec3f n, bool twoSided, float scale, Vec3f p, Vec3f ng) {
+  const Vec3f d = c - p;
+  const float d2 = LengthSquared(d);
+  if (!(d2 > 0)) return 0;
+  const float cosLight = twoSided ? std::abs(Dot(n, d)) : std::max(-Dot(n, d), 0.0f);
+  const float cosPoint = std::max(Dot(ng, d), 0.0f);
+  return scale * cosLight * cosPoint / (d2 * d2);
+}
+}  // namespace
+
+float TileLightList::TailWeight(size_t j, Vec3f p, Vec3f ng) const {
+  return PointLightEstimate(tailCentroid[j], tailNormal[j], tailTwoSided[j], tailScale[j], p, ng);
+}
+
+float TileLightList::ExactFloor(size_t j, Vec3f p, Vec3f ng) const {
+  return LightCanReach(scene->lights[candidates[j]], p, ng) ? floorWeight[j] : 0.0f;
+}
+
+float TileLightList::Probability(size_t k, Vec3f p, Vec3f ng, float analyticTotal, float floorTotal, int light) const {
+  const int s = slot[light];
+  if (s < 0 || !(floorTotal > 0)) return 0;
+  const bool isExact = s < exactCount;
+  const float f = isExact ? ExactFloor(size_t(s), p, ng) : floorWeight[size_t(s)];
+  if (!(analyticTotal > 0)) return f / floorTotal;
+  const float a = isExact ? exact.unshadowed[k * size_t(exactCount) + s] : TailWeight(size_t(s - exactCount), p, ng);
+  return (1 - floorShare) * a / analyticTotal + floorShare * f / floorTotal;
+}
+
+void BuildTileLightList(const Scene& scene, std::span<const LightGeometry> geometry, SimdIsa isa,
+                        std::span<const SurfacePoint> points, int exactLights, float floor, TileLightList& out,
+                        UnshadowedScratch& scratch) {
+  const size_t lightCount = scene.lights.size(), n = points.size();
+  out.candidates.clear();
+  out.slot.assign(lightCount, -1);
+  out.floorWeight.clear();
+  out.tailFloorCumulative.clear();
+  out.tailFloorTotal = 0;
+  out.floorShare = floor;
+  out.scene = &scene;
+  out.exactCount = 0;
+  out.exact.unshadowed.clear();
+  out.exact.diffuse.assign(n, 0.0f);
+  out.tailCentroid.clear();
+  out.tailNormal.clear();
+  out.tailScale.clear();
+  out.tailTwoSided.clear();
+  if (n == 0) return;
+
+  Vec3f lo = points[0].position, hi = lo, mean{0, 0, 0};
+  for (const SurfacePoint& sp : points) {
+    lo = Min(lo, sp.position);
+    hi = Max(hi, sp.position);
+    mean += sp.position;
+  }
+  mean = mean * (1 / float(n));
+  for (size_t l = 0; l < lightCount; ++l) {
+    const PolygonLight& light = scene.lights[l];
+    if (MaxComponent(light.Radiance()) > 0 && LightCanReachBox(light, lo, hi)) out.candidates.push_back(int(l));
+  }
+  const size_t m = out.candidates.size();
+  if (m == 0) return;
+
+  // Rank by the largest Y(U_l) at representative points (all exact when K covers every
+  // candidate), and calibrate the tail's estimates there.
+  out.exactCount = int(std::min<size_t>(m, size_t(std::max(exactLights, 1))));
+  if (size_t(out.exactCount) < m) {
+    const size_t r = std::min<size_t>(n, TileRepresentatives);
+    out.representativePoints.clear();
+    for (size_t i = 0; i < r; ++i) out.representativePoints.push_back(points[(2 * i + 1) * n / (2 * r)]);
+    ComputeUnshadowedTerms(scene, geometry, isa, out.representativePoints, out.candidates, out.representativeTerms,
+                           scratch);
+    out.rankKey.assign(m, 0.0f);
+    std::vector<float> analyticSum(m, 0.0f), estimateSum(m, 0.0f);
+    for (size_t j = 0; j < m; ++j) {
+      const PolygonLight& light = scene.lights[out.candidates[j]];
+      const float scale = Luminance(light.Radiance()) * light.Area();
+      for (size_t i = 0; i < r; ++i) {
+        const float u = UnshadowedWeight(out.representativeTerms.unshadowed[i * m + j]);
+        out.rankKey[j] = std::max(out.rankKey[j], u);
+        analyticSum[j] += u;
+        const SurfacePoint& sp = out.representativePoints[i];
+        estimateSum[j] += PointLightEstimate(light.Centroid(), light.Normal(), light.TwoSided(), scale, sp.position, sp.ng);
+      }
+    }
+    // Order candidates by key, descending; ties by light index, so the list is deterministic.
+    out.order.resize(m);
+    for (size_t j = 0; j < m; ++j) out.order[j] = int(j);
+    std::sort(out.order.begin(), out.order.end(), [&](int a, int b) {
+      return out.rankKey[a] != out.rankKey[b] ? out.rankKey[a] > out.rankKey[b] : a < b;
+    });
+    std::vector<int> ranked(m);
+    for (size_t j = 0; j < m; ++j) ranked[j] = out.candidates[out.order[j]];
+    for (size_t j = size_t(out.exactCount); j < m; ++j) {
+      const int o = out.order[j];
+      const PolygonLight& light = scene.lights[ranked[j]];
+      const float c = estimateSum[o] > 0 ? analyticSum[o] / estimateSum[o] : 0.0f;
+      out.tailCentroid.push_back(light.Centroid());
+      out.tailNormal.push_back(light.Normal());
+      out.tailTwoSided.push_back(light.TwoSided());
+      const float scale = c * Luminance(light.Radiance()) * light.Area();
+      out.tailScale.push_back(std::isfinite(scale) ? scale : 0.0f);
+    }
+    out.candidates = std::move(ranked);
+  }
+  for (size_t j = 0; j < m; ++j) out.slot[out.candidates[j]] = int(j);
+
+  // The floor's weights, once per tile.
+  for (size_t j = 0; j < m; ++j) {
+    out.floorWeight.push_back(CentroidFloorWeight(scene.lights[out.candidates[j]], mean));
+    if (j < size_t(out.exactCount)) continue;
+    out.tailFloorTotal += out.floorWeight.back();
+    out.tailFloorCumulative.push_back(out.tailFloorTotal);
+  }
+
+  // The exact terms at every point.
+  ComputeUnshadowedTerms(scene, geometry, isa, points,
+                         std::span<const int>(out.candidates.data(), size_t(out.exactCount)), out.exact, scratch);
+  for (float& u : out.exact.unshadowed) u = UnshadowedWeight(u);
+}
+
+TilePointPmf::TilePointPmf(const TileLightList& list, size_t k, Vec3f p, Vec3f ng, std::vector<float>& tailCumulative,
+                           std::vector<float>& floorCumulative)
+    : list_(list), k_(k), p_(p), ng_(ng), tailCumulative_(tailCumulative), floorCumulative_(floorCumulative) {
+  tailCumulative.clear();
+  floorCumulative.clear();
+  if (list.candidates.empty()) return;
+  for (int j = 0; j < list.exactCount; ++j) {
+    floorTotal_ += list.ExactFloor(size_t(j), p, ng);
+    floorCumulative.push_back(floorTotal_);
+  }
+  floorTotal_ += list.tailFloorTotal;
+  const float* a = Exact();
+  for (int j = 0; j < list.exactCount; ++j) exactTotal_ += a[j];
+  float acc = exactTotal_;
+  for (size_t j = 0; j < list.tailScale.size(); ++j) {
+    acc += list.TailWeight(j, p, ng);
+    tailCumulative.push_back(acc);
+  }
+  analyticTotal_ = acc;
+  if (!(analyticTotal_ > 0 && std::isfinite(analyticTotal_))) analyticTotal_ = 0;
+}
+
+std::optional<TileLightChoice> TilePointPmf::Sample(float u) const {
+  if (Empty()) return std::nullopt;
+  const TileLightList& t = list_;
+  const float e = analyticTotal_ > 0 ? t.floorShare : 1.0f;
+  int slot;
+  if (u < 1 - e) {
+    // The analytic part: the point's exact terms, then the tail's estimates (tailCumulative_
+    // continues the exact terms' sum).
+    const float x = std::min(u / (1 - e), 1.0f) * analyticTotal_;
+    if (x < exactTotal_ || tailCumulative_.empty()) {
+      const float* a = Exact();
+      float acc = 0;
+      slot = t.exactCount - 1;
+      for (int j = 0; j < t.exactCount; ++j) {
+        acc += a[j];
+        if (x < acc) {
+          slot = j;
+          break;
+        }
+      }
+      while (slot > 0 && !(a[slot] > 0)) --slot;  // rounding past the last positive term
+    } else {
+      size_t j = FindInterval(tailCumulative_, 0, tailCumulative_.size(), x);
+      while (j > 0 && !(tailCumulative_[j] > tailCumulative_[j - 1])) --j;
+      slot = t.exactCount + int(j);
+    }
+  } else {
+    // The floor: the exact lights' weights at the point, then the tail's.
+    const float x = std::min((u - (1 - e)) / e, 1.0f) * floorTotal_;
+    const float exactFloor = t.exactCount > 0 ? floorCumulative_.back() : 0.0f;
+    if (x < exactFloor || t.tailFloorCumulative.empty()) {
+      size_t j = FindInterval(floorCumulative_, 0, floorCumulative_.size(), x);
+      while (j > 0 && !(floorCumulative_[j] > floorCumulative_[j - 1])) --j;
+      slot = int(j);
+    } else {
+      slot = t.exactCount + int(FindInterval(t.tailFloorCumulative, 0, t.tailFloorCumulative.size(), x - exactFloor));
+    }
+  }
+  const int light = t.candidates[slot];
+  return TileLightChoice{light, Probability(light)};
 }
 
 }  // namespace penumbra

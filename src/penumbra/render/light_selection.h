@@ -94,5 +94,97 @@ struct UnshadowedScratch {
 };
 void ComputeUnshadowedTerms(const Scene& scene, std::span<const LightGeometry> geometry, SimdIsa isa,
                             std::span<const SurfacePoint> points, UnshadowedTerms& out, UnshadowedScratch& scratch);
+// The same for the listed lights only: out.unshadowed[k * lights.size() + j] is Y(U) of light
+// lights[j] at point k, and out.diffuse sums over the listed lights.
+void ComputeUnshadowedTerms(const Scene& scene, std::span<const LightGeometry> geometry, SimdIsa isa,
+                            std::span<const SurfacePoint> points, std::span<const int> lights, UnshadowedTerms& out,
+                            UnshadowedScratch& scratch);
+
+// Tile light lists: the analytic pmf for all the shading points of a tile (one sample index of
+// one 16 x 16 pixel tile) from one list, so that the LTC terms are computed at every point for a
+// bounded number of lights only.
+//   - Candidates: the lights with radiance that can reach the tile (the bounding box of its points
+//     is not entirely behind a one-sided light's plane). A conservative test: a candidate may be
+//     unable to light some of the points, which then draw it in vain, but no light that can
+//     light a point is left out, so the estimator stays unbiased.
+//   - Ranking: by the largest Y(U_l) over up to TileRepresentatives points spread over the tile.
+//     The first K = min(exactLights, candidates) lights get Y(U_l) at every point (exact terms,
+//     the SIMD kernels). The others (the tail) get a point-light estimate at each point,
+//     c_l Y(L_l) A_l cos(theta_l) cos(theta_p) / d^2 from the light's centroid, calibrated per
+//     tile by c_l = sum of Y(U_l) / sum of the uncalibrated estimate over the representative
+//     points (so that a glossy lobe's preference carries over on average).
+//   - Floor: luminance x the point-light solid angle of the light's centroid seen from the mean
+//     of the points (as LightPmf's floor, once per tile), and for the exact lights 0 at the
+//     points that LightCanReach says they cannot reach.
+//   p_l(point) = (1 - e) a_l / sum_k a_k + e f_l / sum_k f_k,
+// a_l the exact term or the tail estimate (the floor alone where all a are 0). Per point that is
+// K LTC terms and a few multiplications per tail light.
+inline constexpr int TileRepresentatives = 8;
+// K: measured on the 64- and 256-light halls (docs/methods.md, "Tile light lists").
+inline constexpr int DefaultExactLights = 16;
+
+struct TileLightList {
+  std::vector<int> candidates;  // ranked, exact ones first
+  int exactCount = 0;
+  std::vector<int> slot;                            // per scene light: its index in candidates, or -1
+  std::vector<float> floorWeight;                     // per candidate
+  std::vector<float> tailFloorCumulative;             // per candidate after the exact ones
+  float tailFloorTotal = 0, floorShare = AnalyticSelectionFloor;
+  const Scene* scene = nullptr;
+  UnshadowedTerms exact;  // unshadowed[k * exactCount + j] for candidate j; diffuse[k] over them
+  // The tail's point-light estimates, per candidate after the exact ones.
+  std::vector<Vec3f> tailCentroid, tailNormal;
+  std::vector<float> tailScale;  // c_l Y(L_l) A_l
+  std::vector<uint8_t> tailTwoSided;
+
+  // The tail estimate a_l of tail entry j (candidate exactCount + j) at a point.
+  float TailWeight(size_t j, Vec3f p, Vec3f ng) const;
+  // The floor weight f_l of exact candidate j at a point.
+  float ExactFloor(size_t j, Vec3f p, Vec3f ng) const;
+  // p_l at point k (position p, geometric normal ng) whose sums of a and f are given.
+  float Probability(size_t k, Vec3f p, Vec3f ng, float analyticTotal, float floorTotal, int light) const;
+
+  // Scratch of the ranking.
+  std::vector<float> rankKey;
+  std::vector<int> order;
+  std::vector<SurfacePoint> representativePoints;
+  UnshadowedTerms representativeTerms;
+};
+void BuildTileLightList(const Scene& scene, std::span<const LightGeometry> geometry, SimdIsa isa,
+                        std::span<const SurfacePoint> points, int exactLights, float floor, TileLightList& out,
+                        UnshadowedScratch& scratch);
+
+struct TileLightChoice {
+  int light = -1;
+  float probability = 0;
+};
+
+// The pmf of point k of a tile list. 'tailCumulative' is scratch for the tail's estimates (no
+// allocation once grown); the list and the scratch must outlive the pmf.
+class TilePointPmf {
+ public:
+  TilePointPmf(const TileLightList& list, size_t k, Vec3f p, Vec3f ng, std::vector<float>& tailCumulative,
+               std::vector<float>& floorCumulative);
+  // No candidate can reach the point.
+  bool Empty() const { return !(floorTotal_ > 0); }
+  // The light whose interval of the mixture holds u in [0, 1).
+  std::optional<TileLightChoice> Sample(float u) const;
+  float Probability(int light) const { return list_.Probability(k_, p_, ng_, analyticTotal_, floorTotal_, light); }
+  // sum_l a_l and sum_l f_l: what TileLightList::Probability needs for this point later.
+  float AnalyticTotal() const { return analyticTotal_; }
+  float FloorTotal() const { return floorTotal_; }
+  // sum_l Y(U_l) over the exact lights and its diffuse share (for the BSDF's lobe choice).
+  float ExactTotal() const { return exactTotal_; }
+  float ExactDiffuse() const { return list_.exact.diffuse[k_]; }
+
+ private:
+  const float* Exact() const { return list_.exact.unshadowed.data() + k_ * size_t(list_.exactCount); }
+  const TileLightList& list_;
+  size_t k_;
+  Vec3f p_, ng_;
+  const std::vector<float>& tailCumulative_;
+  const std::vector<float>& floorCumulative_;  // the exact lights' floor weights, cumulative
+  float exactTotal_ = 0, analyticTotal_ = 0, floorTotal_ = 0;
+};
 
 }  // namespace penumbra

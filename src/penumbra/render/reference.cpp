@@ -5,6 +5,8 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <optional>
 
 #include "penumbra/math/sampler.h"
 #include "penumbra/render/camera.h"
@@ -50,6 +52,14 @@ struct LobeMixture {
   }
 };
 
+// A BSDF direction traced to its closest hit: its point (index into the tile's surfaces),
+// f cos / pdf, and the pdf for the MIS weight.
+struct BsdfRaySample {
+  uint32_t point;
+  Vec3f value;
+  float pdf;
+};
+
 // Per-thread buffers for one tile and one sample index, reused from tile to tile.
 struct TileWork {
   std::vector<Ray> cameraRays;
@@ -61,9 +71,15 @@ struct TileWork {
   std::vector<uint8_t> occluded;
   std::vector<SurfacePoint> surfaces;
   std::vector<uint32_t> surfacePixel;  // pixel index of each surface
-  UnshadowedTerms terms;               // of the surfaces (analytic selection)
+  TileLightList lights;                // of the surfaces (analytic selection)
   UnshadowedScratch unshadowedScratch;
-  LightPmf pmf;
+  LightPmf pmf;                        // power selection
+  std::vector<float> powerProbability;  // [point * lights + light], power selection with shadows
+  std::vector<float> analyticTotal, floorTotal;       // per point, analytic selection with shadows
+  std::vector<float> tailCumulative, floorCumulative;  // TilePointPmf's scratch
+  std::vector<Ray> bsdfRays;
+  std::vector<RayHit> bsdfHits;
+  std::vector<BsdfRaySample> bsdfSamples;
   uint64_t cameraRayCount = 0, shadowRayCount = 0;
   double shadowTraceMs = 0;
 };
@@ -75,6 +91,14 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
   const CameraRays cameraRays(camera, width, height);
   const size_t lightCount = scene.lights.size();
   const std::vector<LightGeometry> geometry = SceneLightGeometry(scene);
+  std::vector<int> lightsWithoutGeometry;
+  {
+    std::vector<uint8_t> hasTriangles(lightCount, 0);
+    for (int32_t l : scene.mesh.triangleLight)
+      if (l >= 0) hasTriangles[size_t(l)] = 1;
+    for (size_t l = 0; l < lightCount; ++l)
+      if (!hasTriangles[l]) lightsWithoutGeometry.push_back(int(l));
+  }
   std::vector<double> sum(size_t(width) * height * 3, 0.0);
   tbb::enumerable_thread_specific<TileWork> workers;
   const int tiles = TileCount(width, height, TileSize);
@@ -119,7 +143,17 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
       w.surfacePixel.push_back(pixel);
     }
     const bool analytic = options.lightSelection == LightSelection::Analytic;
-    if (analytic) ComputeUnshadowedTerms(scene, geometry, options.isa, w.surfaces, w.terms, w.unshadowedScratch);
+    if (analytic)
+      BuildTileLightList(scene, geometry, options.isa, w.surfaces, options.exactLights, options.analyticFloor,
+                         w.lights, w.unshadowedScratch);
+    // With shadows, a BSDF direction is traced to its closest hit, and the light it hits (if
+    // any) is the only one it can see; its weight needs that light's probability at the point
+    // after the trace, so the power pmf keeps every point's probabilities.
+    const bool closestHit = options.shadows;
+    if (!analytic && closestHit) w.powerProbability.assign(w.surfaces.size() * lightCount, 0.0f);
+    if (analytic && closestHit) w.analyticTotal.assign(w.surfaces.size(), 0.0f), w.floorTotal.assign(w.surfaces.size(), 0.0f);
+    w.bsdfRays.clear();
+    w.bsdfSamples.clear();
 
     for (size_t k = 0; k < w.surfaces.size(); ++k) {
       const SurfacePoint& sp = w.surfaces[k];
@@ -133,20 +167,26 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
       const float uLobe = sampler.Get1D();
       const Vec2f uBsdf = sampler.Get2D();
 
-      const std::span<const float> unshadowed =
-          analytic ? std::span<const float>(w.terms.unshadowed.data() + k * lightCount, lightCount)
-                   : std::span<const float>{};
+      // The pmf: the tile list's view of this point (analytic), or the power pmf.
+      std::optional<TilePointPmf> tilePmf;
       LightPmf& pmf = w.pmf;
-      pmf.Build(scene, sp.position, sp.ng, unshadowed, options.analyticFloor);
-      if (pmf.Empty()) continue;
+      if (analytic) {
+        tilePmf.emplace(w.lights, k, sp.position, sp.ng, w.tailCumulative, w.floorCumulative);
+        if (tilePmf->Empty()) continue;
+        if (closestHit) w.analyticTotal[k] = tilePmf->AnalyticTotal(), w.floorTotal[k] = tilePmf->FloorTotal();
+      } else {
+        pmf.Build(scene, sp.position, sp.ng);
+        if (pmf.Empty()) continue;
+        if (closestHit)
+          for (int l : pmf.Candidates()) w.powerProbability[k * lightCount + l] = pmf.Probability(l);
+      }
+      const auto probability = [&](int l) { return analytic ? tilePmf->Probability(l) : pmf.Probability(l); };
       const Bsdf bsdf(sp.bsdf);
       const Vec3f woLocal = sp.shading.ToLocal(sp.wo);
       float specularProbability = bsdf.SpecularProbability(woLocal);
-      if (analytic && options.analyticLobes) {
-        float total = 0;
-        for (float u : unshadowed) total += u;
-        specularProbability = AnalyticSpecularProbability(specularProbability, total, w.terms.diffuse[k]);
-      }
+      if (analytic && options.analyticLobes)
+        specularProbability =
+            AnalyticSpecularProbability(specularProbability, tilePmf->ExactTotal(), tilePmf->ExactDiffuse());
       const LobeMixture lobes{bsdf, specularProbability};
 
       auto addShadowRay = [&](Vec3f wi, float distance, Vec3f value) {
@@ -161,35 +201,91 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
       };
 
       // Strategy 1: choose a light from the pmf, then a direction on it by solid angle.
-      const auto choice = pmf.Sample(uLight);
-      const PolygonLight& light = scene.lights[choice->light];
-      if (const auto ls = light.Sample(sp.position, uLightSample, choice->solidAngle); ls && MaxComponent(ls->radiance) > 0) {
+      int chosen;
+      float chosenProbability;
+      if (analytic) {
+        const auto c = tilePmf->Sample(uLight);
+        chosen = c->light, chosenProbability = c->probability;
+      } else {
+        const auto c = pmf.Sample(uLight);
+        chosen = c->light, chosenProbability = c->probability;
+      }
+      const PolygonLight& light = scene.lights[chosen];
+      const float solidAngle = analytic ? light.SolidAngle(sp.position) : pmf.SolidAngle(chosen);
+      if (const auto ls = light.Sample(sp.position, uLightSample, solidAngle); ls && MaxComponent(ls->radiance) > 0) {
         const Vec3f wiLocal = sp.shading.ToLocal(ls->wi);
         if (Dot(ls->wi, sp.ng) > 0 && wiLocal.z > 0) {
           const Vec3f f = bsdf.Eval(woLocal, wiLocal);
-          const float pdfLight = choice->probability * ls->pdf;
+          const float pdfLight = chosenProbability * ls->pdf;
           const float weight = MisWeight(options.heuristic, pdfLight, lobes.PDF(woLocal, wiLocal));
           const Vec3f value = f * ls->radiance * (wiLocal.z * weight / pdfLight);
           if (MaxComponent(value) > 0) addShadowRay(ls->wi, ls->distance, value);
         }
       }
-      // Strategy 2: sample the BSDF's lobes; the direction counts for every light it meets, each with
-      // its own shadow ray (where lights are triangles of the scene, a nearer light occludes a
-      // farther one, as for the light strategy's rays).
-      if (const auto bs = lobes.Sample(woLocal, uLobe, uBsdf)) {
-        const Vec3f wi = sp.shading.FromLocal(bs->wi);
-        if (Dot(wi, sp.ng) > 0)
-          for (int l : pmf.Candidates()) {
-            const PolygonLight& target = scene.lights[l];
-            const auto t = target.Intersect(sp.position, wi);
-            if (!t) continue;
-            const Vec3f le = target.EmittedTowards(wi);
-            if (!(MaxComponent(le) > 0)) continue;
-            const float pdfLight = pmf.Probability(l) * target.PDF(sp.position, wi, pmf.SolidAngle(l));
-            const float weight = MisWeight(options.heuristic, bs->pdf, pdfLight);
-            const Vec3f value = bs->f * le * (bs->wi.z * weight / bs->pdf);
-            if (MaxComponent(value) > 0) addShadowRay(wi, *t, value);
-          }
+      // Strategy 2: sample the BSDF's lobes. With shadows the direction is traced to its closest
+      // hit below; without, it counts for every light it meets.
+      const auto bs = lobes.Sample(woLocal, uLobe, uBsdf);
+      if (!bs) continue;
+      const Vec3f wi = sp.shading.FromLocal(bs->wi);
+      if (!(Dot(wi, sp.ng) > 0)) continue;
+      // Lights that are not scene geometry (a Scene built in code) are met by intersecting
+      // their polygons, each with its own shadow ray.
+      const auto meet = [&](int l) {
+        const PolygonLight& target = scene.lights[l];
+        const auto t = target.Intersect(sp.position, wi);
+        if (!t) return;
+        const Vec3f le = target.EmittedTowards(wi);
+        if (!(MaxComponent(le) > 0)) return;
+        const float pdfLight = probability(l) * target.PDF(sp.position, wi);
+        const float weight = MisWeight(options.heuristic, bs->pdf, pdfLight);
+        const Vec3f value = bs->f * le * (bs->wi.z * weight / bs->pdf);
+        if (MaxComponent(value) > 0) addShadowRay(wi, *t, value);
+      };
+      if (closestHit) {
+        for (int l : lightsWithoutGeometry) meet(l);
+        Ray r;
+        r.origin = OffsetRayOrigin(sp.position, sp.ng, wi);
+        r.direction = wi;
+        r.tnear = 0;
+        r.tfar = std::numeric_limits<float>::infinity();
+        w.bsdfRays.push_back(r);
+        w.bsdfSamples.push_back({uint32_t(k), bs->f * (bs->wi.z / bs->pdf), bs->pdf});
+        continue;
+      }
+      for (int l : analytic ? std::span<const int>(w.lights.candidates) : pmf.Candidates()) meet(l);
+    }
+
+    // The BSDF directions' closest hits: the light hit, weighted against the light strategy's
+    // pdf of that direction at the point.
+    if (!w.bsdfRays.empty()) {
+      w.bsdfHits.resize(w.bsdfRays.size());
+      const auto t0 = std::chrono::steady_clock::now();
+      accel.Intersect(w.bsdfRays, w.bsdfHits);
+      w.shadowTraceMs += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      w.shadowRayCount += w.bsdfRays.size();
+      for (size_t i = 0; i < w.bsdfRays.size(); ++i) {
+        const RayHit& hit = w.bsdfHits[i];
+        if (hit.triangle == NoHit) continue;
+        const int l = scene.mesh.triangleLight[hit.triangle];
+        if (l < 0) continue;
+        const BsdfRaySample& b = w.bsdfSamples[i];
+        const SurfacePoint& sp = w.surfaces[b.point];
+        const PolygonLight& target = scene.lights[l];
+        const Vec3f wi = w.bsdfRays[i].direction;
+        const Vec3f le = target.EmittedTowards(wi);
+        // The light's own polygon must agree (its pdf is 0 off it): where Embree's triangles and
+        // the polygon differ by rounding at an edge, the direction counts for neither.
+        if (!(MaxComponent(le) > 0) || !target.Intersect(sp.position, wi)) continue;
+        const float p = analytic ? w.lights.Probability(b.point, sp.position, sp.ng, w.analyticTotal[b.point],
+                                                       w.floorTotal[b.point], l)
+                                 : w.powerProbability[b.point * lightCount + l];
+        const float pdfLight = p > 0 ? p * target.PDF(sp.position, wi) : 0.0f;
+        const float weight = MisWeight(options.heuristic, b.pdf, pdfLight);
+        const Vec3f value = b.value * le * weight;
+        double* out = &sum[size_t(w.surfacePixel[b.point]) * 3];
+        out[0] += value.x;
+        out[1] += value.y;
+        out[2] += value.z;
       }
     }
 

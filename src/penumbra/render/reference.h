@@ -33,6 +33,9 @@ struct ReferenceOptions {
   // the analytic one.
   LightSelection lightSelection = LightSelection::Analytic;
   float analyticFloor = AnalyticSelectionFloor;
+  // With the analytic selection: how many lights of each tile's list get their terms at every
+  // point (TileLightList; the others share a tile-wide estimate).
+  int exactLights = DefaultExactLights;
   // With the analytic selection: the BSDF strategy's lobe probability from the same terms
   // (AnalyticSpecularProbability), else from the lobes' albedos (Bsdf::SpecularProbability).
   bool analyticLobes = true;
