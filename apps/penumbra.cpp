@@ -609,7 +609,7 @@ int main(int argc, char** argv) {
   render->add_option("--exact-lights", args.exactLights,
                      "Reference, --light-selection analytic: how many lights of each tile's list (ranked by their "
                      "analytic shading at a few of its points) get their LTC terms at every point; the others use "
-                     "calibrated point-light estimates (default 16; docs/methods.md, \"Tile light lists\")")
+                     "calibrated point-light estimates (default 32; docs/methods.md, \"Tile light lists\")")
       ->check(Integer<int>(1, 65536))
       ->group("Method");
   render->add_option("--lobe-selection", args.lobeSelection,

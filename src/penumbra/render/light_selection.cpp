@@ -190,7 +190,9 @@ float TileLightList::TailWeight(size_t j, Vec3f p, Vec3f ng) const {
 }
 
 float TileLightList::ExactFloor(size_t j, Vec3f p, Vec3f ng) const {
-  return LightCanReach(scene->lights[candidates[j]], p, ng) ? floorWeight[j] : 0.0f;
+  const PolygonLight& light = scene->lights[candidates[j]];
+  if (!LightCanReach(light, p, ng)) return 0.0f;
+  return floorWeight[j];
 }
 
 float TileLightList::Probability(size_t k, Vec3f p, Vec3f ng, float analyticTotal, float floorTotal, int light) const {
@@ -296,16 +298,16 @@ void BuildTileLightList(const Scene& scene, std::span<const LightGeometry> geome
 }
 
 TilePointPmf::TilePointPmf(const TileLightList& list, size_t k, Vec3f p, Vec3f ng, std::vector<float>& tailCumulative,
-                           std::vector<float>& floorCumulative)
-    : list_(list), k_(k), p_(p), ng_(ng), tailCumulative_(tailCumulative), floorCumulative_(floorCumulative) {
+                           std::vector<float>& pointFloor)
+    : list_(list), k_(k), p_(p), ng_(ng), tailCumulative_(tailCumulative), pointFloor_(pointFloor) {
   tailCumulative.clear();
-  floorCumulative.clear();
+  pointFloor.clear();
   if (list.candidates.empty()) return;
   for (int j = 0; j < list.exactCount; ++j) {
-    floorTotal_ += list.ExactFloor(size_t(j), p, ng);
-    floorCumulative.push_back(floorTotal_);
+    pointFloor.push_back(list.ExactFloor(size_t(j), p, ng));
+    exactFloor_ += pointFloor.back();
   }
-  floorTotal_ += list.tailFloorTotal;
+  floorTotal_ = exactFloor_ + list.tailFloorTotal;
   const float* a = Exact();
   for (int j = 0; j < list.exactCount; ++j) exactTotal_ += a[j];
   float acc = exactTotal_;
@@ -317,44 +319,58 @@ TilePointPmf::TilePointPmf(const TileLightList& list, size_t k, Vec3f p, Vec3f n
   if (!(analyticTotal_ > 0 && std::isfinite(analyticTotal_))) analyticTotal_ = 0;
 }
 
+float TilePointPmf::Probability(int light) const {
+  // TileLightList::Probability's formula, with this point's floor weights at hand.
+  const TileLightList& t = list_;
+  const int s = t.slot[light];
+  if (s < 0 || !(floorTotal_ > 0)) return 0;
+  const bool isExact = s < t.exactCount;
+  const float f = isExact ? pointFloor_[size_t(s)] : t.floorWeight[size_t(s)];
+  if (!(analyticTotal_ > 0)) return f / floorTotal_;
+  const float a = isExact ? Exact()[s] : t.TailWeight(size_t(s - t.exactCount), p_, ng_);
+  return (1 - t.floorShare) * a / analyticTotal_ + t.floorShare * f / floorTotal_;
+}
+
 std::optional<TileLightChoice> TilePointPmf::Sample(float u) const {
   if (Empty()) return std::nullopt;
+  // One cumulative distribution over the candidates in list order (exact ones, then the tail),
+  // as LightPmf's: each light owns one interval of u, which keeps the stratification of u.
   const TileLightList& t = list_;
-  const float e = analyticTotal_ > 0 ? t.floorShare : 1.0f;
-  int slot;
-  if (u < 1 - e) {
-    // The analytic part: the point's exact terms, then the tail's estimates (tailCumulative_
-    // continues the exact terms' sum).
-    const float x = std::min(u / (1 - e), 1.0f) * analyticTotal_;
-    if (x < exactTotal_ || tailCumulative_.empty()) {
-      const float* a = Exact();
-      float acc = 0;
-      slot = t.exactCount - 1;
-      for (int j = 0; j < t.exactCount; ++j) {
-        acc += a[j];
-        if (x < acc) {
-          slot = j;
-          break;
-        }
+  const bool analytic = analyticTotal_ > 0;
+  const float analyticScale = analytic ? (1 - t.floorShare) / analyticTotal_ : 0.0f;
+  const float floorScale = (analytic ? t.floorShare : 1.0f) / floorTotal_;
+  const float* a = Exact();
+  const int exact = t.exactCount;
+  const float exactFloor = exactFloor_;
+  // The cumulative probability up to and including the tail's entry j.
+  const auto tailCumulative = [&](size_t j) {
+    return analyticScale * tailCumulative_[j] + floorScale * (exactFloor + t.tailFloorCumulative[j]);
+  };
+  int slot = -1;
+  const float exactEnd = analyticScale * exactTotal_ + floorScale * exactFloor;
+  if (tailCumulative_.empty() || u < exactEnd) {
+    float acc = 0;
+    for (int j = 0; j < exact; ++j) {
+      acc += analyticScale * a[j] + floorScale * pointFloor_[j];
+      if (u < acc) {
+        slot = j;
+        break;
       }
-      while (slot > 0 && !(a[slot] > 0)) --slot;  // rounding past the last positive term
-    } else {
-      size_t j = FindInterval(tailCumulative_, 0, tailCumulative_.size(), x);
-      while (j > 0 && !(tailCumulative_[j] > tailCumulative_[j - 1])) --j;
-      slot = t.exactCount + int(j);
-    }
-  } else {
-    // The floor: the exact lights' weights at the point, then the tail's.
-    const float x = std::min((u - (1 - e)) / e, 1.0f) * floorTotal_;
-    const float exactFloor = t.exactCount > 0 ? floorCumulative_.back() : 0.0f;
-    if (x < exactFloor || t.tailFloorCumulative.empty()) {
-      size_t j = FindInterval(floorCumulative_, 0, floorCumulative_.size(), x);
-      while (j > 0 && !(floorCumulative_[j] > floorCumulative_[j - 1])) --j;
-      slot = int(j);
-    } else {
-      slot = t.exactCount + int(FindInterval(t.tailFloorCumulative, 0, t.tailFloorCumulative.size(), x - exactFloor));
     }
   }
+  if (slot < 0 && !tailCumulative_.empty()) {
+    // The first tail entry whose cumulative probability exceeds u (the cumulative is monotone).
+    size_t lo = 0, hi = tailCumulative_.size() - 1;
+    while (lo < hi) {
+      const size_t mid = (lo + hi) / 2;
+      if (u < tailCumulative(mid)) hi = mid;
+      else lo = mid + 1;
+    }
+    slot = exact + int(lo);
+  }
+  if (slot < 0) slot = int(t.candidates.size()) - 1;  // rounding past the end
+  // Rounding can land on a light of probability 0: take the nearest one before it that has some.
+  while (slot > 0 && !(Probability(t.candidates[slot]) > 0)) --slot;
   const int light = t.candidates[slot];
   return TileLightChoice{light, Probability(light)};
 }

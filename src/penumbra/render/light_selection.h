@@ -121,7 +121,7 @@ void ComputeUnshadowedTerms(const Scene& scene, std::span<const LightGeometry> g
 // K LTC terms and a few multiplications per tail light.
 inline constexpr int TileRepresentatives = 8;
 // K: measured on the 64- and 256-light halls (docs/methods.md, "Tile light lists").
-inline constexpr int DefaultExactLights = 16;
+inline constexpr int DefaultExactLights = 32;
 
 struct TileLightList {
   std::vector<int> candidates;  // ranked, exact ones first
@@ -159,17 +159,19 @@ struct TileLightChoice {
   float probability = 0;
 };
 
-// The pmf of point k of a tile list. 'tailCumulative' is scratch for the tail's estimates (no
-// allocation once grown); the list and the scratch must outlive the pmf.
+// The pmf of point k of a tile list. 'tailCumulative' and 'pointFloor' are scratch for the
+// tail's estimates and the exact lights' floor weights at the point (no allocation once grown);
+// the list and the scratch must outlive the pmf.
 class TilePointPmf {
  public:
   TilePointPmf(const TileLightList& list, size_t k, Vec3f p, Vec3f ng, std::vector<float>& tailCumulative,
-               std::vector<float>& floorCumulative);
+               std::vector<float>& pointFloor);
   // No candidate can reach the point.
   bool Empty() const { return !(floorTotal_ > 0); }
   // The light whose interval of the mixture holds u in [0, 1).
   std::optional<TileLightChoice> Sample(float u) const;
-  float Probability(int light) const { return list_.Probability(k_, p_, ng_, analyticTotal_, floorTotal_, light); }
+  // Equals list.Probability(k, p, ng, AnalyticTotal(), FloorTotal(), light).
+  float Probability(int light) const;
   // sum_l a_l and sum_l f_l: what TileLightList::Probability needs for this point later.
   float AnalyticTotal() const { return analyticTotal_; }
   float FloorTotal() const { return floorTotal_; }
@@ -183,8 +185,8 @@ class TilePointPmf {
   size_t k_;
   Vec3f p_, ng_;
   const std::vector<float>& tailCumulative_;
-  const std::vector<float>& floorCumulative_;  // the exact lights' floor weights, cumulative
-  float exactTotal_ = 0, analyticTotal_ = 0, floorTotal_ = 0;
+  const std::vector<float>& pointFloor_;
+  float exactTotal_ = 0, analyticTotal_ = 0, exactFloor_ = 0, floorTotal_ = 0;
 };
 
 }  // namespace penumbra

@@ -22,6 +22,9 @@ namespace {
 
 constexpr int TileSize = 16;
 constexpr float ShadowRayShortening = 1e-4f;  // relative: stop short of the light's own plane
+// Above this many lights a BSDF direction is traced to its closest hit rather than intersected
+// with every light's polygon (docs/methods.md, "Tile light lists").
+constexpr size_t ClosestHitLights = 8;
 
 float MisWeight(MisHeuristic h, float pdfThis, float pdfOther) {
   // Written with the ratio, so that huge pdfs (area-sampled lights at grazing angles)
@@ -76,7 +79,7 @@ struct TileWork {
   LightPmf pmf;                        // power selection
   std::vector<float> powerProbability;  // [point * lights + light], power selection with shadows
   std::vector<float> analyticTotal, floorTotal;       // per point, analytic selection with shadows
-  std::vector<float> tailCumulative, floorCumulative;  // TilePointPmf's scratch
+  std::vector<float> tailCumulative, pointFloor;       // TilePointPmf's scratch
   std::vector<Ray> bsdfRays;
   std::vector<RayHit> bsdfHits;
   std::vector<BsdfRaySample> bsdfSamples;
@@ -146,10 +149,12 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
     if (analytic)
       BuildTileLightList(scene, geometry, options.isa, w.surfaces, options.exactLights, options.analyticFloor,
                          w.lights, w.unshadowedScratch);
-    // With shadows, a BSDF direction is traced to its closest hit, and the light it hits (if
-    // any) is the only one it can see; its weight needs that light's probability at the point
-    // after the trace, so the power pmf keeps every point's probabilities.
-    const bool closestHit = options.shadows;
+    // With shadows and more than a few lights, a BSDF direction is traced to its closest hit, and
+    // the light it hits (if any) is the only one it can see; its weight needs that light's
+    // probability at the point after the trace, so the power pmf keeps every point's
+    // probabilities. With few lights, intersecting their polygons is cheaper.
+    const size_t tileLights = analytic ? w.lights.candidates.size() : lightCount;
+    const bool closestHit = options.shadows && tileLights > ClosestHitLights;
     if (!analytic && closestHit) w.powerProbability.assign(w.surfaces.size() * lightCount, 0.0f);
     if (analytic && closestHit) w.analyticTotal.assign(w.surfaces.size(), 0.0f), w.floorTotal.assign(w.surfaces.size(), 0.0f);
     w.bsdfRays.clear();
@@ -171,7 +176,7 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
       std::optional<TilePointPmf> tilePmf;
       LightPmf& pmf = w.pmf;
       if (analytic) {
-        tilePmf.emplace(w.lights, k, sp.position, sp.ng, w.tailCumulative, w.floorCumulative);
+        tilePmf.emplace(w.lights, k, sp.position, sp.ng, w.tailCumulative, w.pointFloor);
         if (tilePmf->Empty()) continue;
         if (closestHit) w.analyticTotal[k] = tilePmf->AnalyticTotal(), w.floorTotal[k] = tilePmf->FloorTotal();
       } else {
