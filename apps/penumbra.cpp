@@ -499,6 +499,7 @@ int RunBench(const BenchArgs& args) {
 struct StudyArgs {
   std::string scene, output, reference, resolution;
   std::string spp = "1,2,4,8", monteCarloSpp = "1,4,16,64,256", frames = "1,2,4,8,16,32,64";
+  std::string lights, rayBudgets = "8";
   int referenceSpp = 1024;
   int camera = -1, threads = 0;
   uint64_t seed = 0;
@@ -513,6 +514,10 @@ int RunStudyCommand(const StudyArgs& args) {
   options.spp = UsageCheck([&] { return ParseSppList(args.spp, "--spp"); });
   options.monteCarloSpp = UsageCheck([&] { return ParseSppList(args.monteCarloSpp, "--mc-spp"); });
   options.frames = UsageCheck([&] { return ParseFrameList(args.frames, "--frames"); });
+  if (!args.lights.empty()) {
+    options.lightCounts = UsageCheck([&] { return ParseSppList(args.lights, "--lights"); });
+    options.rayBudgets = UsageCheck([&] { return ParseSppList(args.rayBudgets, "--ray-budget"); });
+  }
   options.referenceFile = args.reference;
   options.referenceSpp = args.referenceSpp;
   if (!args.resolution.empty()) options.resolution = ParseResolution(args.resolution);
@@ -786,6 +791,14 @@ int main(int argc, char** argv) {
                     "Frame counts K of the temporally accumulated ratio (a still camera, the smallest --spp per frame)")
       ->capture_default_str()
       ->group("Sampling");
+  study->add_option("--lights", studyArgs.lights,
+                    "Light-count sweep: the scene lit by its first k lights for each k of this comma-separated list, "
+                    "the ratio with one ray per light and with each --ray-budget, and plain Monte Carlo at each "
+                    "--mc-spp, against a reference of --reference-spp per count (docs/study.md)")
+      ->group("Light-count sweep");
+  study->add_option("--ray-budget", studyArgs.rayBudgets, "Ray budgets of the light-count sweep, comma-separated")
+      ->capture_default_str()
+      ->group("Light-count sweep");
   study->add_option("--reference", studyArgs.reference, "Reference EXR of the same size (default: render one)")
       ->group("Reference");
   study->add_option("--reference-spp", studyArgs.referenceSpp, "Samples per pixel of the rendered reference")

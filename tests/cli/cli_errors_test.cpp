@@ -118,6 +118,11 @@ TEST_F(CliTest, LightSelectionOptionsBelongToTheReference) {
   ExpectUsageError({"render", kScene, "-o", "out.png", "--light-floor", "0"}, {"--light-floor"});
   ExpectUsageError({"render", kScene, "-o", "out.png", "--light-floor", "1.5"}, {"--light-floor"});
   ExpectUsageError({"render", kScene, "-o", "out.png", "--light-floor", "nan"}, {"--light-floor"});
+  ExpectUsageError({"render", kScene, "-o", "out.png", "-m", "ratio", "--exact-lights", "8"}, {"--exact-lights"});
+  ExpectUsageError({"render", kScene, "-o", "out.png", "--light-selection", "power", "--exact-lights", "8"},
+                   {"--exact-lights"});
+  ExpectUsageError({"render", kScene, "-o", "out.png", "--exact-lights", "0"}, {"--exact-lights"});
+  ExpectUsageError({"render", kScene, "-o", "out.png", "--exact-lights", "1e3"}, {"--exact-lights"});
 }
 
 TEST_F(CliTest, ZeroWidthResolution) {

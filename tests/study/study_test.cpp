@@ -23,6 +23,9 @@
 #include "../support/test_support.h"
 #include "penumbra/image/comparison.h"
 #include "penumbra/image/image_io.h"
+#include "penumbra/render/reference.h"
+#include "penumbra/scene/loaders.h"
+#include "penumbra/study/light_sweep.h"
 #include "penumbra/study/regions.h"
 #include "penumbra/study/study.h"
 #include "penumbra/study/svg_plot.h"
@@ -340,6 +343,82 @@ TEST_F(StudyCli, TakesAReferenceFile) {
   for (size_t i = 0; i < a.PixelCount() * 3; ++i) ASSERT_EQ(a.Data()[i], b.Data()[i]);
 }
 
+// The sweep's scene keeps the first k lights: the others neither emit nor light anything, and
+// the lit image is what the first k lights give (the two lights' images add up to both's).
+TEST(LightSweep, FirstLightsLightAndEmitAloneAndAddUp) {
+  const Scene scene = LoadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/two-lights/two_lights.gltf");
+  ASSERT_EQ(scene.lights.size(), 2u);
+  const Scene first = WithFirstLights(scene, 1);
+  ASSERT_EQ(first.lights.size(), 1u);
+  EXPECT_EQ(first.lights[0].Name(), scene.lights[0].Name());
+  size_t before = 0, after = 0;
+  for (size_t t = 0; t < scene.mesh.TriangleCount(); ++t) {
+    before += scene.mesh.triangleLight[t] == 1;
+    EXPECT_LT(first.mesh.triangleLight[t], 1) << t;
+    after += first.mesh.triangleLight[t] == 0;
+  }
+  EXPECT_GT(before, 0u);
+  EXPECT_GT(after, 0u);
+  EXPECT_THROW(WithFirstLights(scene, 0), std::invalid_argument);
+  EXPECT_THROW(WithFirstLights(scene, 3), std::invalid_argument);
+
+  // Light 1 alone: the full scene minus the first light's image (unshadowed, so that no light's
+  // geometry occludes the other's differently: the references add exactly in expectation).
+  std::vector<PolygonLight> second = {scene.lights[1]};
+  Scene onlySecond = scene;
+  onlySecond.lights = second;
+  for (int32_t& l : onlySecond.mesh.triangleLight) l = l == 1 ? 0 : -1;
+  EmbreeDevice device;
+  const EmbreeScene accel(device, scene);
+  ReferenceOptions options;
+  options.spp = 64;
+  options.pixelCenter = true;
+  options.progressBar = false;
+  RenderStats stats;
+  const Camera camera = scene.cameras.at(0);
+  const Image all = RenderReference(scene, accel, camera, 24, 16, options, stats);
+  const Image one = RenderReference(first, accel, camera, 24, 16, options, stats);
+  const Image two = RenderReference(onlySecond, accel, camera, 24, 16, options, stats);
+  double sumAll = 0, sumParts = 0, sumOne = 0;
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 24; ++x)
+      for (int c = 0; c < 3; ++c) sumAll += all.At(x, y, c), sumParts += one.At(x, y, c) + two.At(x, y, c), sumOne += one.At(x, y, c);
+  EXPECT_NEAR(sumParts / sumAll, 1.0, 0.02);
+  EXPECT_LT(sumOne, 0.95 * sumAll) << "the second light must be gone from the first-light scene";
+}
+
+TEST_F(StudyCli, LightSweepWritesItsTableAndPlot) {
+  std::string err;
+  const std::string twoLights = std::string(PENUMBRA_SOURCE_DIR) + "/scenes/two-lights/two_lights.gltf";
+  ASSERT_EQ(Run({"study", twoLights, "-o", "study", "-r", "24x16", "--spp", "1", "--mc-spp", "1,4", "--frames", "1",
+                 "--reference-spp", "16", "--lights", "1,2", "--ray-budget", "2,4", "-q"},
+                &err),
+            0)
+      << err;
+  const fs::path dir = root_ / "work/study";
+  std::istringstream csv(ReadAll(dir / "lights.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "lights,method,label,rays,time_ms,relmse,flip_mean");
+  std::map<std::string, int> rows;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string item; std::getline(ls, item, ',');) f.push_back(item);
+    ASSERT_EQ(f.size(), 7u) << line;
+    ++rows[f[0] + " " + f[1] + " " + f[3]];
+    EXPECT_GT(std::stod(f[4]), 0) << line;
+    EXPECT_TRUE(std::isfinite(std::stod(f[5])) && std::stod(f[5]) > 0) << line;
+  }
+  // Per count: the ratio (k rays), each budget and each Monte Carlo count.
+  for (const char* row : {"1 ratio 1", "2 ratio 2", "1 ratio-budget 2", "2 ratio-budget 4", "1 monte-carlo 1",
+                          "2 monte-carlo 4"})
+    EXPECT_EQ(rows[row], 1) << row;
+  EXPECT_EQ(rows.size(), 2u * (1 + 2 + 2));
+  EXPECT_TRUE(fs::is_regular_file(dir / "lights.svg"));
+  EXPECT_NE(ReadAll(dir / "report.html").find("Light-count sweep"), std::string::npos);
+}
+
 TEST_F(StudyCli, BadInputFailsWithOneMessageAndWritesNothing) {
   struct Case {
     std::vector<std::string> args;
@@ -360,6 +439,9 @@ TEST_F(StudyCli, BadInputFailsWithOneMessageAndWritesNothing) {
       {{"study", kCornell, "-o", "s", "--frames", "0,4"}, "--frames"},
       {{"study", kCornell, "-o", "s", "--frames", "1,1"}, "--frames"},
       {{"study", kCornell, "-o", "s", "--frames", "4,"}, "--frames"},
+      {{"study", kCornell, "-o", "s", "--lights", "0"}, "--lights"},
+      {{"study", kCornell, "-o", "s", "--lights", "2"}, "--lights"},
+      {{"study", kCornell, "-o", "s", "--lights", "1", "--ray-budget", "0"}, "--ray-budget"},
   };
   for (const Case& c : cases) {
     std::string err;

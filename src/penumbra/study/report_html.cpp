@@ -202,6 +202,23 @@ std::string StudyReportHtml(const StudyReport& r) {
         << relative(t.dollyStd, t.meanLuminance) << "</td></tr>\n";
     h << "</table>\n";
   }
+  // The light-count sweep.
+  if (!r.lightSweep.empty()) {
+    h << "<h2>Light-count sweep</h2>\n<p>The scene lit by its first k lights (the others dark), each count against "
+         "its own box-filtered reference of " << r.lightSweepReferenceSpp << " samples per pixel: the ratio with one "
+         "shadow ray per light and pixel, with a fixed ray budget per pixel over all lights (<code>--ray-budget</code>), "
+         "and plain Monte Carlo. relMSE &times; time is the efficiency (lower is better; for an unbiased estimator it "
+         "does not change with the sample count). Also in <a href=\""
+      << r.lightSweepCsv << "\">" << r.lightSweepCsv << "</a>.</p>\n";
+    h << "<img src=\"" << r.lightSweepPlot << "\" alt=\"light-count sweep\">\n<table>\n"
+      << "<tr><th>lights</th><th>method</th><th>shadow rays or spp</th><th>time (ms)</th><th>relMSE</th>"
+         "<th>relMSE &times; ms</th><th>FLIP</th></tr>\n";
+    for (const LightSweepRun& run : r.lightSweep)
+      h << "<tr><td>" << run.lights << "</td><td class=\"l\">" << Escape(run.label) << "</td><td>" << run.rays
+        << "</td><td>" << Number(run.milliseconds, 4) << "</td><td>" << Number(run.relMse) << "</td><td>"
+        << Number(run.relMse * run.milliseconds) << "</td><td>" << Number(run.flipMean) << "</td></tr>\n";
+    h << "</table>\n";
+  }
   h << "<p style=\"font-size:12px;color:#666\">Written by <code>penumbra study</code>.</p>\n</body>\n</html>\n";
   return h.str();
 }

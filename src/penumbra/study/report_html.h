@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "penumbra/study/light_sweep.h"
 #include "penumbra/study/regions.h"
 #include "penumbra/study/study.h"
 
@@ -40,6 +41,9 @@ struct StudyReport {
   std::vector<FramesSpeedup> framesSpeedups;  // of ratio --frames K, for every K
   std::vector<StudyStability> stability;      // the temporal-stability figure
   std::string stabilityDescription, stabilityCsv;  // its camera path, in words; its CSV
+  std::vector<LightSweepRun> lightSweep;           // empty: no sweep
+  std::string lightSweepPlot, lightSweepCsv;
+  int lightSweepReferenceSpp = 0;
 };
 
 std::string StudyReportHtml(const StudyReport& report);

@@ -25,6 +25,8 @@
 #include "penumbra/render/reference.h"
 #include "penumbra/scene/loaders.h"
 #include "penumbra/study/regions.h"
+#include "penumbra/study/light_sweep.h"
+#include "penumbra/study/median_time.h"
 #include "penumbra/study/report_html.h"
 #include "penumbra/study/svg_plot.h"
 #include "penumbra/study/temporal_study.h"
@@ -106,8 +108,6 @@ float AutoExposure(const Image& reference, const std::vector<uint8_t>& emitter) 
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double MsSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
 // A lighting-pass configuration of the study.
 struct StudyMethod {
@@ -126,21 +126,6 @@ const std::vector<StudyMethod>& LightingMethods() {
       {"hard-shadow", "hard-shadow", "#9467bd", Method::HardShadow, false},
   };
   return methods;
-}
-
-// The median wall-clock milliseconds of 'frame': of three runs when the first takes under
-// a second (short frames are noisy), else of that one. Every run renders the same image.
-template <typename Frame>
-double MedianMs(Frame&& frame) {
-  std::vector<double> ms;
-  for (int k = 0; k < 3; ++k) {
-    const auto t0 = Clock::now();
-    frame();
-    ms.push_back(MsSince(t0));
-    if (ms[0] >= 1000) break;
-  }
-  std::sort(ms.begin(), ms.end());
-  return ms[ms.size() / 2];
 }
 
 // The file stem of a run: METHOD_sppN, METHOD_sppN_framesK (ratio-frames), or METHOD.
@@ -204,6 +189,10 @@ int RunStudy(const StudyOptions& o) {
 
   const Scene scene = LoadScene(o.scene);
   if (scene.lights.empty()) throw InputError(o.scene, "the scene has no area lights: there are no shadows to study");
+  for (int k : o.lightCounts)
+    if (k < 1 || size_t(k) > scene.lights.size())
+      throw InputError(o.scene, "--lights: " + std::to_string(k) + " is not between 1 and the scene's " +
+                                    std::to_string(scene.lights.size()) + " lights");
   Camera camera;
   try {
     camera = SelectCamera(scene, o.camera);
@@ -244,6 +233,10 @@ int RunStudy(const StudyOptions& o) {
   for (int k : o.frames) work += 3 * uint64_t(k) * uint64_t(o.spp.front());
   work += uint64_t(10 * kStabilityFrames) * uint64_t(o.spp.front());
   work += 1;  // analytic
+  for (size_t k = 0; k < o.lightCounts.size(); ++k) {
+    work += uint64_t(o.referenceSpp) + 4 * (1 + o.rayBudgets.size());
+    for (int s : o.monteCarloSpp) work += uint64_t(s);
+  }
   ProgressBar progress("study", work, !o.quiet);
 
   EmbreeDevice device;
@@ -407,6 +400,17 @@ int RunStudy(const StudyOptions& o) {
       if (name == "shadow_ratio") WritePng((out / "shadow_ratio_raw.png").string(), image);
     }
   }
+  // The light-count sweep (light_sweep.h), with its own references.
+  std::vector<LightSweepRun> lightSweep;
+  if (!o.lightCounts.empty()) {
+    LightSweepOptions sweep;
+    sweep.lightCounts = o.lightCounts;
+    sweep.rayBudgets = o.rayBudgets;
+    sweep.monteCarloSpp = o.monteCarloSpp;
+    sweep.referenceSpp = o.referenceSpp;
+    sweep.seed = o.seed;
+    lightSweep = RunLightSweep(scene, accel, camera, width, height, sweep, [&](uint64_t done) { progress.Advance(done); });
+  }
   progress.Done();
 
   // The equal-error speed-up of the (denoised) ratio at its smallest sample count.
@@ -518,6 +522,35 @@ int RunStudy(const StudyOptions& o) {
   };
   writePlot("convergence.svg", "relative MSE against the reference", &StudyRun::relMse);
   writePlot("convergence_flip.svg", "mean FLIP against the reference", &StudyRun::flipMean);
+
+  // The light-count sweep: its CSV, its plot (relMSE x time against the light count) and table.
+  if (!o.lightCounts.empty()) {
+    report.lightSweep = lightSweep;
+    report.lightSweepCsv = "lights.csv";
+    report.lightSweepPlot = "lights.svg";
+    report.lightSweepReferenceSpp = o.referenceSpp;
+    WriteTextFileAtomically((out / "lights.csv").string(), LightSweepCsv(report.lightSweep));
+    LogLogPlot plot;
+    plot.title = "Efficiency against the light count (log-log; lower is better)";
+    plot.xLabel = "lights (the scene's first k)";
+    plot.yLabel = "relative MSE x time (ms)";
+    const char* colors[] = {"#d62728", "#ff7f0e", "#8c564b", "#e377c2", "#bcbd22"};
+    std::vector<std::string> labels;
+    for (const LightSweepRun& r : report.lightSweep) {
+      const std::string label = r.method == "monte-carlo" ? r.label + " " + std::to_string(r.rays) + " spp" : r.label;
+      if (std::find(labels.begin(), labels.end(), label) == labels.end()) labels.push_back(label);
+    }
+    for (size_t i = 0; i < labels.size(); ++i) {
+      const bool mc = labels[i].rfind("plain Monte Carlo", 0) == 0;
+      PlotSeries series{labels[i], mc ? "#000000" : colors[i % 5], {}, mc};
+      for (const LightSweepRun& r : report.lightSweep) {
+        const std::string label = r.method == "monte-carlo" ? r.label + " " + std::to_string(r.rays) + " spp" : r.label;
+        if (label == labels[i] && r.relMse > 0) series.points.push_back({double(r.lights), r.relMse * r.milliseconds});
+      }
+      plot.series.push_back(series);
+    }
+    WriteTextFileAtomically((out / "lights.svg").string(), LogLogPlotSvg(plot));
+  }
 
   report.scene = o.scene;
   report.camera = camera.name;

@@ -30,6 +30,9 @@ struct StudyOptions {
   // PNG exposure in stops, the same for every image; unset: AutoExposure of the reference.
   std::optional<float> exposure;
   bool quiet = false;
+  // The light-count sweep (light_sweep.h): the counts k (empty: none) and the ray budgets.
+  std::vector<int> lightCounts;
+  std::vector<int> rayBudgets = {8};
 };
 
 // "1,2,4" -> {1, 2, 4}; throws std::invalid_argument naming 'option' unless every item is
