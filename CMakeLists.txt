@@ -105,6 +105,43 @@ else()
   target_sources(penumbra PRIVATE apps/view/view_unavailable.cpp)
 endif()
 
+# Python bindings (docs/python.md): a module `penumbra` built with pybind11 (Debian's
+# pybind11-dev, python3-dev, python3-numpy for the tests). AUTO builds it when pybind11 and
+# Python are found, ON requires them (scripts/test.sh, CI), OFF leaves it out. The module is
+# a shared object, so the static library it links is then compiled position-independent.
+set(PENUMBRA_PYTHON AUTO CACHE STRING "Build the Python module `penumbra` (docs/python.md): AUTO, ON or OFF")
+set_property(CACHE PENUMBRA_PYTHON PROPERTY STRINGS AUTO ON OFF)
+set(PENUMBRA_HAVE_PYTHON OFF)
+if(NOT PENUMBRA_PYTHON STREQUAL "OFF")
+  # The tests and users need NumPy: when the python3 first on PATH has none (a pyenv shim,
+  # say) and Debian's has it, Debian's is used (-DPython_EXECUTABLE=... chooses another).
+  if(NOT DEFINED Python_EXECUTABLE)
+    find_program(PENUMBRA_PATH_PYTHON python3)
+    execute_process(COMMAND ${PENUMBRA_PATH_PYTHON} -c "import numpy" RESULT_VARIABLE path_python_numpy
+                    OUTPUT_QUIET ERROR_QUIET)
+    if(NOT path_python_numpy EQUAL 0 AND EXISTS /usr/bin/python3)
+      set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the penumbra module is built for")
+    endif()
+  endif()
+  find_package(Python 3.9 QUIET COMPONENTS Interpreter Development.Module)
+  if(Python_FOUND)
+    find_package(pybind11 2.6 CONFIG QUIET)
+  endif()
+  if(Python_FOUND AND pybind11_FOUND)
+    set(PENUMBRA_HAVE_PYTHON ON)
+  elseif(PENUMBRA_PYTHON STREQUAL "ON")
+    message(FATAL_ERROR "PENUMBRA_PYTHON=ON needs Python 3 with its headers and pybind11 "
+                        "(scripts/install-deps.sh installs python3-dev, pybind11-dev and python3-numpy)")
+  else()
+    message(STATUS "penumbra Python module: not built (Python headers or pybind11 not found; scripts/install-deps.sh)")
+  endif()
+endif()
+if(PENUMBRA_HAVE_PYTHON)
+  set_target_properties(penumbra_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  add_subdirectory(python)
+  message(STATUS "penumbra Python module: built for ${Python_EXECUTABLE} (${Python_VERSION})")
+endif()
+
 # The LTC fitter: writes src/penumbra/ltc/ltc_table_data.inc (see apps/ltc_fit.cpp).
 add_executable(ltc-fit apps/ltc_fit.cpp)
 target_link_libraries(ltc-fit PRIVATE penumbra_lib CLI11::CLI11)
