@@ -157,8 +157,12 @@ DenoiseOptions ResolveDenoiser(const py::object& denoiser) {
   if (!py::isinstance<py::dict>(denoiser))
     throw std::invalid_argument("denoiser must be a dict of docs/denoiser.md's parameters (as in --denoise-options)");
   const std::string text = py::module_::import("json").attr("dumps")(denoiser).cast<std::string>();
-  options = DenoiseOptionsFromJson(nlohmann::json::parse(text), "denoiser");
-  options.Validate();
+  try {
+    options = DenoiseOptionsFromJson(nlohmann::json::parse(text), "denoiser");
+    options.Validate();
+  } catch (const InputError& e) {
+    throw std::invalid_argument(e.what());  // a bad value, not a bad file
+  }
   return options;
 }
 

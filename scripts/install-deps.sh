@@ -23,6 +23,9 @@ packages=(
   # headless tests an X server in memory with Mesa's software OpenGL (llvmpipe)
   libglfw3-dev libgl-dev libimgui-dev
   xvfb xauth libgl1-mesa-dri
+  # The Python package (docs/python.md): pybind11 and Python's headers for the module,
+  # NumPy for its arrays and tests
+  pybind11-dev python3-dev python3-numpy
 )
 # Optional: the fuzz targets in fuzz/ (clang 14 with AddressSanitizer, UBSan and libFuzzer).
 fuzz_packages=(clang libfuzzer-14-dev)

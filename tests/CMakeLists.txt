@@ -17,3 +17,14 @@ add_test(NAME Package.InstallBuildsTheExampleOutOfTree
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package_test -DCLI=$<TARGET_FILE:penumbra>
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/package/install_and_build_example.cmake)
 set_tests_properties(Package.InstallBuildsTheExampleOutOfTree PROPERTIES TIMEOUT 600)
+
+# The Python package (docs/python.md): one CTest test per unittest class of
+# tests/python/test_penumbra.py, run with the Python the module was built for.
+if(PENUMBRA_HAVE_PYTHON)
+  foreach(case MatchesCli CompareMatchesCli Errors Arrays Example)
+    add_test(NAME Python.${case} COMMAND ${Python_EXECUTABLE} -m unittest -v test_penumbra.${case}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(Python.${case} PROPERTIES TIMEOUT 300
+      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PENUMBRA_CLI=$<TARGET_FILE:penumbra>;PENUMBRA_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endforeach()
+endif()
