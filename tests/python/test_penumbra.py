@@ -354,6 +354,23 @@ class Arrays(TempDir):
         self.assertGreater(count, 20000)
 
 
+    def test_threads_render_what_one_thread_does(self):
+        scene = penumbra.load_scene(GLOSSY)
+        methods = ("ratio", "reference", "stochastic")
+        alone = [penumbra.render(scene, m, width=W, height=H) for m in methods]
+        renderers = [penumbra.Renderer(scene, m, width=W, height=H) for m in methods]
+        shared = penumbra.Renderer(scene, "ratio", width=W, height=H)  # one renderer, two threads
+        jobs = [r.render for r in renderers] + [shared.render, shared.render]
+        out = [None] * len(jobs)
+        threads = [threading.Thread(target=lambda i=i: out.__setitem__(i, jobs[i]())) for i in range(len(jobs))]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+        for got, want in zip(out, alone + [alone[0], alone[0]]):
+            self.assertTrue(np.array_equal(got, want))
+
+
 class Example(unittest.TestCase):
     def test_equal_time_example(self):
         script = os.path.join(SOURCE, "examples", "python", "equal_time.py")
