@@ -32,6 +32,7 @@
 #include "penumbra/image/comparison.h"
 #include "penumbra/image/image_io.h"
 #include "penumbra/image/metrics.h"
+#include "penumbra/lights/polygon_light.h"
 #include "penumbra/render/analytic.h"
 #include "penumbra/render/camera.h"
 #include "penumbra/render/edge_antialias.h"
@@ -532,6 +533,25 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("triangle_count", [](const PyScene& s) { return s.Get().mesh.TriangleCount(); })
       .def_property_readonly("light_count", [](const PyScene& s) { return s.Get().lights.size(); },
                              "polygonal area lights (emissive quads merged, other emissive triangles one each)")
+      .def_property_readonly(
+          "lights",
+          [](const PyScene& s) {
+            py::list lights;
+            for (const PolygonLight& light : s.Get().lights) {
+              py::list vertices;
+              for (Vec3f v : light.Vertices()) vertices.append(FromVec3(v));
+              py::dict d;
+              d["name"] = light.Name();
+              d["vertices"] = vertices;
+              d["normal"] = FromVec3(light.Normal());
+              d["radiance"] = FromVec3(light.Radiance());
+              d["area"] = light.Area();
+              d["two_sided"] = light.TwoSided();
+              lights.append(d);
+            }
+            return lights;
+          },
+          "the lights, described: [{name, vertices, normal, radiance (RGB, W sr^-1 m^-2), area, two_sided}]")
       .def_property_readonly("material_count", [](const PyScene& s) { return s.Get().materials.size(); })
       .def_property_readonly("cameras", [](const PyScene& s) { return s.Get().cameras; }, "the scene's cameras (copies)")
       .def_property_readonly("resolution", [](const PyScene& s) { return s.Get().resolution; },

@@ -316,6 +316,10 @@ class Arrays(TempDir):
     def test_scene_properties(self):
         scene = penumbra.load_scene(CORNELL)
         self.assertEqual(scene.light_count, 1)
+        light = scene.lights[0]
+        self.assertEqual(len(light["vertices"]), 4)  # the Cornell box's quad
+        self.assertGreater(light["area"], 0)
+        self.assertTrue(all(c > 0 for c in light["radiance"]))
         self.assertGreater(scene.triangle_count, 10)
         self.assertEqual(len(scene.cameras), 1)
         lo, hi = scene.bounds
