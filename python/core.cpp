@@ -423,7 +423,12 @@ Image ImageArgument(const py::handle& object, const std::string& role, std::stri
     return ReadImage(name);
   }
   name = "<array>";
-  return FromArray(object, role);
+  Image image = FromArray(object, role);
+  if (image.Channels() == 3) return image;
+  Image rgb(image.Width(), image.Height(), 3);  // grey, as a Y-only EXR reads
+  for (int y = 0; y < image.Height(); ++y)
+    for (int x = 0; x < image.Width(); ++x) rgb.SetRgb(x, y, image.Rgb(x, y));
+  return rgb;
 }
 
 py::object Compare(const py::object& candidate, const py::object& reference, const py::object& emission,

@@ -206,6 +206,14 @@ class CompareMatchesCli(TempDir):
         self.assertEqual(flip_map.dtype, np.float32)
         self.assertAlmostEqual(float(flip_map.mean()), metrics["flip"]["mean"], places=5)
 
+    def test_grey_arrays_compare_as_rgb(self):
+        image = penumbra.render(self.scene, "analytic", width=W, height=H)
+        grey = image.mean(axis=2)
+        truth = penumbra.render(self.scene, "reference", width=W, height=H, spp=4).mean(axis=2)
+        rgb = penumbra.compare(np.repeat(grey[:, :, None], 3, axis=2), np.repeat(truth[:, :, None], 3, axis=2))
+        self.assertEqual(penumbra.compare(grey, truth), rgb)
+        self.assertEqual(penumbra.compare(grey[:, :, None], truth), rgb)
+
     def test_identical_images(self):
         image = penumbra.render(self.scene, "analytic", width=W, height=H)
         m = penumbra.compare(image, image.copy())
