@@ -159,6 +159,22 @@ class MatchesCli(TempDir):
         self.assertEqual(aovs["depth"].shape, (H, W))
 
 
+    def test_buffers_rebuild_the_raw_ratio(self):
+        # U S_N / U_N from the buffers (1 where U_N <= 1e-4 U) plus the emission is the
+        # undenoised ratio image at pixel centres.
+        for scene in (self.cornell, self.glossy):
+            with self.subTest(scene=scene.path):
+                r = penumbra.Renderer(scene, "ratio", width=W, height=H, spp=2, edge_samples=0, aovs=True)
+                r.render()
+                b = r.aovs()
+                u, s_n, u_n = b["unshadowed"], b["shadowed_estimate"], b["unshadowed_estimate"]
+                emission = penumbra.render(scene, "analytic", width=W, height=H, edge_samples=0) - u
+                safe = u_n > 1e-4 * u
+                rebuilt = u * np.where(safe, s_n / np.where(safe, u_n, 1), 1) + emission
+                raw = penumbra.render(scene, "ratio", width=W, height=H, spp=2, edge_samples=0, denoise=False)
+                np.testing.assert_allclose(rebuilt, raw, rtol=1e-6, atol=1e-7)
+
+
 class CompareMatchesCli(TempDir):
     """penumbra.compare returns the dict `penumbra compare --json` writes."""
 
@@ -391,6 +407,13 @@ class Example(unittest.TestCase):
         self.assertEqual(result.returncode, 0, result.stderr)
         self.assertIn("ratio", result.stdout)
         self.assertIn("relMSE", result.stdout)
+
+    def test_ratio_buffers_example(self):
+        script = os.path.join(SOURCE, "examples", "python", "ratio_buffers.py")
+        result = subprocess.run([sys.executable, script, GLOSSY, "--resolution", "48x36", "--reference-spp", "32"],
+                                capture_output=True, text=True)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        self.assertIn("penumbra's denoiser", result.stdout)
 
 
 if __name__ == "__main__":
