@@ -95,6 +95,12 @@ class MatchesCli(TempDir):
                                light_selection="power")
         theirs = self.cli_render(CORNELL, "--spp", "4", "--no-shadows", "--pixel-center", "--light-selection", "power")
         self.assertBitIdentical(ours, theirs)
+        scene = penumbra.load_scene(TWO_LIGHTS)
+        ours = penumbra.render(scene, "reference", width=W, height=H, spp=4, light_floor=0.3, lobe_selection="albedo",
+                               mis="balance")
+        theirs = self.cli_render(TWO_LIGHTS, "--spp", "4", "--light-floor", "0.3", "--lobe-selection", "albedo",
+                                 "--mis", "balance")
+        self.assertBitIdentical(ours, theirs)
 
     def test_other_methods(self):
         for method in ("analytic", "stochastic", "average-visibility", "hard-shadow"):
@@ -269,7 +275,9 @@ class Errors(TempDir):
             dict(method="analytic", spp=4), dict(method="reference", denoise=True), dict(shadows=False),
             dict(method="reference", edge_samples=2), dict(ray_budget=2, spp=2), dict(threads=0),
             dict(denoiser={"radius": -1}), dict(method="reference", light_selection="x"), dict(frames=-1),
-            dict(frames=2, method="reference"), dict(history_limit=4),
+            dict(frames=2, method="reference"), dict(history_limit=4), dict(mis="balance"), dict(light_floor=0.2),
+            dict(method="reference", light_selection="power", light_floor=0.2), dict(method="reference", mis="x"),
+            dict(method="reference", light_floor=2.0), dict(method="reference", lobe_selection="x"),
         ]
         for options in bad:
             with self.subTest(options=options), self.assertRaises(ValueError):
