@@ -215,7 +215,7 @@ class PyRenderer {
              const py::object& camera, std::optional<int> spp, uint64_t seed, std::optional<bool> denoise,
              std::optional<int> edgeSamples, const std::string& sampler, const std::string& shadowSampling,
              const std::string& lightRatio, int rayBudget, bool shadows, bool pixelCenter,
-             const std::string& lightSelection, std::optional<float> lightFloor,
+             const std::string& lightSelection, std::optional<float> lightFloor, std::optional<int> exactLights,
              const std::optional<std::string>& lobeSelection, const std::string& mis, std::optional<int> threads,
              const py::object& denoiser, bool aovs)
       : scene_(scene), aovsEnabled_(aovs) {
@@ -225,11 +225,14 @@ class PyRenderer {
     if (spp && *spp < 1) throw std::invalid_argument("spp must be at least 1, not " + std::to_string(*spp));
     if (rayBudget < 0) throw std::invalid_argument("ray_budget must be 0 (off) or positive");
     if (method_ != Method::Reference && (!shadows || pixelCenter || lightSelection != "analytic" || lightFloor ||
-                                         lobeSelection || mis != "power"))
-      throw std::invalid_argument("shadows, pixel_center, light_selection, light_floor, lobe_selection and mis are "
-                                  "options of method 'reference'");
-    if ((lightFloor || lobeSelection == "analytic") && lightSelection == "power")
-      throw std::invalid_argument("light_floor and lobe_selection 'analytic' need light_selection 'analytic' (its terms)");
+                                         exactLights || lobeSelection || mis != "power"))
+      throw std::invalid_argument("shadows, pixel_center, light_selection, light_floor, exact_lights, lobe_selection "
+                                  "and mis are options of method 'reference'");
+    if ((lightFloor || exactLights || lobeSelection == "analytic") && lightSelection == "power")
+      throw std::invalid_argument("light_floor, exact_lights and lobe_selection 'analytic' need light_selection "
+                                  "'analytic' (its terms)");
+    if (exactLights && !(*exactLights >= 1 && *exactLights <= 65536))
+      throw std::invalid_argument("exact_lights must be from 1 to 65536");
     if (lightFloor && !(*lightFloor >= 1e-6f && *lightFloor <= 1))
       throw std::invalid_argument("light_floor must be in [1e-6, 1]");
     if (lobeSelection && *lobeSelection != "analytic" && *lobeSelection != "albedo")
@@ -270,6 +273,7 @@ class PyRenderer {
     reference_.lightSelection = ParseLightSelection(lightSelection);
     reference_.heuristic = mis == "balance" ? MisHeuristic::Balance : MisHeuristic::Power;
     if (lightFloor) reference_.analyticFloor = *lightFloor;
+    if (exactLights) reference_.exactLights = *exactLights;
     if (lobeSelection) reference_.analyticLobes = *lobeSelection == "analytic";
     reference_.progressBar = false;
   }
@@ -602,21 +606,21 @@ Options mirror `penumbra render`'s: spp (default 64 for the reference, else 1 sh
 per light per pixel), seed, denoise, edge_samples, sampler ('blue-noise', 'sobol',
 'white'), shadow_sampling ('paper', 'conditioned'), light_ratio ('summed', 'per-light'),
 ray_budget; for the reference shadows, pixel_center, light_selection ('analytic', 'power'),
-light_floor, lobe_selection ('analytic', 'albedo'), mis ('power', 'balance').
+light_floor, exact_lights, lobe_selection ('analytic', 'albedo'), mis ('power', 'balance').
 camera: None (the scene's first, or a default), an index into scene.cameras or a Camera.
 threads: at most this many worker threads (default all cores). aovs=True keeps the
 G-buffer's and lighting pass's images for aovs().)")
       .def(py::init<const PyScene&, const std::string&, std::optional<int>, std::optional<int>, const py::object&,
                     std::optional<int>, uint64_t, std::optional<bool>, std::optional<int>, const std::string&,
                     const std::string&, const std::string&, int, bool, bool, const std::string&, std::optional<float>,
-                    const std::optional<std::string>&, const std::string&, std::optional<int>, const py::object&, bool>(),
+                    std::optional<int>, const std::optional<std::string>&, const std::string&, std::optional<int>, const py::object&, bool>(),
            py::arg("scene"), py::arg("method") = "ratio", py::kw_only(), py::arg("width") = py::none(),
            py::arg("height") = py::none(), py::arg("camera") = py::none(), py::arg("spp") = py::none(),
            py::arg("seed") = 0, py::arg("denoise") = py::none(), py::arg("edge_samples") = py::none(),
            py::arg("sampler") = "blue-noise", py::arg("shadow_sampling") = "paper", py::arg("light_ratio") = "summed",
            py::arg("ray_budget") = 0, py::arg("shadows") = true, py::arg("pixel_center") = false,
            py::arg("light_selection") = "analytic", py::arg("light_floor") = py::none(),
-           py::arg("lobe_selection") = py::none(), py::arg("mis") = "power", py::arg("threads") = py::none(),
+           py::arg("exact_lights") = py::none(), py::arg("lobe_selection") = py::none(), py::arg("mis") = "power", py::arg("threads") = py::none(),
            py::arg("denoiser") = py::none(),
            py::arg("aovs") = false)
       .def("render", &PyRenderer::Render, py::arg("camera") = py::none(),

@@ -101,6 +101,8 @@ class MatchesCli(TempDir):
         theirs = self.cli_render(TWO_LIGHTS, "--spp", "4", "--light-floor", "0.3", "--lobe-selection", "albedo",
                                  "--mis", "balance")
         self.assertBitIdentical(ours, theirs)
+        ours = penumbra.render(scene, "reference", width=W, height=H, spp=4, exact_lights=1)
+        self.assertBitIdentical(ours, self.cli_render(TWO_LIGHTS, "--spp", "4", "--exact-lights", "1"))
 
     def test_other_methods(self):
         for method in ("analytic", "stochastic", "average-visibility", "hard-shadow"):
@@ -278,6 +280,8 @@ class Errors(TempDir):
             dict(frames=2, method="reference"), dict(history_limit=4), dict(mis="balance"), dict(light_floor=0.2),
             dict(method="reference", light_selection="power", light_floor=0.2), dict(method="reference", mis="x"),
             dict(method="reference", light_floor=2.0), dict(method="reference", lobe_selection="x"),
+            dict(exact_lights=4), dict(method="reference", exact_lights=0),
+            dict(method="reference", light_selection="power", exact_lights=4),
         ]
         for options in bad:
             with self.subTest(options=options), self.assertRaises(ValueError):

@@ -43,114 +43,91 @@ bool CanContribute(const PolygonLight& light, const SurfacePoint& sp) {
   return MaxComponent(light.Radiance()) > 0 && LightCanReach(light, sp.position, sp.ng);
 }
 
-// Both pmfs sum to 1 and are positive exactly for the lights that can send light to the point;
-// the analytic one keeps at least the share e of its floor, the power pmf with the centroid's
-// point-light solid angles.
-TEST(LightSelection, PmfIsNormalisedAndPositiveWhereALightContributes) {
+// 200,000 draws of a pmf's Sample() against its stated probabilities: every draw states the
+// probability the pmf gives its light, no light of probability 0 is drawn, and Pearson's
+// chi-square over the lights (those expected fewer than 5 times pooled) passes at 1 % over
+// 'tests' such tests (Sidak). Returns whether the test had at least two cells.
+template <typename Draw>
+bool ExpectDrawsMatch(Draw&& draw, const std::vector<double>& probability, int tests, const std::string& what) {
+  const int samples = 200000;
+  std::vector<int64_t> counts(probability.size(), 0);
+  for (int i = 0; i < samples; ++i) {
+    const auto c = draw();
+    if (!c) {
+      ADD_FAILURE() << what << ": no light drawn";
+      return false;
+    }
+    EXPECT_GT(c->probability, 0) << what;
+    EXPECT_EQ(c->probability, probability[c->light]) << what;
+    ++counts[c->light];
+  }
+  double chi2 = 0, pooledExpected = 0;
+  int64_t pooledCount = 0;
+  int cells = 0;
+  for (size_t l = 0; l < probability.size(); ++l) {
+    const double expected = double(samples) * probability[l];
+    if (expected == 0) {
+      EXPECT_EQ(counts[l], 0) << what << ": a light of probability 0 was drawn";
+      continue;
+    }
+    if (expected < 5) {
+      pooledExpected += expected;
+      pooledCount += counts[l];
+      continue;
+    }
+    chi2 += (counts[l] - expected) * (counts[l] - expected) / expected;
+    ++cells;
+  }
+  if (pooledExpected > 0) {
+    chi2 += (pooledCount - pooledExpected) * (pooledCount - pooledExpected) / pooledExpected;
+    ++cells;
+  }
+  if (cells < 2) return false;
+  EXPECT_GT(test::Chi2PValue(chi2, cells - 1), test::SidakSignificance(0.01, tests)) << what;
+  return true;
+}
+
+// The power pmf sums to 1 and is positive exactly for the lights that can send light to the
+// point.
+TEST(LightSelection, PowerPmfIsNormalisedAndPositiveExactlyWhereALightContributes) {
   const Scene scene = LoadScene(ManyLightsPath);
   const std::vector<SurfacePoint> points = RandomSurfaces(scene, 400, 11);
-  const std::vector<LightGeometry> geometry = SceneLightGeometry(scene);
-  UnshadowedTerms terms;
-  UnshadowedScratch scratch;
-  ComputeUnshadowedTerms(scene, geometry, DefaultSimdIsa(), points, terms, scratch);
-  const std::vector<float>& unshadowed = terms.unshadowed;
-  const size_t n = scene.lights.size();
-  int nonEmpty = 0, analyticDiffers = 0;
-  LightPmf power, analytic;
+  int nonEmpty = 0;
+  LightPmf power;
   for (size_t k = 0; k < points.size(); ++k) {
     const SurfacePoint& sp = points[k];
     power.Build(scene, sp.position, sp.ng);
-    analytic.Build(scene, sp.position, sp.ng, std::span<const float>(unshadowed.data() + k * n, n));
-    double sumPower = 0, sumAnalytic = 0, floorTotal = 0;
+    double sum = 0;
     bool any = false;
-    std::vector<double> floorWeight(n, 0.0);
-    for (size_t l = 0; l < n; ++l) {
-      const PolygonLight& light = scene.lights[l];
-      if (!CanContribute(light, sp)) continue;
-      const Vec3f c = light.Centroid() - sp.position;
-      const double d = Length(c);
-      floorWeight[l] = Luminance(light.Radiance()) *
-                       std::min(2 * 3.141592653589793, light.Area() * std::abs(Dot(light.Normal(), c)) / (d * d * d));
-      floorTotal += floorWeight[l];
-    }
-    for (size_t l = 0; l < n; ++l) {
+    for (size_t l = 0; l < scene.lights.size(); ++l) {
       const bool contributes = CanContribute(scene.lights[l], sp);
       any = any || contributes;
       EXPECT_EQ(power.Probability(int(l)) > 0, contributes) << "point " << k << " light " << l;
-      EXPECT_EQ(analytic.Probability(int(l)) > 0, contributes) << "point " << k << " light " << l;
-      if (floorTotal > 0) {
-        EXPECT_GE(analytic.Probability(int(l)), AnalyticSelectionFloor * floorWeight[l] / floorTotal * (1 - 1e-4));
-      }
-      sumPower += power.Probability(int(l));
-      sumAnalytic += analytic.Probability(int(l));
-      analyticDiffers += std::abs(analytic.Probability(int(l)) - power.Probability(int(l))) > 1e-3f;
+      sum += power.Probability(int(l));
     }
     EXPECT_EQ(power.Empty(), !any);
-    EXPECT_EQ(analytic.Empty(), !any);
     if (!any) continue;
     ++nonEmpty;
-    EXPECT_NEAR(sumPower, 1.0, 1e-5);
-    EXPECT_NEAR(sumAnalytic, 1.0, 1e-5);
+    EXPECT_NEAR(sum, 1.0, 1e-5);
   }
-  // The draw must be a real test: most points see lights, and the pmfs differ.
   EXPECT_GT(nonEmpty, 100);
-  EXPECT_GT(analyticDiffers, 100);
 }
 
 // Sample(u) for u uniform draws each light with the probability Probability() states.
-TEST(LightSelection, SampleFrequenciesMatchTheStatedPmfChiSquare) {
+TEST(LightSelection, PowerSampleFrequenciesMatchThePmfChiSquare) {
   const Scene scene = LoadScene(ManyLightsPath);
   const std::vector<SurfacePoint> points = RandomSurfaces(scene, 40, 5);
-  UnshadowedTerms terms;
-  UnshadowedScratch scratch;
-  ComputeUnshadowedTerms(scene, SceneLightGeometry(scene), DefaultSimdIsa(), points, terms, scratch);
-  const std::vector<float>& unshadowed = terms.unshadowed;
-  const size_t n = scene.lights.size();
-  const int tests = 2 * int(points.size());
+  std::vector<double> probability(scene.lights.size());
   int tested = 0;
-  for (size_t k = 0; k < points.size(); ++k)
-    for (int analytic = 0; analytic < 2; ++analytic) {
-      LightPmf pmf;
-      pmf.Build(scene, points[k].position, points[k].ng,
-                analytic ? std::span<const float>(unshadowed.data() + k * n, n) : std::span<const float>{});
-      if (pmf.Empty()) continue;
-      const int samples = 200000;
-      std::vector<int64_t> counts(n, 0);
-      Rng rng(100 + k);
-      for (int i = 0; i < samples; ++i) {
-        const auto c = pmf.Sample(rng.Uniform());
-        ASSERT_TRUE(c);
-        ASSERT_GT(c->probability, 0);
-        EXPECT_EQ(c->probability, pmf.Probability(c->light));
-        ++counts[c->light];
-      }
-      // Pearson's statistic over the lights, those expected fewer than 5 times pooled.
-      double chi2 = 0, pooledExpected = 0;
-      int64_t pooledCount = 0;
-      int cells = 0;
-      for (size_t l = 0; l < n; ++l) {
-        const double expected = double(samples) * pmf.Probability(int(l));
-        if (expected == 0) {
-          EXPECT_EQ(counts[l], 0) << "a light of probability 0 was drawn";
-          continue;
-        }
-        if (expected < 5) {
-          pooledExpected += expected;
-          pooledCount += counts[l];
-          continue;
-        }
-        chi2 += (counts[l] - expected) * (counts[l] - expected) / expected;
-        ++cells;
-      }
-      if (pooledExpected > 0) {
-        chi2 += (pooledCount - pooledExpected) * (pooledCount - pooledExpected) / pooledExpected;
-        ++cells;
-      }
-      if (cells < 2) continue;
-      const double p = test::Chi2PValue(chi2, cells - 1);
-      EXPECT_GT(p, test::SidakSignificance(0.01, tests)) << "point " << k << (analytic ? " analytic" : " power");
-      ++tested;
-    }
+  for (size_t k = 0; k < points.size(); ++k) {
+    LightPmf pmf;
+    pmf.Build(scene, points[k].position, points[k].ng);
+    if (pmf.Empty()) continue;
+    for (size_t l = 0; l < probability.size(); ++l) probability[l] = pmf.Probability(int(l));
+    Rng rng(100 + k);
+    tested += ExpectDrawsMatch([&] { return pmf.Sample(rng.Uniform()); }, probability, int(points.size()),
+                               "point " + std::to_string(k));
+  }
   EXPECT_GT(tested, 20);
 }
 
@@ -239,44 +216,14 @@ TEST(TileLightList, SampleFrequenciesMatchTheStatedPmfChiSquare) {
     UnshadowedScratch scratch;
     BuildTileLightList(scene, geometry, DefaultSimdIsa(), points, exactLights, AnalyticSelectionFloor, list, scratch);
     std::vector<float> tail, floor;
+    std::vector<double> probability(n);
     for (size_t k = 0; k < 20; ++k) {
       const TilePointPmf pmf(list, k, points[k].position, points[k].ng, tail, floor);
       if (pmf.Empty()) continue;
-      const int samples = 200000;
-      std::vector<int64_t> counts(n, 0);
+      for (size_t l = 0; l < n; ++l) probability[l] = pmf.Probability(int(l));
       Rng rng(300 + k);
-      for (int i = 0; i < samples; ++i) {
-        const auto c = pmf.Sample(rng.Uniform());
-        ASSERT_TRUE(c);
-        ASSERT_GT(c->probability, 0);
-        EXPECT_EQ(c->probability, pmf.Probability(c->light));
-        ++counts[c->light];
-      }
-      double chi2 = 0, pooledExpected = 0;
-      int64_t pooledCount = 0;
-      int cells = 0;
-      for (size_t l = 0; l < n; ++l) {
-        const double expected = double(samples) * pmf.Probability(int(l));
-        if (expected == 0) {
-          EXPECT_EQ(counts[l], 0) << "a light of probability 0 was drawn";
-          continue;
-        }
-        if (expected < 5) {
-          pooledExpected += expected;
-          pooledCount += counts[l];
-          continue;
-        }
-        chi2 += (counts[l] - expected) * (counts[l] - expected) / expected;
-        ++cells;
-      }
-      if (pooledExpected > 0) {
-        chi2 += (pooledCount - pooledExpected) * (pooledCount - pooledExpected) / pooledExpected;
-        ++cells;
-      }
-      if (cells < 2) continue;
-      EXPECT_GT(test::Chi2PValue(chi2, cells - 1), test::SidakSignificance(0.01, tests))
-          << "K " << exactLights << " point " << k;
-      ++tested;
+      tested += ExpectDrawsMatch([&] { return pmf.Sample(rng.Uniform()); }, probability, tests,
+                                 "K " + std::to_string(exactLights) + " point " + std::to_string(k));
     }
   }
   EXPECT_GT(tested, 20);

@@ -26,57 +26,35 @@ namespace {
 float UnshadowedWeight(float u) { return u > 0 && u < std::numeric_limits<float>::max() ? u : 0.0f; }
 }  // namespace
 
-void LightPmf::Build(const Scene& scene, Vec3f p, Vec3f ng, std::span<const float> unshadowed, float floor) {
+void LightPmf::Build(const Scene& scene, Vec3f p, Vec3f ng) {
   const size_t n = scene.lights.size();
-  scene_ = &scene;
-  p_ = p;
   probability_.assign(n, 0.0f);
-  solidAngle_.assign(n, unshadowed.empty() ? 0.0f : -1.0f);
+  solidAngle_.assign(n, 0.0f);
   candidates_.clear();
   cumulative_.clear();
 
-  // The power weights: luminance x solid angle (exact, or for the floor the centroid's
-  // point-light estimate), tiny but non-zero where that rounds to 0.
-  float powerTotal = 0, analyticTotal = 0;
+  // Luminance x solid angle, tiny but non-zero where that rounds to 0.
+  float total = 0;
   for (size_t i = 0; i < n; ++i) {
     const PolygonLight& light = scene.lights[i];
     if (!(MaxComponent(light.Radiance()) > 0) || !LightCanReach(light, p, ng)) continue;
-    float omega;
-    if (unshadowed.empty()) {
-      omega = solidAngle_[i] = light.SolidAngle(p);
-    } else {
-      const Vec3f toPoint = p - light.Centroid();
-      const float d2 = LengthSquared(toPoint);
-      omega = std::min(TwoPi, light.Area() * std::abs(Dot(light.Normal(), toPoint)) / (d2 * std::sqrt(d2)));
-    }
-    float w = Luminance(light.Radiance()) * omega;
+    solidAngle_[i] = light.SolidAngle(p);
+    float w = Luminance(light.Radiance()) * solidAngle_[i];
     if (!(w > 0)) w = 1e-12f;
     probability_[i] = w;
-    powerTotal += w;
-    if (!unshadowed.empty()) analyticTotal += UnshadowedWeight(unshadowed[i]);
+    total += w;
     candidates_.push_back(int(i));
   }
   if (candidates_.empty()) return;
-
-  // p_l = (1 - e) Y(U_l) / sum Y(U) + e p_floor,l (the floor alone where U is 0 everywhere).
-  const bool analytic = !unshadowed.empty() && analyticTotal > 0 && std::isfinite(analyticTotal);
-  const float powerShare = analytic ? floor / powerTotal : 1 / powerTotal;
-  const float analyticShare = analytic ? (1 - floor) / analyticTotal : 0;
   float acc = 0;
   for (int i : candidates_) {
-    const float u = analytic ? UnshadowedWeight(unshadowed[i]) : 0.0f;
-    probability_[i] = probability_[i] * powerShare + u * analyticShare;
+    probability_[i] /= total;
     acc += probability_[i];
     cumulative_.push_back(acc);
   }
   // Normalise the rounding away, so that Probability() is the frequency Sample() realises.
   for (int i : candidates_) probability_[i] /= acc;
   for (float& c : cumulative_) c /= acc;
-}
-
-float LightPmf::SolidAngle(int light) const {
-  if (solidAngle_[light] < 0) solidAngle_[light] = scene_->lights[light].SolidAngle(p_);
-  return solidAngle_[light];
 }
 
 std::optional<LightChoice> LightPmf::Sample(float u) const {
@@ -86,7 +64,7 @@ std::optional<LightChoice> LightPmf::Sample(float u) const {
   size_t k = size_t(std::upper_bound(cumulative_.begin(), cumulative_.end(), u) - cumulative_.begin());
   k = std::min(k, candidates_.size() - 1);
   const int light = candidates_[k];
-  return LightChoice{light, probability_[light], SolidAngle(light)};
+  return LightChoice{light, probability_[light], solidAngle_[light]};
 }
 
 float AnalyticSpecularProbability(float albedoProbability, float unshadowedTotal, float unshadowedDiffuse) {

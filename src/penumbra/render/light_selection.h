@@ -2,8 +2,9 @@
 // Choosing one light per sample for next-event estimation in the reference renderer.
 //
 // Two probability mass functions over the scene's lights at a shading point:
-//   power     p_l proportional to luminance(L_l) x solid angle of l, blind to the BSDF;
-//   analytic  p_l = (1 - e) Y(U_l) / sum_k Y(U_k) + e p_floor,l,
+//   power     p_l proportional to luminance(L_l) x solid angle of l, blind to the BSDF
+//             (LightPmf);
+//   analytic  p_l = (1 - e) Y(U_l) / sum_k Y(U_k) + e p_floor,l (TileLightList, below),
 // Y the luminance and U_l the light's unshadowed shading in closed form (the LTC terms of
 // AnalyticShader: diffuse and GGX lobes, Heitz et al. 2016), which already weighs the BSDF,
 // the cosine and the light's shape. The floor, with share e = AnalyticSelectionFloor, is the
@@ -12,8 +13,7 @@
 // polygon edge, cost more than the LTC terms where lights are many): the LTC is approximate
 // (and U_l is 0 where it clips a light that the true BSDF still sees), so every light that
 // can send anything to the point keeps a non-zero probability and the estimator stays
-// unbiased. Both pmfs are 0 exactly for the lights that face away from the point or lie
-// entirely below its geometric horizon.
+// unbiased.
 
 #include <optional>
 #include <span>
@@ -50,31 +50,26 @@ struct LightChoice {
   float solidAngle = 0;  // of the chosen light at the shading point
 };
 
-// The light-selection pmf at one shading point. Build() once per point, then Sample() and
-// Probability() as often as needed; reused from point to point without allocating once it has
-// grown to the light count.
+// The power pmf at one shading point: 0 exactly for the lights that face away from the point or
+// lie entirely below its geometric horizon (LightCanReach). Build() once per point, then
+// Sample() and Probability() as often as needed; reused from point to point without allocating
+// once it has grown to the light count.
 class LightPmf {
  public:
-  // The power pmf at (p, ng); with 'unshadowedLuminance' (Y(U_l) for every light of the scene,
-  // see UnshadowedLuminance) the analytic one with floor share 'floor'.
-  void Build(const Scene& scene, Vec3f p, Vec3f ng, std::span<const float> unshadowedLuminance = {},
-             float floor = AnalyticSelectionFloor);
+  void Build(const Scene& scene, Vec3f p, Vec3f ng);
   // No light can reach the point.
   bool Empty() const { return candidates_.empty(); }
   // The light whose cumulative interval holds u in [0, 1).
   std::optional<LightChoice> Sample(float u) const;
   float Probability(int light) const { return probability_[light]; }
-  // The exact solid angle of a candidate light at the point (computed on first use with the
-  // analytic pmf, whose floor does not need it).
-  float SolidAngle(int light) const;
+  // The solid angle of a candidate light at the point.
+  float SolidAngle(int light) const { return solidAngle_[light]; }
   // The lights with a non-zero probability, in index order.
   std::span<const int> Candidates() const { return candidates_; }
 
  private:
-  const Scene* scene_ = nullptr;
-  Vec3f p_;
   std::vector<float> probability_, cumulative_;  // cumulative_: over candidates_
-  mutable std::vector<float> solidAngle_;        // < 0: not computed yet
+  std::vector<float> solidAngle_;
   std::vector<int> candidates_;
 };
 

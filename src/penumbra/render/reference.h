@@ -3,10 +3,12 @@
 // indirect bounces. Per sample: one camera ray (jittered over the pixel: a box filter,
 // or through its centre), then two strategies combined by multiple importance sampling
 // (Veach 1997, Sec. 9.2: the multi-sample model, one sample per strategy), each with its own shadow ray:
-//   light: one light l chosen from the pmf p_l (LightPmf: power or analytic), then a
+//   light: one light l chosen from the pmf p_l (LightPmf: power; TileLightList: analytic), then a
 //          direction on it by solid angle, pdf p_l q_l(wi);
-//   BSDF:  a direction from the BSDF, pdf q_f(wi), which counts for every light l it meets
-//          (the light strategy's pdf of that direction is p_l q_l(wi)).
+//   BSDF:  a direction from the BSDF, pdf q_f(wi), which counts for the light l it sees (the
+//          light strategy's pdf of that direction is p_l q_l(wi)): above 8 lights the
+//          direction is traced to its closest hit, else every light's polygon is intersected
+//          and each light met gets its own shadow ray (a nearer light occluding a farther one).
 // The weights use the same p_l the light strategy draws with, so any pmf that is positive
 // wherever a light contributes gives an unbiased image. Deterministic for a seed.
 
