@@ -303,8 +303,9 @@ int RunRender(const RenderArgs& args) {
   stats.width = width;
   stats.height = height;
   // A scene whose light count makes the render explode: say so before the wait.
-  const double forecast = EstimatedRenderSeconds(method, width, height, spp, scene.lights.size(),
-                                                 std::max(args.frames, 1), stats.threads, args.rayBudget);
+  const double forecast =
+      EstimatedRenderSeconds(method, width, height, spp, scene.lights.size(), std::max(args.frames, 1), stats.threads,
+                             args.rayBudget, args.exactLights.value_or(DefaultExactLights));
   if (scene.lights.size() > 64 && forecast > 60) {
     char text[160];
     std::snprintf(text, sizeof text, ": %zu lights at %dx%d: this render will take about %.0f s on %d threads",

@@ -160,7 +160,11 @@ TEST(CostEstimate, GrowsWithPixelsLightsAndSamples) {
   EXPECT_NEAR(EstimatedRenderSeconds(Method::Ratio, 128, 128, 1, 2001, 4, 2), 4 * one, 1e-9);
   EXPECT_NEAR(EstimatedRenderSeconds(Method::Ratio, 128, 128, 1, 2001, 1, 1), 2 * one, 1e-9);
   EXPECT_NEAR(EstimatedRenderSeconds(Method::Ratio, 128, 128, 4, 2001, 1, 2), one * (15 + 4 * 55) / 70.0, 1e-9);
-  EXPECT_NEAR(EstimatedRenderSeconds(Method::Reference, 64, 64, 4, 2001, 1, 2), 64.0 * 64 * 4 * 2001 * 45e-9 / 2, 1e-9);
+  // The reference: K lights of each tile's list with their LTC terms, the rest estimated.
+  EXPECT_NEAR(EstimatedRenderSeconds(Method::Reference, 64, 64, 4, 2001, 1, 2, 0, 32),
+              64.0 * 64 * 4 * (32 * 26e-9 + 1969 * 5e-9) / 2, 1e-9);
+  EXPECT_NEAR(EstimatedRenderSeconds(Method::Reference, 64, 64, 4, 20, 1, 2, 0, 32), 64.0 * 64 * 4 * 20 * 26e-9 / 2,
+              1e-9);
   // A ray budget: U of every light, then K rays per pixel whatever the light count.
   const double budget = EstimatedRenderSeconds(Method::Ratio, 128, 128, 1, 2001, 1, 2, 8);
   EXPECT_NEAR(budget, 128.0 * 128 * (2001 * 15e-9 + 8 * 100e-9) / 2, 1e-9);

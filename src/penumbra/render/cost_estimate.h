@@ -8,15 +8,18 @@
 //     can only save some of it; non-rectangular lights sample in scalar code, several times
 //     slower);
 //   analytic: 15 ns per pixel and light;
-//   reference: 45 ns per sample and light (each sample weighs every light to choose one).
+//   reference: per sample, 26 ns for each of the K exact lights of its tile's list (the LTC terms,
+//     the floor's reach test) and 5 ns for each other light (its point-light estimate; all
+//     measured on the 64- and 256-light halls, docs/methods.md, "Tile light lists").
 
 #include <cstddef>
 
+#include "penumbra/render/light_selection.h"
 #include "penumbra/render/methods.h"
 
 namespace penumbra {
 
 double EstimatedRenderSeconds(Method method, int width, int height, int spp, size_t lights, int frames, int threads,
-                              int rayBudget = 0);
+                              int rayBudget = 0, int exactLights = DefaultExactLights);
 
 }  // namespace penumbra
