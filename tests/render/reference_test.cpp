@@ -156,6 +156,58 @@ TEST(ReferenceRobustness, NoLightLeaksUnderAWallStandingOnTheFloor) {
   EXPECT_GT(lit, 400) << "the light side of the wall must be lit";
 }
 
+// A floor under nine lights that are scene geometry (so the BSDF strategy traces its closest
+// hits), with a single-sided board between them whose back faces the floor: the floor below it
+// must be dark. Camera rays cull single-sided back faces; the BSDF's closest-hit rays must not,
+// or they would see the lights through the board that the light strategy's occlusion rays
+// find blocked.
+TEST(ReferenceOcclusion, SingleSidedBoardSeenFromBehindShadowsLightsThatAreGeometry) {
+  Scene scene = LambertFloor(0.7f);
+  Material board = test::LambertMaterial(Vec3f(0.5f), "board");
+  board.doubleSided = false;
+  scene.materials.push_back(board);
+  // Counter-clockwise seen from above: its front faces up, its back the floor.
+  test::AddQuad(scene, {{-2, 0.5f, 2}, {2, 0.5f, 2}, {2, 0.5f, -2}, {-2, 0.5f, -2}}, 1, "board");
+  Material emitter = test::LambertMaterial(Vec3f(0), "emitter");
+  emitter.emission = Vec3f(4);
+  emitter.doubleSided = false;
+  scene.materials.push_back(emitter);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      const float x = -0.6f + 0.6f * i, z = -0.6f + 0.6f * j, h = 0.2f;
+      // Counter-clockwise seen from below: emits down.
+      test::AddQuad(scene, {{x - h, 1, z - h}, {x + h, 1, z - h}, {x + h, 1, z + h}, {x - h, 1, z + h}}, 2, "light");
+    }
+  BuildEmissiveLights(scene, "test");
+  ASSERT_EQ(scene.lights.size(), 9u);
+  Camera camera;
+  camera.position = {0, 0.3f, 0};  // between the floor and the board
+  camera.forward = {0, -1, 0};
+  camera.up = {0, 0, -1};
+  camera.right = Cross(camera.forward, camera.up);
+  camera.yfov = 1.2f;
+  scene.cameras.push_back(camera);
+  scene.ComputeBounds();
+  ReferenceOptions options;
+  options.spp = 16;
+  options.pixelCenter = true;
+  for (LightSelection selection : {LightSelection::Analytic, LightSelection::Power}) {
+    options.lightSelection = selection;
+    const Image img = test::RenderReferenceImage(scene, 16, 16, options);
+    double sum = 0;
+    for (int y = 0; y < 16; ++y)
+      for (int x = 0; x < 16; ++x) sum += img.At(x, y, 0) + img.At(x, y, 1) + img.At(x, y, 2);
+    EXPECT_EQ(sum, 0.0) << LightSelectionName(selection) << ": light leaked through the board's back face";
+  }
+  // Without the board the same floor is lit: the test can fail.
+  Scene open = scene;
+  for (size_t t = 0; t < open.mesh.TriangleCount(); ++t)
+    if (open.mesh.triangleMaterial[t] == 1)
+      for (int k = 0; k < 3; ++k) open.mesh.positions[open.mesh.indices[3 * t + k]].y = -5;  // below the floor
+  const Image lit = test::RenderReferenceImage(open, 16, 16, options);
+  EXPECT_GT(lit.At(8, 8, 0), 0.1f);
+}
+
 // Mean of independent renders vs a long render: per-pixel z-scores, and one z-score
 // for the whole image (which would reveal a small bias shared by all pixels).
 void ExpectUnbiased(const std::string& path, int size) {

@@ -99,7 +99,18 @@ EmbreeScene::EmbreeScene(const EmbreeDevice& device, const Scene& scene) : sourc
 
 EmbreeScene::~EmbreeScene() { rtcReleaseScene(scene_); }
 
+namespace {
+// An intersection context that says whether the filter culls single-sided back faces (camera
+// rays) or lets every surface be hit, as occlusion rays see them (Embree passes the filter a
+// pointer to the context it was given, the first member).
+struct CullingContext {
+  RTCIntersectContext context;
+  bool cullBackFaces;
+};
+}  // namespace
+
 void EmbreeScene::CullBackFaces(const RTCFilterFunctionNArguments* args) {
+  if (!reinterpret_cast<const CullingContext*>(args->context)->cullBackFaces) return;
   const auto* self = static_cast<const EmbreeScene*>(args->geometryUserPtr);
   const TriangleMesh& mesh = self->source_->mesh;
   for (unsigned i = 0; i < args->N; ++i) {
@@ -123,10 +134,12 @@ void EmbreeScene::Intersect(std::span<const Ray> rays, std::span<RayHit> hits) c
   IntersectPackets(rays, hits, false);
 }
 
-void EmbreeScene::IntersectPackets(std::span<const Ray> rays, std::span<RayHit> hits, bool coherent) const {
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  context.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+void EmbreeScene::IntersectPackets(std::span<const Ray> rays, std::span<RayHit> hits, bool camera) const {
+  CullingContext culling;
+  rtcInitIntersectContext(&culling.context);
+  culling.context.flags = camera ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  culling.cullBackFaces = camera;
+  RTCIntersectContext& context = culling.context;
   for (size_t base = 0; base < rays.size(); base += 16) {
     alignas(64) RTCRayHit16 packet;
     alignas(64) int valid[16];

@@ -62,7 +62,8 @@ class EmbreeScene {
 
   // Closest hits of camera rays, in 16-wide coherent packets (the spans' sizes match).
   void IntersectCamera(std::span<const Ray> rays, std::span<RayHit> hits) const;
-  // Closest hits of incoherent rays (e.g. BSDF samples), in 16-wide packets.
+  // Closest hits of incoherent rays (BSDF directions), in 16-wide packets, with every surface
+  // hit from either side, as occlusion rays see them.
   void Intersect(std::span<const Ray> rays, std::span<RayHit> hits) const;
   // occluded[i] = 1 when something lies on rays[i] between tnear and tfar (incoherent
   // 16-wide packets).
@@ -75,7 +76,8 @@ class EmbreeScene {
 
  private:
   static void CullBackFaces(const RTCFilterFunctionNArguments* args);
-  void IntersectPackets(std::span<const Ray> rays, std::span<RayHit> hits, bool coherent) const;
+  // camera: coherent packets that cull single-sided back faces; else incoherent, no culling.
+  void IntersectPackets(std::span<const Ray> rays, std::span<RayHit> hits, bool camera) const;
   RTCScene scene_ = nullptr;
   const Scene* source_;
   std::vector<uint8_t> singleSided_;  // per triangle
