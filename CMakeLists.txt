@@ -155,7 +155,7 @@ set_target_properties(blue-noise PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BIN
 # Google Benchmark programs (not part of the test suite: timings are reported, not asserted).
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
-  file(GLOB PENUMBRA_BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
+  file(GLOB PENUMBRA_BENCH_SOURCES CONFIGURE_DEPENDS microbench/*.cpp)
   add_executable(penumbra_bench ${PENUMBRA_BENCH_SOURCES})
   target_link_libraries(penumbra_bench PRIVATE penumbra_lib benchmark::benchmark_main)
   target_compile_definitions(penumbra_bench PRIVATE PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

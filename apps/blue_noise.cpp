@@ -14,6 +14,7 @@
 
 #include "penumbra/image/image.h"
 #include "penumbra/image/image_io.h"
+#include "penumbra/image/srgb.h"
 #include "penumbra/math/blue_noise.h"
 #include "penumbra/math/power_spectrum.h"
 #include "penumbra/util/log.h"

@@ -17,7 +17,7 @@
 #include <sstream>
 
 #include "penumbra/accel/embree_scene.h"
-#include "penumbra/bench/frame_bench.h"
+#include "penumbra/profile/frame_bench.h"
 #include "penumbra/image/comparison.h"
 #include "penumbra/image/image_io.h"
 #include "penumbra/image/metrics.h"

@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "penumbra/image/image_io.h"
-#include "penumbra/scene/texture.h"
+#include "penumbra/image/srgb.h"
 #include "penumbra/util/error.h"
 
 namespace penumbra {

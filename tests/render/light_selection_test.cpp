@@ -189,11 +189,15 @@ TEST(TileLightList, PmfIsNormalisedAndPositiveWhereALightContributes) {
         const float p = pmf.Probability(int(l));
         const bool contributes = CanContribute(scene.lights[l], sp);
         any = any || contributes;
-        if (contributes) EXPECT_GT(p, 0) << "K " << exactLights << " point " << k << " light " << l;
+        if (contributes) {
+          EXPECT_GT(p, 0) << "K " << exactLights << " point " << k << " light " << l;
+        }
         EXPECT_GE(p, 0);
         sum += p;
       }
-      if (any) EXPECT_FALSE(pmf.Empty()) << "point " << k;
+      if (any) {
+        EXPECT_FALSE(pmf.Empty()) << "point " << k;
+      }
       if (pmf.Empty()) continue;
       ++nonEmpty;
       EXPECT_NEAR(sum, 1.0, 1e-5) << "K " << exactLights << " point " << k;

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "penumbra/image/srgb.h"
 #include "penumbra/render/surface.h"
 #include "penumbra/scene/loaders.h"
 #include "penumbra/util/error.h"

@@ -158,7 +158,10 @@ class StudyCli : public ::testing::Test {
   }
   int Run(const std::vector<std::string>& args, std::string* err = nullptr) const {
     std::string cmd = "cd " + Quote((root_ / "work").string()) + " && " + Quote(PENUMBRA_CLI);
-    for (const std::string& a : args) cmd += " " + Quote(a);
+    for (const std::string& a : args) {
+      cmd += ' ';  // appended apart: GCC 12's -Wrestrict misreads " " + Quote(a) here
+      cmd += Quote(a);
+    }
     cmd += " >" + Quote((root_ / "out.log").string()) + " 2>" + Quote((root_ / "err.log").string());
     const int raw = std::system(cmd.c_str());
     if (err) *err = ReadAll(root_ / "err.log");
@@ -406,7 +409,9 @@ TEST_F(StudyCli, LightSweepWritesItsTableAndPlot) {
     std::stringstream ls(line);
     for (std::string item; std::getline(ls, item, ',');) f.push_back(item);
     ASSERT_EQ(f.size(), 7u) << line;
-    ++rows[f[0] + " " + f[1] + " " + f[3]];
+    std::ostringstream key;
+    key << f[0] << ' ' << f[1] << ' ' << f[3];
+    ++rows[key.str()];
     EXPECT_GT(std::stod(f[4]), 0) << line;
     EXPECT_TRUE(std::isfinite(std::stod(f[5])) && std::stod(f[5]) > 0) << line;
   }

@@ -15,6 +15,7 @@
 #include <span>
 #include <vector>
 
+#include "penumbra/math/ray.h"
 #include "penumbra/math/vec.h"
 #include "penumbra/scene/scene.h"
 
@@ -22,22 +23,11 @@ namespace penumbra {
 
 inline constexpr uint32_t NoHit = std::numeric_limits<uint32_t>::max();
 
-struct Ray {
-  Vec3f origin;
-  float tnear = 0;
-  Vec3f direction;
-  float tfar = std::numeric_limits<float>::infinity();
-};
-
 struct RayHit {
   float t = 0;
   uint32_t triangle = NoHit;  // NoHit when the ray escaped
   float u = 0, v = 0;         // barycentrics of vertices 1 and 2
 };
-
-// Offset a ray origin on a surface along the geometric normal, to the side of 'w', by a
-// few float ulps of the position (Waechter & Binder 2019, Ray Tracing Gems ch. 6).
-Vec3f OffsetRayOrigin(Vec3f p, Vec3f ng, Vec3f w);
 
 class EmbreeDevice {
  public:

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "penumbra/scene/texture.h"
+#include "penumbra/image/srgb.h"
 
 namespace penumbra {
 

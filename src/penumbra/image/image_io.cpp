@@ -20,7 +20,7 @@
 #include <mutex>
 #include <thread>
 
-#include "penumbra/scene/texture.h"
+#include "penumbra/image/srgb.h"
 #include "penumbra/util/error.h"
 #include "penumbra/util/input_file.h"
 #include "penumbra/util/output_file.h"

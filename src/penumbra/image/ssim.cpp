@@ -5,7 +5,7 @@
 #include <string>
 
 #include "penumbra/image/convolution.h"
-#include "penumbra/scene/texture.h"
+#include "penumbra/image/srgb.h"
 
 namespace penumbra {
 

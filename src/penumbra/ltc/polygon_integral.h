@@ -30,7 +30,7 @@ float EdgeIntegral(Vec3f a, Vec3f b);
 // journey from research to production"), measured against the exact form in the tests.
 float EdgeIntegralFast(Vec3f a, Vec3f b);
 
-// Which edge form the polygon integrals use (measured in bench/analytic_bench.cpp and
+// Which edge form the polygon integrals use (measured in microbench/analytic_bench.cpp and
 // tests/ltc/polygon_integral_test.cpp).
 enum class EdgeForm { Exact, Fast };
 

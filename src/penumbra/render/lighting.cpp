@@ -26,7 +26,6 @@ namespace {
 constexpr int TileSize = LightingTileSize;
 constexpr int ConditionedTries = 8;  // K of the conditioned lobe samplers
 constexpr int SampleBatch = 64;      // shadow rays per pixel traced at once (at most)
-constexpr float ShadowRayShortening = 1e-4f;  // relative, as in the reference renderer
 
 // The outputs, in LightingBuffers' order.
 enum Output { U, UN, SN, PerLightRatio, AverageVisibility, HardShadow, Probabilities, OutputCount };
@@ -90,14 +89,6 @@ struct TileWork {
   double analyticMs = 0, samplingMs = 0, traceMs = 0, compositeMs = 0;
 };
 
-Ray ShadowRay(Vec3f position, Vec3f ng, Vec3f wi, float distance) {
-  Ray r;
-  r.origin = OffsetRayOrigin(position, ng, wi);
-  r.direction = wi;
-  r.tnear = 0;
-  r.tfar = distance * (1 - ShadowRayShortening);
-  return r;
-}
 
 
 // The scalar reference's sampler for pixel k and one light: ShadowRayMis and, for the conditioned

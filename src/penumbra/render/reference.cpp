@@ -21,7 +21,6 @@ namespace penumbra {
 namespace {
 
 constexpr int TileSize = 16;
-constexpr float ShadowRayShortening = 1e-4f;  // relative: stop short of the light's own plane
 // Above this many lights a BSDF direction is traced to its closest hit rather than intersected
 // with every light's polygon (docs/methods.md, "Tile light lists").
 constexpr size_t ClosestHitLights = 8;
@@ -195,12 +194,7 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
       const LobeMixture lobes{bsdf, specularProbability};
 
       auto addShadowRay = [&](Vec3f wi, float distance, Vec3f value) {
-        Ray r;
-        r.origin = OffsetRayOrigin(sp.position, sp.ng, wi);
-        r.direction = wi;
-        r.tnear = 0;
-        r.tfar = distance * (1 - ShadowRayShortening);
-        w.shadowRays.push_back(r);
+        w.shadowRays.push_back(ShadowRay(sp.position, sp.ng, wi, distance));
         w.shadowValue.push_back(value);
         w.shadowPixel.push_back(pixel);
       };

@@ -34,7 +34,4 @@ class Texture {
   bool nearest_;
 };
 
-float SrgbToLinear(float v);
-float LinearToSrgb(float v);
-
 }  // namespace penumbra

@@ -7,7 +7,7 @@
 #include <tbb/parallel_for.h>
 
 #include "penumbra/image/error_image.h"
-#include "penumbra/scene/texture.h"
+#include "penumbra/image/srgb.h"
 
 namespace penumbra {
 

@@ -1,4 +1,4 @@
-#include "penumbra/bench/frame_bench.h"
+#include "penumbra/profile/frame_bench.h"
 
 #include <nlohmann/json.hpp>
 

@@ -1,0 +1,36 @@
+#pragma once
+// Rays, and how penumbra starts them on a surface and ends them short of a light.
+
+#include <limits>
+
+#include "penumbra/math/vec.h"
+
+namespace penumbra {
+
+struct Ray {
+  Vec3f origin;
+  float tnear = 0;
+  Vec3f direction;
+  float tfar = std::numeric_limits<float>::infinity();
+};
+
+// Offset a ray origin on a surface along the geometric normal, to the side of 'w', by a
+// few float ulps of the position (Waechter & Binder 2019, Ray Tracing Gems ch. 6).
+Vec3f OffsetRayOrigin(Vec3f p, Vec3f ng, Vec3f w);
+
+// Shadow rays stop this fraction of their length short of the light, so that the light's own
+// plane (and a surface coplanar with it) never occludes it.
+inline constexpr float ShadowRayShortening = 1e-4f;
+
+// The occlusion ray from a surface point (geometric normal ng) towards a light point
+// 'distance' away along the unit direction wi.
+inline Ray ShadowRay(Vec3f position, Vec3f ng, Vec3f wi, float distance) {
+  Ray r;
+  r.origin = OffsetRayOrigin(position, ng, wi);
+  r.direction = wi;
+  r.tnear = 0;
+  r.tfar = distance * (1 - ShadowRayShortening);
+  return r;
+}
+
+}  // namespace penumbra
