@@ -56,6 +56,17 @@ Scene LambertFloor(float albedo) {
   return scene;
 }
 
+// A camera at 'position' looking straight down (-y), its image's up along 'up'.
+Camera LookingDown(Vec3f position, float yfov, Vec3f up = {0, 0, -1}) {
+  Camera camera;
+  camera.position = position;
+  camera.forward = {0, -1, 0};
+  camera.up = up;
+  camera.right = Cross(camera.forward, camera.up);
+  camera.yfov = yfov;
+  return camera;
+}
+
 // A Lambertian floor (y = 0) under a parallel, downward square light, seen from above.
 Scene PlaneUnderSquareLight(float albedo, Vec3f radiance, std::vector<Vec3f>& lightPolygon) {
   Scene scene = LambertFloor(albedo);
@@ -63,12 +74,8 @@ Scene PlaneUnderSquareLight(float albedo, Vec3f radiance, std::vector<Vec3f>& li
   // The light: side 1 at height 1, counter-clockwise seen from below (emits down).
   lightPolygon = {{-0.5f, 1, -0.5f}, {0.5f, 1, -0.5f}, {0.5f, 1, 0.5f}, {-0.5f, 1, 0.5f}};
   scene.lights.emplace_back(lightPolygon, radiance, false, "square");
-  Camera camera;
-  camera.position = {0, 0.9f, 0};
-  camera.forward = {0, -1, 0};
-  camera.up = {0, 0, -1};
-  camera.right = Cross(camera.forward, camera.up);
-  camera.yfov = 2.2f;  // wide: the light's penumbra-free falloff over the floor
+  // Wide: the light's penumbra-free falloff over the floor.
+  const Camera camera = LookingDown({0, 0.9f, 0}, 2.2f);
   scene.cameras.push_back(camera);
   scene.ComputeBounds();
   return scene;
@@ -127,12 +134,9 @@ TEST(ReferenceRobustness, NoLightLeaksUnderAWallStandingOnTheFloor) {
                                                {-0.5f, 0.05f, 0.3f}},
                             Vec3f(50), false, "low");
   ASSERT_GT(scene.lights[0].Normal().x, 0.99f);
-  Camera camera;
-  camera.position = {0, 1.5f, 0};  // above the wall's plane: sees the floor on both sides
-  camera.forward = {0, -1, 0};
-  camera.up = {-1, 0, 0};
-  camera.right = Cross(camera.forward, camera.up);
-  camera.yfov = 0.25f;  // straight down at the floor around the wall's foot (x in [-0.19, 0.19])
+  // Above the wall's plane, straight down at the floor on both sides of its foot (x in
+  // [-0.19, 0.19]).
+  const Camera camera = LookingDown({0, 1.5f, 0}, 0.25f, {-1, 0, 0});
   scene.cameras.push_back(camera);
   scene.ComputeBounds();
   ReferenceOptions options;
@@ -180,12 +184,8 @@ TEST(ReferenceOcclusion, SingleSidedBoardSeenFromBehindShadowsLightsThatAreGeome
     }
   BuildEmissiveLights(scene, "test");
   ASSERT_EQ(scene.lights.size(), 9u);
-  Camera camera;
-  camera.position = {0, 0.3f, 0};  // between the floor and the board
-  camera.forward = {0, -1, 0};
-  camera.up = {0, 0, -1};
-  camera.right = Cross(camera.forward, camera.up);
-  camera.yfov = 1.2f;
+  // Between the floor and the board.
+  const Camera camera = LookingDown({0, 0.3f, 0}, 1.2f);
   scene.cameras.push_back(camera);
   scene.ComputeBounds();
   ReferenceOptions options;
@@ -389,12 +389,7 @@ TEST(ReferenceLightSelection, LambertFloorUnderNineLightsMatchesFormFactors) {
       const float r = 1.0f + float(i * 3 + j);
       scene.lights.emplace_back(quad, Vec3f(r, 10.0f / r, 2.0f), false, "light");
     }
-  Camera camera;
-  camera.position = {0, 0.5f, 0};
-  camera.forward = {0, -1, 0};
-  camera.up = {0, 0, -1};
-  camera.right = Cross(camera.forward, camera.up);
-  camera.yfov = 2.4f;
+  const Camera camera = LookingDown({0, 0.5f, 0}, 2.4f);
   scene.cameras.push_back(camera);
   scene.ComputeBounds();
 
