@@ -13,6 +13,7 @@
 #include "penumbra/render/camera.h"
 #include "penumbra/render/gbuffer.h"
 #include "penumbra/scene/loaders.h"
+#include "penumbra/util/flush_to_zero.h"
 
 namespace penumbra {
 namespace {
@@ -85,7 +86,7 @@ void SetRate(benchmark::State& state, size_t rays) {
 }
 
 void BM_ShadowPenumbraPackets16(benchmark::State& state) {
-  EnableFlushToZero();
+  const FlushToZeroScope ftz;
   auto& f = ShadowRayFixture::Get();
   std::vector<uint8_t> occluded(f.rays.size());
   for (auto _ : state) {
@@ -96,7 +97,7 @@ void BM_ShadowPenumbraPackets16(benchmark::State& state) {
 }
 
 void BM_ShadowEmbreeOccluded1M(benchmark::State& state) {
-  EnableFlushToZero();
+  const FlushToZeroScope ftz;
   auto& f = ShadowRayFixture::Get();
   std::vector<RTCRay> rays(f.rays.size());
   for (auto _ : state) {
@@ -114,7 +115,7 @@ void BM_ShadowEmbreeOccluded1M(benchmark::State& state) {
 }
 
 void BM_ShadowEmbreeOccluded1(benchmark::State& state) {
-  EnableFlushToZero();
+  const FlushToZeroScope ftz;
   auto& f = ShadowRayFixture::Get();
   for (auto _ : state) {
     RTCIntersectContext context;

@@ -1,13 +1,11 @@
 #include "penumbra/accel/embree_scene.h"
 
-#include <pmmintrin.h>
-#include <xmmintrin.h>
-
-#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
 #include <string>
+
+#include "penumbra/util/timer.h"
 
 namespace penumbra {
 
@@ -20,11 +18,6 @@ void ErrorCallback(void*, RTCError code, const char* message) {
 }
 
 }  // namespace
-
-void EnableFlushToZero() {
-  _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
-  _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
-}
 
 EmbreeDevice::EmbreeDevice() {
   // No "threads=" here: it would cap all of TBB in the process (docs/design.md section 4).
@@ -73,7 +66,7 @@ EmbreeScene::EmbreeScene(const EmbreeDevice& device, const Scene& scene) : sourc
     rtcReleaseScene(scene_);
     throw std::runtime_error("Embree could not build the scene (error " + std::to_string(int(error)) + ")");
   }
-  buildMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  buildMs_ = MillisecondsSince(start);
 }
 
 EmbreeScene::~EmbreeScene() { rtcReleaseScene(scene_); }

@@ -18,6 +18,7 @@
 #include "penumbra/math/ray.h"
 #include "penumbra/math/vec.h"
 #include "penumbra/scene/scene.h"
+#include "penumbra/util/flush_to_zero.h"
 
 namespace penumbra {
 
@@ -74,7 +75,5 @@ class EmbreeScene {
   double buildMs_ = 0;
 };
 
-// Sets flush-to-zero and denormals-are-zero in the calling thread (Embree's advice).
-void EnableFlushToZero();
 
 }  // namespace penumbra

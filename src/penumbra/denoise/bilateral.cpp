@@ -9,6 +9,7 @@
 #include "penumbra/denoise/fast_math.h"
 #include "penumbra/image/image.h"
 #include "penumbra/render/gbuffer.h"
+#include "penumbra/util/flush_to_zero.h"
 
 namespace penumbra {
 
@@ -16,7 +17,6 @@ namespace {
 
 using denoise_detail::FastExp;
 using denoise_detail::FastLog2;
-using denoise_detail::FlushDenormalsScope;
 using denoise_detail::KeepBits;
 using denoise_detail::KeepIf;
 using denoise_detail::LaneMask;
@@ -432,7 +432,7 @@ void TileFilter::Filter(const FilterSources& src, const Tile& tile, FilterStageT
   resultPlane_ = size_t(l.tileWidth()) * l.tileHeight();
   const Scratch s{guides_.data(), signal_.data(), footprint_.data(), horizontal_.data(), result_.data(),
                   horizontal_.data() + 6 * columns};
-  FlushDenormalsScope ftz;
+  const FlushToZeroScope ftz;
   if (planes == 6) FilterTile6(src, l, s, times);
   else FilterTile3(src, l, s, times);
 }

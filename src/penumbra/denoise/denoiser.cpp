@@ -13,16 +13,16 @@
 #include "penumbra/denoise/fast_math.h"
 #include "penumbra/render/gbuffer.h"
 #include "penumbra/util/parallel.h"
+#include "penumbra/util/timer.h"
+#include "penumbra/util/flush_to_zero.h"
 
 namespace penumbra {
 
 namespace {
 
-using denoise_detail::FlushDenormalsScope;
 using denoise_detail::KeepBits;
 using denoise_detail::LaneMask;
 using denoise_detail::SelectBits;
-using Clock = std::chrono::steady_clock;
 
 // Below this luminance of U_N the ratio S_N/U_N is undefined and taken as 1 (docs/design.md).
 constexpr int TileSize = TileFilter::MaxTile;
@@ -37,10 +37,6 @@ constexpr int TileSize = TileFilter::MaxTile;
 #define PENUMBRA_COMPOSITE_CLONES
 #endif
 
-double MsSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
 // Resizes only when the size differs, so that reused outputs allocate nothing.
 void EnsureImage(Image& image, int width, int height, int channels) {
   if (image.Width() != width || image.Height() != height || image.Channels() != channels)
@@ -50,7 +46,7 @@ void EnsureImage(Image& image, int width, int height, int channels) {
 template <typename F>
 void ParallelRows(int height, F&& body) {
   tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
-    FlushDenormalsScope ftz;
+    const FlushToZeroScope ftz;
     for (int y = rows.begin(); y != rows.end(); ++y) body(y);
   });
 }
@@ -193,12 +189,12 @@ void ShadowDenoiser::Run(const GBuffer& g, const Image& unshadowed, const Image&
     PrepareRow(width, g.valid.data() + row, shadowed.Data() + 3 * row, estimate.Data() + 3 * row,
                unshadowed.Data() + 3 * row, valid_.data() + row, ratio_.Row(y));
   });
-  timings.prepare = MsSince(start);
+  timings.prepare = MillisecondsSince(start);
 
   // Pass 1: the noise of the ratio, by total variation along lines.
   start = Clock::now();
   noiseEstimator_.Estimate(ratio_, options_.noiseRadius, options_.lineCount, seed, rawNoise_);
-  timings.noise = MsSince(start);
+  timings.noise = MillisecondsSince(start);
 
   // Pass 2: 3×3 box blur of the estimate, then each pixel's σ = saturate(s·noise)·R (s = noiseScale)
   // (· the caller's per-pixel filter scale), 0 where it passes through (σ <= 0.5:
@@ -230,7 +226,7 @@ void ShadowDenoiser::Run(const GBuffer& g, const Image& unshadowed, const Image&
   } else {
     out.radius = Image();
   }
-  timings.box = MsSince(start);
+  timings.box = MillisecondsSince(start);
 
   // Pass 3 and 4, tile by tile: the cross-bilateral Gaussian (horizontal, vertical; the same
   // weights for every plane), then the composite U · S_den/U_den. The background keeps its
@@ -272,7 +268,7 @@ void ShadowDenoiser::Run(const GBuffer& g, const Image& unshadowed, const Image&
       for (int x = tile.x0; x < tile.x1; ++x) filters |= sigma_[size_t(y) * width + x] > 0;
     if (filters) worker.filter.Filter(sources, tile, &worker.times);
     const auto compositeStart = Clock::now();
-    FlushDenormalsScope ftz;
+    const FlushToZeroScope ftz;
     const int tileWidth = tile.x1 - tile.x0;
     for (int y = tile.y0; y < tile.y1; ++y) {
       const size_t first = size_t(y) * width + tile.x0, local = size_t(y - tile.y0) * tileWidth;
@@ -290,10 +286,10 @@ void ShadowDenoiser::Run(const GBuffer& g, const Image& unshadowed, const Image&
       row.ratio = wantRatio ? outRatio + 3 * first : nullptr;
       Composite(row, withEstimate);
     }
-    worker.compositeMs += MsSince(compositeStart);
+    worker.compositeMs += MillisecondsSince(compositeStart);
   });
   // Share the fused pass's wall time by the threads' time in each stage.
-  const double wall = MsSince(start);
+  const double wall = MillisecondsSince(start);
   double h = 0, v = 0, c = 0;
   for (const TileWorker& w : workers_) {
     h += w.times.gather + w.times.horizontal;

@@ -6,11 +6,6 @@
 #include <bit>
 #include <cstdint>
 
-#if defined(__SSE__) || defined(__x86_64__)
-#include <pmmintrin.h>
-#include <xmmintrin.h>
-#endif
-
 namespace penumbra::denoise_detail {
 
 // v where keep is true, else +0. Integer masking, not ?: — GCC 12 (with the default
@@ -57,18 +52,5 @@ inline float FastLog2(float x) {
   const float ln = u - u2 * (0.5f - u * (1.0f / 3 - u * (0.25f - u * (0.2f - u * tail))));
   return float(e) + ln * 1.44269504f;
 }
-
-// Flush-to-zero and denormals-are-zero for the scope, restored after: TBB workers arrive
-// in whichever mode the last pass left them, and results must not depend on which.
-class FlushDenormalsScope {
- public:
-#if defined(__SSE__) || defined(__x86_64__)
-  FlushDenormalsScope() : saved_(_mm_getcsr()) { _mm_setcsr(saved_ | 0x8040); }  // FTZ | DAZ
-  ~FlushDenormalsScope() { _mm_setcsr(saved_); }
-
- private:
-  unsigned saved_;
-#endif
-};
 
 }  // namespace penumbra::denoise_detail

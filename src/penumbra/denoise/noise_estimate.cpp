@@ -12,12 +12,12 @@
 #include "penumbra/denoise/denoise_options.h"
 #include "penumbra/denoise/fast_math.h"
 #include "penumbra/math/rng.h"
+#include "penumbra/util/flush_to_zero.h"
 
 namespace penumbra {
 
 namespace {
 
-using denoise_detail::FlushDenormalsScope;
 using denoise_detail::KeepBits;
 using denoise_detail::KeepIf;
 using denoise_detail::LaneMask;
@@ -162,7 +162,7 @@ static_assert(Block == 8);
                                                     float* noise) {  // active: per run of Block
   const int width = ratio.Width(), height = ratio.Height(), R = lines.halfLength, L = lines.lineCount;
   const float full = float(2 * R - 1);
-  FlushDenormalsScope ftz;
+  const FlushToZeroScope ftz;
   for (int y = y0; y < y1; ++y) {
     const bool borderRow = y < R + 1 || y > height - R - 2;
     for (int x0 = 0; x0 < width; x0 += Block) {
@@ -320,7 +320,7 @@ void BoxBlur3x3(std::span<const float> in, std::span<const uint8_t> valid, int w
     throw std::invalid_argument("BoxBlur3x3: image sizes do not match");
   constexpr int Span = 256;
   tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
-    FlushDenormalsScope ftz;
+    const FlushToZeroScope ftz;
     // Column sums over the three rows for a span of columns, with one column either side
     // (0 outside the image): sum[i] is column x0 − 1 + i.
     float sum[Span + 2], count[Span + 2];

@@ -17,6 +17,7 @@
 #include "penumbra/util/simd_isa.h"
 #include "penumbra/util/timer.h"
 #include "penumbra/util/progress.h"
+#include "penumbra/util/flush_to_zero.h"
 
 namespace penumbra {
 
@@ -34,7 +35,7 @@ template <typename Cast>
 double TimeTiles(const std::vector<std::vector<Ray>>& tiles, Cast cast) {
   const auto t0 = Clock::now();
   tbb::parallel_for(tbb::blocked_range<size_t>(0, tiles.size(), 1), [&](const tbb::blocked_range<size_t>& range) {
-    EnableFlushToZero();
+    const FlushToZeroScope ftz;
     thread_local std::vector<uint8_t> occluded;
     thread_local std::vector<RayHit> hits;
     for (size_t t = range.begin(); t != range.end(); ++t) cast(tiles[t], occluded, hits);

@@ -11,6 +11,8 @@
 #include "penumbra/ltc/polygon_integral.h"
 #include "penumbra/render/analytic_simd.h"
 #include "penumbra/util/parallel.h"
+#include "penumbra/util/timer.h"
+#include "penumbra/util/flush_to_zero.h"
 
 namespace penumbra {
 
@@ -111,7 +113,7 @@ Image RenderAnalytic(const Scene& scene, const GBuffer& g, RenderStats& stats, S
   };
   tbb::enumerable_thread_specific<TileWork> workers;
   ParallelForTiles(g.width, g.height, 16, [&](const Tile& tile) {
-    EnableFlushToZero();
+    const FlushToZeroScope ftz;
     TileWork& w = workers.local();
     w.pixel.clear();
     for (int y = tile.y0; y < tile.y1; ++y)
@@ -138,7 +140,7 @@ Image RenderAnalytic(const Scene& scene, const GBuffer& g, RenderStats& stats, S
       image.SetRgb(int(w.pixel[k] % uint32_t(g.width)), int(w.pixel[k] / uint32_t(g.width)), w.sum[k]);
   });
   stats.passes.push_back(
-      {"analytic", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count()});
+      {"analytic", MillisecondsSince(start)});
   return image;
 }
 

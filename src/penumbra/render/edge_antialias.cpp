@@ -12,6 +12,7 @@
 #include "penumbra/render/analytic_simd.h"
 #include "penumbra/render/camera.h"
 #include "penumbra/util/timer.h"
+#include "penumbra/util/flush_to_zero.h"
 
 namespace penumbra {
 namespace {
@@ -127,7 +128,7 @@ void AntialiasEdges(const Scene& scene, const EmbreeScene& accel, const GBuffer&
   std::vector<Vec3f> resolved(edges.size());
   tbb::enumerable_thread_specific<EdgeWork> workers;
   tbb::parallel_for(tbb::blocked_range<size_t>(0, edges.size(), 16), [&](const tbb::blocked_range<size_t>& batch) {
-    EnableFlushToZero();
+    const FlushToZeroScope ftz;
     EdgeWork& w = workers.local();
     // K rays per pixel through its rotated R2 points (coherent packets of neighbouring rays).
     w.rays.clear();

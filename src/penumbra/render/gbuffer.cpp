@@ -7,6 +7,8 @@
 
 #include "penumbra/render/camera.h"
 #include "penumbra/util/parallel.h"
+#include "penumbra/util/timer.h"
+#include "penumbra/util/flush_to_zero.h"
 
 namespace penumbra {
 
@@ -76,7 +78,7 @@ void RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera& c
   };
   tbb::enumerable_thread_specific<TileRays> workers;
   ParallelForTiles(width, height, TileSize, [&](const Tile& tile) {
-    EnableFlushToZero();
+    const FlushToZeroScope ftz;
     TileRays& w = workers.local();
     TileCameraRays(cameraRays, tile, width, w.rays, w.pixels, subpixel);
     w.hits.resize(w.rays.size());
@@ -106,7 +108,7 @@ void RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera& c
     }
   });
   stats.cameraRays += n;
-  stats.AddPass("gbuffer", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  stats.AddPass("gbuffer", MillisecondsSince(start));
 }
 
 Image AlbedoImage(const GBuffer& g) {

@@ -131,16 +131,7 @@ bool LightCanReachBox(const PolygonLight& light, Vec3f lo, Vec3f hi) {
   return Dot(n, front - v) > tolerance || (light.TwoSided() && Dot(n, back - v) < -tolerance);
 }
 
-// The first index of 'cumulative' (ascending, the last entry the total) whose value exceeds x.
-size_t FindInterval(const std::vector<float>& cumulative, size_t begin, size_t end, float x) {
-  const size_t k = size_t(std::upper_bound(cumulative.begin() + begin, cumulative.begin() + end, x) - cumulative.begin());
-  return std::min(k, end - 1);
-}
-
-}  // namespace
-
-namespace {
-// LightPmf's floor weight: luminance x the point-light solid angle of the centroid,
+// The analytic pmf's floor weight: luminance x the point-light solid angle of the centroid,
 // min(2 pi, A |cos| / d^2), tiny but non-zero where that rounds to 0.
 float CentroidFloorWeight(const PolygonLight& light, Vec3f p) {
   const Vec3f toPoint = p - light.Centroid();

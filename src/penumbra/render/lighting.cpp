@@ -18,6 +18,7 @@
 #include "penumbra/util/parallel.h"
 #include "penumbra/util/timer.h"
 #include "penumbra/util/progress.h"
+#include "penumbra/util/flush_to_zero.h"
 
 namespace penumbra {
 
@@ -749,7 +750,7 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
                           conditioned,  scalarPoints,  spp, written[PerLightRatio]};
 
   ParallelForTiles(width, height, TileSize, [&](const Tile& tile) {
-    EnableFlushToZero();
+    const FlushToZeroScope ftz;
     TileWork& w = workers.local();
     SetUpTile(inputs, tile, w);
     if (options.rayBudget > 0)

@@ -15,6 +15,8 @@
 #include "penumbra/render/surface.h"
 #include "penumbra/util/parallel.h"
 #include "penumbra/util/progress.h"
+#include "penumbra/util/timer.h"
+#include "penumbra/util/flush_to_zero.h"
 
 namespace penumbra {
 
@@ -260,7 +262,7 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
       w.bsdfHits.resize(w.bsdfRays.size());
       const auto t0 = std::chrono::steady_clock::now();
       accel.Intersect(w.bsdfRays, w.bsdfHits);
-      w.shadowTraceMs += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      w.shadowTraceMs += MillisecondsSince(t0);
       w.shadowRayCount += w.bsdfRays.size();
       for (size_t i = 0; i < w.bsdfRays.size(); ++i) {
         const RayHit& hit = w.bsdfHits[i];
@@ -293,7 +295,7 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
     if (options.shadows && !w.shadowRays.empty()) {
       const auto t0 = std::chrono::steady_clock::now();
       accel.Occluded(w.shadowRays, w.occluded);
-      w.shadowTraceMs += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      w.shadowTraceMs += MillisecondsSince(t0);
       w.shadowRayCount += w.shadowRays.size();
     }
     for (size_t i = 0; i < w.shadowRays.size(); ++i) {
@@ -313,7 +315,7 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
   while (done < options.spp) {
     const int s0 = done, s1 = std::min(options.spp, done + passSamples);
     ParallelForTiles(width, height, TileSize, [&](const Tile& tile) {
-      EnableFlushToZero();
+      const FlushToZeroScope ftz;
       TileWork& w = workers.local();
       for (int s = s0; s < s1; ++s) renderTileSample(tile, s, w);
       progress.Advance(uint64_t(s1 - s0));
@@ -332,7 +334,7 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
   }
   progress.Done();
 
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  const double ms = MillisecondsSince(start);
   stats.passes.push_back({"reference", ms});
   stats.spp = options.spp;
   for (const TileWork& w : workers) {

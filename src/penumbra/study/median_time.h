@@ -6,6 +6,8 @@
 #include <chrono>
 #include <vector>
 
+#include "penumbra/util/timer.h"
+
 namespace penumbra {
 
 template <typename Render>
@@ -15,7 +17,7 @@ double MedianMs(Render&& render) {
   for (int k = 0; k < 3; ++k) {
     const auto t0 = Clock::now();
     render();
-    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    ms.push_back(MillisecondsSince(t0));
     if (ms[0] >= 1000) break;
   }
   std::sort(ms.begin(), ms.end());

@@ -3,6 +3,7 @@
 #include <exception>
 
 #include "penumbra/view/view_renderer.h"
+#include "penumbra/util/timer.h"
 
 namespace penumbra {
 
@@ -68,7 +69,7 @@ void RenderThread::Run() {
         continue;
       }
       frame->latencyMs =
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - handedOver).count();
+          MillisecondsSince(handedOver);
       mailbox_.Post(std::move(frame));
       ++posted;
       if (posted_) posted_();

@@ -6,6 +6,7 @@
 #include "penumbra/render/camera.h"
 #include "penumbra/render/edge_antialias.h"
 #include "penumbra/render/reference.h"
+#include "penumbra/util/timer.h"
 
 namespace penumbra {
 
@@ -150,10 +151,10 @@ bool ViewRenderer::Render(const ViewState& state, ViewFrame& frame, bool reshow)
   frame.linear = shown;
   frame.colour = image_;
   frame.stats.AddPass("view_encode",
-                      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - encodeStart).count());
+                      MillisecondsSince(encodeStart));
   frame.accumulated = accumulated_;
   frame.rendered = render;
-  frame.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  frame.milliseconds = MillisecondsSince(start);
   return true;
 }
 
