@@ -12,6 +12,7 @@ endif()
 option(PENUMBRA_NATIVE "Compile for this machine's CPU (-march=native)" OFF)
 option(PENUMBRA_BUILD_TESTS "Build the test suite" ON)
 option(PENUMBRA_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; docs/fuzzing.md)" OFF)
+option(PENUMBRA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (docs/sanitizers.md)" OFF)
 
 find_package(embree 3.13 REQUIRED)
 find_package(TBB REQUIRED)
@@ -40,6 +41,17 @@ if(PENUMBRA_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link ${PENUMBRA_SANITIZERS} -g)
   add_link_options(${PENUMBRA_SANITIZERS})
 endif()
+# The sanitized build (docs/sanitizers.md, scripts/test-sanitized.sh): penumbra's code, its
+# programs and its tests under ASan and UBSan (gcc or clang); any UBSan report aborts.
+# The Debian libraries it links stay uninstrumented.
+if(PENUMBRA_SANITIZE)
+  if(PENUMBRA_FUZZ)
+    message(FATAL_ERROR "PENUMBRA_FUZZ already builds with the sanitizers; leave PENUMBRA_SANITIZE off")
+  endif()
+  set(PENUMBRA_SANITIZERS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_options(${PENUMBRA_SANITIZERS})
+  add_link_options(${PENUMBRA_SANITIZERS})
+endif()
 
 # The library: one folder per concept (see DESIGN.md section 2).
 file(GLOB_RECURSE PENUMBRA_SOURCES CONFIGURE_DEPENDS src/penumbra/*.cpp)
@@ -56,6 +68,11 @@ set_source_files_properties(src/penumbra/render/analytic_simd.cpp src/penumbra/r
 target_link_libraries(penumbra_lib PUBLIC
   embree TBB::tbb OpenEXR::OpenEXR PNG::PNG TinyGLTF::TinyGLTF
   tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json hwy::hwy ${STB_LIBRARY})
+if(PENUMBRA_SANITIZE)
+  # An instrumented static library needs the sanitizer runtimes wherever it is linked,
+  # including out of tree through the installed package (tests/package).
+  target_link_options(penumbra_lib INTERFACE ${PENUMBRA_SANITIZERS})
+endif()
 
 # The shortest use of the library (examples/minimal.cpp); examples/CMakeLists.txt builds it
 # against an installed package instead.

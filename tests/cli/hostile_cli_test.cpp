@@ -120,7 +120,9 @@ TEST_F(HostileCliTest, FullDiskFailsAndLeavesNoOutput) {
 TEST_F(HostileCliTest, HugeSampleCountsRunInBoundedMemory) {
   const test::CliResult r = Run({"render", std::string(PENUMBRA_SOURCE_DIR) + "/scenes/cornell/cornell.gltf", "-m", "ratio",
                            "-r", "4x4", "--spp", "1000000", "-q", "-o", "out.exr"},
-                          "ulimit -v 600000");
+                          // Under ASan, its resident-memory limit instead of `ulimit -v` (test_support.h).
+                          test::kAddressSanitizer ? "export ASAN_OPTIONS=\"${ASAN_OPTIONS:+$ASAN_OPTIONS:}hard_rss_limit_mb=600\""
+                                                  : "ulimit -v 600000");
   ASSERT_TRUE(r.exited) << r.err;
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(fs::is_regular_file(work() / "out.exr"));

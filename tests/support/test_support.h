@@ -9,6 +9,21 @@
 
 namespace penumbra::test {
 
+// True in a build under AddressSanitizer (-DPENUMBRA_SANITIZE=ON, docs/sanitizers.md). Its
+// shadow memory reserves terabytes of address space at start-up, so a limit on the address
+// space (RLIMIT_AS, `ulimit -v`) stops an instrumented program before main.
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+inline constexpr bool kAddressSanitizer = true;
+#else
+inline constexpr bool kAddressSanitizer = false;
+#endif
+#else
+inline constexpr bool kAddressSanitizer = false;
+#endif
+
 // Path of a file under tests/data.
 std::string DataPath(const std::string& name);
 
