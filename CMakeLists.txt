@@ -112,6 +112,13 @@ if(PENUMBRA_HAVE_VIEWER)
   add_library(penumbra_imgui_backends STATIC ${IMGUI_BACKEND_DIR}/imgui_impl_glfw.cpp
                                              ${IMGUI_BACKEND_DIR}/imgui_impl_opengl3.cpp)
   target_compile_options(penumbra_imgui_backends PRIVATE -w)  # not our code
+  if(PENUMBRA_SANITIZE)
+    # Debian's Dear ImGui 1.86 GL loader (imgui_impl_opengl3_loader.h, included here) stores
+    # its 54 function pointers through `ptr[53]`, an array in a union with a struct of 54:
+    # in bounds of the union, but UBSan's array-bounds check stops the viewer at start-up.
+    # Not penumbra's code: that one check is off for this one file (docs/sanitizers.md).
+    set_source_files_properties(${IMGUI_BACKEND_DIR}/imgui_impl_opengl3.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=bounds)
+  endif()
   target_include_directories(penumbra_imgui_backends PUBLIC ${IMGUI_INCLUDE_DIR} ${IMGUI_INCLUDE_DIR}/backends)
   target_link_libraries(penumbra_imgui_backends PUBLIC ${IMGUI_LIBRARY} glfw OpenGL::GL ${CMAKE_DL_LIBS})
   target_sources(penumbra PRIVATE apps/view/view_app.cpp apps/view/gl_frame.cpp apps/view/view_input.cpp

@@ -22,7 +22,6 @@ jobs=${PENUMBRA_JOBS:-$(nproc)}
 # LeakSanitizer's report at exit makes the exit status non-zero.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-strict_string_checks=1:check_initialization_order=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1}
-export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/scripts/lsan.supp}
 TIMEFORMAT="test-sanitized: %R s wall"
 time {
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPENUMBRA_VIEWER=ON -DPENUMBRA_SANITIZE=ON

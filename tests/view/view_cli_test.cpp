@@ -26,6 +26,15 @@ using test::CliResult;
 
 const std::string kScene = std::string(PENUMBRA_SOURCE_DIR) + "/scenes/cornell/cornell.gltf";
 
+// Under ASan (docs/sanitizers.md) the windowed CLI runs without LeakSanitizer: Mesa's GL
+// and X libraries, uninstrumented and without frame pointers, leave two 56-byte blocks at
+// exit whose stacks LeakSanitizer cannot unwind past the allocator (and unwinding without
+// frame pointers, fast_unwind_on_malloc=0, makes llvmpipe too slow for the test's timeout).
+// Memory errors and UBSan still stop it; the viewer's code is leak-checked in-process by
+// the other tests in tests/view.
+const std::string kNoLeakCheck =
+    test::kAddressSanitizer ? "ASAN_OPTIONS=\"${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0\" " : "";
+
 bool HaveXvfb() { return std::system("command -v xvfb-run >/dev/null 2>&1 && command -v Xvfb >/dev/null 2>&1") == 0; }
 
 class ViewCliTest : public test::CliFixture {
@@ -40,7 +49,7 @@ class ViewCliTest : public test::CliFixture {
   CliResult RunHeadless(const std::vector<std::string>& args, int display) const {
     std::string cmd = "cd " + test::ShellQuote(work().string()) + " && exec timeout -k 10 300 xvfb-run -a -n " +
                       std::to_string(display) + " -s '-screen 0 1024x768x24 -nolisten tcp' env LIBGL_ALWAYS_SOFTWARE=1 " +
-                      test::ShellQuote(PENUMBRA_CLI);
+                      kNoLeakCheck + test::ShellQuote(PENUMBRA_CLI);
     for (const std::string& a : args) (cmd += ' ') += test::ShellQuote(a);
     cmd += " >" + test::ShellQuote((root_ / "logs" / "out").string()) + " 2>" +
            test::ShellQuote((root_ / "logs" / "err").string());
