@@ -105,6 +105,10 @@ TEST_F(CompareImageIo, ErrorsNameTheFile) {
   // fuzz target's finding, docs/fuzzing.md), with the sizes named.
   const std::string huge = test::DataPath("broken/huge_dimensions.png");
   EXPECT_EQ(message(huge), huge + ": declares 16000x16000 pixels, more than its 69 bytes can hold");
+  // 131 bytes, a 4x1 image with a zTXt chunk that declares 1.6 GB: libpng used to allocate
+  // that before finding the file ends (fuzz_png's finding under fuzz/run.sh 30).
+  const std::string chunk = test::DataPath("broken/huge_chunk.png");
+  EXPECT_EQ(message(chunk).rfind(chunk + ": cannot read PNG: ", 0), 0u) << message(chunk);
 }
 
 // EXR headers without pixels (tests/data/make_test_scenes.py): refused before OpenEXR or

@@ -376,6 +376,11 @@ Image ReadPng(const std::string& path) {
   }
   png_init_io(png, fp);
   png_set_sig_bytes(png, 8);
+  // The ancillary chunks libpng reads whole into a buffer of their declared length (up to
+  // 2 GiB, allocated before reading: fuzz_png's finding, 131 bytes with a zTXt chunk of
+  // 1.6 GB) are text and metadata penumbra does not use: skipped unread, as unknown ones are.
+  static const png_byte kSkipped[] = "tEXt\0zTXt\0iTXt\0iCCP\0sPLT\0eXIf\0pCAL\0sCAL";
+  png_set_keep_unknown_chunks(png, PNG_HANDLE_CHUNK_NEVER, kSkipped, int(sizeof kSkipped / 5));
   png_read_info(png, info);
   // A header can declare any size: before allocating, the pixels must fit in the file. Its
   // image data, one filter byte and w samples per row (PNG sec. 7), is deflated, and deflate
