@@ -12,6 +12,7 @@ endif()
 option(PENUMBRA_NATIVE "Compile for this machine's CPU (-march=native)" OFF)
 option(PENUMBRA_BUILD_TESTS "Build the test suite" ON)
 option(PENUMBRA_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; docs/fuzzing.md)" OFF)
+option(PENUMBRA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (docs/sanitizers.md)" OFF)
 
 find_package(embree 3.13 REQUIRED)
 find_package(TBB REQUIRED)
@@ -40,6 +41,17 @@ if(PENUMBRA_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link ${PENUMBRA_SANITIZERS} -g)
   add_link_options(${PENUMBRA_SANITIZERS})
 endif()
+# The sanitized build (docs/sanitizers.md, scripts/test-sanitized.sh): penumbra's code, its
+# programs and its tests under ASan and UBSan (gcc or clang); any UBSan report aborts.
+# The Debian libraries it links stay uninstrumented.
+if(PENUMBRA_SANITIZE)
+  if(PENUMBRA_FUZZ)
+    message(FATAL_ERROR "PENUMBRA_FUZZ already builds with the sanitizers; leave PENUMBRA_SANITIZE off")
+  endif()
+  set(PENUMBRA_SANITIZERS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_options(${PENUMBRA_SANITIZERS})
+  add_link_options(${PENUMBRA_SANITIZERS})
+endif()
 
 # The library: one folder per concept (see DESIGN.md section 2).
 file(GLOB_RECURSE PENUMBRA_SOURCES CONFIGURE_DEPENDS src/penumbra/*.cpp)
@@ -56,6 +68,11 @@ set_source_files_properties(src/penumbra/render/analytic_simd.cpp src/penumbra/r
 target_link_libraries(penumbra_lib PUBLIC
   embree TBB::tbb OpenEXR::OpenEXR PNG::PNG TinyGLTF::TinyGLTF
   tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json hwy::hwy ${STB_LIBRARY})
+if(PENUMBRA_SANITIZE)
+  # An instrumented static library needs the sanitizer runtimes wherever it is linked,
+  # including out of tree through the installed package (tests/package).
+  target_link_options(penumbra_lib INTERFACE ${PENUMBRA_SANITIZERS})
+endif()
 
 # The shortest use of the library (examples/minimal.cpp); examples/CMakeLists.txt builds it
 # against an installed package instead.
@@ -95,6 +112,13 @@ if(PENUMBRA_HAVE_VIEWER)
   add_library(penumbra_imgui_backends STATIC ${IMGUI_BACKEND_DIR}/imgui_impl_glfw.cpp
                                              ${IMGUI_BACKEND_DIR}/imgui_impl_opengl3.cpp)
   target_compile_options(penumbra_imgui_backends PRIVATE -w)  # not our code
+  if(PENUMBRA_SANITIZE)
+    # Debian's Dear ImGui 1.86 GL loader (imgui_impl_opengl3_loader.h, included here) stores
+    # its 54 function pointers through `ptr[53]`, an array in a union with a struct of 54:
+    # in bounds of the union, but UBSan's array-bounds check stops the viewer at start-up.
+    # Not penumbra's code: that one check is off for this one file (docs/sanitizers.md).
+    set_source_files_properties(${IMGUI_BACKEND_DIR}/imgui_impl_opengl3.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=bounds)
+  endif()
   target_include_directories(penumbra_imgui_backends PUBLIC ${IMGUI_INCLUDE_DIR} ${IMGUI_INCLUDE_DIR}/backends)
   target_link_libraries(penumbra_imgui_backends PUBLIC ${IMGUI_LIBRARY} glfw OpenGL::GL ${CMAKE_DL_LIBS})
   target_sources(penumbra PRIVATE apps/view/view_app.cpp apps/view/gl_frame.cpp apps/view/view_input.cpp
