@@ -2,6 +2,7 @@
 # Runs fuzz targets one after another (docs/fuzzing.md):  fuzz/run.sh SECONDS [TARGET...]
 # Each starts from its committed seeds (fuzz/corpus/<target>, read only) and keeps what it
 # finds in build-fuzz/corpus/<target>; crashes, leaks and timeouts go to build-fuzz/artifacts/.
+# PENUMBRA_FUZZ_SEED fixes libFuzzer's seed (default: a new one each run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:?usage: fuzz/run.sh SECONDS [TARGET...]}
@@ -13,12 +14,13 @@ status=0
 TIMEFORMAT="== %R s wall, %U s user + %S s system CPU"
 for t in "${targets[@]}"; do
   mkdir -p "build-fuzz/corpus/$t"
-  dict=()
-  [ -f "fuzz/$t.dict" ] && dict=("-dict=fuzz/$t.dict")
+  extra=()
+  [ -f "fuzz/$t.dict" ] && extra=("-dict=fuzz/$t.dict")
+  [ -n "${PENUMBRA_FUZZ_SEED:-}" ] && extra+=("-seed=$PENUMBRA_FUZZ_SEED")
   echo "== $t: ${seconds} s"
   # -close_fd_mask=2: the loaders' warnings go nowhere; libFuzzer and sanitizer reports stay.
   time build-fuzz/fuzz/"$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -close_fd_mask=2 \
-    -print_final_stats=1 -artifact_prefix="build-fuzz/artifacts/$t-" "${dict[@]}" \
+    -print_final_stats=1 -artifact_prefix="build-fuzz/artifacts/$t-" "${extra[@]}" \
     "build-fuzz/corpus/$t" "fuzz/corpus/$t" || status=1
 done
 exit $status

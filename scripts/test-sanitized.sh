@@ -28,7 +28,10 @@ if [ "$suite" -eq 1 ]; then
   export ASAN_OPTIONS=${ASAN_OPTIONS:-strict_string_checks=1:check_initialization_order=1}
   export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1}
   time {
-    cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPENUMBRA_VIEWER=ON -DPENUMBRA_SANITIZE=ON
+    # The Python module stays out: an instrumented library cannot load into an uninstrumented
+    # python3 without preloading the sanitizer runtimes.
+    cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPENUMBRA_VIEWER=ON -DPENUMBRA_SANITIZE=ON \
+      -DPENUMBRA_PYTHON=OFF
     cmake --build build-asan -j "$jobs"
     ctest --test-dir build-asan --output-on-failure -j "$jobs"
   }
@@ -37,6 +40,8 @@ if [ "$fuzz_seconds" -gt 0 ]; then
   time {
     cmake -S . -B build-fuzz -DPENUMBRA_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++-14 -DPENUMBRA_BUILD_TESTS=OFF
     cmake --build build-fuzz -j "$jobs" --target fuzz
-    fuzz/run.sh "$fuzz_seconds"
+    # A fixed seed: every run replays the same inputs (as many as the time allows), so a CI
+    # run repeats what was run here rather than drawing new ones.
+    PENUMBRA_FUZZ_SEED=${PENUMBRA_FUZZ_SEED:-1} fuzz/run.sh "$fuzz_seconds"
   }
 fi
