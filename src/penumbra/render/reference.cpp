@@ -223,14 +223,13 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
           if (MaxComponent(value) > 0) addShadowRay(ls->wi, ls->distance, value);
         }
       }
-      // Strategy 2: sample the BSDF's lobes. With shadows the direction is traced to its closest
-      // hit below; without, it counts for every light it meets.
+      // Strategy 2: sample the BSDF's lobes. With closestHit the direction is traced to its
+      // closest hit below; otherwise it counts for every light whose polygon it meets.
       const auto bs = lobes.Sample(woLocal, uLobe, uBsdf);
       if (!bs) continue;
       const Vec3f wi = sp.shading.FromLocal(bs->wi);
       if (!(Dot(wi, sp.ng) > 0)) continue;
-      // Lights that are not scene geometry (a Scene built in code) are met by intersecting
-      // their polygons, each with its own shadow ray.
+      // The direction meets light l's polygon: its MIS-weighted value, with its own shadow ray.
       const auto meet = [&](int l) {
         const PolygonLight& target = scene.lights[l];
         const auto t = target.Intersect(sp.position, wi);
@@ -243,6 +242,7 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
         if (MaxComponent(value) > 0) addShadowRay(wi, *t, value);
       };
       if (closestHit) {
+        // Lights that are not scene geometry (a Scene built in code) no ray can hit.
         for (int l : lightsWithoutGeometry) meet(l);
         Ray r;
         r.origin = OffsetRayOrigin(sp.position, sp.ng, wi);
