@@ -218,7 +218,10 @@ void BuildTileLightList(const Scene& scene, std::span<const LightGeometry> geome
     ComputeUnshadowedTerms(scene, geometry, isa, out.representativePoints, out.candidates, out.representativeTerms,
                            scratch);
     out.rankKey.assign(m, 0.0f);
-    std::vector<float> analyticSum(m, 0.0f), estimateSum(m, 0.0f);
+    std::vector<float>& analyticSum = out.analyticSum;
+    std::vector<float>& estimateSum = out.estimateSum;
+    analyticSum.assign(m, 0.0f);
+    estimateSum.assign(m, 0.0f);
     for (size_t j = 0; j < m; ++j) {
       const PolygonLight& light = scene.lights[out.candidates[j]];
       const float scale = Luminance(light.Radiance()) * light.Area();
@@ -236,7 +239,8 @@ void BuildTileLightList(const Scene& scene, std::span<const LightGeometry> geome
     std::sort(out.order.begin(), out.order.end(), [&](int a, int b) {
       return out.rankKey[a] != out.rankKey[b] ? out.rankKey[a] > out.rankKey[b] : a < b;
     });
-    std::vector<int> ranked(m);
+    std::vector<int>& ranked = out.ranked;
+    ranked.resize(m);
     for (size_t j = 0; j < m; ++j) ranked[j] = out.candidates[out.order[j]];
     for (size_t j = size_t(out.exactCount); j < m; ++j) {
       const int o = out.order[j];
@@ -248,7 +252,7 @@ void BuildTileLightList(const Scene& scene, std::span<const LightGeometry> geome
       const float scale = c * Luminance(light.Radiance()) * light.Area();
       out.tailScale.push_back(std::isfinite(scale) ? scale : 0.0f);
     }
-    out.candidates = std::move(ranked);
+    out.candidates.swap(ranked);
   }
   for (size_t j = 0; j < m; ++j) out.slot[out.candidates[j]] = int(j);
 

@@ -139,9 +139,10 @@ struct TileLightList {
   // p_l at point k (position p, geometric normal ng) whose sums of a and f are given.
   float Probability(size_t k, Vec3f p, Vec3f ng, float analyticTotal, float floorTotal, int light) const;
 
-  // Scratch of the ranking.
-  std::vector<float> rankKey;
-  std::vector<int> order;
+  // Scratch of the ranking (kept from tile to tile, so that building allocates nothing once
+  // grown).
+  std::vector<float> rankKey, analyticSum, estimateSum;
+  std::vector<int> order, ranked;
   std::vector<SurfacePoint> representativePoints;
   UnshadowedTerms representativeTerms;
 };
