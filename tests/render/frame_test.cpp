@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "penumbra/accel/embree_scene.h"
 #include "penumbra/image/metrics.h"
 #include "penumbra/render/analytic.h"
 #include "penumbra/render/camera.h"

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 
+#include "penumbra/accel/embree_scene.h"
 #include "penumbra/math/constants.h"
 
 #include "penumbra/render/analytic.h"

@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "../support/test_support.h"
+#include "penumbra/accel/embree_scene.h"
 #include "penumbra/image/image_io.h"
 #include "penumbra/image/metrics.h"
 #include "penumbra/render/camera.h"

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "../support/test_support.h"
+#include "penumbra/accel/embree_scene.h"
 #include "penumbra/image/comparison.h"
 #include "penumbra/image/image_io.h"
 #include "penumbra/render/reference.h"

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "penumbra/accel/embree_scene.h"
 #include "penumbra/image/metrics.h"
 #include "penumbra/render/analytic.h"
 #include "penumbra/render/camera.h"

@@ -7,6 +7,7 @@
 
 #include <thread>
 
+#include "penumbra/accel/embree_scene.h"
 #include "penumbra/render/camera.h"
 #include "penumbra/scene/loaders.h"
 #include "penumbra/temporal/temporal_renderer.h"

@@ -22,14 +22,6 @@
 
 namespace penumbra {
 
-inline constexpr uint32_t NoHit = std::numeric_limits<uint32_t>::max();
-
-struct RayHit {
-  float t = 0;
-  uint32_t triangle = NoHit;  // NoHit when the ray escaped
-  float u = 0, v = 0;         // barycentrics of vertices 1 and 2
-};
-
 class EmbreeDevice {
  public:
   EmbreeDevice();

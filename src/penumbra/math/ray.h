@@ -1,6 +1,7 @@
 #pragma once
 // Rays, and how penumbra starts them on a surface and ends them short of a light.
 
+#include <cstdint>
 #include <limits>
 
 #include "penumbra/math/vec.h"
@@ -12,6 +13,15 @@ struct Ray {
   float tnear = 0;
   Vec3f direction;
   float tfar = std::numeric_limits<float>::infinity();
+};
+
+inline constexpr uint32_t NoHit = std::numeric_limits<uint32_t>::max();
+
+// A closest hit: the distance, the triangle (the mesh's index) and its barycentrics.
+struct RayHit {
+  float t = 0;
+  uint32_t triangle = NoHit;  // NoHit when the ray escaped
+  float u = 0, v = 0;         // barycentrics of vertices 1 and 2
 };
 
 // Offset a ray origin on a surface along the geometric normal, to the side of 'w', by a

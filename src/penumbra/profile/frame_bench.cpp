@@ -8,6 +8,7 @@
 #include <map>
 #include <numeric>
 
+#include "penumbra/accel/embree_scene.h"
 #include "penumbra/render/camera.h"
 #include "penumbra/render/frame.h"
 #include "penumbra/render/gbuffer.h"

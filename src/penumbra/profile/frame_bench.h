@@ -14,7 +14,8 @@
 #include <utility>
 #include <vector>
 
-#include "penumbra/accel/embree_scene.h"
+#include "penumbra/accel/embree_fwd.h"
+#include "penumbra/math/ray.h"
 #include "penumbra/math/screen_sampler.h"
 #include "penumbra/denoise/denoise_options.h"
 #include "penumbra/render/frame.h"

@@ -4,7 +4,8 @@
 //   x_ndc = 2 (i + u) / W - 1,  y_ndc = 1 - 2 (j + v) / H,
 //   d = normalize(forward + x_ndc tan(yfov/2) (W/H) right + y_ndc tan(yfov/2) up).
 
-#include "penumbra/accel/embree_scene.h"
+#include "penumbra/accel/embree_fwd.h"
+#include "penumbra/math/ray.h"
 #include "penumbra/scene/scene.h"
 
 namespace penumbra {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "penumbra/accel/embree_scene.h"
 #include "penumbra/math/r2_sequence.h"
 #include "penumbra/math/rng.h"
 #include "penumbra/render/analytic_simd.h"

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "penumbra/accel/embree_scene.h"
 #include "penumbra/render/edge_antialias.h"
 #include "penumbra/util/timer.h"
 

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <limits>
 
+#include "penumbra/accel/embree_scene.h"
 #include "penumbra/render/camera.h"
 #include "penumbra/util/parallel.h"
 #include "penumbra/util/timer.h"

@@ -6,7 +6,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "penumbra/accel/embree_scene.h"
+#include "penumbra/accel/embree_fwd.h"
+#include "penumbra/math/ray.h"
 #include "penumbra/image/image.h"
 #include "penumbra/render/camera.h"
 #include "penumbra/render/stats.h"

@@ -9,6 +9,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "penumbra/accel/embree_scene.h"
 #include "penumbra/math/rng.h"
 #include "penumbra/render/analytic.h"
 #include "penumbra/render/analytic_simd.h"

@@ -15,7 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "penumbra/accel/embree_scene.h"
+#include "penumbra/accel/embree_fwd.h"
+#include "penumbra/math/ray.h"
 #include "penumbra/image/image.h"
 #include "penumbra/math/screen_sampler.h"
 #include "penumbra/render/gbuffer.h"

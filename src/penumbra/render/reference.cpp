@@ -8,6 +8,7 @@
 #include <limits>
 #include <optional>
 
+#include "penumbra/accel/embree_scene.h"
 #include "penumbra/math/sampler.h"
 #include "penumbra/render/camera.h"
 #include "penumbra/render/analytic_simd.h"

@@ -15,7 +15,8 @@
 #include <cstdint>
 #include <functional>
 
-#include "penumbra/accel/embree_scene.h"
+#include "penumbra/accel/embree_fwd.h"
+#include "penumbra/math/ray.h"
 #include "penumbra/image/image.h"
 #include "penumbra/render/light_selection.h"
 #include "penumbra/render/stats.h"

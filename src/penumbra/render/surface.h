@@ -1,7 +1,8 @@
 #pragma once
 // What a camera ray sees: the surface point with its frames and resolved material.
 
-#include "penumbra/accel/embree_scene.h"
+#include "penumbra/accel/embree_fwd.h"
+#include "penumbra/math/ray.h"
 #include "penumbra/bsdf/bsdf.h"
 #include "penumbra/scene/scene.h"
 

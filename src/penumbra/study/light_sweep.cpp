@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "penumbra/accel/embree_scene.h"
 #include "penumbra/image/comparison.h"
 #include "penumbra/render/frame.h"
 #include "penumbra/render/gbuffer.h"

@@ -11,7 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "penumbra/accel/embree_scene.h"
+#include "penumbra/accel/embree_fwd.h"
+#include "penumbra/math/ray.h"
 #include "penumbra/render/camera.h"
 #include "penumbra/scene/scene.h"
 

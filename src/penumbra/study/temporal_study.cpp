@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "penumbra/accel/embree_scene.h"
 #include "penumbra/render/analytic.h"
 #include "penumbra/render/gbuffer.h"
 #include "penumbra/temporal/camera_path.h"

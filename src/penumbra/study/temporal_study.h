@@ -4,7 +4,8 @@
 
 #include <vector>
 
-#include "penumbra/accel/embree_scene.h"
+#include "penumbra/accel/embree_fwd.h"
+#include "penumbra/math/ray.h"
 #include "penumbra/image/image.h"
 #include "penumbra/render/gbuffer.h"
 #include "penumbra/scene/scene.h"

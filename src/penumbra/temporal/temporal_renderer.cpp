@@ -8,6 +8,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "penumbra/accel/embree_scene.h"
 #include "penumbra/render/methods.h"
 #include "penumbra/render/ratio.h"
 #include "penumbra/temporal/filter_scale.h"

@@ -34,7 +34,8 @@
 #include <utility>
 #include <vector>
 
-#include "penumbra/accel/embree_scene.h"
+#include "penumbra/accel/embree_fwd.h"
+#include "penumbra/math/ray.h"
 #include "penumbra/denoise/denoiser.h"
 #include "penumbra/image/image.h"
 #include "penumbra/render/camera.h"

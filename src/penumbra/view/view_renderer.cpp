@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "penumbra/accel/embree_scene.h"
 #include "penumbra/render/analytic.h"
 #include "penumbra/render/camera.h"
 #include "penumbra/render/edge_antialias.h"
