@@ -18,19 +18,8 @@
 namespace penumbra {
 namespace {
 
-constexpr float EdgeNormalCos = 0.95f;   // ~18 degrees
 constexpr float MatchNormalCos = 0.9f;   // ~25 degrees
-constexpr float PlaneTolerance = 0.02f;  // of the depth
 constexpr float EdgeContrast = 0.05f;    // relative luminance difference worth resolving
-
-// Whether neighbour j makes pixel i an edge pixel (FindEdgePixels).
-bool DiffersFrom(const GBuffer& g, size_t i, size_t j) {
-  if (g.valid[i] != g.valid[j]) return true;
-  if (!g.valid[i]) return false;
-  if (g.object[i] != g.object[j] || g.material[i] != g.material[j]) return true;
-  if (Dot(g.shadingNormal[i], g.shadingNormal[j]) < EdgeNormalCos) return true;
-  return std::abs(Dot(g.geometricNormal[i], g.position[j] - g.position[i])) > PlaneTolerance * g.depth[i];
-}
 
 // The covered pixels of a 3x3 neighbourhood, with their shading factors
 //   F_q = (I_q - emitted_q) / U_q   (per channel; 1 where U_q = 0 or without U).
@@ -91,38 +80,11 @@ struct EdgeWork {
 
 }  // namespace
 
-std::vector<uint32_t> FindEdgePixels(const GBuffer& g, const Image* image, float contrast) {
-  PixelVector<uint8_t> edge(size_t(g.width) * g.height, 0);
-  auto contrasts = [&](size_t i, size_t q) {
-    if (!image) return true;
-    const float a = Luminance(image->Rgb(int(i % size_t(g.width)), int(i / size_t(g.width))));
-    const float b = Luminance(image->Rgb(int(q % size_t(g.width)), int(q / size_t(g.width))));
-    return std::abs(a - b) > contrast * std::max(a, b);
-  };
-  tbb::parallel_for(tbb::blocked_range<int>(0, g.height, 8), [&](const tbb::blocked_range<int>& rows) {
-    for (int y = rows.begin(); y < rows.end(); ++y)
-      for (int x = 0; x < g.width; ++x) {
-        const size_t i = g.Index(x, y);
-        const size_t neighbours[4] = {x > 0 ? i - 1 : i, x + 1 < g.width ? i + 1 : i, y > 0 ? i - size_t(g.width) : i,
-                                      y + 1 < g.height ? i + size_t(g.width) : i};
-        for (const size_t q : neighbours)
-          if (q != i && DiffersFrom(g, i, q) && contrasts(i, q)) {
-            edge[i] = 1;
-            break;
-          }
-      }
-  });
-  std::vector<uint32_t> pixels;
-  for (size_t i = 0; i < edge.size(); ++i)
-    if (edge[i]) pixels.push_back(uint32_t(i));
-  return pixels;
-}
-
 void AntialiasEdges(const Scene& scene, const EmbreeScene& accel, const GBuffer& g, const Image* unshadowed,
                     const EdgeAntialiasOptions& options, Image& image, RenderStats& stats) {
   const auto start = Clock::now();
   const int samples = options.samples;
-  const std::vector<uint32_t> edges = samples > 0 ? FindEdgePixels(g, &image, EdgeContrast) : std::vector<uint32_t>{};
+  const std::vector<uint32_t> edges = samples > 0 ? FindEdgePixels(g, &image, EdgeContrast, options.isa) : std::vector<uint32_t>{};
   const CameraRays cameraRays(g.camera, g.width, g.height);
   const std::vector<LightGeometry> geometry =
       options.isa == SimdIsa::Scalar ? std::vector<LightGeometry>{} : SceneLightGeometry(scene);

@@ -22,6 +22,7 @@
 #include "penumbra/accel/embree_fwd.h"
 #include "penumbra/math/ray.h"
 #include "penumbra/image/image.h"
+#include "penumbra/render/edge_pixels.h"
 #include "penumbra/render/gbuffer.h"
 #include "penumbra/render/stats.h"
 #include "penumbra/scene/scene.h"
@@ -34,13 +35,6 @@ struct EdgeAntialiasOptions {
   uint64_t seed = 0;
   SimdIsa isa = DefaultSimdIsa();
 };
-
-// The pixels of g beside a geometric edge: one of the 4 neighbours differs in coverage,
-// object or material, its shading normal by more than ~18 degrees, or its point lies off this
-// pixel's tangent plane by more than 2 % of the depth — and, given the frame's image, their
-// luminances differ by more than 'contrast' of the larger (an edge nobody can see is left
-// alone). Raster order.
-std::vector<uint32_t> FindEdgePixels(const GBuffer& g, const Image* image = nullptr, float contrast = 0);
 
 // Replaces the edge pixels of 'image' (g's frame, emission included) by their sub-sampled
 // mean. 'unshadowed' is the frame's U (no emission; null: F = 1, the analytic image). Adds

@@ -28,6 +28,34 @@ SurfacePoint GBuffer::Surface(size_t i) const {
   return s;
 }
 
+namespace {
+
+// Pixel i's record of what ray met (the defaults on a miss).
+void WriteRecord(const Scene& scene, const Ray& ray, const RayHit& hit, GBuffer& g, size_t i) {
+  if (hit.triangle == NoHit) {
+    g.valid[i] = 0;
+    g.position[i] = g.geometricNormal[i] = g.shadingNormal[i] = g.wo[i] = g.emitted[i] = g.albedo[i] = Vec3f{0};
+    g.depth[i] = std::numeric_limits<float>::infinity();
+    g.bsdf[i] = BsdfParams{};
+    g.object[i] = g.material[i] = NoHit;
+    return;
+  }
+  const SurfacePoint s = ResolveSurface(scene, ray, hit);
+  g.valid[i] = 1;
+  g.position[i] = s.position;
+  g.geometricNormal[i] = s.ng;
+  g.shadingNormal[i] = s.shading.z;
+  g.wo[i] = s.wo;
+  g.depth[i] = s.depth;
+  g.bsdf[i] = s.bsdf;
+  g.emitted[i] = s.emitted;
+  g.albedo[i] = s.albedo;
+  g.object[i] = s.object;
+  g.material[i] = s.material;
+}
+
+}  // namespace
+
 void TileCameraRays(const CameraRays& camera, const Tile& tile, int width, std::vector<Ray>& rays,
                     std::vector<size_t>& pixels, Vec2f subpixel) {
   rays.clear();
@@ -84,29 +112,16 @@ void RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera& c
     TileCameraRays(cameraRays, tile, width, w.rays, w.pixels, subpixel);
     w.hits.resize(w.rays.size());
     accel.IntersectCamera(w.rays, w.hits);
-    for (size_t k = 0; k < w.rays.size(); ++k) {
-      const size_t i = w.pixels[k];
-      if (w.hits[k].triangle == NoHit) {
-        g.valid[i] = 0;
-        g.position[i] = g.geometricNormal[i] = g.shadingNormal[i] = g.wo[i] = g.emitted[i] = g.albedo[i] = Vec3f{0};
-        g.depth[i] = std::numeric_limits<float>::infinity();
-        g.bsdf[i] = BsdfParams{};
-        g.object[i] = g.material[i] = NoHit;
-        continue;
+    // Records are written in raster order within the tile (the rays are in 4x4 blocks), so
+    // that each plane's rows are filled line by line.
+    const int tileWidth = tile.x1 - tile.x0;
+    for (int y = tile.y0; y < tile.y1; ++y)
+      for (int x = tile.x0; x < tile.x1; ++x) {
+        const int bx = (x - tile.x0) & ~3, by = (y - tile.y0) & ~3;
+        const int blockWidth = std::min(4, tile.x1 - tile.x0 - bx), blockHeight = std::min(4, tile.y1 - tile.y0 - by);
+        const size_t k = size_t(by) * tileWidth + size_t(bx) * blockHeight + size_t((y - tile.y0 - by) * blockWidth + (x - tile.x0 - bx));
+        WriteRecord(scene, w.rays[k], w.hits[k], g, size_t(y) * width + x);
       }
-      const SurfacePoint s = ResolveSurface(scene, w.rays[k], w.hits[k]);
-      g.valid[i] = 1;
-      g.position[i] = s.position;
-      g.geometricNormal[i] = s.ng;
-      g.shadingNormal[i] = s.shading.z;
-      g.wo[i] = s.wo;
-      g.depth[i] = s.depth;
-      g.bsdf[i] = s.bsdf;
-      g.emitted[i] = s.emitted;
-      g.albedo[i] = s.albedo;
-      g.object[i] = s.object;
-      g.material[i] = s.material;
-    }
   });
   stats.cameraRays += n;
   stats.AddPass("gbuffer", MillisecondsSince(start));
