@@ -64,7 +64,7 @@ target_include_directories(penumbra_lib PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURC
 # The SIMD kernels repeat the scalar reference's float operations in its order; no fused
 # multiply-adds (AVX2, AVX-512) so that they round alike (tests/render/analytic_simd_test.cpp).
 set_source_files_properties(src/penumbra/render/analytic_simd.cpp src/penumbra/render/sampling_simd.cpp
-  src/penumbra/render/edge_pixels.cpp
+  src/penumbra/render/edge_pixels.cpp src/penumbra/render/gbuffer_simd.cpp
   PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(penumbra_lib PUBLIC
   embree TBB::tbb OpenEXR::OpenEXR PNG::PNG TinyGLTF::TinyGLTF

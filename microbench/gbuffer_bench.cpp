@@ -62,13 +62,12 @@ void BM_GBufferCameraRays1080p(benchmark::State& state) {
   struct TileRays {
     std::vector<Ray> rays;
     std::vector<RayHit> hits;
-    std::vector<size_t> pixels;
   };
   tbb::enumerable_thread_specific<TileRays> workers;
   for (auto _ : state) {
     ParallelForTiles(Width, Height, 16, [&](const Tile& tile) {
       TileRays& w = workers.local();
-      TileCameraRays(cameraRays, tile, Width, w.rays, w.pixels);
+      TileCameraRays(cameraRays, tile, w.rays);
       w.hits.resize(w.rays.size());
       f.accel->IntersectCamera(w.rays, w.hits);
       benchmark::DoNotOptimize(w.hits.data());

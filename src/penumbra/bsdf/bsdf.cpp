@@ -7,20 +7,6 @@
 
 namespace penumbra {
 
-BsdfParams BsdfParams::FromMetallicRoughness(Vec3f baseColor, float metallic, float roughness, float specular,
-                                             Vec3f specularColor) {
-  metallic = Clamp(metallic, 0, 1);
-  roughness = Clamp(roughness, 0, 1);
-  specular = std::max(specular, 0.0f);
-  BsdfParams p;
-  p.diffuse = baseColor * (1 - metallic);
-  const Vec3f dielectricF0 = Min(Vec3f(0.04f) * specularColor, Vec3f(1)) * specular;
-  p.f0 = Lerp(metallic, dielectricF0, baseColor);
-  p.f90 = Vec3f(specular * (1 - metallic) + metallic);
-  p.alpha = std::max(roughness * roughness, MinGgxAlpha);
-  return p;
-}
-
 Bsdf::Bsdf(const BsdfParams& params) : params_(params), ggx_{params.alpha} {}
 
 Vec3f Bsdf::Fresnel(float cosThetaD) const {

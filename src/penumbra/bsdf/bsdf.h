@@ -24,7 +24,18 @@ struct BsdfParams {
   float alpha = 1;      // roughness^2, at least MinGgxAlpha
 
   static BsdfParams FromMetallicRoughness(Vec3f baseColor, float metallic, float roughness, float specular = 1,
-                                          Vec3f specularColor = Vec3f(1));
+                                          Vec3f specularColor = Vec3f(1)) {
+    metallic = Clamp(metallic, 0, 1);
+    roughness = Clamp(roughness, 0, 1);
+    specular = std::max(specular, 0.0f);
+    BsdfParams p;
+    p.diffuse = baseColor * (1 - metallic);
+    const Vec3f dielectricF0 = Min(Vec3f(0.04f) * specularColor, Vec3f(1)) * specular;
+    p.f0 = Lerp(metallic, dielectricF0, baseColor);
+    p.f90 = Vec3f(specular * (1 - metallic) + metallic);
+    p.alpha = std::max(roughness * roughness, MinGgxAlpha);
+    return p;
+  }
   bool HasSpecular() const { return MaxComponent(f90) > 0 || MaxComponent(f0) > 0; }
 };
 

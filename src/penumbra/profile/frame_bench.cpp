@@ -78,10 +78,8 @@ std::vector<BenchRow> RunFrameBench(const Scene& scene, const EmbreeScene& accel
     // The G-buffer's camera rays, tile by tile, as RenderGBuffer casts them.
     const CameraRays camera(options.camera, width, height);
     cameraRays.assign(size_t(TileCount(width, height, 16)), {});
-    ParallelForTiles(width, height, 16, [&](const Tile& tile) {
-      std::vector<size_t> tilePixels;
-      TileCameraRays(camera, tile, width, cameraRays[size_t(tile.index)], tilePixels);
-    });
+    ParallelForTiles(width, height, 16,
+                     [&](const Tile& tile) { TileCameraRays(camera, tile, cameraRays[size_t(tile.index)]); });
 
     for (const std::pair<int, int>& key : RowsOf(lightCounts, options.rayBudgets)) {
       const int lights = key.first, rayBudget = key.second;  // plain variables, as above

@@ -7,6 +7,7 @@
 
 #include "penumbra/accel/embree_scene.h"
 #include "penumbra/render/camera.h"
+#include "penumbra/render/gbuffer_simd.h"
 #include "penumbra/util/parallel.h"
 #include "penumbra/util/timer.h"
 #include "penumbra/util/flush_to_zero.h"
@@ -29,6 +30,16 @@ SurfacePoint GBuffer::Surface(size_t i) const {
 }
 
 namespace {
+
+constexpr int TileSize = 16;
+
+// The index of pixel (x, y) of the tile among its camera rays (TileCameraRays: 4x4 blocks).
+size_t BlockOrderIndex(const Tile& tile, int x, int y) {
+  const int tileWidth = tile.x1 - tile.x0, bx = (x - tile.x0) & ~3, by = (y - tile.y0) & ~3;
+  const int blockWidth = std::min(4, tileWidth - bx), blockHeight = std::min(4, tile.y1 - tile.y0 - by);
+  return size_t(by) * size_t(tileWidth) + size_t(bx) * size_t(blockHeight) +
+         size_t((y - tile.y0 - by) * blockWidth + (x - tile.x0 - bx));
+}
 
 // Pixel i's record of what ray met (the defaults on a miss).
 void WriteRecord(const Scene& scene, const Ray& ray, const RayHit& hit, GBuffer& g, size_t i) {
@@ -56,28 +67,25 @@ void WriteRecord(const Scene& scene, const Ray& ray, const RayHit& hit, GBuffer&
 
 }  // namespace
 
-void TileCameraRays(const CameraRays& camera, const Tile& tile, int width, std::vector<Ray>& rays,
-                    std::vector<size_t>& pixels, Vec2f subpixel) {
-  rays.clear();
-  pixels.clear();
+void TileCameraRays(const CameraRays& camera, const Tile& tile, std::vector<Ray>& rays, Vec2f subpixel) {
+  rays.resize(size_t(tile.x1 - tile.x0) * size_t(tile.y1 - tile.y0));
+  Ray* out = rays.data();
   for (int by = tile.y0; by < tile.y1; by += 4)
     for (int bx = tile.x0; bx < tile.x1; bx += 4)
       for (int y = by; y < std::min(by + 4, tile.y1); ++y)
-        for (int x = bx; x < std::min(bx + 4, tile.x1); ++x) {
-          rays.push_back(camera.Generate(float(x) + subpixel.x, float(y) + subpixel.y));
-          pixels.push_back(size_t(y) * width + x);
-        }
+        for (int x = bx; x < std::min(bx + 4, tile.x1); ++x)
+          *out++ = camera.Generate(float(x) + subpixel.x, float(y) + subpixel.y);
 }
 
 GBuffer RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera& camera, int width, int height,
-                      RenderStats& stats, Vec2f subpixel) {
+                      RenderStats& stats, Vec2f subpixel, SimdIsa isa) {
   GBuffer g;
-  RenderGBuffer(scene, accel, camera, width, height, g, stats, subpixel);
+  RenderGBuffer(scene, accel, camera, width, height, g, stats, subpixel, isa);
   return g;
 }
 
 void RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera& camera, int width, int height,
-                   GBuffer& g, RenderStats& stats, Vec2f subpixel) {
+                   GBuffer& g, RenderStats& stats, Vec2f subpixel, SimdIsa isa) {
   const auto start = std::chrono::steady_clock::now();
   g.width = width;
   g.height = height;
@@ -99,29 +107,51 @@ void RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera& c
   g.material.resize(n);
 
   const CameraRays cameraRays(camera, width, height);
-  constexpr int TileSize = 16;
+  const GBufferSimdScene simdScene(scene);
+  static_assert(TileSize <= int(GBufferRow::MaxPixels));
   struct TileRays {
     std::vector<Ray> rays;
     std::vector<RayHit> hits;
-    std::vector<size_t> pixels;
   };
   tbb::enumerable_thread_specific<TileRays> workers;
   ParallelForTiles(width, height, TileSize, [&](const Tile& tile) {
     const FlushToZeroScope ftz;
     TileRays& w = workers.local();
-    TileCameraRays(cameraRays, tile, width, w.rays, w.pixels, subpixel);
+    TileCameraRays(cameraRays, tile, w.rays, subpixel);
     w.hits.resize(w.rays.size());
     accel.IntersectCamera(w.rays, w.hits);
-    // Records are written in raster order within the tile (the rays are in 4x4 blocks), so
-    // that each plane's rows are filled line by line.
+    // Records are written row by row in raster order (the rays are in 4x4 blocks): the SIMD
+    // kernel's whole vectors, then what it leaves to ResolveSurface.
     const int tileWidth = tile.x1 - tile.x0;
-    for (int y = tile.y0; y < tile.y1; ++y)
-      for (int x = tile.x0; x < tile.x1; ++x) {
-        const int bx = (x - tile.x0) & ~3, by = (y - tile.y0) & ~3;
-        const int blockWidth = std::min(4, tile.x1 - tile.x0 - bx), blockHeight = std::min(4, tile.y1 - tile.y0 - by);
-        const size_t k = size_t(by) * tileWidth + size_t(bx) * blockHeight + size_t((y - tile.y0 - by) * blockWidth + (x - tile.x0 - bx));
-        WriteRecord(scene, w.rays[k], w.hits[k], g, size_t(y) * width + x);
+    for (int y = tile.y0; y < tile.y1; ++y) {
+      GBufferRow row;
+      size_t ray[GBufferRow::MaxPixels];
+      for (int j = 0; j < tileWidth; ++j) {
+        ray[j] = BlockOrderIndex(tile, tile.x0 + j, y);
+        const RayHit& hit = w.hits[ray[j]];
+        const Vec3f& direction = w.rays[ray[j]].direction;
+        row.t[j] = hit.t, row.u[j] = hit.u, row.v[j] = hit.v, row.triangle[j] = hit.triangle;
+        row.dx[j] = direction.x, row.dy[j] = direction.y, row.dz[j] = direction.z;
       }
+      const size_t first = size_t(y) * width + tile.x0;
+      uint32_t scalar = 0;
+      const size_t done = ResolveRowSimd(isa, simdScene, row, size_t(tileWidth), first, g, scalar);
+      for (size_t j = 0; j < size_t(tileWidth); ++j) {
+        const size_t i = first + j;
+        if (j >= done || (scalar >> j & 1)) {
+          WriteRecord(scene, w.rays[ray[j]], w.hits[ray[j]], g, i);
+        } else if (row.triangle[j] == NoHit) {
+          g.valid[i] = 0;
+          g.bsdf[i] = BsdfParams{};
+          g.emitted[i] = g.albedo[i] = Vec3f{0};
+        } else {
+          g.valid[i] = 1;
+          g.bsdf[i] = simdScene.materialBsdf[g.material[i]];
+          g.emitted[i] = Vec3f{0};
+          g.albedo[i] = scene.materials[g.material[i]].baseColor;
+        }
+      }
+    }
   });
   stats.cameraRays += n;
   stats.AddPass("gbuffer", MillisecondsSince(start));

@@ -14,6 +14,7 @@
 #include "penumbra/render/surface.h"
 #include "penumbra/util/parallel.h"
 #include "penumbra/util/pixel_memory.h"
+#include "penumbra/util/simd_isa.h"
 
 namespace penumbra {
 
@@ -33,19 +34,20 @@ struct GBuffer {
   SurfacePoint Surface(size_t i) const;
 };
 
-// subpixel: where in every pixel the ray goes, in [0, 1)^2 ((0.5, 0.5): the centre).
+// subpixel: where in every pixel the ray goes, in [0, 1)^2 ((0.5, 0.5): the centre). The
+// records' geometry runs in the SIMD kernel of gbuffer_simd.h on 'isa' (the same records on
+// every ISA; the scalar ISA: ResolveSurface alone).
 GBuffer RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera& camera, int width, int height,
-                      RenderStats& stats, Vec2f subpixel = {0.5f, 0.5f});
+                      RenderStats& stats, Vec2f subpixel = {0.5f, 0.5f}, SimdIsa isa = DefaultSimdIsa());
 // The same into an existing G-buffer, reusing its memory when the size is unchanged (a
 // frame loop allocates nothing).
 void RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera& camera, int width, int height,
-                   GBuffer& g, RenderStats& stats, Vec2f subpixel = {0.5f, 0.5f});
+                   GBuffer& g, RenderStats& stats, Vec2f subpixel = {0.5f, 0.5f}, SimdIsa isa = DefaultSimdIsa());
 
-// The camera rays of one tile of a width-wide image through the same sub-pixel position of
-// every pixel, in 4x4 blocks (each a coherent 16-ray packet when the tile is whole), with
-// their pixel indices.
-void TileCameraRays(const CameraRays& camera, const Tile& tile, int width, std::vector<Ray>& rays,
-                    std::vector<size_t>& pixels, Vec2f subpixel = {0.5f, 0.5f});
+// The camera rays of one tile through the same sub-pixel position of every pixel, in 4x4
+// blocks (each a coherent 16-ray packet when the tile is whole), the blocks and the pixels
+// within them in raster order.
+void TileCameraRays(const CameraRays& camera, const Tile& tile, std::vector<Ray>& rays, Vec2f subpixel = {0.5f, 0.5f});
 
 // AOV images from the G-buffer: base colour, shading normal (world, in [-1, 1]), and depth.
 Image AlbedoImage(const GBuffer& g);

@@ -1,0 +1,180 @@
+// The SIMD surface records of the G-buffer pass (see gbuffer_simd.h). Highway compiles this
+// file once per target (foreach_target.h re-includes it); between HWY_BEFORE_NAMESPACE and
+// HWY_AFTER_NAMESPACE only Highway ops are used.
+
+#include "penumbra/render/gbuffer_simd.h"
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "penumbra/render/gbuffer_simd.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+#include <limits>
+
+#include "penumbra/render/gbuffer.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace penumbra {
+namespace HWY_NAMESPACE {
+namespace {
+
+namespace hn = hwy::HWY_NAMESPACE;
+using D = hn::ScalableTag<float>;
+using DI = hn::RebindToSigned<D>;
+using DU = hn::RebindToUnsigned<D>;
+using V = hn::Vec<D>;
+using VI = hn::Vec<DI>;
+using M = hn::Mask<D>;
+
+struct V3 {
+  V x, y, z;
+};
+
+V Dot(const V3& a, const V3& b) { return hn::Add(hn::Add(hn::Mul(a.x, b.x), hn::Mul(a.y, b.y)), hn::Mul(a.z, b.z)); }
+V3 Scale(const V3& a, V s) { return {hn::Mul(a.x, s), hn::Mul(a.y, s), hn::Mul(a.z, s)}; }
+V3 Select(M m, const V3& a, const V3& b) {
+  return {hn::IfThenElse(m, a.x, b.x), hn::IfThenElse(m, a.y, b.y), hn::IfThenElse(m, a.z, b.z)};
+}
+V3 Negate(const V3& a) { return {hn::Neg(a.x), hn::Neg(a.y), hn::Neg(a.z)}; }
+// As Normalize (math/vec.h): a * (1 / sqrt(a.a)).
+V3 Normalized(const V3& a) { return Scale(a, hn::Div(hn::Set(D(), 1.0f), hn::Sqrt(Dot(a, a)))); }
+
+// Vertex k's attribute (x, y, z floats at 3 * index) of every lane's triangle.
+V3 GatherVertex(const float* attribute, VI index) {
+  const D d;
+  const DI di;
+  const VI base = hn::Mul(index, hn::Set(di, 3));
+  return {hn::GatherIndex(d, attribute, base), hn::GatherIndex(d, attribute, hn::Add(base, hn::Set(di, 1))),
+          hn::GatherIndex(d, attribute, hn::Add(base, hn::Set(di, 2)))};
+}
+
+// p0 w0 + p1 w1 + p2 w2, in the scalar order.
+V3 Interpolate(const V3 (&p)[3], V w0, V w1, V w2) {
+  auto channel = [&](V a, V b, V c) { return hn::Add(hn::Add(hn::Mul(a, w0), hn::Mul(b, w1)), hn::Mul(c, w2)); };
+  return {channel(p[0].x, p[1].x, p[2].x), channel(p[0].y, p[1].y, p[2].y), channel(p[0].z, p[1].z, p[2].z)};
+}
+
+void Store3(const V3& a, float* out) { hn::StoreInterleaved3(a.x, a.y, a.z, D(), out); }
+
+}  // namespace
+
+size_t ResolveRow(const GBufferSimdScene& scene, const GBufferRow& row, size_t count, size_t first, GBuffer& g,
+                  uint32_t& scalar) {
+  const D d;
+  const DI di;
+  const DU du;
+  const size_t n = hn::Lanes(d);
+  const TriangleMesh& mesh = *scene.mesh;
+  const int32_t* indices = reinterpret_cast<const int32_t*>(mesh.indices.data());
+  const float* positions = &mesh.positions.data()->x;
+  const float* normals = &mesh.normals.data()->x;
+  const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
+  scalar = 0;
+  size_t done = 0;
+  for (; done + n <= count; done += n) {
+    const size_t i = first + done;
+    const hn::Vec<DU> triangle = hn::LoadU(du, row.triangle + done);
+    const auto hitU = hn::Ne(triangle, hn::Set(du, NoHit));
+    const M hit = hn::RebindMask(d, hitU);
+    const auto hitI = hn::RebindMask(di, hitU);
+    V3 position{zero, zero, zero}, ng = position, ns = position, wo = position;
+    V depth = hn::Set(d, std::numeric_limits<float>::infinity());
+    VI object = hn::Set(di, int32_t(NoHit)), material = object;
+    if (!hn::AllFalse(d, hit)) {
+      // Misses read triangle 0 (there is one: some lane hit) and are masked at the end.
+      const VI tri = hn::IfThenElseZero(hitI, hn::BitCast(di, triangle));
+      const VI corner = hn::Mul(tri, hn::Set(di, 3));
+      VI vertex[3];
+      for (int k = 0; k < 3; ++k) vertex[k] = hn::GatherIndex(di, indices, hn::Add(corner, hn::Set(di, k)));
+      const V u = hn::LoadU(d, row.u + done), v = hn::LoadU(d, row.v + done);
+      const V w0 = hn::Sub(hn::Sub(one, u), v);
+      V3 p[3], normal[3];
+      for (int k = 0; k < 3; ++k) {
+        p[k] = GatherVertex(positions, vertex[k]);
+        normal[k] = GatherVertex(normals, vertex[k]);
+      }
+      const V3 hitPosition = Interpolate(p, w0, u, v);
+      const V3 e1{hn::Sub(p[1].x, p[0].x), hn::Sub(p[1].y, p[0].y), hn::Sub(p[1].z, p[0].z)};
+      const V3 e2{hn::Sub(p[2].x, p[0].x), hn::Sub(p[2].y, p[0].y), hn::Sub(p[2].z, p[0].z)};
+      V3 hitNg = Normalized({hn::Sub(hn::Mul(e1.y, e2.z), hn::Mul(e1.z, e2.y)),
+                             hn::Sub(hn::Mul(e1.z, e2.x), hn::Mul(e1.x, e2.z)),
+                             hn::Sub(hn::Mul(e1.x, e2.y), hn::Mul(e1.y, e2.x))});
+      const V3 interpolated = Interpolate(normal, w0, u, v);
+      V3 hitNs = Select(hn::Gt(Dot(interpolated, interpolated), zero), Normalized(interpolated), hitNg);
+      const V3 hitWo{hn::Neg(hn::LoadU(d, row.dx + done)), hn::Neg(hn::LoadU(d, row.dy + done)),
+                     hn::Neg(hn::LoadU(d, row.dz + done))};
+      // Face the viewer; a shading normal facing away from the geometric one is not usable.
+      const M back = hn::Lt(Dot(hitNg, hitWo), zero);
+      hitNg = Select(back, Negate(hitNg), hitNg);
+      hitNs = Select(back, Negate(hitNs), hitNs);
+      hitNs = Select(hn::Le(Dot(hitNs, hitNg), zero), hitNg, hitNs);
+
+      position = Select(hit, hitPosition, position);
+      ng = Select(hit, hitNg, ng);
+      ns = Select(hit, hitNs, ns);
+      wo = Select(hit, hitWo, wo);
+      depth = hn::IfThenElse(hit, hn::LoadU(d, row.t + done), depth);
+      const VI hitMaterial = hn::GatherIndex(di, reinterpret_cast<const int32_t*>(mesh.triangleMaterial.data()), tri);
+      material = hn::IfThenElse(hitI, hitMaterial, material);
+      object = hn::IfThenElse(
+          hitI, hn::GatherIndex(di, reinterpret_cast<const int32_t*>(mesh.triangleObject.data()), tri), object);
+      // Emitters and textured materials: the scalar path.
+      const VI light = hn::GatherIndex(di, mesh.triangleLight.data(), tri);
+      const VI plain = hn::GatherIndex(di, scene.plainMaterial.data(), hitMaterial);
+      const auto needsScalar =
+          hn::And(hitI, hn::Or(hn::Gt(light, hn::Set(di, -1)), hn::Eq(plain, hn::Zero(di))));
+      uint8_t bits[8] = {};
+      hn::StoreMaskBits(di, needsScalar, bits);
+      scalar |= (uint32_t(bits[0]) | uint32_t(bits[1]) << 8) << done;
+    }
+    Store3(position, &g.position[i].x);
+    Store3(ng, &g.geometricNormal[i].x);
+    Store3(ns, &g.shadingNormal[i].x);
+    Store3(wo, &g.wo[i].x);
+    hn::StoreU(depth, d, &g.depth[i]);
+    hn::StoreU(hn::BitCast(du, object), du, &g.object[i]);
+    hn::StoreU(hn::BitCast(du, material), du, &g.material[i]);
+  }
+  return done;
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace penumbra
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace penumbra {
+
+GBufferSimdScene::GBufferSimdScene(const Scene& scene) : mesh(&scene.mesh) {
+  for (const Material& m : scene.materials) {
+    const bool plain = !m.baseColorTexture.Valid() && !m.metallicRoughnessTexture.Valid() && !m.normalTexture.Valid();
+    plainMaterial.push_back(plain ? 1 : 0);
+    materialBsdf.push_back(
+        BsdfParams::FromMetallicRoughness(m.baseColor, m.metallic, m.roughness, m.specular, m.specularColor));
+  }
+  // 32-bit gathers at 3 x (vertex or triangle) + 2.
+  constexpr size_t Limit = size_t(std::numeric_limits<int32_t>::max() / 3 - 1);
+  usable = scene.mesh.positions.size() < Limit && scene.mesh.indices.size() / 3 < Limit &&
+           scene.mesh.normals.size() == scene.mesh.positions.size() && !scene.materials.empty();
+}
+
+size_t ResolveRowSimd(SimdIsa isa, const GBufferSimdScene& scene, const GBufferRow& row, size_t count, size_t first,
+                      GBuffer& g, uint32_t& scalar) {
+  scalar = 0;
+  if (!scene.usable) return 0;
+  switch (isa) {
+#if HWY_TARGETS & HWY_AVX3
+    case SimdIsa::Avx512: return N_AVX3::ResolveRow(scene, row, count, first, g, scalar);
+#endif
+#if HWY_TARGETS & HWY_AVX2
+    case SimdIsa::Avx2: return N_AVX2::ResolveRow(scene, row, count, first, g, scalar);
+#endif
+#if HWY_TARGETS & HWY_SSE4
+    case SimdIsa::Sse4: return N_SSE4::ResolveRow(scene, row, count, first, g, scalar);
+#endif
+    default: return 0;
+  }
+}
+
+}  // namespace penumbra
+#endif  // HWY_ONCE

@@ -1,0 +1,50 @@
+#pragma once
+// The G-buffer pass's surface records in SIMD (Google Highway): the geometric part of
+// ResolveSurface (surface.h) — barycentric position and shading normal, the geometric normal,
+// facing the viewer — for N consecutive pixels of a row, in the scalar code's order of float
+// operations, so every record is bit-identical to it (tests/render/gbuffer_simd_test.cpp).
+// Lanes the kernel does not resolve (textured or normal-mapped materials, emitters) are left
+// to the scalar ResolveSurface.
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "penumbra/bsdf/bsdf.h"
+#include "penumbra/math/ray.h"
+#include "penumbra/scene/scene.h"
+#include "penumbra/util/simd_isa.h"
+
+namespace penumbra {
+
+struct GBuffer;
+
+// What the kernel reads of the scene, per frame: the mesh's arrays and, per material, whether
+// its record is the same at every point (no texture, no normal map) and then its BSDF.
+struct GBufferSimdScene {
+  const TriangleMesh* mesh = nullptr;
+  std::vector<int32_t> plainMaterial;    // 1: untextured, 0: the scalar path
+  std::vector<BsdfParams> materialBsdf;  // of the untextured material, as ResolveSurface makes it
+  bool usable = false;                   // the mesh's indices fit the kernel's 32-bit gathers
+
+  explicit GBufferSimdScene(const Scene& scene);
+};
+
+// Up to 16 consecutive pixels of one row: the camera rays' hits and directions.
+struct GBufferRow {
+  static constexpr size_t MaxPixels = 16;
+  float t[MaxPixels], u[MaxPixels], v[MaxPixels];
+  uint32_t triangle[MaxPixels];
+  float dx[MaxPixels], dy[MaxPixels], dz[MaxPixels];
+};
+
+// Writes position, geometricNormal, shadingNormal, wo, depth, object and material of pixels
+// first .. first + count - 1 of g from row (count <= GBufferRow::MaxPixels), as many as whole
+// vectors of the ISA cover; returns how many pixels that was (0 on the scalar ISA), and in
+// 'scalar' a bit per pixel (bit k: pixel first + k) that hit a surface the kernel does not
+// resolve. valid, bsdf, emitted and albedo are the caller's (per-material values, or the
+// scalar path).
+size_t ResolveRowSimd(SimdIsa isa, const GBufferSimdScene& scene, const GBufferRow& row, size_t count, size_t first,
+                      GBuffer& g, uint32_t& scalar);
+
+}  // namespace penumbra
