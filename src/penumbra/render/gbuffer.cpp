@@ -136,21 +136,8 @@ void RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera& c
       const size_t first = size_t(y) * width + tile.x0;
       uint32_t scalar = 0;
       const size_t done = ResolveRowSimd(isa, simdScene, row, size_t(tileWidth), first, g, scalar);
-      for (size_t j = 0; j < size_t(tileWidth); ++j) {
-        const size_t i = first + j;
-        if (j >= done || (scalar >> j & 1)) {
-          WriteRecord(scene, w.rays[ray[j]], w.hits[ray[j]], g, i);
-        } else if (row.triangle[j] == NoHit) {
-          g.valid[i] = 0;
-          g.bsdf[i] = BsdfParams{};
-          g.emitted[i] = g.albedo[i] = Vec3f{0};
-        } else {
-          g.valid[i] = 1;
-          g.bsdf[i] = simdScene.materialBsdf[g.material[i]];
-          g.emitted[i] = Vec3f{0};
-          g.albedo[i] = scene.materials[g.material[i]].baseColor;
-        }
-      }
+      for (size_t j = 0; j < size_t(tileWidth); ++j)
+        if (j >= done || (scalar >> j & 1)) WriteRecord(scene, w.rays[ray[j]], w.hits[ray[j]], g, first + j);
     }
   });
   stats.cameraRays += n;

@@ -58,8 +58,9 @@ void Store3(const V3& a, float* out) { hn::StoreInterleaved3(a.x, a.y, a.z, D(),
 
 }  // namespace
 
+// The geometric part of the records, and every lane's material (NoHit on a miss).
 size_t ResolveRow(const GBufferSimdScene& scene, const GBufferRow& row, size_t count, size_t first, GBuffer& g,
-                  uint32_t& scalar) {
+                  int32_t* materials, uint32_t& scalar) {
   const D d;
   const DI di;
   const DU du;
@@ -68,6 +69,10 @@ size_t ResolveRow(const GBufferSimdScene& scene, const GBufferRow& row, size_t c
   const int32_t* indices = reinterpret_cast<const int32_t*>(mesh.indices.data());
   const float* positions = &mesh.positions.data()->x;
   const float* normals = &mesh.normals.data()->x;
+  const int32_t* triangleMaterial = reinterpret_cast<const int32_t*>(mesh.triangleMaterial.data());
+  const int32_t* triangleObject = reinterpret_cast<const int32_t*>(mesh.triangleObject.data());
+  const int32_t* triangleLight = mesh.triangleLight.data();
+  const int32_t* plainMaterial = scene.plainMaterial.data();
   const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
   scalar = 0;
   size_t done = 0;
@@ -83,15 +88,33 @@ size_t ResolveRow(const GBufferSimdScene& scene, const GBufferRow& row, size_t c
     if (!hn::AllFalse(d, hit)) {
       // Misses read triangle 0 (there is one: some lane hit) and are masked at the end.
       const VI tri = hn::IfThenElseZero(hitI, hn::BitCast(di, triangle));
-      const VI corner = hn::Mul(tri, hn::Set(di, 3));
-      VI vertex[3];
-      for (int k = 0; k < 3; ++k) vertex[k] = hn::GatherIndex(di, indices, hn::Add(corner, hn::Set(di, k)));
       const V u = hn::LoadU(d, row.u + done), v = hn::LoadU(d, row.v + done);
       const V w0 = hn::Sub(hn::Sub(one, u), v);
+      // The triangle's corners: broadcast where every lane hit the same triangle (a large
+      // surface), else gathered lane by lane.
       V3 p[3], normal[3];
-      for (int k = 0; k < 3; ++k) {
-        p[k] = GatherVertex(positions, vertex[k]);
-        normal[k] = GatherVertex(normals, vertex[k]);
+      VI hitMaterial, hitObject, light;
+      if (hn::AllTrue(du, hn::Eq(triangle, hn::Set(du, row.triangle[done])))) {
+        const size_t t = row.triangle[done];
+        for (int k = 0; k < 3; ++k) {
+          const float* pk = positions + 3 * size_t(indices[3 * t + size_t(k)]);
+          const float* nk = normals + 3 * size_t(indices[3 * t + size_t(k)]);
+          p[k] = {hn::Set(d, pk[0]), hn::Set(d, pk[1]), hn::Set(d, pk[2])};
+          normal[k] = {hn::Set(d, nk[0]), hn::Set(d, nk[1]), hn::Set(d, nk[2])};
+        }
+        hitMaterial = hn::Set(di, int32_t(triangleMaterial[t]));
+        hitObject = hn::Set(di, int32_t(triangleObject[t]));
+        light = hn::Set(di, triangleLight[t]);
+      } else {
+        const VI corner = hn::Mul(tri, hn::Set(di, 3));
+        for (int k = 0; k < 3; ++k) {
+          const VI vertex = hn::GatherIndex(di, indices, hn::Add(corner, hn::Set(di, k)));
+          p[k] = GatherVertex(positions, vertex);
+          normal[k] = GatherVertex(normals, vertex);
+        }
+        hitMaterial = hn::GatherIndex(di, triangleMaterial, tri);
+        hitObject = hn::GatherIndex(di, triangleObject, tri);
+        light = hn::GatherIndex(di, triangleLight, tri);
       }
       const V3 hitPosition = Interpolate(p, w0, u, v);
       const V3 e1{hn::Sub(p[1].x, p[0].x), hn::Sub(p[1].y, p[0].y), hn::Sub(p[1].z, p[0].z)};
@@ -114,19 +137,17 @@ size_t ResolveRow(const GBufferSimdScene& scene, const GBufferRow& row, size_t c
       ns = Select(hit, hitNs, ns);
       wo = Select(hit, hitWo, wo);
       depth = hn::IfThenElse(hit, hn::LoadU(d, row.t + done), depth);
-      const VI hitMaterial = hn::GatherIndex(di, reinterpret_cast<const int32_t*>(mesh.triangleMaterial.data()), tri);
       material = hn::IfThenElse(hitI, hitMaterial, material);
-      object = hn::IfThenElse(
-          hitI, hn::GatherIndex(di, reinterpret_cast<const int32_t*>(mesh.triangleObject.data()), tri), object);
+      object = hn::IfThenElse(hitI, hitObject, object);
       // Emitters and textured materials: the scalar path.
-      const VI light = hn::GatherIndex(di, mesh.triangleLight.data(), tri);
-      const VI plain = hn::GatherIndex(di, scene.plainMaterial.data(), hitMaterial);
+      const VI plain = hn::GatherIndex(di, plainMaterial, hitMaterial);
       const auto needsScalar =
           hn::And(hitI, hn::Or(hn::Gt(light, hn::Set(di, -1)), hn::Eq(plain, hn::Zero(di))));
       uint8_t bits[8] = {};
       hn::StoreMaskBits(di, needsScalar, bits);
       scalar |= (uint32_t(bits[0]) | uint32_t(bits[1]) << 8) << done;
     }
+    hn::StoreU(material, di, materials + done);
     Store3(position, &g.position[i].x);
     Store3(ng, &g.geometricNormal[i].x);
     Store3(ns, &g.shadingNormal[i].x);
@@ -149,6 +170,7 @@ GBufferSimdScene::GBufferSimdScene(const Scene& scene) : mesh(&scene.mesh) {
   for (const Material& m : scene.materials) {
     const bool plain = !m.baseColorTexture.Valid() && !m.metallicRoughnessTexture.Valid() && !m.normalTexture.Valid();
     plainMaterial.push_back(plain ? 1 : 0);
+    materialBaseColor.push_back(m.baseColor);
     materialBsdf.push_back(
         BsdfParams::FromMetallicRoughness(m.baseColor, m.metallic, m.roughness, m.specular, m.specularColor));
   }
@@ -162,18 +184,31 @@ size_t ResolveRowSimd(SimdIsa isa, const GBufferSimdScene& scene, const GBufferR
                       GBuffer& g, uint32_t& scalar) {
   scalar = 0;
   if (!scene.usable) return 0;
+  int32_t materials[GBufferRow::MaxPixels];
+  size_t done = 0;
   switch (isa) {
 #if HWY_TARGETS & HWY_AVX3
-    case SimdIsa::Avx512: return N_AVX3::ResolveRow(scene, row, count, first, g, scalar);
+    case SimdIsa::Avx512: done = N_AVX3::ResolveRow(scene, row, count, first, g, materials, scalar); break;
 #endif
 #if HWY_TARGETS & HWY_AVX2
-    case SimdIsa::Avx2: return N_AVX2::ResolveRow(scene, row, count, first, g, scalar);
+    case SimdIsa::Avx2: done = N_AVX2::ResolveRow(scene, row, count, first, g, materials, scalar); break;
 #endif
 #if HWY_TARGETS & HWY_SSE4
-    case SimdIsa::Sse4: return N_SSE4::ResolveRow(scene, row, count, first, g, scalar);
+    case SimdIsa::Sse4: done = N_SSE4::ResolveRow(scene, row, count, first, g, materials, scalar); break;
 #endif
     default: return 0;
   }
+  // The per-material part of the records, from the table (lanes left to the scalar path are
+  // overwritten by it).
+  for (size_t k = 0; k < done; ++k) {
+    const size_t i = first + k;
+    const bool hit = row.triangle[k] != NoHit;
+    g.valid[i] = hit;
+    g.bsdf[i] = hit ? scene.materialBsdf[size_t(materials[k])] : BsdfParams{};
+    g.albedo[i] = hit ? scene.materialBaseColor[size_t(materials[k])] : Vec3f{0};
+    g.emitted[i] = Vec3f{0};
+  }
+  return done;
 }
 
 }  // namespace penumbra

@@ -25,6 +25,7 @@ struct GBufferSimdScene {
   const TriangleMesh* mesh = nullptr;
   std::vector<int32_t> plainMaterial;    // 1: untextured, 0: the scalar path
   std::vector<BsdfParams> materialBsdf;  // of the untextured material, as ResolveSurface makes it
+  std::vector<Vec3f> materialBaseColor;  // its albedo
   bool usable = false;                   // the mesh's indices fit the kernel's 32-bit gathers
 
   explicit GBufferSimdScene(const Scene& scene);
@@ -38,12 +39,10 @@ struct GBufferRow {
   float dx[MaxPixels], dy[MaxPixels], dz[MaxPixels];
 };
 
-// Writes position, geometricNormal, shadingNormal, wo, depth, object and material of pixels
-// first .. first + count - 1 of g from row (count <= GBufferRow::MaxPixels), as many as whole
-// vectors of the ISA cover; returns how many pixels that was (0 on the scalar ISA), and in
-// 'scalar' a bit per pixel (bit k: pixel first + k) that hit a surface the kernel does not
-// resolve. valid, bsdf, emitted and albedo are the caller's (per-material values, or the
-// scalar path).
+// Writes the records of pixels first .. first + count - 1 of g from row (count <=
+// GBufferRow::MaxPixels), as many as whole vectors of the ISA cover; returns how many pixels
+// that was (0 on the scalar ISA), and in 'scalar' a bit per pixel (bit k: pixel first + k)
+// that hit a surface the kernel does not resolve (the caller's ResolveSurface overwrites it).
 size_t ResolveRowSimd(SimdIsa isa, const GBufferSimdScene& scene, const GBufferRow& row, size_t count, size_t first,
                       GBuffer& g, uint32_t& scalar);
 
