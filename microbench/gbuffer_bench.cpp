@@ -55,6 +55,26 @@ void BM_GBuffer1080p(benchmark::State& state) {
 }
 BENCHMARK(BM_GBuffer1080p)->Unit(benchmark::kMillisecond)->Repetitions(5)->ComputeStatistics("min", MinOfRepetitions);
 
+// The same at width x height (a G-buffer that fits in the caches, or not).
+void BM_GBufferAt(benchmark::State& state) {
+  GBufferFixture& f = GBufferFixture::Get();
+  const int width = int(state.range(0)), height = int(state.range(1));
+  GBuffer g;
+  RenderStats stats;
+  RenderGBuffer(f.scene, *f.accel, f.camera, width, height, g, stats);
+  for (auto _ : state) {
+    RenderGBuffer(f.scene, *f.accel, f.camera, width, height, g, stats);
+    benchmark::DoNotOptimize(g.position.data());
+  }
+}
+BENCHMARK(BM_GBufferAt)
+    ->Args({256, 256})
+    ->Args({640, 360})
+    ->Args({1280, 720})
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ComputeStatistics("min", MinOfRepetitions);
+
 // Its camera rays alone, in the same tiles and packets.
 void BM_GBufferCameraRays1080p(benchmark::State& state) {
   GBufferFixture& f = GBufferFixture::Get();

@@ -41,28 +41,28 @@ size_t BlockOrderIndex(const Tile& tile, int x, int y) {
          size_t((y - tile.y0 - by) * blockWidth + (x - tile.x0 - bx));
 }
 
-// Pixel i's record of what ray met (the defaults on a miss).
-void WriteRecord(const Scene& scene, const Ray& ray, const RayHit& hit, GBuffer& g, size_t i) {
+// Record j of what ray met (the defaults on a miss).
+void WriteRecord(const Scene& scene, const Ray& ray, const RayHit& hit, GBufferRecords& r, size_t j) {
   if (hit.triangle == NoHit) {
-    g.valid[i] = 0;
-    g.position[i] = g.geometricNormal[i] = g.shadingNormal[i] = g.wo[i] = g.emitted[i] = g.albedo[i] = Vec3f{0};
-    g.depth[i] = std::numeric_limits<float>::infinity();
-    g.bsdf[i] = BsdfParams{};
-    g.object[i] = g.material[i] = NoHit;
+    r.valid[j] = 0;
+    r.position[j] = r.geometricNormal[j] = r.shadingNormal[j] = r.wo[j] = r.emitted[j] = r.albedo[j] = Vec3f{0};
+    r.depth[j] = std::numeric_limits<float>::infinity();
+    r.bsdf[j] = BsdfParams{};
+    r.object[j] = r.material[j] = NoHit;
     return;
   }
   const SurfacePoint s = ResolveSurface(scene, ray, hit);
-  g.valid[i] = 1;
-  g.position[i] = s.position;
-  g.geometricNormal[i] = s.ng;
-  g.shadingNormal[i] = s.shading.z;
-  g.wo[i] = s.wo;
-  g.depth[i] = s.depth;
-  g.bsdf[i] = s.bsdf;
-  g.emitted[i] = s.emitted;
-  g.albedo[i] = s.albedo;
-  g.object[i] = s.object;
-  g.material[i] = s.material;
+  r.valid[j] = 1;
+  r.position[j] = s.position;
+  r.geometricNormal[j] = s.ng;
+  r.shadingNormal[j] = s.shading.z;
+  r.wo[j] = s.wo;
+  r.depth[j] = s.depth;
+  r.bsdf[j] = s.bsdf;
+  r.emitted[j] = s.emitted;
+  r.albedo[j] = s.albedo;
+  r.object[j] = s.object;
+  r.material[j] = s.material;
 }
 
 }  // namespace
@@ -112,6 +112,7 @@ void RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera& c
   struct TileRays {
     std::vector<Ray> rays;
     std::vector<RayHit> hits;
+    GBufferRecords records;
   };
   tbb::enumerable_thread_specific<TileRays> workers;
   ParallelForTiles(width, height, TileSize, [&](const Tile& tile) {
@@ -120,8 +121,9 @@ void RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera& c
     TileCameraRays(cameraRays, tile, w.rays, subpixel);
     w.hits.resize(w.rays.size());
     accel.IntersectCamera(w.rays, w.hits);
-    // Records are written row by row in raster order (the rays are in 4x4 blocks): the SIMD
-    // kernel's whole vectors, then what it leaves to ResolveSurface.
+    // Records are made row by row in raster order (the rays are in 4x4 blocks): the SIMD
+    // kernel's whole vectors, then what it leaves to ResolveSurface; each row is then written
+    // to the G-buffer's planes in one burst per plane.
     const int tileWidth = tile.x1 - tile.x0;
     for (int y = tile.y0; y < tile.y1; ++y) {
       GBufferRow row;
@@ -133,12 +135,13 @@ void RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera& c
         row.t[j] = hit.t, row.u[j] = hit.u, row.v[j] = hit.v, row.triangle[j] = hit.triangle;
         row.dx[j] = direction.x, row.dy[j] = direction.y, row.dz[j] = direction.z;
       }
-      const size_t first = size_t(y) * width + tile.x0;
       uint32_t scalar = 0;
-      const size_t done = ResolveRowSimd(isa, simdScene, row, size_t(tileWidth), first, g, scalar);
+      const size_t done = ResolveRowSimd(isa, simdScene, row, size_t(tileWidth), w.records, scalar);
       for (size_t j = 0; j < size_t(tileWidth); ++j)
-        if (j >= done || (scalar >> j & 1)) WriteRecord(scene, w.rays[ray[j]], w.hits[ray[j]], g, first + j);
+        if (j >= done || (scalar >> j & 1)) WriteRecord(scene, w.rays[ray[j]], w.hits[ray[j]], w.records, j);
+      CommitRecords(w.records, size_t(tileWidth), g, size_t(y) * width + tile.x0);
     }
+    FinishRecords();
   });
   stats.cameraRays += n;
   stats.AddPass("gbuffer", MillisecondsSince(start));

@@ -9,6 +9,7 @@
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
+#include <cstring>
 #include <limits>
 
 #include "penumbra/render/gbuffer.h"
@@ -54,13 +55,13 @@ V3 Interpolate(const V3 (&p)[3], V w0, V w1, V w2) {
   return {channel(p[0].x, p[1].x, p[2].x), channel(p[0].y, p[1].y, p[2].y), channel(p[0].z, p[1].z, p[2].z)};
 }
 
-void Store3(const V3& a, float* out) { hn::StoreInterleaved3(a.x, a.y, a.z, D(), out); }
+void Store3(const V3& a, Vec3f* out) { hn::StoreInterleaved3(a.x, a.y, a.z, D(), &out->x); }
 
 }  // namespace
 
 // The geometric part of the records, and every lane's material (NoHit on a miss).
-size_t ResolveRow(const GBufferSimdScene& scene, const GBufferRow& row, size_t count, size_t first, GBuffer& g,
-                  int32_t* materials, uint32_t& scalar) {
+size_t ResolveRow(const GBufferSimdScene& scene, const GBufferRow& row, size_t count, GBufferRecords& out,
+                  uint32_t& scalar) {
   const D d;
   const DI di;
   const DU du;
@@ -77,7 +78,7 @@ size_t ResolveRow(const GBufferSimdScene& scene, const GBufferRow& row, size_t c
   scalar = 0;
   size_t done = 0;
   for (; done + n <= count; done += n) {
-    const size_t i = first + done;
+    const size_t i = done;
     const hn::Vec<DU> triangle = hn::LoadU(du, row.triangle + done);
     const auto hitU = hn::Ne(triangle, hn::Set(du, NoHit));
     const M hit = hn::RebindMask(d, hitU);
@@ -147,14 +148,13 @@ size_t ResolveRow(const GBufferSimdScene& scene, const GBufferRow& row, size_t c
       hn::StoreMaskBits(di, needsScalar, bits);
       scalar |= (uint32_t(bits[0]) | uint32_t(bits[1]) << 8) << done;
     }
-    hn::StoreU(material, di, materials + done);
-    Store3(position, &g.position[i].x);
-    Store3(ng, &g.geometricNormal[i].x);
-    Store3(ns, &g.shadingNormal[i].x);
-    Store3(wo, &g.wo[i].x);
-    hn::StoreU(depth, d, &g.depth[i]);
-    hn::StoreU(hn::BitCast(du, object), du, &g.object[i]);
-    hn::StoreU(hn::BitCast(du, material), du, &g.material[i]);
+    Store3(position, out.position + i);
+    Store3(ng, out.geometricNormal + i);
+    Store3(ns, out.shadingNormal + i);
+    Store3(wo, out.wo + i);
+    hn::StoreU(depth, d, out.depth + i);
+    hn::StoreU(hn::BitCast(du, object), du, out.object + i);
+    hn::StoreU(hn::BitCast(du, material), du, out.material + i);
   }
   return done;
 }
@@ -164,6 +164,10 @@ size_t ResolveRow(const GBufferSimdScene& scene, const GBufferRow& row, size_t c
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace penumbra {
 
 GBufferSimdScene::GBufferSimdScene(const Scene& scene) : mesh(&scene.mesh) {
@@ -180,35 +184,80 @@ GBufferSimdScene::GBufferSimdScene(const Scene& scene) : mesh(&scene.mesh) {
            scene.mesh.normals.size() == scene.mesh.positions.size() && !scene.materials.empty();
 }
 
-size_t ResolveRowSimd(SimdIsa isa, const GBufferSimdScene& scene, const GBufferRow& row, size_t count, size_t first,
-                      GBuffer& g, uint32_t& scalar) {
+size_t ResolveRowSimd(SimdIsa isa, const GBufferSimdScene& scene, const GBufferRow& row, size_t count,
+                      GBufferRecords& records, uint32_t& scalar) {
   scalar = 0;
   if (!scene.usable) return 0;
-  int32_t materials[GBufferRow::MaxPixels];
   size_t done = 0;
   switch (isa) {
 #if HWY_TARGETS & HWY_AVX3
-    case SimdIsa::Avx512: done = N_AVX3::ResolveRow(scene, row, count, first, g, materials, scalar); break;
+    case SimdIsa::Avx512: done = N_AVX3::ResolveRow(scene, row, count, records, scalar); break;
 #endif
 #if HWY_TARGETS & HWY_AVX2
-    case SimdIsa::Avx2: done = N_AVX2::ResolveRow(scene, row, count, first, g, materials, scalar); break;
+    case SimdIsa::Avx2: done = N_AVX2::ResolveRow(scene, row, count, records, scalar); break;
 #endif
 #if HWY_TARGETS & HWY_SSE4
-    case SimdIsa::Sse4: done = N_SSE4::ResolveRow(scene, row, count, first, g, materials, scalar); break;
+    case SimdIsa::Sse4: done = N_SSE4::ResolveRow(scene, row, count, records, scalar); break;
 #endif
     default: return 0;
   }
-  // The per-material part of the records, from the table (lanes left to the scalar path are
+  // The per-material part of the records, from the table (records left to the scalar path are
   // overwritten by it).
   for (size_t k = 0; k < done; ++k) {
-    const size_t i = first + k;
-    const bool hit = row.triangle[k] != NoHit;
-    g.valid[i] = hit;
-    g.bsdf[i] = hit ? scene.materialBsdf[size_t(materials[k])] : BsdfParams{};
-    g.albedo[i] = hit ? scene.materialBaseColor[size_t(materials[k])] : Vec3f{0};
-    g.emitted[i] = Vec3f{0};
+    if (row.triangle[k] == NoHit) {
+      records.valid[k] = 0;
+      records.bsdf[k] = BsdfParams{};
+      records.albedo[k] = Vec3f{0};
+    } else {
+      records.valid[k] = 1;
+      records.bsdf[k] = scene.materialBsdf[records.material[k]];
+      records.albedo[k] = scene.materialBaseColor[records.material[k]];
+    }
+    records.emitted[k] = Vec3f{0};
   }
   return done;
+}
+
+namespace {
+
+// 'bytes' from 'from' to 'to': streaming 16-byte stores where 'to' and 'bytes' allow them.
+void StreamBytes(void* to, const void* from, size_t bytes) {
+#if defined(__SSE2__)
+  if (uintptr_t(to) % 16 == 0 && bytes % 16 == 0) {
+    auto* out = static_cast<__m128i*>(to);
+    const auto* in = static_cast<const __m128i*>(from);
+    for (size_t k = 0; k < bytes / 16; ++k) _mm_stream_si128(out + k, _mm_loadu_si128(in + k));
+    return;
+  }
+#endif
+  std::memcpy(to, from, bytes);
+}
+
+template <class Plane, class T>
+void Commit(Plane& plane, size_t first, const T* records, size_t count) {
+  StreamBytes(plane.data() + first, records, count * sizeof(T));
+}
+
+}  // namespace
+
+void CommitRecords(const GBufferRecords& r, size_t count, GBuffer& g, size_t first) {
+  std::memcpy(g.valid.data() + first, r.valid, count);  // a part of a cache line
+  Commit(g.position, first, r.position, count);
+  Commit(g.geometricNormal, first, r.geometricNormal, count);
+  Commit(g.shadingNormal, first, r.shadingNormal, count);
+  Commit(g.wo, first, r.wo, count);
+  Commit(g.depth, first, r.depth, count);
+  Commit(g.bsdf, first, r.bsdf, count);
+  Commit(g.emitted, first, r.emitted, count);
+  Commit(g.albedo, first, r.albedo, count);
+  Commit(g.object, first, r.object, count);
+  Commit(g.material, first, r.material, count);
+}
+
+void FinishRecords() {
+#if defined(__SSE2__)
+  _mm_sfence();
+#endif
 }
 
 }  // namespace penumbra

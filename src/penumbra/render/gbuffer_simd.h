@@ -39,11 +39,29 @@ struct GBufferRow {
   float dx[MaxPixels], dy[MaxPixels], dz[MaxPixels];
 };
 
-// Writes the records of pixels first .. first + count - 1 of g from row (count <=
-// GBufferRow::MaxPixels), as many as whole vectors of the ISA cover; returns how many pixels
-// that was (0 on the scalar ISA), and in 'scalar' a bit per pixel (bit k: pixel first + k)
-// that hit a surface the kernel does not resolve (the caller's ResolveSurface overwrites it).
-size_t ResolveRowSimd(SimdIsa isa, const GBufferSimdScene& scene, const GBufferRow& row, size_t count, size_t first,
-                      GBuffer& g, uint32_t& scalar);
+// The records of those pixels, plane by plane as the G-buffer holds them, before they are
+// written to it in one burst per plane (CommitRecords).
+struct GBufferRecords {
+  static constexpr size_t MaxPixels = GBufferRow::MaxPixels;
+  alignas(64) Vec3f position[MaxPixels], geometricNormal[MaxPixels], shadingNormal[MaxPixels], wo[MaxPixels];
+  alignas(64) BsdfParams bsdf[MaxPixels];
+  alignas(64) Vec3f emitted[MaxPixels], albedo[MaxPixels];
+  alignas(64) float depth[MaxPixels];
+  alignas(64) uint32_t object[MaxPixels], material[MaxPixels];
+  alignas(64) uint8_t valid[MaxPixels];
+};
+
+// Resolves the records of row's first 'count' pixels (count <= GBufferRow::MaxPixels), as many
+// as whole vectors of the ISA cover; returns how many that was (0 on the scalar ISA), and in
+// 'scalar' a bit per pixel (bit k: pixel k) that hit a surface the kernel does not resolve (the
+// caller's ResolveSurface overwrites its record).
+size_t ResolveRowSimd(SimdIsa isa, const GBufferSimdScene& scene, const GBufferRow& row, size_t count,
+                      GBufferRecords& records, uint32_t& scalar);
+
+// Writes records 0 .. count - 1 to g's pixels first .. first + count - 1, with streaming stores
+// where a plane's row is 16-byte aligned (its cache lines are not read first: the G-buffer is
+// written whole and read by later passes); FinishRecords makes them visible to other threads.
+void CommitRecords(const GBufferRecords& records, size_t count, GBuffer& g, size_t first);
+void FinishRecords();
 
 }  // namespace penumbra
