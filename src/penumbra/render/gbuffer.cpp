@@ -9,6 +9,7 @@
 #include "penumbra/render/camera.h"
 #include "penumbra/render/gbuffer_simd.h"
 #include "penumbra/util/parallel.h"
+#include "penumbra/util/prefetch.h"
 #include "penumbra/util/timer.h"
 #include "penumbra/util/flush_to_zero.h"
 
@@ -145,6 +146,16 @@ void RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera& c
   });
   stats.cameraRays += n;
   stats.AddPass("gbuffer", MillisecondsSince(start));
+}
+
+void PrefetchShadingRecords(const GBuffer& g, const Tile& tile) {
+  const size_t width = size_t(g.width);
+  PrefetchTile(g.valid.data(), width, tile);
+  PrefetchTile(g.position.data(), width, tile);
+  PrefetchTile(g.geometricNormal.data(), width, tile);
+  PrefetchTile(g.shadingNormal.data(), width, tile);
+  PrefetchTile(g.wo.data(), width, tile);
+  PrefetchTile(g.bsdf.data(), width, tile);
 }
 
 Image AlbedoImage(const GBuffer& g) {

@@ -49,6 +49,9 @@ void RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera& c
 // within them in raster order.
 void TileCameraRays(const CameraRays& camera, const Tile& tile, std::vector<Ray>& rays, Vec2f subpixel = {0.5f, 0.5f});
 
+// Prefetches the planes of a tile's records that the lighting pass reads (util/prefetch.h).
+void PrefetchShadingRecords(const GBuffer& g, const Tile& tile);
+
 // AOV images from the G-buffer: base colour, shading normal (world, in [-1, 1]), and depth.
 Image AlbedoImage(const GBuffer& g);
 Image NormalImage(const GBuffer& g);

@@ -164,9 +164,7 @@ size_t ResolveRow(const GBufferSimdScene& scene, const GBufferRow& row, size_t c
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
+#include "penumbra/util/stream_store.h"
 
 namespace penumbra {
 
@@ -220,19 +218,6 @@ size_t ResolveRowSimd(SimdIsa isa, const GBufferSimdScene& scene, const GBufferR
 
 namespace {
 
-// 'bytes' from 'from' to 'to': streaming 16-byte stores where 'to' and 'bytes' allow them.
-void StreamBytes(void* to, const void* from, size_t bytes) {
-#if defined(__SSE2__)
-  if (uintptr_t(to) % 16 == 0 && bytes % 16 == 0) {
-    auto* out = static_cast<__m128i*>(to);
-    const auto* in = static_cast<const __m128i*>(from);
-    for (size_t k = 0; k < bytes / 16; ++k) _mm_stream_si128(out + k, _mm_loadu_si128(in + k));
-    return;
-  }
-#endif
-  std::memcpy(to, from, bytes);
-}
-
 template <class Plane, class T>
 void Commit(Plane& plane, size_t first, const T* records, size_t count) {
   StreamBytes(plane.data() + first, records, count * sizeof(T));
@@ -254,11 +239,7 @@ void CommitRecords(const GBufferRecords& r, size_t count, GBuffer& g, size_t fir
   Commit(g.material, first, r.material, count);
 }
 
-void FinishRecords() {
-#if defined(__SSE2__)
-  _mm_sfence();
-#endif
-}
+void FinishRecords() { StreamFence(); }
 
 }  // namespace penumbra
 #endif  // HWY_ONCE

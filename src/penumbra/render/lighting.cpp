@@ -20,6 +20,7 @@
 #include "penumbra/util/timer.h"
 #include "penumbra/util/progress.h"
 #include "penumbra/util/flush_to_zero.h"
+#include "penumbra/util/stream_store.h"
 
 namespace penumbra {
 
@@ -62,6 +63,7 @@ struct TileWork {
   std::vector<Vec3f> sums[OutputCount];
   std::vector<float> lobeProbabilitySum, weightSum;
   std::vector<uint32_t> raysCast, raysHit;
+  std::vector<Vec3f> outputRow;  // one output's row of the tile, before it is streamed out
   // The shadow rays of one light over the tile.
   std::vector<Ray> rays;
   std::vector<uint32_t> rayOwner;  // index into the tile's pixels
@@ -469,6 +471,7 @@ void SetUpTile(const PassInputs& in, const Tile& tile, TileWork& w) {
   const LightingOptions& options = in.options;
   const bool conditioned = in.conditioned;
   auto t0 = Clock::now();
+  PrefetchShadingRecords(g, tile);
   w.pixel.clear();
   w.pixelX.clear();
   w.pixelY.clear();
@@ -661,21 +664,26 @@ void WriteTile(const PassInputs& in, const Tile& tile, Image* const* images, con
                                 diffuse + specular > 0 ? diffuse / (diffuse + specular) : 1,
                                 w.raysCast[k] > 0 ? float(w.raysHit[k]) / float(w.raysCast[k]) : 0};
   }
+  // Row by row: each output's row made here, then streamed to the image (util/stream_store.h).
+  const size_t tileWidth = size_t(tile.x1 - tile.x0);
+  w.outputRow.resize(tileWidth);
   size_t next = 0;
-  for (int y = tile.y0; y < tile.y1; ++y)
-    for (int x = tile.x0; x < tile.x1; ++x) {
-      const size_t i = in.g.Index(x, y);
-      const bool valid = next < n && w.pixel[next] == i;
-      for (int o = 0; o < OutputCount; ++o) {
-        if (!written[o]) continue;
-        const Vec3f v = valid ? w.sums[o][next] : Vec3f{0};
-        float* p = images[o]->Data() + i * 3;
-        p[0] = v.x;
-        p[1] = v.y;
-        p[2] = v.z;
+  for (int y = tile.y0; y < tile.y1; ++y) {
+    const size_t first = in.g.Index(tile.x0, y);
+    size_t rowEnd = next;  // the row's valid pixels are w.pixel[next, rowEnd)
+    while (rowEnd < n && w.pixel[rowEnd] < first + tileWidth) ++rowEnd;
+    for (int o = 0; o < OutputCount; ++o) {
+      if (!written[o]) continue;
+      for (size_t j = 0, k = next; j < tileWidth; ++j) {
+        const bool valid = k < rowEnd && w.pixel[k] == first + j;
+        w.outputRow[j] = valid ? w.sums[o][k] : Vec3f{0};
+        k += valid;
       }
-      next += valid;
+      StreamBytes(images[o]->Data() + first * 3, w.outputRow.data(), tileWidth * sizeof(Vec3f));
     }
+    next = rowEnd;
+  }
+  StreamFence();
   w.compositeMs += MillisecondsSince(t0);
 }
 
