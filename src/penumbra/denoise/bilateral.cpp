@@ -10,6 +10,7 @@
 #include "penumbra/image/image.h"
 #include "penumbra/render/gbuffer.h"
 #include "penumbra/util/flush_to_zero.h"
+#include "penumbra/util/prefetch.h"
 
 namespace penumbra {
 
@@ -422,6 +423,16 @@ void TileFilter::Filter(const FilterSources& src, const Tile& tile, FilterStageT
                      std::min(width, tile.x1 + R),
                      std::min(height, tile.y1 + R)};
   const int planes = src.estimate ? 6 : 3;
+  // The region's rows of every input, asked for at once (util/prefetch.h).
+  const Tile area{tile.index, l.gx0, l.gy0, l.gx1, l.gy1};
+  const GBuffer& g = *src.gbuffer;
+  PrefetchTile(src.valid, size_t(width), area);
+  PrefetchTile(g.position.data(), size_t(width), area);
+  PrefetchTile(g.geometricNormal.data(), size_t(width), area);
+  PrefetchTile(g.depth.data(), size_t(width), area);
+  PrefetchTile(src.sigma, size_t(width), area);
+  for (const Image* image : {src.unshadowed, src.shadowed, src.estimate})
+    if (image) PrefetchTile(reinterpret_cast<const Vec3f*>(image->Data()), size_t(width), area);
   // Sized for the largest tile once; the layout within is compact for this one.
   constexpr size_t region = size_t(MaxRegion) * MaxRegion, columns = size_t(MaxRegion) * MaxTile;
   guides_.resize(GuideCount * region);
