@@ -33,6 +33,11 @@ FrameRenderer::FrameRenderer(const FrameOptions& options) : options_(options), d
   if (Denoised() && !options_.aovs) options_.lighting.allOutputs = false;
 }
 
+const Image& FrameRenderer::Lit() const {
+  return options_.method == Method::Ratio && options_.lightRatio == LightRatio::PerLight ? light_
+                                                                                           : denoised_.composite;
+}
+
 bool FrameRenderer::Denoised() const {
   return options_.denoise && (options_.method == Method::Ratio || options_.method == Method::Stochastic);
 }
@@ -60,8 +65,8 @@ const Image& FrameRenderer::Render(const Scene& scene, const EmbreeScene& accel,
     for (const PassTiming& p : denoised_.timings.Passes("denoise_")) stats.AddPass(p.name, p.milliseconds);
   };
 
-  Resize(light_, width, height);
   if (options_.method == Method::Ratio && options_.lightRatio == LightRatio::PerLight) {
+    Resize(light_, width, height);
     // One lighting pass and one denoiser run per light; U, U_N, S_N summed for the AOVs.
     std::vector<uint32_t> lights = options_.lighting.lights;
     if (lights.empty())
@@ -85,13 +90,12 @@ const Image& FrameRenderer::Render(const Scene& scene, const EmbreeScene& accel,
   } else {
     RenderLighting(scene, accel, g, options_.lighting, lighting_, stats);
     denoise(lighting_, options_.lighting.seed);
-    std::copy(denoised_.composite.Data(), denoised_.composite.Data() + light_.PixelCount() * 3, light_.Data());
   }
 
   const auto t0 = Clock::now();
+  const float* lit = Lit().Data();
   for (size_t i = 0; i < image_.PixelCount(); ++i)
-    for (int c = 0; c < 3; ++c)
-      image_.Data()[i * 3 + c] = g.valid[i] ? light_.Data()[i * 3 + c] + g.emitted[i][c] : 0.0f;
+    for (int c = 0; c < 3; ++c) image_.Data()[i * 3 + c] = g.valid[i] ? lit[i * 3 + c] + g.emitted[i][c] : 0.0f;
   stats.AddPass("emission", MillisecondsSince(t0));
   AntialiasFrameEdges(scene, accel, g, stats);
   return image_;
@@ -116,10 +120,11 @@ std::vector<std::pair<std::string, Image>> FrameRenderer::Aovs() const {
   if (options_.lightRatio == LightRatio::Summed) aovs.emplace_back("probabilities", lighting_.probabilities);
   if (Denoised()) {
     // The "correct soft shadow" image of the talk: what the denoised estimator made of U.
-    Image ratio(light_.Width(), light_.Height(), 3);
+    const Image& lit = Lit();
+    Image ratio(lit.Width(), lit.Height(), 3);
     for (size_t k = 0; k < ratio.PixelCount() * 3; ++k) {
       const float u = lighting_.unshadowed.Data()[k];
-      ratio.Data()[k] = u > 0 ? light_.Data()[k] / u : 1;
+      ratio.Data()[k] = u > 0 ? lit.Data()[k] / u : 1;
     }
     aovs.emplace_back("shadow_ratio_denoised", std::move(ratio));
     // Of the one denoiser run (of the last light's, per light: not kept).

@@ -59,7 +59,9 @@ class FrameRenderer {
   ShadowDenoiser denoiser_;
   LightingBuffers lighting_, lightBuffers_;
   DenoisedShadows denoised_;
-  Image light_;  // per light: the composite before emission
+  Image light_;  // per light: the lights' composites summed, before emission
+  // The denoised frame before emission: light_ per light, else the denoiser's composite.
+  const Image& Lit() const;
   Image image_;
 };
 
