@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cstdio>
 #include <map>
-#include <numeric>
 
 #include "penumbra/accel/embree_scene.h"
 #include "penumbra/render/camera.h"
@@ -94,8 +93,8 @@ std::vector<BenchRow> RunFrameBench(const Scene& scene, const EmbreeScene& accel
       lighting.seed = options.seed;
       lighting.sampler = options.sampler;
       lighting.shadowSampling = options.shadowSampling;
-      lighting.lights.resize(size_t(lights));
-      std::iota(lighting.lights.begin(), lighting.lights.end(), 0u);
+      // The scene lit by its first k lights: every pass (the edge pass's U included) sees k.
+      const Scene lit = WithFirstLights(scene, lights);
 
       BenchRow row;
       row.width = width;
@@ -112,13 +111,13 @@ std::vector<BenchRow> RunFrameBench(const Scene& scene, const EmbreeScene& accel
         FrameOptions logging = frame;
         logging.lighting.rayLog = &shadowRays;
         RenderStats stats;
-        RenderGBuffer(scene, accel, options.camera, width, height, g, stats);
-        FrameRenderer(logging).Render(scene, accel, g, stats);
+        RenderGBuffer(lit, accel, options.camera, width, height, g, stats);
+        FrameRenderer(logging).Render(lit, accel, g, stats);
       }
       for (int f = 0; f < frames; ++f) {
         RenderStats stats;
-        RenderGBuffer(scene, accel, options.camera, width, height, g, stats);
-        renderer.Render(scene, accel, g, stats);
+        RenderGBuffer(lit, accel, options.camera, width, height, g, stats);
+        renderer.Render(lit, accel, g, stats);
         if (f >= options.warmup) {
           for (const PassTiming& p : stats.passes) {
             if (!samples.count(p.name)) order.push_back(p.name);

@@ -1,6 +1,8 @@
 #include "penumbra/scene/scene.h"
 
 #include <filesystem>
+#include <stdexcept>
+#include <string>
 
 #include "penumbra/scene/loaders.h"
 #include "penumbra/util/error.h"
@@ -30,6 +32,17 @@ Scene LoadScene(const std::string& path) {
   scene.ComputeBounds();
   if (scene.mesh.TriangleCount() == 0) throw InputError(path, "the scene has no triangles");
   return scene;
+}
+
+Scene WithFirstLights(const Scene& scene, int k) {
+  if (k < 1 || size_t(k) > scene.lights.size())
+    throw std::invalid_argument("--lights: " + std::to_string(k) + " is not between 1 and the scene's " +
+                                std::to_string(scene.lights.size()) + " lights");
+  Scene out = scene;
+  out.lights.erase(out.lights.begin() + k, out.lights.end());
+  for (int32_t& l : out.mesh.triangleLight)
+    if (l >= k) l = -1;
+  return out;
 }
 
 }  // namespace penumbra

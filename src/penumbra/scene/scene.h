@@ -82,4 +82,9 @@ struct Scene {
   void ComputeBounds();
 };
 
+// The scene lit by its first k lights: lights k and above removed, their triangles plain
+// (non-emitting) geometry. The mesh and everything else are the same, so an EmbreeScene of the
+// original serves the copy. Throws std::invalid_argument unless 1 <= k <= the light count.
+Scene WithFirstLights(const Scene& scene, int k);
+
 }  // namespace penumbra

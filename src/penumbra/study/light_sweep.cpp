@@ -14,17 +14,6 @@
 
 namespace penumbra {
 
-Scene WithFirstLights(const Scene& scene, int k) {
-  if (k < 1 || size_t(k) > scene.lights.size())
-    throw std::invalid_argument("--lights: " + std::to_string(k) + " is not between 1 and the scene's " +
-                                std::to_string(scene.lights.size()) + " lights");
-  Scene out = scene;
-  out.lights.erase(out.lights.begin() + k, out.lights.end());
-  for (int32_t& l : out.mesh.triangleLight)
-    if (l >= k) l = -1;
-  return out;
-}
-
 std::vector<LightSweepRun> RunLightSweep(const Scene& fullScene, const EmbreeScene& accel, const Camera& camera,
                                          int width, int height, const LightSweepOptions& options,
                                          const std::function<void(uint64_t)>& advance) {

@@ -35,10 +35,6 @@ struct LightSweepRun {
   double relMse = 0, flipMean = 0;
 };
 
-// The scene lit by its first k lights: lights k and above removed, their triangles plain
-// (non-emitting) geometry. The mesh and everything else are the same, so an EmbreeScene of the
-// original serves the copy.
-Scene WithFirstLights(const Scene& scene, int k);
 
 // Runs the sweep; 'advance' is called with each render's share of the work (samples per pixel
 // rendered; may be empty).
