@@ -400,5 +400,47 @@ TEST(SamplingSimd, RatioFrameMatchesTheScalarPathOnEveryIsa) {
   }
 }
 
+// The shadow rays' origins and ends are ShadowRay's, bit for bit, on every ISA: positions near
+// the origin (the float offset), at the switch (|p| = 1/32) and far from it (the ulp offset),
+// negative and positive, normals on either side of the sample direction.
+TEST(SamplingSimd, ShadowRayEndsAreShadowRaysOnEveryIsa) {
+  Rng rng(11);
+  const size_t n = 1001;  // not a multiple of any vector width
+  SurfacePoints points;
+  points.count = n;
+  for (auto& f : points.field) f.assign(PaddedSimdCount(n), 0.0f);
+  SamplingResults samples;
+  samples.Resize(PaddedSimdCount(n));
+  const float scales[] = {1e-3f, 1.0f / 32, std::nextafter(1.0f / 32, 0.0f), std::nextafter(1.0f / 32, 1.0f), 0.5f,
+                          7.0f, 1e4f, 3e7f};
+  std::vector<Vec3f> p(n), ng(n), w(n);
+  for (size_t k = 0; k < n; ++k) {
+    for (int c = 0; c < 3; ++c) {
+      const float scale = scales[size_t(rng.Uniform() * 8) % 8];
+      p[k][c] = (rng.Uniform() < 0.5f ? -1 : 1) * scale * (rng.Uniform() < 0.3f ? 1.0f : rng.Uniform());
+    }
+    ng[k] = test::UniformSphere(rng);
+    w[k] = test::UniformSphere(rng);
+    const float distance = rng.Uniform() < 0.1f ? 0.0f : std::exp(20 * rng.Uniform() - 10);
+    points.field[SurfacePoints::Px][k] = p[k].x, points.field[SurfacePoints::Py][k] = p[k].y;
+    points.field[SurfacePoints::Pz][k] = p[k].z;
+    points.field[SurfacePoints::Ngx][k] = ng[k].x, points.field[SurfacePoints::Ngy][k] = ng[k].y;
+    points.field[SurfacePoints::Ngz][k] = ng[k].z;
+    samples.wx[k] = w[k].x, samples.wy[k] = w[k].y, samples.wz[k] = w[k].z, samples.distance[k] = distance;
+  }
+  for (SimdIsa isa : SupportedSimdIsas()) {
+    ShadowRayEnds ends;
+    ShadowRayEndsSimd(isa, points, samples, ends);
+    for (size_t k = 0; k < n; ++k) {
+      const Ray ray = ShadowRay(p[k], ng[k], w[k], samples.distance[k]);
+      const float got[4] = {ends.ox[k], ends.oy[k], ends.oz[k], ends.tfar[k]};
+      const float want[4] = {ray.origin.x, ray.origin.y, ray.origin.z, ray.tfar};
+      ASSERT_EQ(std::memcmp(got, want, sizeof(got)), 0)
+          << SimdIsaName(isa) << " point " << k << ": " << got[0] << " " << got[1] << " " << got[2] << " " << got[3]
+          << " against " << want[0] << " " << want[1] << " " << want[2] << " " << want[3];
+    }
+  }
+}
+
 }  // namespace
 }  // namespace penumbra

@@ -87,6 +87,7 @@ struct TileWork {
   std::vector<float> groupedProbability, groupedNumbers[3];
   std::vector<float> tileNumbers[4];  // one sample index's numbers at every pixel of the tile
   SamplingPoints chosenPoints;  // the chosen pixels' rows of samplingPoints
+  ShadowRayEnds rayEnds;        // the shadow rays of one sample at every pixel
   std::vector<float> chosenDiffuseIntegral, chosenSpecularIntegral;
   // Counters and per-phase thread time.
   uint64_t shadowRays = 0, tileLights = 0, culledTileLights = 0;
@@ -176,6 +177,8 @@ void SampleBatchSimd(SimdIsa isa, const SamplingLight& light, const ScreenSample
     sampler.Get1D(w.pixelX.data(), w.pixelY.data(), n, l, index, 0, u.strategy.data());
     sampler.Get2D(w.pixelX.data(), w.pixelY.data(), n, l, index, 1, u.u0.data(), u.u1.data());
     SampleShadowRaysSimd(isa, w.samplingPoints, light, w.samplingSetup, u, w.samplingResults);
+    ShadowRayEndsSimd(isa, w.points, w.samplingResults, w.rayEnds);
+    const ShadowRayEnds& ends = w.rayEnds;
     for (size_t k = 0; k < n; ++k) {
       if (!(MaxComponent(w.terms[k].unshadowed) > 0)) continue;
       ++w.raysCast[k];
@@ -184,8 +187,10 @@ void SampleBatchSimd(SimdIsa isa, const SamplingLight& light, const ScreenSample
       const Vec3f value{r.valueR[k], r.valueG[k], r.valueB[k]};
       w.unshadowedEstimate[k] += value;
       w.hitWeight[k] += 1 / r.pdf[k];
-      w.rays.push_back(ShadowRay(w.points.Position(k), w.points.GeometricNormal(k), Vec3f{r.wx[k], r.wy[k], r.wz[k]},
-                                 r.distance[k]));
+      Ray& ray = w.rays.emplace_back();
+      ray.origin = {ends.ox[k], ends.oy[k], ends.oz[k]};
+      ray.direction = {r.wx[k], r.wy[k], r.wz[k]};
+      ray.tfar = ends.tfar[k];
       w.rayOwner.push_back(uint32_t(k));
       w.rayValue.push_back(value);
       w.rayWeight.push_back(1 / r.pdf[k]);

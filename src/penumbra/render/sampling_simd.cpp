@@ -528,6 +528,35 @@ void SetupSampling(const SamplingPoints& points, const SamplingLight& light, con
     Setup(points, light, diffuseIntegral, specularIntegral, i, out);
 }
 
+// ShadowRay's origin and end for every point, operation by operation (OffsetRayOrigin: Waechter &
+// Binder 2019, a float offset near the origin, an offset in ulps of the position elsewhere).
+void ShadowRayEndsOf(const SurfacePoints& points, const SamplingResults& samples, ShadowRayEnds& out) {
+  const D d;
+  const hn::RebindToSigned<D> di;
+  const size_t lanes = hn::Lanes(d), padded = PaddedSimdCount(points.count);
+  const V zero = hn::Zero(d), near = hn::Set(d, 1.0f / 32.0f), floatScale = hn::Set(d, 1.0f / 65536.0f),
+          intScale = hn::Set(d, 256.0f), shortened = hn::Set(d, 1 - ShadowRayShortening);
+  auto offset = [&](V p, V n) {
+    const auto ulps = hn::ConvertTo(di, hn::Mul(intScale, n));  // truncated, as int32_t(float)
+    const auto bits = hn::Add(hn::BitCast(di, p), hn::IfThenElse(hn::RebindMask(di, hn::Lt(p, zero)), hn::Neg(ulps), ulps));
+    return hn::IfThenElse(hn::Lt(hn::Abs(p), near), hn::Add(p, hn::Mul(floatScale, n)), hn::BitCast(d, bits));
+  };
+  for (size_t i = 0; i < padded; i += lanes) {
+    const V3 ng{hn::LoadU(d, points[SurfacePoints::Ngx] + i), hn::LoadU(d, points[SurfacePoints::Ngy] + i),
+                hn::LoadU(d, points[SurfacePoints::Ngz] + i)};
+    const V3 w{hn::LoadU(d, samples.wx.data() + i), hn::LoadU(d, samples.wy.data() + i),
+               hn::LoadU(d, samples.wz.data() + i)};
+    const M flip = hn::Lt(Dot(ng, w), zero);
+    hn::StoreU(offset(hn::LoadU(d, points[SurfacePoints::Px] + i), hn::IfThenElse(flip, hn::Neg(ng.x), ng.x)), d,
+               out.ox.data() + i);
+    hn::StoreU(offset(hn::LoadU(d, points[SurfacePoints::Py] + i), hn::IfThenElse(flip, hn::Neg(ng.y), ng.y)), d,
+               out.oy.data() + i);
+    hn::StoreU(offset(hn::LoadU(d, points[SurfacePoints::Pz] + i), hn::IfThenElse(flip, hn::Neg(ng.z), ng.z)), d,
+               out.oz.data() + i);
+    hn::StoreU(hn::Mul(hn::LoadU(d, samples.distance.data() + i), shortened), d, out.tfar.data() + i);
+  }
+}
+
 void SampleShadowRays(const SamplingPoints& points, const SamplingLight& light, const SamplingSetup& setup,
                       const SamplingNumbers& numbers, SamplingResults& out) {
   const size_t lanes = hn::Lanes(D());
@@ -603,6 +632,10 @@ void SamplingNumbers::Resize(size_t padded) {
   strategy.resize(padded);
   u0.resize(padded);
   u1.resize(padded);
+}
+
+void ShadowRayEnds::Resize(size_t padded) {
+  for (auto* v : {&ox, &oy, &oz, &tfar}) v->resize(padded);
 }
 
 void SamplingResults::Resize(size_t padded) {
@@ -714,6 +747,24 @@ void SampleShadowRaysSimd(SimdIsa isa, const SamplingPoints& points, const Sampl
     default: break;
   }
   HWY_STATIC_DISPATCH(SampleShadowRays)(points, light, setup, numbers, out);
+}
+
+void ShadowRayEndsSimd(SimdIsa isa, const SurfacePoints& points, const SamplingResults& samples, ShadowRayEnds& out) {
+  out.Resize(PaddedSimdCount(points.count));
+  if (points.count == 0) return;
+  switch (Runnable(isa)) {
+#if HWY_TARGETS & HWY_AVX3
+    case SimdIsa::Avx512: return N_AVX3::ShadowRayEndsOf(points, samples, out);
+#endif
+#if HWY_TARGETS & HWY_AVX2
+    case SimdIsa::Avx2: return N_AVX2::ShadowRayEndsOf(points, samples, out);
+#endif
+#if HWY_TARGETS & HWY_SSE4
+    case SimdIsa::Sse4: return N_SSE4::ShadowRayEndsOf(points, samples, out);
+#endif
+    default: break;
+  }
+  HWY_STATIC_DISPATCH(ShadowRayEndsOf)(points, samples, out);
 }
 
 }  // namespace penumbra

@@ -115,6 +115,14 @@ struct SamplingResults {
   void Resize(size_t padded);
 };
 
+// The shadow rays of one sample per point, as ShadowRay (math/ray.h) makes them from the point,
+// its geometric normal and the sample: the origin offset along the normal towards the sample's
+// direction (OffsetRayOrigin) and tfar = distance (1 - ShadowRayShortening).
+struct ShadowRayEnds {
+  std::vector<float> ox, oy, oz, tfar;
+  void Resize(size_t padded);
+};
+
 // SamplingPoints::Set for every point at once on 'isa', from the G-buffer's fields and the
 // lobes' albedos E_D, E_S that SetupAnalyticSimd computed for the same points: bit-identical to
 // the scalar Set (tests/render/sampling_simd_test.cpp). 'out' is resized to in.count.
@@ -126,5 +134,8 @@ void SetupSamplingSimd(SimdIsa isa, const SamplingPoints& points, const Sampling
 // One sample per point from the numbers.
 void SampleShadowRaysSimd(SimdIsa isa, const SamplingPoints& points, const SamplingLight& light,
                           const SamplingSetup& setup, const SamplingNumbers& numbers, SamplingResults& out);
+// The shadow rays of those samples at every point (misses included: the caller keeps the
+// hits), bit-identical to ShadowRay (tests/render/sampling_simd_test.cpp).
+void ShadowRayEndsSimd(SimdIsa isa, const SurfacePoints& points, const SamplingResults& samples, ShadowRayEnds& out);
 
 }  // namespace penumbra
