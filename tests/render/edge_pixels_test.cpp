@@ -51,15 +51,7 @@ TEST(EdgePixels, SimdFindsTheScalarPixelsOnHostileRecords) {
   const size_t n = size_t(w) * h;
   Rng rng(3);
   GBuffer g;
-  g.width = w;
-  g.height = h;
-  g.valid.resize(n);
-  g.object.resize(n);
-  g.material.resize(n);
-  g.shadingNormal.resize(n);
-  g.geometricNormal.resize(n);
-  g.position.resize(n);
-  g.depth.resize(n);
+  g.Resize(w, h);
   const float specials[] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
                             -std::numeric_limits<float>::infinity(), 0.0f, -0.0f, 1e30f, 1e-30f};
   auto value = [&](float scale) {

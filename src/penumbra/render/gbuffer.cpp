@@ -15,6 +15,23 @@
 
 namespace penumbra {
 
+void GBuffer::Resize(int w, int h) {
+  width = w;
+  height = h;
+  const size_t n = size_t(w) * size_t(h);
+  valid.resize(n);
+  position.resize(n);
+  geometricNormal.resize(n);
+  shadingNormal.resize(n);
+  wo.resize(n);
+  depth.resize(n);
+  bsdf.resize(n);
+  emitted.resize(n);
+  albedo.resize(n);
+  object.resize(n);
+  material.resize(n);
+}
+
 SurfacePoint GBuffer::Surface(size_t i) const {
   SurfacePoint s;
   s.position = position[i];
@@ -88,24 +105,12 @@ GBuffer RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera
 void RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera& camera, int width, int height,
                    GBuffer& g, RenderStats& stats, Vec2f subpixel, SimdIsa isa) {
   const auto start = std::chrono::steady_clock::now();
-  g.width = width;
-  g.height = height;
+  // Resize keeps the memory of a frame of the same size: a frame loop allocates and clears
+  // nothing, since the tiles below write every pixel (a miss gets the defaults).
+  g.Resize(width, height);
   g.camera = camera;
   g.subpixel = subpixel;
   const size_t n = size_t(width) * height;
-  // resize() keeps the memory of a frame of the same size: a frame loop allocates and clears
-  // nothing, since the tiles below write every pixel (a miss gets the defaults).
-  g.valid.resize(n);
-  g.position.resize(n);
-  g.geometricNormal.resize(n);
-  g.shadingNormal.resize(n);
-  g.wo.resize(n);
-  g.depth.resize(n);
-  g.bsdf.resize(n);
-  g.emitted.resize(n);
-  g.albedo.resize(n);
-  g.object.resize(n);
-  g.material.resize(n);
 
   const CameraRays cameraRays(camera, width, height);
   const GBufferSimdScene simdScene(scene);

@@ -30,6 +30,8 @@ struct GBuffer {
   PixelVector<uint32_t> object, material;
 
   size_t Index(int x, int y) const { return size_t(y) * width + x; }
+  // Sets the size and sizes every plane to it (keeping the memory of a frame of the same size).
+  void Resize(int w, int h);
   // The surface point of pixel i, with its shading frame rebuilt.
   SurfacePoint Surface(size_t i) const;
 };
