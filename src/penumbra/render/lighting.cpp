@@ -126,7 +126,10 @@ struct ScalarMis {
 
 // U_l and the lobes' hit probabilities at every pixel of the tile: by the SIMD kernels, or by
 // the scalar reference when isa is Scalar. The conditioned lobes also need the clipped light.
-void ShadeTile(SimdIsa isa, const PolygonLight& light, const LightGeometry* geometry, bool conditioned, TileWork& w) {
+// From the kernels, w.terms gets U_l alone unless allTerms (the scalar sampling's ShadowRayMis
+// reads the integrals and albedos too; the SIMD sampling reads them from w.simdTerms).
+void ShadeTile(SimdIsa isa, const PolygonLight& light, const LightGeometry* geometry, bool conditioned, bool allTerms,
+               TileWork& w) {
   const size_t n = w.pixel.size();
   if (isa == SimdIsa::Scalar) {
     for (size_t k = 0; k < n; ++k) w.terms[k] = w.shader[k].Shade(light, conditioned ? &w.clipped[k] : nullptr);
@@ -136,6 +139,7 @@ void ShadeTile(SimdIsa isa, const PolygonLight& light, const LightGeometry* geom
   for (size_t k = 0; k < n; ++k) {
     AnalyticLightTerms& t = w.terms[k];
     t.unshadowed = {w.simdTerms.unshadowed[0][k], w.simdTerms.unshadowed[1][k], w.simdTerms.unshadowed[2][k]};
+    if (!allTerms) continue;
     t.diffuseIntegral = w.simdTerms.diffuseIntegral[k];
     t.specularIntegral = w.simdTerms.specularIntegral[k];
     t.diffuseAlbedo = w.simdPoints.DiffuseAlbedo(k);
@@ -242,7 +246,7 @@ void ShadeBudgetLights(const PassInputs& in, const std::vector<uint32_t>& lights
     // U_l, I_D, I_S in SoA: by the kernels (AnalyticTermsSoA), or from the scalar shader's terms.
     AnalyticTermsSoA& terms = w.simdTerms;
     if (scalar) {
-      ShadeTile(SimdIsa::Scalar, light, nullptr, false, w);
+      ShadeTile(SimdIsa::Scalar, light, nullptr, false, true, w);
       terms.Resize(PaddedSimdCount(n));
       for (size_t k = 0; k < n; ++k) {
         for (int c = 0; c < 3; ++c) terms.unshadowed[c][k] = w.terms[k].unshadowed[c];
@@ -617,7 +621,8 @@ void SampleTileLight(const PassInputs& in, uint32_t l, const Tile& tile, TileWor
   // variant and the scalar ISA in ShadowRayMis.
   const bool simdSampling = !in.samplingLights.empty() && SimdSamplingSupports(light);
   auto t0 = Clock::now();
-  ShadeTile(options.isa, light, in.geometry.empty() ? nullptr : &in.geometry[l], in.conditioned, w);
+  ShadeTile(options.isa, light, in.geometry.empty() ? nullptr : &in.geometry[l], in.conditioned,
+            !simdSampling || in.conditioned, w);
   w.analyticMs += MillisecondsSince(t0);
 
   for (size_t k = 0; k < n; ++k) {
