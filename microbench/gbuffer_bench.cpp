@@ -80,16 +80,16 @@ void BM_GBufferCameraRays1080p(benchmark::State& state) {
   GBufferFixture& f = GBufferFixture::Get();
   const CameraRays cameraRays(f.camera, Width, Height);
   struct TileRays {
-    std::vector<Ray> rays;
+    std::vector<RayPacket16> packets;
     std::vector<RayHit> hits;
   };
   tbb::enumerable_thread_specific<TileRays> workers;
   for (auto _ : state) {
     ParallelForTiles(Width, Height, 16, [&](const Tile& tile) {
       TileRays& w = workers.local();
-      TileCameraRays(cameraRays, tile, w.rays);
-      w.hits.resize(w.rays.size());
-      f.accel->IntersectCamera(w.rays, w.hits);
+      TileCameraPackets(cameraRays, tile, w.packets);
+      w.hits.resize(w.packets.size() * RayPacket16::Lanes);
+      f.accel->IntersectCamera(w.packets, w.hits);
       benchmark::DoNotOptimize(w.hits.data());
     });
   }

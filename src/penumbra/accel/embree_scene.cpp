@@ -1,5 +1,7 @@
 #include "penumbra/accel/embree_scene.h"
 
+#include <limits>
+
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
@@ -100,6 +102,49 @@ void EmbreeScene::CullBackFaces(const RTCFilterFunctionNArguments* args) {
 
 void EmbreeScene::IntersectCamera(std::span<const Ray> rays, std::span<RayHit> hits) const {
   IntersectPackets(rays, hits, true);
+}
+
+void EmbreeScene::IntersectCamera(std::span<const RayPacket16> packets, std::span<RayHit> hits) const {
+  CullingContext culling;
+  rtcInitIntersectContext(&culling.context);
+  culling.context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  culling.cullBackFaces = true;
+  constexpr int N = RayPacket16::Lanes;
+  for (size_t p = 0; p < packets.size(); ++p) {
+    const RayPacket16& in = packets[p];
+    alignas(64) RTCRayHit16 packet;
+    alignas(64) int valid[N];
+    for (int i = 0; i < N; ++i) {
+      const int lane = i < in.count ? i : in.count - 1;  // unused lanes repeat a valid ray
+      valid[i] = i < in.count ? -1 : 0;
+      packet.ray.org_x[i] = in.origin.x;
+      packet.ray.org_y[i] = in.origin.y;
+      packet.ray.org_z[i] = in.origin.z;
+      packet.ray.tnear[i] = 0;
+      packet.ray.dir_x[i] = in.dx[lane];
+      packet.ray.dir_y[i] = in.dy[lane];
+      packet.ray.dir_z[i] = in.dz[lane];
+      packet.ray.time[i] = 0;
+      packet.ray.tfar[i] = std::numeric_limits<float>::infinity();
+      packet.ray.mask[i] = 0xFFFFFFFFu;
+      packet.ray.id[i] = unsigned(i);
+      packet.ray.flags[i] = 0;
+      packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+      packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect16(valid, scene_, &culling.context, &packet);
+    for (int i = 0; i < in.count; ++i) {
+      RayHit& h = hits[p * N + size_t(i)];
+      if (packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) {
+        h = RayHit{};
+      } else {
+        h.t = packet.ray.tfar[i];
+        h.triangle = packet.hit.primID[i];
+        h.u = packet.hit.u[i];
+        h.v = packet.hit.v[i];
+      }
+    }
+  }
 }
 
 void EmbreeScene::Intersect(std::span<const Ray> rays, std::span<RayHit> hits) const {

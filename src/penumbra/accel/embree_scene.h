@@ -45,6 +45,9 @@ class EmbreeScene {
 
   // Closest hits of camera rays, in 16-wide coherent packets (the spans' sizes match).
   void IntersectCamera(std::span<const Ray> rays, std::span<RayHit> hits) const;
+  // The same for rays made as packets: hits[16 p + i] for lane i of packets[p] (lanes past a
+  // packet's count are left alone), tnear 0, tfar infinite.
+  void IntersectCamera(std::span<const RayPacket16> packets, std::span<RayHit> hits) const;
   // Closest hits of incoherent rays (BSDF directions), in 16-wide packets, with every surface
   // hit from either side, as occlusion rays see them.
   void Intersect(std::span<const Ray> rays, std::span<RayHit> hits) const;

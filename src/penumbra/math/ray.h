@@ -17,6 +17,15 @@ struct Ray {
 
 inline constexpr uint32_t NoHit = std::numeric_limits<uint32_t>::max();
 
+// Up to 16 rays from one origin in structure-of-arrays form, as an Embree 16-ray packet holds
+// them (camera rays: a 4x4 block of pixels); lanes count.. are unused.
+struct RayPacket16 {
+  static constexpr int Lanes = 16;
+  Vec3f origin;
+  alignas(64) float dx[Lanes], dy[Lanes], dz[Lanes];
+  int count = 0;
+};
+
 // A closest hit: the distance, the triangle (the mesh's index) and its barycentrics.
 struct RayHit {
   float t = 0;

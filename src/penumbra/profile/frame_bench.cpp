@@ -31,8 +31,8 @@ double Median(std::vector<double> v) {
 }
 
 // Wall time of casting every tile's rays, tile-parallel as the passes do.
-template <typename Cast>
-double TimeTiles(const std::vector<std::vector<Ray>>& tiles, Cast cast) {
+template <class Rays, class Cast>
+double TimeTiles(const std::vector<Rays>& tiles, Cast cast) {
   const auto t0 = Clock::now();
   tbb::parallel_for(tbb::blocked_range<size_t>(0, tiles.size(), 1), [&](const tbb::blocked_range<size_t>& range) {
     const FlushToZeroScope ftz;
@@ -70,7 +70,8 @@ std::vector<BenchRow> RunFrameBench(const Scene& scene, const EmbreeScene& accel
 
   std::vector<BenchRow> rows;
   GBuffer g;
-  std::vector<std::vector<Ray>> shadowRays, cameraRays;
+  std::vector<std::vector<Ray>> shadowRays;
+  std::vector<std::vector<RayPacket16>> cameraRays;
   for (const std::pair<int, int>& size : options.resolutions) {
     // Plain variables: clang 14 cannot capture structured bindings in the lambdas below.
     const int width = size.first, height = size.second;
@@ -78,7 +79,7 @@ std::vector<BenchRow> RunFrameBench(const Scene& scene, const EmbreeScene& accel
     const CameraRays camera(options.camera, width, height);
     cameraRays.assign(size_t(TileCount(width, height, 16)), {});
     ParallelForTiles(width, height, 16,
-                     [&](const Tile& tile) { TileCameraRays(camera, tile, cameraRays[size_t(tile.index)]); });
+                     [&](const Tile& tile) { TileCameraPackets(camera, tile, cameraRays[size_t(tile.index)]); });
 
     for (const std::pair<int, int>& key : RowsOf(lightCounts, options.rayBudgets)) {
       const int lights = key.first, rayBudget = key.second;  // plain variables, as above
@@ -136,9 +137,10 @@ std::vector<BenchRow> RunFrameBench(const Scene& scene, const EmbreeScene& accel
       // The same rays, bare.
       std::vector<double> rawCamera, rawPackets, rawStreams;
       for (int r = 0; r < options.repeats; ++r) {
-        rawCamera.push_back(TimeTiles(cameraRays, [&](const std::vector<Ray>& rays, auto&, std::vector<RayHit>& hits) {
-          hits.resize(rays.size());
-          accel.IntersectCamera(rays, hits);
+        rawCamera.push_back(TimeTiles(cameraRays, [&](const std::vector<RayPacket16>& packets, auto&,
+                                                        std::vector<RayHit>& hits) {
+          hits.resize(packets.size() * RayPacket16::Lanes);
+          accel.IntersectCamera(packets, hits);
         }));
         rawPackets.push_back(TimeTiles(shadowRays, [&](const std::vector<Ray>& rays, std::vector<uint8_t>& occluded, auto&) {
           occluded.resize(rays.size());

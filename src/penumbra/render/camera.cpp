@@ -27,6 +27,21 @@ Ray CameraRays::Generate(float x, float y) const {
   return r;
 }
 
+void CameraRays::GenerateBlock(int x0, int y0, int w, int h, Vec2f subpixel, RayPacket16& out) const {
+  out.origin = origin_;
+  out.count = w * h;
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      const float xNdc = 2 * (float(x0 + i) + subpixel.x) * invWidth_ - 1;
+      const float yNdc = 1 - 2 * (float(y0 + j) + subpixel.y) * invHeight_;
+      const Vec3f d = Normalize(forward_ + right_ * xNdc + up_ * yNdc);
+      const int lane = j * w + i;
+      out.dx[lane] = d.x;
+      out.dy[lane] = d.y;
+      out.dz[lane] = d.z;
+    }
+}
+
 Camera DefaultCamera(const Scene& scene) {
   Camera c;
   c.name = "default";

@@ -15,6 +15,9 @@ class CameraRays {
   CameraRays(const Camera& camera, int width, int height);
   // The ray through raster position (x, y) in pixels (x to the right, y down).
   Ray Generate(float x, float y) const;
+  // Generate's rays through pixels [x0, x0 + w) x [y0, y0 + h) (w h <= 16) at the same
+  // sub-pixel position of each, row by row, as one packet (the same floats as Generate).
+  void GenerateBlock(int x0, int y0, int w, int h, Vec2f subpixel, RayPacket16& out) const;
 
  private:
   Vec3f origin_, forward_, right_, up_;

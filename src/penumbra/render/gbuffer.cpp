@@ -51,12 +51,13 @@ namespace {
 
 constexpr int TileSize = 16;
 
-// The index of pixel (x, y) of the tile among its camera rays (TileCameraRays: 4x4 blocks).
-size_t BlockOrderIndex(const Tile& tile, int x, int y) {
-  const int tileWidth = tile.x1 - tile.x0, bx = (x - tile.x0) & ~3, by = (y - tile.y0) & ~3;
-  const int blockWidth = std::min(4, tileWidth - bx), blockHeight = std::min(4, tile.y1 - tile.y0 - by);
-  return size_t(by) * size_t(tileWidth) + size_t(bx) * size_t(blockHeight) +
-         size_t((y - tile.y0 - by) * blockWidth + (x - tile.x0 - bx));
+// Where pixel (x, y)'s camera ray lies among the tile's packets (TileCameraPackets): packet *
+// 16 + lane.
+size_t PacketLane(const Tile& tile, int x, int y) {
+  const int bx = (x - tile.x0) & ~3, by = (y - tile.y0) & ~3;
+  const int blocksPerRow = (tile.x1 - tile.x0 + 3) / 4, blockWidth = std::min(4, tile.x1 - tile.x0 - bx);
+  const int packet = (by / 4) * blocksPerRow + bx / 4;
+  return size_t(packet) * RayPacket16::Lanes + size_t((y - tile.y0 - by) * blockWidth + (x - tile.x0 - bx));
 }
 
 // Record j of what ray met (the defaults on a miss).
@@ -85,14 +86,12 @@ void WriteRecord(const Scene& scene, const Ray& ray, const RayHit& hit, GBufferR
 
 }  // namespace
 
-void TileCameraRays(const CameraRays& camera, const Tile& tile, std::vector<Ray>& rays, Vec2f subpixel) {
-  rays.resize(size_t(tile.x1 - tile.x0) * size_t(tile.y1 - tile.y0));
-  Ray* out = rays.data();
+void TileCameraPackets(const CameraRays& camera, const Tile& tile, std::vector<RayPacket16>& packets, Vec2f subpixel) {
+  packets.resize(size_t((tile.x1 - tile.x0 + 3) / 4) * size_t((tile.y1 - tile.y0 + 3) / 4));
+  RayPacket16* out = packets.data();
   for (int by = tile.y0; by < tile.y1; by += 4)
     for (int bx = tile.x0; bx < tile.x1; bx += 4)
-      for (int y = by; y < std::min(by + 4, tile.y1); ++y)
-        for (int x = bx; x < std::min(bx + 4, tile.x1); ++x)
-          *out++ = camera.Generate(float(x) + subpixel.x, float(y) + subpixel.y);
+      camera.GenerateBlock(bx, by, std::min(4, tile.x1 - bx), std::min(4, tile.y1 - by), subpixel, *out++);
 }
 
 GBuffer RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera& camera, int width, int height,
@@ -116,7 +115,7 @@ void RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera& c
   const GBufferSimdScene simdScene(scene);
   static_assert(TileSize <= int(GBufferRow::MaxPixels));
   struct TileRays {
-    std::vector<Ray> rays;
+    std::vector<RayPacket16> packets;
     std::vector<RayHit> hits;
     GBufferRecords records;
   };
@@ -124,9 +123,9 @@ void RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera& c
   ParallelForTiles(width, height, TileSize, [&](const Tile& tile) {
     const FlushToZeroScope ftz;
     TileRays& w = workers.local();
-    TileCameraRays(cameraRays, tile, w.rays, subpixel);
-    w.hits.resize(w.rays.size());
-    accel.IntersectCamera(w.rays, w.hits);
+    TileCameraPackets(cameraRays, tile, w.packets, subpixel);
+    w.hits.resize(w.packets.size() * RayPacket16::Lanes);
+    accel.IntersectCamera(w.packets, w.hits);
     // Records are made row by row in raster order (the rays are in 4x4 blocks): the SIMD
     // kernel's whole vectors, then what it leaves to ResolveSurface; each row is then written
     // to the G-buffer's planes in one burst per plane.
@@ -135,16 +134,22 @@ void RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera& c
       GBufferRow row;
       size_t ray[GBufferRow::MaxPixels];
       for (int j = 0; j < tileWidth; ++j) {
-        ray[j] = BlockOrderIndex(tile, tile.x0 + j, y);
+        ray[j] = PacketLane(tile, tile.x0 + j, y);
         const RayHit& hit = w.hits[ray[j]];
-        const Vec3f& direction = w.rays[ray[j]].direction;
+        const RayPacket16& packet = w.packets[ray[j] / RayPacket16::Lanes];
+        const size_t lane = ray[j] % RayPacket16::Lanes;
         row.t[j] = hit.t, row.u[j] = hit.u, row.v[j] = hit.v, row.triangle[j] = hit.triangle;
-        row.dx[j] = direction.x, row.dy[j] = direction.y, row.dz[j] = direction.z;
+        row.dx[j] = packet.dx[lane], row.dy[j] = packet.dy[lane], row.dz[j] = packet.dz[lane];
       }
       uint32_t scalar = 0;
       const size_t done = ResolveRowSimd(isa, simdScene, row, size_t(tileWidth), w.records, scalar);
       for (size_t j = 0; j < size_t(tileWidth); ++j)
-        if (j >= done || (scalar >> j & 1)) WriteRecord(scene, w.rays[ray[j]], w.hits[ray[j]], w.records, j);
+        if (j >= done || (scalar >> j & 1)) {
+          Ray r;
+          r.origin = w.packets[ray[j] / RayPacket16::Lanes].origin;
+          r.direction = {row.dx[j], row.dy[j], row.dz[j]};
+          WriteRecord(scene, r, w.hits[ray[j]], w.records, j);
+        }
       CommitRecords(w.records, size_t(tileWidth), g, size_t(y) * width + tile.x0);
     }
     FinishRecords();

@@ -46,10 +46,10 @@ GBuffer RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera
 void RenderGBuffer(const Scene& scene, const EmbreeScene& accel, const Camera& camera, int width, int height,
                    GBuffer& g, RenderStats& stats, Vec2f subpixel = {0.5f, 0.5f}, SimdIsa isa = DefaultSimdIsa());
 
-// The camera rays of one tile through the same sub-pixel position of every pixel, in 4x4
-// blocks (each a coherent 16-ray packet when the tile is whole), the blocks and the pixels
-// within them in raster order.
-void TileCameraRays(const CameraRays& camera, const Tile& tile, std::vector<Ray>& rays, Vec2f subpixel = {0.5f, 0.5f});
+// The camera rays of one tile through the same sub-pixel position of every pixel, a packet per
+// 4x4 block (coherent 16-ray packets when the tile is whole), the blocks in raster order.
+void TileCameraPackets(const CameraRays& camera, const Tile& tile, std::vector<RayPacket16>& packets,
+                       Vec2f subpixel = {0.5f, 0.5f});
 
 // Prefetches the planes of a tile's records that the lighting pass reads (util/prefetch.h).
 void PrefetchShadingRecords(const GBuffer& g, const Tile& tile);
