@@ -81,6 +81,35 @@ struct CullingContext {
   RTCIntersectContext context;
   bool cullBackFaces;
 };
+
+// Lane i of a 16-ray packet: the ray from origin along direction over [tnear, tfar], no hit yet.
+void SetLane(RTCRayHit16& packet, int i, Vec3f origin, Vec3f direction, float tnear, float tfar) {
+  packet.ray.org_x[i] = origin.x;
+  packet.ray.org_y[i] = origin.y;
+  packet.ray.org_z[i] = origin.z;
+  packet.ray.tnear[i] = tnear;
+  packet.ray.dir_x[i] = direction.x;
+  packet.ray.dir_y[i] = direction.y;
+  packet.ray.dir_z[i] = direction.z;
+  packet.ray.time[i] = 0;
+  packet.ray.tfar[i] = tfar;
+  packet.ray.mask[i] = 0xFFFFFFFFu;
+  packet.ray.id[i] = unsigned(i);
+  packet.ray.flags[i] = 0;
+  packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+  packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+}
+
+// Lane i's closest hit after rtcIntersect16.
+RayHit HitOf(const RTCRayHit16& packet, int i) {
+  RayHit h;
+  if (packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) return h;
+  h.t = packet.ray.tfar[i];
+  h.triangle = packet.hit.primID[i];
+  h.u = packet.hit.u[i];
+  h.v = packet.hit.v[i];
+  return h;
+}
 }  // namespace
 
 void EmbreeScene::CullBackFaces(const RTCFilterFunctionNArguments* args) {
@@ -117,33 +146,10 @@ void EmbreeScene::IntersectCamera(std::span<const RayPacket16> packets, std::spa
     for (int i = 0; i < N; ++i) {
       const int lane = i < in.count ? i : in.count - 1;  // unused lanes repeat a valid ray
       valid[i] = i < in.count ? -1 : 0;
-      packet.ray.org_x[i] = in.origin.x;
-      packet.ray.org_y[i] = in.origin.y;
-      packet.ray.org_z[i] = in.origin.z;
-      packet.ray.tnear[i] = 0;
-      packet.ray.dir_x[i] = in.dx[lane];
-      packet.ray.dir_y[i] = in.dy[lane];
-      packet.ray.dir_z[i] = in.dz[lane];
-      packet.ray.time[i] = 0;
-      packet.ray.tfar[i] = std::numeric_limits<float>::infinity();
-      packet.ray.mask[i] = 0xFFFFFFFFu;
-      packet.ray.id[i] = unsigned(i);
-      packet.ray.flags[i] = 0;
-      packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-      packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+      SetLane(packet, i, in.origin, {in.dx[lane], in.dy[lane], in.dz[lane]}, 0, std::numeric_limits<float>::infinity());
     }
     rtcIntersect16(valid, scene_, &culling.context, &packet);
-    for (int i = 0; i < in.count; ++i) {
-      RayHit& h = hits[p * N + size_t(i)];
-      if (packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) {
-        h = RayHit{};
-      } else {
-        h.t = packet.ray.tfar[i];
-        h.triangle = packet.hit.primID[i];
-        h.u = packet.hit.u[i];
-        h.v = packet.hit.v[i];
-      }
-    }
+    for (int i = 0; i < in.count; ++i) hits[p * N + size_t(i)] = HitOf(packet, i);
   }
 }
 
@@ -164,33 +170,10 @@ void EmbreeScene::IntersectPackets(std::span<const Ray> rays, std::span<RayHit> 
     for (size_t i = 0; i < 16; ++i) {
       const Ray& r = rays[base + std::min(i, n - 1)];
       valid[i] = i < n ? -1 : 0;
-      packet.ray.org_x[i] = r.origin.x;
-      packet.ray.org_y[i] = r.origin.y;
-      packet.ray.org_z[i] = r.origin.z;
-      packet.ray.tnear[i] = r.tnear;
-      packet.ray.dir_x[i] = r.direction.x;
-      packet.ray.dir_y[i] = r.direction.y;
-      packet.ray.dir_z[i] = r.direction.z;
-      packet.ray.time[i] = 0;
-      packet.ray.tfar[i] = r.tfar;
-      packet.ray.mask[i] = 0xFFFFFFFFu;
-      packet.ray.id[i] = unsigned(i);
-      packet.ray.flags[i] = 0;
-      packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-      packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+      SetLane(packet, int(i), r.origin, r.direction, r.tnear, r.tfar);
     }
     rtcIntersect16(valid, scene_, &context, &packet);
-    for (size_t i = 0; i < n; ++i) {
-      RayHit& h = hits[base + i];
-      if (packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) {
-        h = RayHit{};
-      } else {
-        h.t = packet.ray.tfar[i];
-        h.triangle = packet.hit.primID[i];
-        h.u = packet.hit.u[i];
-        h.v = packet.hit.v[i];
-      }
-    }
+    for (size_t i = 0; i < n; ++i) hits[base + i] = HitOf(packet, int(i));
   }
 }
 
