@@ -47,6 +47,7 @@ void MethodSection(ViewState& state) {
     DenoiseOptions& d = s.denoiser;
     ImGui::SliderInt("radius", &d.radius, 0, MaxDenoiseRadius);
     ImGui::SliderFloat("noise scale", &d.noiseScale, 0, 4);
+    ImGui::SliderFloat("accumulated noise scale", &d.accumulatedNoiseScale, 0, 4);
     ImGui::SliderInt("noise radius", &d.noiseRadius, 1, MaxNoiseRadius);
     ImGui::SliderInt("lines", &d.lineCount, 1, MaxNoiseLines);
     ImGui::SliderFloat("depth weight", &d.depthWeight, 0, 64);

@@ -249,6 +249,36 @@ TEST(Denoiser, PixelsBelowTheNoiseThresholdPassThroughUnchanged) {
       for (int c = 0; c < 3; ++c) ASSERT_FLOAT_EQ(out.composite.At(x, y, c), in.unshadowed.At(x, y, c) * 0.5f);
 }
 
+// σ = saturate(s·noise)·R with s = noise_scale for a single frame and, with a per-pixel filter
+// scale (accumulated inputs), s = accumulated_noise_scale and σ times the scale.
+TEST(Denoiser, RadiusFollowsTheNoiseScaleOfItsRegime) {
+  const int w = 64, h = 32;
+  const GBuffer g = FrontPlane(w, h);
+  const Inputs in = MakeInputs(w, h, [](int x, int y) { return Visible(x / 64.0f, x, y); });
+  DenoiseOptions o;
+  o.noiseScale = 0.5f;
+  o.accumulatedNoiseScale = 3;
+  ShadowDenoiser denoiser(o);
+  DenoisedShadows single, accumulated;
+  denoiser.Denoise(g, in.unshadowed, in.shadowed, in.estimate, 1, single, DenoiseOutputs::All());
+  const std::vector<float> scale(size_t(w) * h, 0.75f);
+  denoiser.Denoise(g, in.unshadowed, in.shadowed, in.estimate, 1, accumulated, DenoiseOutputs::All(), scale.data());
+  const auto sigma = [&](float s, float noise, float factor) {
+    const float r = std::min(s * noise, 1.0f) * float(o.radius) * factor;
+    return r > 0.5f ? r : 0.0f;
+  };
+  int saturatedOnlyAccumulated = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const float noise = single.noise.At(x, y, 0);
+      ASSERT_EQ(accumulated.noise.At(x, y, 0), noise);
+      ASSERT_FLOAT_EQ(single.radius.At(x, y, 0), sigma(o.noiseScale, noise, 1)) << x << "," << y;
+      ASSERT_FLOAT_EQ(accumulated.radius.At(x, y, 0), sigma(o.accumulatedNoiseScale, noise, 0.75f)) << x << "," << y;
+      saturatedOnlyAccumulated += noise > 1 / 3.0f && noise < 1.5f;
+    }
+  EXPECT_GT(saturatedOnlyAccumulated, w * h / 4);  // where the two regimes' radii differ in kind
+}
+
 TEST(Denoiser, ReducesTheErrorOfANoisySoftShadow) {
   const int w = 128, h = 64;
   const GBuffer g = FrontPlane(w, h);
@@ -270,7 +300,10 @@ TEST(Denoiser, ReducesTheErrorOfANoisySoftShadow) {
 }
 
 // Two configurations that differ only on one side of a discontinuity: the other side's
-// output moves by no more than its cross-edge weights (here below e^-12) allow.
+// output moves by no more than its cross-edge weights (here below e^-12) allow. The noise
+// scale saturates σ at R on this side whatever the other side's noise: the estimate's lines
+// cross the edge, so with the default scale a noisier other side widens this side's radius
+// near it (docs/denoiser.md, "Limits"), which is not mixing and is not what this tests.
 void ExpectSidesDoNotMix(const char* what, const GBuffer& g, const std::function<bool(int, int)>& leftSide) {
   const int w = g.width, h = g.height;
   const auto make = [&](float rightVisibility) {
@@ -279,10 +312,15 @@ void ExpectSidesDoNotMix(const char* what, const GBuffer& g, const std::function
     });
   };
   const Inputs a = make(0.9f), b = make(0.05f);
-  ShadowDenoiser denoiser(DenoiseOptions{});
+  DenoiseOptions options;
+  options.noiseScale = 16;
+  ShadowDenoiser denoiser(options);
   DenoisedShadows outA, outB;
   denoiser.Denoise(g, a.unshadowed, a.shadowed, a.estimate, 3, outA, DenoiseOutputs::All());
   denoiser.Denoise(g, b.unshadowed, b.shadowed, b.estimate, 3, outB, DenoiseOutputs::All());
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (leftSide(x, y)) ASSERT_EQ(outA.radius.At(x, y, 0), outB.radius.At(x, y, 0)) << x << "," << y;
   double sideMean = 0, rawMean = 0, maxChange = 0;
   int count = 0, filtered = 0;
   for (int y = 0; y < h; ++y)
@@ -542,6 +580,8 @@ TEST(DenoiseOptionsTest, ValidationRejectsImpossibleValues) {
   rejects([](DenoiseOptions& o) { o.noiseScale = 0; }, "noise_scale");
   rejects([](DenoiseOptions& o) { o.noiseScale = std::nanf(""); }, "noise_scale");
   rejects([](DenoiseOptions& o) { o.noiseScale = 17; }, "noise_scale");
+  rejects([](DenoiseOptions& o) { o.accumulatedNoiseScale = 0; }, "accumulated_noise_scale");
+  rejects([](DenoiseOptions& o) { o.accumulatedNoiseScale = std::nanf(""); }, "accumulated_noise_scale");
   rejects([](DenoiseOptions& o) { o.lineCount = 0; }, "lines");
   rejects([](DenoiseOptions& o) { o.lineCount = MaxNoiseLines + 1; }, "lines");
   rejects([](DenoiseOptions& o) { o.depthWeight = -1; }, "depth_weight");
@@ -554,12 +594,13 @@ TEST(DenoiseOptionsTest, ParsesJsonAndNamesTheFileInErrors) {
   using nlohmann::json;
   EXPECT_EQ(DenoiseOptionsFromJson(json::object(), "scene.json"), DenoiseOptions{});
   const DenoiseOptions o = DenoiseOptionsFromJson(
-      json::parse(R"({"radius": 5, "noise_scale": 1, "noise_radius": 6, "lines": 3, "depth_weight": 2.5, "normal_weight": 0,
+      json::parse(R"({"radius": 6, "noise_scale": 1, "accumulated_noise_scale": 2, "noise_radius": 6, "lines": 3, "depth_weight": 2.5, "normal_weight": 0,
                       "plane_weight": 7, "analytic_weight": 0.25})"),
       "scene.json");
-  EXPECT_EQ(o.radius, 5);
+  EXPECT_EQ(o.radius, 6);
   EXPECT_EQ(o.noiseRadius, 6);
   EXPECT_EQ(o.noiseScale, 1.0f);
+  EXPECT_EQ(o.accumulatedNoiseScale, 2.0f);
   EXPECT_EQ(o.lineCount, 3);
   EXPECT_EQ(o.depthWeight, 2.5f);
   EXPECT_EQ(o.normalWeight, 0.0f);

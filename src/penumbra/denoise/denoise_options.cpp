@@ -30,6 +30,9 @@ void DenoiseOptions::Validate() const {
   CheckRange("noise_radius", noiseRadius, 2, MaxNoiseRadius);
   if (!(noiseScale > 0 && noiseScale <= 16))
     throw std::invalid_argument("denoise noise_scale must be in (0, 16], got " + std::to_string(noiseScale));
+  if (!(accumulatedNoiseScale > 0 && accumulatedNoiseScale <= 16))
+    throw std::invalid_argument("denoise accumulated_noise_scale must be in (0, 16], got " +
+                                std::to_string(accumulatedNoiseScale));
   CheckRange("lines", lineCount, 1, MaxNoiseLines);
   CheckWeight("depth_weight", depthWeight);
   CheckWeight("normal_weight", normalWeight);
@@ -58,6 +61,7 @@ DenoiseOptions DenoiseOptionsFromJson(const nlohmann::json& object, const std::s
     if (key == "radius") readInt(key, o.radius);
     else if (key == "noise_radius") readInt(key, o.noiseRadius);
     else if (key == "noise_scale") readFloat(key, o.noiseScale);
+    else if (key == "accumulated_noise_scale") readFloat(key, o.accumulatedNoiseScale);
     else if (key == "lines") readInt(key, o.lineCount);
     else if (key == "depth_weight") readFloat(key, o.depthWeight);
     else if (key == "normal_weight") readFloat(key, o.normalWeight);
@@ -65,7 +69,7 @@ DenoiseOptions DenoiseOptionsFromJson(const nlohmann::json& object, const std::s
     else if (key == "analytic_weight") readFloat(key, o.analyticWeight);
     else
       fail("unknown key '" + key +
-           "' (radius, noise_scale, noise_radius, lines, depth_weight, normal_weight, plane_weight, "
+           "' (radius, noise_scale, accumulated_noise_scale, noise_radius, lines, depth_weight, normal_weight, plane_weight, "
            "analytic_weight)");
   }
   try {
@@ -79,6 +83,7 @@ DenoiseOptions DenoiseOptionsFromJson(const nlohmann::json& object, const std::s
 nlohmann::json DenoiseOptionsToJson(const DenoiseOptions& o) {
   return {{"radius", o.radius},
           {"noise_scale", o.noiseScale},
+          {"accumulated_noise_scale", o.accumulatedNoiseScale},
           {"noise_radius", o.noiseRadius},
           {"lines", o.lineCount},
           {"depth_weight", o.depthWeight},

@@ -1,7 +1,7 @@
 #pragma once
 // Parameters of the shadow denoiser (docs/denoiser.md), with the defaults the project
 // measured, their validation, and their JSON form:
-//   {"radius": 4, "noise_scale": 1.5, "noise_radius": 8, "lines": 4,
+//   {"radius": 5, "noise_scale": 0.8, "accumulated_noise_scale": 1.5, "noise_radius": 8, "lines": 4,
 //    "depth_weight": 16, "normal_weight": 16, "plane_weight": 16, "analytic_weight": 1}
 // Every key is optional; an unknown key is an error.
 
@@ -13,15 +13,19 @@ namespace penumbra {
 
 struct DenoiseOptions {
   // R: the largest filter radius in pixels. A pixel's Gaussian has σ = saturate(s·noise)·R
-  // and its taps stop at min(R, ceil(2.5σ)). At 1–2 spp a penumbra's noise is near 1, so σ
-  // is near R there: R trades noise for blur. 4 had the lowest error against the reference
-  // on the bundled scenes at 512 and at 960 pixels wide (docs/denoiser.md).
-  int radius = 4;
-  // s: how the noise estimate maps to the radius (the talk's 1.5). It saturates σ at R in
-  // most penumbrae at 1-2 spp; 1 blurs contact shadows less and lowers single frames' error
-  // on four of five scenes measured, but leaves accumulated frames noisier (docs/denoiser.md,
-  // "Noise scale").
-  float noiseScale = 1.5f;
+  // and its taps stop at min(R, ceil(2.5σ)): R bounds both the blur and the kernel's support.
+  int radius = 5;
+  // s: how the noise estimate maps to the radius in a single frame. The talk's 1.5 saturates
+  // σ at R in most penumbrae at 1-2 spp and blurs contact shadows from one side; 0.8 lets σ
+  // follow the estimate (σ ≤ 0.8 R = 4 pixels): with R = 5 it lowered single frames' relMSE
+  // by 8 % (geometric mean) over the bundled and validation scenes, 20-25 % on the Cornell
+  // boxes, and cost the validation glossy floor 1-7 % (docs/denoiser.md, "Radius and noise scale").
+  float noiseScale = 0.8f;
+  // s for accumulated inputs (Denoise with a per-pixel filter scale: the temporal renderer's
+  // histories, whose schedule steps the radius back by itself). There the estimate only gates
+  // the filter: a smaller s would step back twice, and left accumulated glossy frames up to 2x
+  // noisier (measured).
+  float accumulatedNoiseScale = 1.5f;
   // R_e: half length of each noise-estimation line, in samples (2·R_e + 1 samples a line).
   // Longer lines tell a hard edge from noise better (the edge's share falls as 1/sqrt(R_e)).
   int noiseRadius = 8;

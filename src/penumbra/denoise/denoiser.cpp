@@ -196,19 +196,20 @@ void ShadowDenoiser::Run(const GBuffer& g, const Image& unshadowed, const Image&
   noiseEstimator_.Estimate(ratio_, options_.noiseRadius, options_.lineCount, seed, rawNoise_);
   timings.noise = MillisecondsSince(start);
 
-  // Pass 2: 3×3 box blur of the estimate, then each pixel's σ = saturate(s·noise)·R (s = noiseScale)
-  // (· the caller's per-pixel filter scale), 0 where it passes through (σ <= 0.5:
-  // no shadow noise there).
+  // Pass 2: 3×3 box blur of the estimate, then each pixel's σ = saturate(s·noise)·R (s =
+  // noiseScale; with the caller's per-pixel filter scale, s = accumulatedNoiseScale and σ
+  // times the scale), 0 where it passes through (σ <= 0.5: no shadow noise there).
   start = Clock::now();
   BoxBlur3x3(rawNoise_, valid_, width, height, noise_);
   const float R = float(options_.radius);
+  const float noiseScale = filterScale ? options_.accumulatedNoiseScale : options_.noiseScale;
   ParallelRows(height, [&](int y) {
     const float* __restrict noise = noise_.data() + size_t(y) * width;
     const uint8_t* __restrict valid = valid_.data() + size_t(y) * width;
     float* __restrict sigma = sigma_.data() + size_t(y) * width;
     const float* __restrict history = filterScale ? filterScale + size_t(y) * width : nullptr;
     for (int x = 0; x < width; ++x) {
-      const float scaled = options_.noiseScale * noise[x];
+      const float scaled = noiseScale * noise[x];
       float s = SelectBits(LaneMask(scaled < 1.0f), scaled, 1.0f) * R;
       if (history) s *= history[x];
       sigma[x] = KeepBits(LaneMask((valid[x] != 0) & (s > 0.5f)), s);

@@ -75,7 +75,8 @@ class ShadowDenoiser {
   //
   // filterScale (optional, one value per pixel in [0, 1]): multiplies each pixel's σ, so
   // that a caller whose inputs have converged (the temporal renderer's accumulated
-  // histories, temporal/filter_scale.h) can step the filter back: σ = saturate(s·noise)·R·scale (s: DenoiseOptions::noiseScale).
+  // histories, temporal/filter_scale.h) can step the filter back: σ = saturate(s·noise)·R·scale (s: DenoiseOptions::accumulatedNoiseScale;
+  // without filterScale, σ = saturate(s·noise)·R with s = DenoiseOptions::noiseScale).
   void Denoise(const GBuffer& g, const Image& unshadowed, const Image& shadowed, const Image& estimate, uint64_t seed,
                DenoisedShadows& out, const DenoiseOutputs& wanted = {}, const float* filterScale = nullptr);
 
