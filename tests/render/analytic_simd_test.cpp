@@ -207,6 +207,11 @@ TEST(AnalyticSimd, SetupMatchesTheScalarShaderBitForBit) {
   for (size_t i = 0; i < n; ++i) expected.Set(i, AnalyticShader(g.Surface(i)));
   SurfacePoints in;
   in.Gather(g, test::AllPixels(g));
+  // The edge pass's route (ShadePoints): the same fields straight from the surface points.
+  SurfacePoints direct;
+  direct.Set(points);
+  for (int f = 0; f < SurfacePoints::FieldCount; ++f)
+    for (size_t i = 0; i < in.field[f].size(); ++i) ASSERT_EQ(direct.field[f][i], in.field[f][i]) << f << " " << i;
   for (SimdIsa isa : SupportedSimdIsas()) {
     AnalyticPoints out;
     SetupAnalyticSimd(isa, in, out);

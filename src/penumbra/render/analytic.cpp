@@ -76,16 +76,12 @@ void ShadePoints(const Scene& scene, std::span<const LightGeometry> geometry, Si
     for (size_t k = 0; k < points.size(); ++k) out[k] = AnalyticShader(points[k]).ShadeAll(scene);
     return;
   }
-  // Every light over all points, in ShadeAll's order of sums.
+  // The SIMD set-up (AnalyticShader's constructor for every point), then every light over all
+  // points, in ShadeAll's order of sums.
   const size_t n = points.size();
-  scratch.shader.clear();
-  for (size_t k = 0; k < n; ++k) {
-    scratch.shader.emplace_back(points[k]);
-    out[k] = scratch.shader.back().Emitted();
-  }
-  scratch.points.Resize(n);
-  for (size_t k = 0; k < n; ++k) scratch.points.Set(k, scratch.shader[k]);
-  scratch.points.Pad();
+  scratch.surfaces.Set(points);
+  SetupAnalyticSimd(isa, scratch.surfaces, scratch.points);
+  for (size_t k = 0; k < n; ++k) out[k] = points[k].emitted;
   for (const LightGeometry& light : geometry) {
     ShadeAnalyticSimd(isa, scratch.points, light, scratch.terms);
     const auto& u = scratch.terms.unshadowed;

@@ -466,6 +466,28 @@ void SurfacePoints::Gather(const GBuffer& g, std::span<const uint32_t> pixels) {
   PadFields(field, count);
 }
 
+void SurfacePoints::Set(std::span<const SurfacePoint> points) {
+  count = points.size();
+  for (auto& f : field) f.resize(PaddedSimdCount(count));
+  for (size_t k = 0; k < count; ++k) {
+    const SurfacePoint& s = points[k];
+    const Vec3f vectors[4] = {s.position, s.ng, s.shading.z, s.wo};
+    for (int v = 0; v < 4; ++v) {
+      field[Px + 3 * v][k] = vectors[v].x;
+      field[Px + 3 * v + 1][k] = vectors[v].y;
+      field[Px + 3 * v + 2][k] = vectors[v].z;
+    }
+    field[Alpha][k] = s.bsdf.alpha;
+    const Vec3f colours[3] = {s.bsdf.diffuse, s.bsdf.f0, s.bsdf.f90};
+    for (int c = 0; c < 3; ++c) {
+      field[DiffuseR + 3 * c][k] = colours[c].x;
+      field[DiffuseR + 3 * c + 1][k] = colours[c].y;
+      field[DiffuseR + 3 * c + 2][k] = colours[c].z;
+    }
+  }
+  PadFields(field, count);
+}
+
 void AnalyticTermsSoA::Resize(size_t padded) {
   diffuseIntegral.resize(padded);
   specularIntegral.resize(padded);

@@ -103,6 +103,8 @@ struct SurfacePoints {
   // The G-buffer's fields of these pixels, in this order (resized and padded; no allocation
   // once grown).
   void Gather(const GBuffer& g, std::span<const uint32_t> pixels);
+  // The same fields of resolved surface points (the edge pass's sub-samples).
+  void Set(std::span<const SurfacePoint> points);
   const float* operator[](Field f) const { return field[f].data(); }
   Vec3f Position(size_t i) const { return {field[Px][i], field[Py][i], field[Pz][i]}; }
   Vec3f GeometricNormal(size_t i) const { return {field[Ngx][i], field[Ngy][i], field[Ngz][i]}; }
@@ -130,7 +132,7 @@ void ShadeAnalyticSimd(SimdIsa isa, const AnalyticPoints& points, const LightGeo
 // SIMD kernels on 'isa' (geometry: SceneLightGeometry) or by ShadeAll (Scalar). 'scratch'
 // is reused from call to call.
 struct AnalyticScratch {
-  std::vector<AnalyticShader> shader;
+  SurfacePoints surfaces;
   AnalyticPoints points;
   AnalyticTermsSoA terms;
 };
