@@ -120,7 +120,7 @@ TEST(EdgeAntialias, AnalyticEdgesConvergeToTheBoxFilteredReference) {
   const double noise = RelativeMse(test::RenderReferenceImage(scene, W, H, ref), truth, edges) / 2;
   std::printf("[ figures  ] analytic edge pixels relMSE: centres %.3g, 64 sub-samples %.3g, reference noise %.3g\n",
               centreError, aaError, noise);
-  EXPECT_LT(aaError, centreError / 50);  // measured: 115x
+  EXPECT_LT(aaError, centreError / 50);  // measured: 480x
   EXPECT_GT(aaError, noise);              // what is left is the 64 sub-samples' own variance
   // Off the edges nothing changes.
   PixelMask rest(edges.size());
@@ -143,8 +143,8 @@ TEST(EdgeAntialias, RatioEdgesKeepTheirShadowsAndApproachTheBoxFilter) {
   PixelMask all(edges.size(), 1);
   std::printf("[ figures  ] ratio 16 spp relMSE, edge pixels: centres %.3g, 16 sub-samples %.3g; image: %.3g, %.3g\n",
               centreError, aaError, RelativeMse(centre.image, truth, all), RelativeMse(aa.image, truth, all));
-  EXPECT_LT(aaError, centreError / 4);  // measured: 9x
-  EXPECT_LT(RelativeMse(aa.image, truth, all), RelativeMse(centre.image, truth, all) / 1.5);  // measured: 2.1x
+  EXPECT_LT(aaError, centreError / 4);  // measured: 21x
+  EXPECT_LT(RelativeMse(aa.image, truth, all), RelativeMse(centre.image, truth, all) / 1.5);  // measured: 3.6x
   const Vec3f meanAa = MaskedMean(aa.image, all), meanTruth = MaskedMean(truth, all);
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(meanAa[c] / meanTruth[c], 1.0, 0.01) << c;
 }

@@ -8,8 +8,8 @@
 #include <limits>
 
 #include "penumbra/accel/embree_scene.h"
-#include "penumbra/math/r2_sequence.h"
 #include "penumbra/math/rng.h"
+#include "penumbra/math/sampler.h"
 #include "penumbra/render/analytic_simd.h"
 #include "penumbra/render/camera.h"
 #include "penumbra/util/timer.h"
@@ -93,17 +93,15 @@ void AntialiasEdges(const Scene& scene, const EmbreeScene& accel, const GBuffer&
   tbb::parallel_for(tbb::blocked_range<size_t>(0, edges.size(), 16), [&](const tbb::blocked_range<size_t>& batch) {
     const FlushToZeroScope ftz;
     EdgeWork& w = workers.local();
-    // K rays per pixel through its rotated R2 points (coherent packets of neighbouring rays).
+    // K rays per pixel through its scrambled Sobol points (coherent packets of neighbouring rays).
     w.rays.clear();
     for (size_t e = batch.begin(); e < batch.end(); ++e) {
       const uint32_t p = edges[e];
       const uint64_t h = HashKey(options.seed, p, 0xED6E);
-      const Vec2f shift{float(h >> 40) * 0x1p-24f, float((h >> 16) & 0xFFFFFF) * 0x1p-24f};
       for (int k = 0; k < samples; ++k) {
-        const Vec2f r = R2Point(uint32_t(k));
-        const float u = r.x + shift.x, v = r.y + shift.y;
-        w.rays.push_back(cameraRays.Generate(float(p % uint32_t(g.width)) + (u < 1 ? u : u - 1),
-                                             float(p / uint32_t(g.width)) + (v < 1 ? v : v - 1)));
+        const Point2u r = ScrambledSobol2D(h, uint32_t(k));
+        w.rays.push_back(cameraRays.Generate(float(p % uint32_t(g.width)) + BitsToUnitFloat(r.x),
+                                             float(p / uint32_t(g.width)) + BitsToUnitFloat(r.y)));
       }
     }
     w.hits.resize(w.rays.size());
