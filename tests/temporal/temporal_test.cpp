@@ -349,20 +349,21 @@ TEST(Temporal, RejectsImpossibleOptions) {
   EXPECT_THROW(TemporalRenderer{o}, std::invalid_argument);
 }
 
-// R2: frame 0 is the centre, every point in [0, 1)^2, and 64 frames cover the pixel evenly
-// (every axis-aligned box from the corner holds its share of them within 3 points).
+// Frame 0 is the centre, every point in [0, 1)^2, and the first 2^m frames are a (0,m,2)-net:
+// one point in each cell of every 2^a x 2^b grid of the pixel (a + b = m), for m up to 8.
 TEST(Temporal, JitterIsLowDiscrepancy) {
   EXPECT_EQ(SubpixelJitter(0).x, 0.5f);
   EXPECT_EQ(SubpixelJitter(0).y, 0.5f);
-  for (float a = 0.125f; a <= 1; a += 0.125f)
-    for (float b = 0.125f; b <= 1; b += 0.125f) {
-      int inside = 0;
-      for (uint32_t f = 0; f < 64; ++f) {
+  for (int m = 0; m <= 8; ++m)
+    for (int a = 0; a <= m; ++a) {
+      const int cellsX = 1 << a, cellsY = 1 << (m - a);
+      std::vector<int> count(size_t(1) << m, 0);
+      for (uint32_t f = 0; f < (1u << m); ++f) {
         const Vec2f s = SubpixelJitter(f);
         ASSERT_TRUE(s.x >= 0 && s.x < 1 && s.y >= 0 && s.y < 1);
-        inside += s.x < a && s.y < b;
+        ++count[size_t(int(s.y * cellsY) * cellsX + int(s.x * cellsX))];
       }
-      EXPECT_NEAR(inside, 64 * a * b, 3) << a << " x " << b;
+      for (size_t c = 0; c < count.size(); ++c) ASSERT_EQ(count[c], 1) << "m " << m << ", grid " << cellsX << " x " << cellsY;
     }
 }
 

@@ -8,8 +8,9 @@
 // Those pixels are resolved with K sub-pixel camera rays: the first K points of Sobol's
 // (0,2)-sequence, Owen-scrambled per pixel by a hash (math/sampler.h; Burley 2020), an
 // unbiased estimate of the box filter whose first 2^m points stratify the pixel in every
-// 2^a x 2^b grid (a + b = m): an edge's coverage error fell 1.8x against rotated R2 points. Only the noise-free part is supersampled: each sub-sample gets its own analytic U
-// (LTC, the SIMD kernels) and emission, and borrows the frame's shading factor
+// 2^a x 2^b grid (a + b = m): an edge's coverage error fell 1.8x against rotated R2 points.
+// Only the noise-free part is supersampled: each sub-sample gets its own analytic U (LTC, the
+// SIMD kernels) and emission, and borrows the frame's shading factor
 //   F_q = (I_q - emitted_q) / U_q   (per channel; 1 where U_q = 0)
 // from the pixel q of the 3x3 neighbourhood whose surface it hits (the same object and
 // material, normals within 25 degrees, the nearest point; else the nearest point of any
