@@ -253,9 +253,10 @@ TEST(Temporal, DisocclusionDoesNotGhost) {
   EXPECT_GT(disoccluded, 10u);
 }
 
-// Frame-to-frame change of a still at frame 32: the mean |I_32 - I_31| over the mean of I_32.
-// The running mean changes by (x - h) / 32, so accumulation must cut the change of
-// independent frames (history limit 1) by far more than 10x (measured: docs/temporal.md).
+// Frame-to-frame change of a still around frame 32: the mean |I_f - I_(f-1)| over the mean of
+// I_f, averaged over frames 25 to 32 (so that independent frames are not judged by one pair of
+// jitter positions). The running mean changes by (x - h) / f, so accumulation must cut the
+// change of independent frames (history limit 1) by far more than 10x (docs/temporal.md).
 TEST(Temporal, StillFlickersFarLessThanSingleFrames) {
   const Scene scene = LoadScene(test::DataPath("validation/cornell/scene.gltf"));
   const int w = 48, h = 48;
@@ -268,19 +269,24 @@ TEST(Temporal, StillFlickersFarLessThanSingleFrames) {
     TemporalRenderer renderer(options);
     RenderStats stats;
     Image last, image;
-    for (int f = 0; f < 32; ++f) {
+    double relative = 0;
+    for (int f = 1; f <= 32; ++f) {
       last = image;
       image = renderer.Render(scene, accel, camera, w, h, stats);
+      if (f <= 24) continue;
+      double diff = 0, sum = 0;
+      for (size_t k = 0; k < image.PixelCount() * 3; ++k) {
+        diff += std::abs(image.Data()[k] - last.Data()[k]);
+        sum += image.Data()[k];
+      }
+      relative += diff / sum / 8;
     }
-    double diff = 0, sum = 0;
-    for (size_t k = 0; k < image.PixelCount() * 3; ++k) {
-      diff += std::abs(image.Data()[k] - last.Data()[k]);
-      sum += image.Data()[k];
-    }
-    return diff / sum;
+    return relative;
   };
   const double accumulated = change(0), single = change(1);
-  EXPECT_LT(accumulated, single / 10) << "accumulated " << accumulated << ", single frames " << single;
+  std::printf("[ figures  ] change per frame, frames 25-32: accumulated %.5f, independent frames %.5f\n", accumulated,
+              single);
+  EXPECT_LT(accumulated, single / 10);
   EXPECT_LT(accumulated, 0.01);
 }
 
@@ -349,8 +355,9 @@ TEST(Temporal, RejectsImpossibleOptions) {
   EXPECT_THROW(TemporalRenderer{o}, std::invalid_argument);
 }
 
-// Frame 0 is the centre, every point in [0, 1)^2, and the first 2^m frames are a (0,m,2)-net:
-// one point in each cell of every 2^a x 2^b grid of the pixel (a + b = m), for m up to 8.
+// Frame 0 is the centre, every point in [0, 1)^2, the first 2^m frames are a (0,m,2)-net:
+// one point in each cell of every 2^a x 2^b grid of the pixel (a + b = m), for m up to 8, on
+// the grid shifted with the sequence; and no frame of the first 2^16 lies on a pixel's edge.
 TEST(Temporal, JitterIsLowDiscrepancy) {
   EXPECT_EQ(SubpixelJitter(0).x, 0.5f);
   EXPECT_EQ(SubpixelJitter(0).y, 0.5f);
@@ -359,12 +366,20 @@ TEST(Temporal, JitterIsLowDiscrepancy) {
       const int cellsX = 1 << a, cellsY = 1 << (m - a);
       std::vector<int> count(size_t(1) << m, 0);
       for (uint32_t f = 0; f < (1u << m); ++f) {
-        const Vec2f s = SubpixelJitter(f);
-        ASSERT_TRUE(s.x >= 0 && s.x < 1 && s.y >= 0 && s.y < 1);
-        ++count[size_t(int(s.y * cellsY) * cellsX + int(s.x * cellsX))];
+        const Point2u p = JitterNetPoint(f);
+        const uint32_t cx = a ? p.x >> (32 - a) : 0, cy = m > a ? p.y >> (32 - (m - a)) : 0;
+        ++count[size_t(cy) * size_t(cellsX) + cx];
       }
       for (size_t c = 0; c < count.size(); ++c) ASSERT_EQ(count[c], 1) << "m " << m << ", grid " << cellsX << " x " << cellsY;
     }
+  const Point2u origin = JitterNetPoint(0);
+  for (uint32_t f = 0; f < (1u << 16); ++f) {
+    const Vec2f s = SubpixelJitter(f);
+    const Point2u p = JitterNetPoint(f);
+    ASSERT_TRUE(s.x > 0 && s.x < 1 && s.y > 0 && s.y < 1) << f;
+    // The shift of the net, modulo 1.
+    ASSERT_EQ(s.x, BitsToUnitFloat(p.x - origin.x + 0x80000000u)) << f;
+  }
 }
 
 // CameraProjection inverts CameraRays: a point along the ray through (x, y) projects to (x, y).
