@@ -31,7 +31,25 @@ AnalyticShader::AnalyticShader(const SurfacePoint& s, EdgeForm edgeForm)
     specularLtc_ = lookup.ltc;
     specularModel_ = lookup;
     specularAlbedo_ = lookup.SpecularAlbedo(s.bsdf.f0, s.bsdf.f90);
+    woLtc_ = ltcFrame_.ToLocal(s.wo);
+    f0_ = s.bsdf.f0;
+    f90_ = s.bsdf.f90;
+    lobeFresnel_ = lookup.magnitude > 0 ? lookup.fresnel / lookup.magnitude : 0;
   }
+}
+
+Vec3f AnalyticShader::SpecularAlbedoTowards(const ClippedLight& clipped, float specularIntegral) const {
+  // The mean direction of the polygon's vertices, and its half vector with wo.
+  Vec3f sum{0};
+  for (int i = 0; i < clipped.count; ++i) sum += clipped.vertices[i] / Length(clipped.vertices[i]);
+  const Vec3f h = sum / Length(sum) + woLtc_;
+  const float cosThetaD = Clamp(Dot(woLtc_, h) / Length(h), 0, 1);
+  const float x = 1 - cosThetaD, towards = x * x * x * x * x;
+  const float coverage = Clamp(specularIntegral, 0, 1);
+  const float k = (1 - coverage) * towards + coverage * lobeFresnel_;
+  // A finite k whatever the polygon (a degenerate sum: the lobe's mean).
+  const float fresnel = k >= 0 && k <= 1 ? k : lobeFresnel_;
+  return (f0_ + (f90_ - f0_) * fresnel) * specularModel_.magnitude;
 }
 
 void AnalyticShader::ClipLight(const PolygonLight& light, ClippedLight& clipped) const {
@@ -60,7 +78,8 @@ AnalyticLightTerms AnalyticShader::Shade(const PolygonLight& light, ClippedLight
   if (hasSpecular_) t.specularIntegral = specularLtc_.PolygonIntegral(c.vertices, c.count, light.TwoSided(), edgeForm_);
   // The specular lobe's model: the LTC and a share of the clamped cosine (LtcLookup).
   const float specular = hasSpecular_ ? specularModel_.SpecularIntegral(t.specularIntegral, t.diffuseIntegral) : 0.0f;
-  t.unshadowed = light.Radiance() * (diffuseAlbedo_ * t.diffuseIntegral + specularAlbedo_ * specular);
+  const Vec3f specularAlbedo = hasSpecular_ ? SpecularAlbedoTowards(c, t.specularIntegral) : specularAlbedo_;
+  t.unshadowed = light.Radiance() * (diffuseAlbedo_ * t.diffuseIntegral + specularAlbedo * specular);
   return t;
 }
 

@@ -1,11 +1,19 @@
 #pragma once
 // Unshadowed direct illumination U from polygonal lights in closed form (Heitz et al. 2016,
 // "Real-time polygonal-light shading with linearly transformed cosines"): per light,
-//   U_l = L_l (diffuse * I_D + specularAlbedo * ((1 - w) I_S / H + w I_D)),
+//   U_l = L_l (diffuse * I_D + E_S(P) * ((1 - w) I_S / H + w I_D)),
 // I_D the clamped-cosine integral of the light polygon (exact: Lambert's formula) and I_S the
 // integral of the fitted LTC of the GGX lobe, both horizon-clipped, in the shading frame; H
 // the LTC's mass above the horizon and w the clamped cosine's fitted share of the GGX lobe
-// (LtcLookup::SpecularIntegral, docs/ltc.md).
+// (LtcLookup::SpecularIntegral, docs/ltc.md). The specular albedo follows the light's
+// direction (docs/ltc.md, "Dielectric Fresnel"): with Schlick's F = F0 + (F90 - F0) k,
+// k = (1 - wo.h)^5,
+//   E_S(P) = A (F0 + (F90 - F0) [(1 - c) k(h_P) + c B / A]),   c = clamp(I_S, 0, 1),
+// h_P the half vector of wo and the mean direction of the polygon's vertices, A and B the
+// table's lobe magnitude and Fresnel integral: a light covering the whole lobe (c = 1) gets
+// the lobe's hemispherical albedo F0 (A - B) + F90 B (the table's E_S, exact there), a small
+// one the Fresnel towards itself (for F0 = 0.04 the mean over the lobe is up to ~1.3x the
+// Fresnel at its peak).
 // Like the reference renderer (which needs wi.ng > 0 and wi.ns > 0), the light is also
 // clipped to the geometric normal's hemisphere, which matters for smooth or normal-mapped
 // shading normals.
@@ -58,6 +66,14 @@ class AnalyticShader {
   bool HasSpecular() const { return hasSpecular_; }
   // The specular lobe's model beyond the LTC: its scale and the clamped cosine's share.
   const LtcLookup& SpecularModel() const { return specularModel_; }
+  // What E_S(P) needs (zero without a specular lobe): wo in the LTC frame, F0, F90, and B / A.
+  Vec3f WoLtc() const { return woLtc_; }
+  Vec3f F0() const { return f0_; }
+  Vec3f F90() const { return f90_; }
+  float LobeFresnel() const { return lobeFresnel_; }
+  // E_S(P) of the polygon Shade() integrates (clipped, count >= 3) whose normalised LTC
+  // integral is I_S.
+  Vec3f SpecularAlbedoTowards(const ClippedLight& clipped, float specularIntegral) const;
 
  private:
   Vec3f position_, emitted_;
@@ -66,6 +82,8 @@ class AnalyticShader {
   Ltc specularLtc_;
   LtcLookup specularModel_;  // the LTC's scale and the cosine lobe's share
   Vec3f diffuseAlbedo_, specularAlbedo_;
+  Vec3f woLtc_, f0_, f90_;
+  float lobeFresnel_ = 0;  // B / A
   bool hasSpecular_ = false;
   EdgeForm edgeForm_;
 };

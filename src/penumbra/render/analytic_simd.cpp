@@ -236,8 +236,42 @@ void ShadeBatch(D d, const AnalyticPoints& pts, const LightGeometry& light, size
                                                    AnalyticPoints::SpecularB};
   // The specular lobe's model, (1 - w) I_S / H + w I_D, in the scalar code's order.
   const V modelled = hn::Add(hn::Mul(load(AnalyticPoints::LtcScale), specular), hn::Mul(load(AnalyticPoints::CosineWeight), diffuse));
+  // E_S(P) (AnalyticShader::SpecularAlbedoTowards) where a lane shades its lobe, else E_S.
+  V towards[3] = {load(specularAlbedo[0]), load(specularAlbedo[1]), load(specularAlbedo[2])};
+  if (!hn::AllFalse(d, shadeSpecular)) {
+    V sx = zero, sy = zero, sz = zero;
+    // (v / |v| is v * (1 / |v|), as Vec3f's operator/; unemitted slots add nothing.)
+    for (size_t k = 0; k < local.n; ++k) {
+      const V emitted = hn::IfThenElseZero(hn::Gt(local.real[k], zero), one);
+      const V inverseLength =
+          hn::Div(one, hn::Sqrt(Dot3(local.x[k], local.y[k], local.z[k], local.x[k], local.y[k], local.z[k])));
+      sx = hn::Add(sx, hn::Mul(emitted, hn::Mul(local.x[k], inverseLength)));
+      sy = hn::Add(sy, hn::Mul(emitted, hn::Mul(local.y[k], inverseLength)));
+      sz = hn::Add(sz, hn::Mul(emitted, hn::Mul(local.z[k], inverseLength)));
+    }
+    const V inverseSum = hn::Div(one, hn::Sqrt(Dot3(sx, sy, sz, sx, sy, sz)));
+    const V wx = load(AnalyticPoints::WoX), wy = load(AnalyticPoints::WoY), wz = load(AnalyticPoints::WoZ);
+    const V hx = hn::Add(hn::Mul(sx, inverseSum), wx), hy = hn::Add(hn::Mul(sy, inverseSum), wy),
+            hz = hn::Add(hn::Mul(sz, inverseSum), wz);
+    const V cosThetaD =
+        hn::Min(hn::Max(hn::Div(Dot3(wx, wy, wz, hx, hy, hz), hn::Sqrt(Dot3(hx, hy, hz, hx, hy, hz))), zero), one);
+    const V x = hn::Sub(one, cosThetaD);
+    const V toLight = hn::Mul(hn::Mul(hn::Mul(hn::Mul(x, x), x), x), x);
+    const V coverage = hn::Min(hn::Max(specular, zero), one);
+    const V lobeFresnel = load(AnalyticPoints::LobeFresnel);
+    const V k = hn::Add(hn::Mul(hn::Sub(one, coverage), toLight), hn::Mul(coverage, lobeFresnel));
+    const V fresnel = hn::IfThenElse(hn::And(hn::Ge(k, zero), hn::Le(k, one)), k, lobeFresnel);
+    const AnalyticPoints::Field f0Field[3] = {AnalyticPoints::F0R, AnalyticPoints::F0G, AnalyticPoints::F0B};
+    const AnalyticPoints::Field f90Field[3] = {AnalyticPoints::F90R, AnalyticPoints::F90G, AnalyticPoints::F90B};
+    const V magnitude = load(AnalyticPoints::Magnitude);
+    for (int c = 0; c < 3; ++c) {
+      const V f0 = load(f0Field[c]);
+      const V albedo = hn::Mul(hn::Add(f0, hn::Mul(hn::Sub(load(f90Field[c]), f0), fresnel)), magnitude);
+      towards[c] = hn::IfThenElse(shadeSpecular, albedo, towards[c]);
+    }
+  }
   for (int c = 0; c < 3; ++c) {
-    const V shading = hn::Add(hn::Mul(load(diffuseAlbedo[c]), diffuse), hn::Mul(load(specularAlbedo[c]), modelled));
+    const V shading = hn::Add(hn::Mul(load(diffuseAlbedo[c]), diffuse), hn::Mul(towards[c], modelled));
     hn::StoreU(hn::Mul(hn::Set(d, light.radiance[c]), shading), d, out.unshadowed[c].data() + i);
   }
 }
@@ -357,6 +391,19 @@ void SetupBatch(D d, const SurfacePoints& in, size_t i, AnalyticPoints& out) {
           hn::IfThenElseZero(hasSpecular, hn::Add(hn::Mul(f0[c], albedoWeight), hn::Mul(f90[c], fresnel))));
   store(AnalyticPoints::LtcScale, hn::IfThenElse(hasSpecular, hn::Div(hn::Sub(one, cosineWeight), horizon), one));
   store(AnalyticPoints::CosineWeight, hn::IfThenElseZero(hasSpecular, cosineWeight));
+  // What E_S(P) needs: wo in the LTC frame (Frame::ToLocal), F0, F90, A and B / A.
+  store(AnalyticPoints::WoX, hn::IfThenElseZero(hasSpecular, Dot3(xx, xy, xz, wox, woy, woz)));
+  store(AnalyticPoints::WoY, hn::IfThenElseZero(hasSpecular, Dot3(yx, yy, yz, wox, woy, woz)));
+  store(AnalyticPoints::WoZ, hn::IfThenElseZero(hasSpecular, Dot3(nx, ny, nz, wox, woy, woz)));
+  const AnalyticPoints::Field f0Field[3] = {AnalyticPoints::F0R, AnalyticPoints::F0G, AnalyticPoints::F0B};
+  const AnalyticPoints::Field f90Field[3] = {AnalyticPoints::F90R, AnalyticPoints::F90G, AnalyticPoints::F90B};
+  for (int c = 0; c < 3; ++c) {
+    store(f0Field[c], hn::IfThenElseZero(hasSpecular, f0[c]));
+    store(f90Field[c], hn::IfThenElseZero(hasSpecular, f90[c]));
+  }
+  store(AnalyticPoints::Magnitude, hn::IfThenElseZero(hasSpecular, magnitude));
+  const auto positive = hn::And(hasSpecular, hn::Gt(magnitude, zero));
+  store(AnalyticPoints::LobeFresnel, hn::IfThenElseZero(positive, hn::Div(fresnel, hn::IfThenElse(positive, magnitude, one))));
 }
 
 }  // namespace
@@ -425,7 +472,10 @@ void AnalyticPoints::Set(size_t i, const AnalyticShader& s) {
       s.HasSpecular() ? 1.0f : 0.0f,
       s.DiffuseAlbedo().x, s.DiffuseAlbedo().y, s.DiffuseAlbedo().z,
       s.SpecularAlbedo().x, s.SpecularAlbedo().y, s.SpecularAlbedo().z,
-      s.SpecularModel().ltcScale, s.SpecularModel().cosineWeight};
+      s.SpecularModel().ltcScale, s.SpecularModel().cosineWeight,
+      s.WoLtc().x, s.WoLtc().y, s.WoLtc().z,
+      s.F0().x, s.F0().y, s.F0().z, s.F90().x, s.F90().y, s.F90().z,
+      s.HasSpecular() ? s.SpecularModel().magnitude : 0.0f, s.LobeFresnel()};
   for (int f = 0; f < FieldCount; ++f) field[f][i] = values[f];
 }
 

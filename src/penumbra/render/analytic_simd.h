@@ -70,6 +70,9 @@ struct AnalyticPoints {
     DiffuseR, DiffuseG, DiffuseB,    // E_D
     SpecularR, SpecularG, SpecularB, // E_S
     LtcScale, CosineWeight,  // the specular model's (1 - w) / H and w (LtcLookup::SpecularIntegral)
+    WoX, WoY, WoZ,           // wo in the LTC frame; with the next, E_S(P) (AnalyticShader::SpecularAlbedoTowards)
+    F0R, F0G, F0B, F90R, F90G, F90B,
+    Magnitude, LobeFresnel,  // A and B / A of the specular lobe
     FieldCount
   };
   size_t count = 0;  // points; the arrays hold PaddedSimdCount(count), the padding repeats the last
