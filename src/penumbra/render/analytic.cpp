@@ -78,7 +78,9 @@ AnalyticLightTerms AnalyticShader::Shade(const PolygonLight& light, ClippedLight
   if (hasSpecular_) t.specularIntegral = specularLtc_.PolygonIntegral(c.vertices, c.count, light.TwoSided(), edgeForm_);
   // The specular lobe's model: the LTC and a share of the clamped cosine (LtcLookup).
   const float specular = hasSpecular_ ? specularModel_.SpecularIntegral(t.specularIntegral, t.diffuseIntegral) : 0.0f;
-  const Vec3f specularAlbedo = hasSpecular_ ? SpecularAlbedoTowards(c, t.specularIntegral) : specularAlbedo_;
+  // A Fresnel that does not vary (F0 = F90: a white conductor) keeps the table's E_S.
+  const bool followLight = hasSpecular_ && !(f0_.x == f90_.x && f0_.y == f90_.y && f0_.z == f90_.z);
+  const Vec3f specularAlbedo = followLight ? SpecularAlbedoTowards(c, t.specularIntegral) : specularAlbedo_;
   t.unshadowed = light.Radiance() * (diffuseAlbedo_ * t.diffuseIntegral + specularAlbedo * specular);
   return t;
 }

@@ -13,7 +13,8 @@
 // table's lobe magnitude and Fresnel integral: a light covering the whole lobe (c = 1) gets
 // the lobe's hemispherical albedo F0 (A - B) + F90 B (the table's E_S, exact there), a small
 // one the Fresnel towards itself (for F0 = 0.04 the mean over the lobe is up to ~1.3x the
-// Fresnel at its peak).
+// Fresnel at its peak). Where F0 = F90 (a white conductor) the Fresnel is constant and E_S
+// is kept as it is.
 // Like the reference renderer (which needs wi.ng > 0 and wi.ns > 0), the light is also
 // clipped to the geometric normal's hemisphere, which matters for smooth or normal-mapped
 // shading normals.

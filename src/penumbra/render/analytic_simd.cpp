@@ -236,9 +236,16 @@ void ShadeBatch(D d, const AnalyticPoints& pts, const LightGeometry& light, size
                                                    AnalyticPoints::SpecularB};
   // The specular lobe's model, (1 - w) I_S / H + w I_D, in the scalar code's order.
   const V modelled = hn::Add(hn::Mul(load(AnalyticPoints::LtcScale), specular), hn::Mul(load(AnalyticPoints::CosineWeight), diffuse));
-  // E_S(P) (AnalyticShader::SpecularAlbedoTowards) where a lane shades its lobe, else E_S.
+  // E_S(P) (AnalyticShader::SpecularAlbedoTowards) where a lane shades a lobe whose Fresnel
+  // varies (F0 != F90), else E_S.
   V towards[3] = {load(specularAlbedo[0]), load(specularAlbedo[1]), load(specularAlbedo[2])};
-  if (!hn::AllFalse(d, shadeSpecular)) {
+  const AnalyticPoints::Field f0Field[3] = {AnalyticPoints::F0R, AnalyticPoints::F0G, AnalyticPoints::F0B};
+  const AnalyticPoints::Field f90Field[3] = {AnalyticPoints::F90R, AnalyticPoints::F90G, AnalyticPoints::F90B};
+  const auto constantFresnel = hn::And(hn::And(hn::Eq(load(f0Field[0]), load(f90Field[0])),
+                                               hn::Eq(load(f0Field[1]), load(f90Field[1]))),
+                                       hn::Eq(load(f0Field[2]), load(f90Field[2])));
+  const auto followLight = hn::AndNot(constantFresnel, shadeSpecular);
+  if (!hn::AllFalse(d, followLight)) {
     V sx = zero, sy = zero, sz = zero;
     // (v / |v| is v * (1 / |v|), as Vec3f's operator/; unemitted slots add nothing.)
     for (size_t k = 0; k < local.n; ++k) {
@@ -261,13 +268,11 @@ void ShadeBatch(D d, const AnalyticPoints& pts, const LightGeometry& light, size
     const V lobeFresnel = load(AnalyticPoints::LobeFresnel);
     const V k = hn::Add(hn::Mul(hn::Sub(one, coverage), toLight), hn::Mul(coverage, lobeFresnel));
     const V fresnel = hn::IfThenElse(hn::And(hn::Ge(k, zero), hn::Le(k, one)), k, lobeFresnel);
-    const AnalyticPoints::Field f0Field[3] = {AnalyticPoints::F0R, AnalyticPoints::F0G, AnalyticPoints::F0B};
-    const AnalyticPoints::Field f90Field[3] = {AnalyticPoints::F90R, AnalyticPoints::F90G, AnalyticPoints::F90B};
     const V magnitude = load(AnalyticPoints::Magnitude);
     for (int c = 0; c < 3; ++c) {
       const V f0 = load(f0Field[c]);
       const V albedo = hn::Mul(hn::Add(f0, hn::Mul(hn::Sub(load(f90Field[c]), f0), fresnel)), magnitude);
-      towards[c] = hn::IfThenElse(shadeSpecular, albedo, towards[c]);
+      towards[c] = hn::IfThenElse(followLight, albedo, towards[c]);
     }
   }
   for (int c = 0; c < 3; ++c) {
