@@ -3,6 +3,7 @@
 #include <tbb/enumerable_thread_specific.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <numeric>
@@ -33,6 +34,14 @@ constexpr int SampleBatch = 64;      // shadow rays per pixel traced at once (at
 // The outputs, in LightingBuffers' order.
 enum Output { U, UN, SN, PerLightRatio, AverageVisibility, HardShadow, Probabilities, OutputCount };
 
+// Three per-pixel planes (RGB) of a tile's valid pixels: structure of arrays, so that the
+// per-pixel sums vectorise.
+using Planes = std::array<std::vector<float>, 3>;
+
+void AssignPlanes(Planes& planes, size_t n) {
+  for (auto& plane : planes) plane.assign(n, 0.0f);
+}
+
 
 // Per-thread state for one tile, reused from tile to tile: no allocation once grown.
 struct TileWork {
@@ -53,17 +62,24 @@ struct TileWork {
   SamplingSetup samplingSetup;
   SamplingNumbers samplingNumbers;
   SamplingResults samplingResults;
-  // Per pixel, for the light being rendered.
+  // Per pixel, for the light being rendered: U_l in simdTerms.unshadowed (either path), the
+  // scalar path's terms, lit = 1 where U_l > 0 (MaxComponent), the estimates' sums.
   std::vector<AnalyticLightTerms> terms;
   std::vector<ClippedLight> clipped;  // conditioned sampling only
-  std::vector<Vec3f> unshadowedEstimate, shadowedEstimate;
+  std::vector<float> lit;
+  Planes unshadowedEstimate, shadowedEstimate;
   std::vector<float> hitWeight, visibleWeight, hardVisibility;
+  // Per pixel, for one sample index of the SIMD sampling: 1 where its ray was cast, and 1 / pdf.
+  std::vector<float> sampleHit, sampleWeight;
+  std::vector<Ray> sampleRays;  // the hits' rays, in pixel order ([0, count) in use)
+  std::vector<uint32_t> sampleOwner;
   // Per pixel, summed over lights: the outputs (LightingBuffers' order), and the weights of the
   // probabilities AOV.
-  std::vector<Vec3f> sums[OutputCount];
+  Planes sums[OutputCount];
   std::vector<float> lobeProbabilitySum, weightSum;
   std::vector<uint32_t> raysCast, raysHit;
-  std::vector<Vec3f> outputRow;  // one output's row of the tile, before it is streamed out
+  std::vector<Vec3f> outputRow;     // one output's row of the tile, before it is streamed out
+  std::vector<uint32_t> rowSource;  // per column of the row, its entry in the sums
   // The shadow rays of one light over the tile.
   std::vector<Ray> rays;
   std::vector<uint32_t> rayOwner;  // index into the tile's pixels
@@ -124,28 +140,45 @@ struct ScalarMis {
   ScalarMis& operator=(const ScalarMis&) = delete;
 };
 
+// lit[k] = 1 where U_l > 0 (in some channel), else 0.
+void MarkLitPixels(TileWork& w) {
+  const size_t n = w.pixel.size();
+  w.lit.resize(n);
+  const float* __restrict r = w.simdTerms.unshadowed[0].data();
+  const float* __restrict g = w.simdTerms.unshadowed[1].data();
+  const float* __restrict b = w.simdTerms.unshadowed[2].data();
+  float* __restrict lit = w.lit.data();
+  for (size_t k = 0; k < n; ++k) lit[k] = MaxComponent(Vec3f{r[k], g[k], b[k]}) > 0 ? 1.0f : 0.0f;
+}
+
 // U_l and the lobes' hit probabilities at every pixel of the tile: by the SIMD kernels, or by
-// the scalar reference when isa is Scalar. The conditioned lobes also need the clipped light.
-// From the kernels, w.terms gets U_l alone unless allTerms (the scalar sampling's ShadowRayMis
-// reads the integrals and albedos too; the SIMD sampling reads them from w.simdTerms).
+// the scalar reference when isa is Scalar; U_l in w.simdTerms.unshadowed either way, and lit.
+// The conditioned lobes also need the clipped light. w.terms is filled only when allTerms (the
+// scalar sampling's ShadowRayMis reads them; the SIMD sampling reads w.simdTerms).
 void ShadeTile(SimdIsa isa, const PolygonLight& light, const LightGeometry* geometry, bool conditioned, bool allTerms,
                TileWork& w) {
   const size_t n = w.pixel.size();
   if (isa == SimdIsa::Scalar) {
-    for (size_t k = 0; k < n; ++k) w.terms[k] = w.shader[k].Shade(light, conditioned ? &w.clipped[k] : nullptr);
+    w.simdTerms.Resize(PaddedSimdCount(n));
+    for (size_t k = 0; k < n; ++k) {
+      w.terms[k] = w.shader[k].Shade(light, conditioned ? &w.clipped[k] : nullptr);
+      for (int c = 0; c < 3; ++c) w.simdTerms.unshadowed[c][k] = w.terms[k].unshadowed[c];
+    }
+    MarkLitPixels(w);
     return;
   }
   ShadeAnalyticSimd(isa, w.simdPoints, *geometry, w.simdTerms);
+  MarkLitPixels(w);
+  if (!allTerms) return;
   for (size_t k = 0; k < n; ++k) {
     AnalyticLightTerms& t = w.terms[k];
     t.unshadowed = {w.simdTerms.unshadowed[0][k], w.simdTerms.unshadowed[1][k], w.simdTerms.unshadowed[2][k]};
-    if (!allTerms) continue;
     t.diffuseIntegral = w.simdTerms.diffuseIntegral[k];
     t.specularIntegral = w.simdTerms.specularIntegral[k];
     t.diffuseAlbedo = w.simdPoints.DiffuseAlbedo(k);
     t.specularAlbedo = w.simdPoints.SpecularAlbedo(k);
     if (conditioned) {
-      if (MaxComponent(t.unshadowed) > 0)
+      if (w.lit[k] > 0)
         w.shader[k].ClipLight(light, w.clipped[k]);
       else
         w.clipped[k].count = 0;
@@ -153,54 +186,20 @@ void ShadeTile(SimdIsa isa, const PolygonLight& light, const LightGeometry* geom
   }
 }
 
-// Samples first..last-1 of every pixel with U_l > 0 by the SIMD kernel (the paper's mixture on a
-// rectangle): the same numbers as ShadowRayMis in the scalar path, one sample index per call.
-void SampleBatchSimd(SimdIsa isa, const SamplingLight& light, const ScreenSampler& sampler, uint32_t l,
-                     uint32_t firstSample, int first, int last, TileWork& w) {
-  const size_t n = w.pixel.size();
-  if (!w.samplingPointsSet) {
-    SetSamplingPointsSimd(isa, w.points, w.simdPoints, w.samplingPoints);
-    w.samplingPointsSet = true;
-  }
-  if (first == 0) {
-    SetupSamplingSimd(isa, w.samplingPoints, light, w.simdTerms.diffuseIntegral.data(),
-                      w.simdTerms.specularIntegral.data(), w.samplingSetup);
-    const float* lobe = w.samplingSetup[SamplingSetup::LobeProbability];
-    for (size_t k = 0; k < n; ++k) {
-      const float weight = Luminance(w.terms[k].unshadowed);
-      if (!(MaxComponent(w.terms[k].unshadowed) > 0)) continue;
-      w.lobeProbabilitySum[k] += weight * lobe[k];
-      w.weightSum[k] += weight;
-    }
-  }
-  w.samplingNumbers.Resize(PaddedSimdCount(n));
-  SamplingNumbers& u = w.samplingNumbers;
-  const SamplingResults& r = w.samplingResults;
-  for (int j = first; j < last; ++j) {
-    const uint32_t index = firstSample + uint32_t(j);
-    sampler.Get1D(w.pixelX.data(), w.pixelY.data(), n, l, index, 0, u.strategy.data());
-    sampler.Get2D(w.pixelX.data(), w.pixelY.data(), n, l, index, 1, u.u0.data(), u.u1.data());
-    SampleShadowRaysSimd(isa, w.samplingPoints, light, w.samplingSetup, u, w.samplingResults);
-    ShadowRayEndsSimd(isa, w.points, w.samplingResults, w.rayEnds);
-    const ShadowRayEnds& ends = w.rayEnds;
-    for (size_t k = 0; k < n; ++k) {
-      if (!(MaxComponent(w.terms[k].unshadowed) > 0)) continue;
-      ++w.raysCast[k];
-      if (!(r.hit[k] > 0)) continue;
-      ++w.raysHit[k];
-      const Vec3f value{r.valueR[k], r.valueG[k], r.valueB[k]};
-      w.unshadowedEstimate[k] += value;
-      w.hitWeight[k] += 1 / r.pdf[k];
-      Ray& ray = w.rays.emplace_back();
-      ray.origin = {ends.ox[k], ends.oy[k], ends.oz[k]};
-      ray.direction = {r.wx[k], r.wy[k], r.wz[k]};
-      ray.tfar = ends.tfar[k];
-      w.rayOwner.push_back(uint32_t(k));
-      w.rayValue.push_back(value);
-      w.rayWeight.push_back(1 / r.pdf[k]);
-    }
+// Visibility of 'rays' in Embree packets, into 'occluded'; logged where bench asks for them.
+void TraceRays(const EmbreeScene& accel, const LightingOptions& options, const Tile& tile, std::span<const Ray> rays,
+               std::vector<uint8_t>& occluded, TileWork& w) {
+  const auto t0 = Clock::now();
+  occluded.resize(rays.size());
+  if (!rays.empty()) accel.Occluded(rays, occluded);
+  w.shadowRays += rays.size();
+  w.traceMs += MillisecondsSince(t0);
+  if (options.rayLog) {
+    auto& log = (*options.rayLog)[size_t(tile.index)];
+    log.insert(log.end(), rays.begin(), rays.end());
   }
 }
+
 
 // The pass-wide inputs of a tile's sampling.
 struct PassInputs {
@@ -216,6 +215,108 @@ struct PassInputs {
   int spp;
   bool perLightOutputs;  // the per-light ratio, average visibility and hard shadow are written
 };
+
+// Samples first..last-1 of every pixel with U_l > 0 by the SIMD kernel (the paper's mixture on a
+// rectangle): the same numbers as ShadowRayMis in the scalar path. One sample index at a time
+// over the tile: its rays are traced at once and summed into U_N and S_N per pixel, in loops
+// over the tile's planes that vectorise (the same sums, in the same order, as the scalar path).
+void SampleLightSimd(const PassInputs& in, const SamplingLight& light, uint32_t l, int first, int last,
+                     const Tile& tile, TileWork& w) {
+  auto t0 = Clock::now();
+  const SimdIsa isa = in.options.isa;
+  const size_t n = w.pixel.size();
+  if (!w.samplingPointsSet) {
+    SetSamplingPointsSimd(isa, w.points, w.simdPoints, w.samplingPoints);
+    w.samplingPointsSet = true;
+  }
+  const float* __restrict lit = w.lit.data();
+  if (first == 0) {
+    SetupSamplingSimd(isa, w.samplingPoints, light, w.simdTerms.diffuseIntegral.data(),
+                      w.simdTerms.specularIntegral.data(), w.samplingSetup);
+    const float* __restrict lobe = w.samplingSetup[SamplingSetup::LobeProbability];
+    const float* __restrict ur = w.simdTerms.unshadowed[0].data();
+    const float* __restrict ug = w.simdTerms.unshadowed[1].data();
+    const float* __restrict ub = w.simdTerms.unshadowed[2].data();
+    float* __restrict lobeSum = w.lobeProbabilitySum.data();
+    float* __restrict weightSum = w.weightSum.data();
+    for (size_t k = 0; k < n; ++k) {
+      const float weight = Luminance(Vec3f{ur[k], ug[k], ub[k]});
+      lobeSum[k] = lit[k] > 0 ? lobeSum[k] + weight * lobe[k] : lobeSum[k];
+      weightSum[k] = lit[k] > 0 ? weightSum[k] + weight : weightSum[k];
+    }
+  }
+  w.samplingNumbers.Resize(PaddedSimdCount(n));
+  SamplingNumbers& u = w.samplingNumbers;
+  const SamplingResults& r = w.samplingResults;
+  const ShadowRayEnds& ends = w.rayEnds;
+  w.sampleHit.resize(n);
+  w.sampleWeight.resize(n);
+  if (w.sampleRays.size() < n) w.sampleRays.resize(n);
+  if (w.sampleOwner.size() < n) w.sampleOwner.resize(n);
+  float* __restrict unR = w.unshadowedEstimate[0].data();
+  float* __restrict unG = w.unshadowedEstimate[1].data();
+  float* __restrict unB = w.unshadowedEstimate[2].data();
+  float* __restrict snR = w.shadowedEstimate[0].data();
+  float* __restrict snG = w.shadowedEstimate[1].data();
+  float* __restrict snB = w.shadowedEstimate[2].data();
+  float* __restrict hitWeight = w.hitWeight.data();
+  float* __restrict visibleWeight = w.visibleWeight.data();
+  float* __restrict sampleHit = w.sampleHit.data();
+  float* __restrict sampleWeight = w.sampleWeight.data();
+  uint32_t* __restrict raysCast = w.raysCast.data();
+  uint32_t* __restrict raysHit = w.raysHit.data();
+  for (int j = first; j < last; ++j) {
+    const uint32_t index = in.options.firstSample + uint32_t(j);
+    in.sampler.Get1D(w.pixelX.data(), w.pixelY.data(), n, l, index, 0, u.strategy.data());
+    in.sampler.Get2D(w.pixelX.data(), w.pixelY.data(), n, l, index, 1, u.u0.data(), u.u1.data());
+    SampleShadowRaysSimd(isa, w.samplingPoints, light, w.samplingSetup, u, w.samplingResults);
+    ShadowRayEndsSimd(isa, w.points, w.samplingResults, w.rayEnds);
+    // U_N's sums: a ray is cast where U_l > 0 and counts where it hits the light.
+    const float* __restrict hit = r.hit.data();
+    const float* __restrict pdf = r.pdf.data();
+    const float* __restrict vr = r.valueR.data();
+    const float* __restrict vg = r.valueG.data();
+    const float* __restrict vb = r.valueB.data();
+    for (size_t k = 0; k < n; ++k) {
+      const bool cast = lit[k] > 0, hits = cast && hit[k] > 0;
+      raysCast[k] += cast ? 1u : 0u;
+      raysHit[k] += hits ? 1u : 0u;
+      const float weight = 1 / pdf[k];
+      sampleHit[k] = hits ? 1.0f : 0.0f;
+      sampleWeight[k] = weight;
+      unR[k] = hits ? unR[k] + vr[k] : unR[k];
+      unG[k] = hits ? unG[k] + vg[k] : unG[k];
+      unB[k] = hits ? unB[k] + vb[k] : unB[k];
+      hitWeight[k] = hits ? hitWeight[k] + weight : hitWeight[k];
+    }
+    // The rays of the hits, in pixel order.
+    size_t count = 0;
+    for (size_t k = 0; k < n; ++k) {
+      if (!(sampleHit[k] > 0)) continue;
+      Ray& ray = w.sampleRays[count];
+      ray.origin = {ends.ox[k], ends.oy[k], ends.oz[k]};
+      ray.tnear = 0;
+      ray.direction = {r.wx[k], r.wy[k], r.wz[k]};
+      ray.tfar = ends.tfar[k];
+      w.sampleOwner[count++] = uint32_t(k);
+    }
+    w.samplingMs += MillisecondsSince(t0);
+    TraceRays(in.accel, in.options, tile, std::span<const Ray>(w.sampleRays.data(), count), w.occluded, w);
+    // S_N's sums: the hits whose ray reached the light.
+    t0 = Clock::now();
+    for (size_t c = 0; c < count; ++c) {
+      if (w.occluded[c]) continue;
+      const uint32_t k = w.sampleOwner[c];
+      snR[k] += vr[k];
+      snG[k] += vg[k];
+      snB[k] += vb[k];
+      visibleWeight[k] += sampleWeight[k];
+    }
+    w.compositeMs += MillisecondsSince(t0);
+    t0 = Clock::now();
+  }
+  w.samplingMs += MillisecondsSince(t0);
+}
 
 // The sampler stream of the ray budget (no light has this index): per sample, the pair of
 // dimensions 0 gives the light's choice and the strategy's number, the pair 1 the 2-D sample
@@ -259,7 +360,7 @@ void ShadeBudgetLights(const PassInputs& in, const std::vector<uint32_t>& lights
     bool lit = false;
     for (size_t k = 0; k < n; ++k) {
       const Vec3f u{terms.unshadowed[0][k], terms.unshadowed[1][k], terms.unshadowed[2][k]};
-      w.sums[U][k] += u;
+      for (int c = 0; c < 3; ++c) w.sums[U][c][k] += u[c];
       const float weight = Luminance(u);
       w.luminance[k] = weight > 0 ? weight : 0.0f;  // (NaN weighs 0)
       lit = lit || weight > 0;
@@ -349,7 +450,7 @@ void SampleBudgetBatch(const PassInputs& in, int first, int last, TileWork& w) {
   auto addSample = [&](uint32_t k, float probability, Vec3f value, float pdf, Vec3f wi, float distance) {
     ++w.raysHit[k];
     const Vec3f weighted = value * (1 / probability);
-    w.unshadowedEstimate[k] += weighted;
+    for (int c = 0; c < 3; ++c) w.unshadowedEstimate[c][k] += weighted[c];
     w.hitWeight[k] += 1 / (pdf * probability);
     w.rays.push_back(ShadowRay(w.points.Position(k), w.points.GeometricNormal(k), wi, distance));
     w.rayOwner.push_back(k);
@@ -433,25 +534,17 @@ void SampleBudgetBatch(const PassInputs& in, int first, int last, TileWork& w) {
   }
 }
 
-// Visibility of the batch's rays (in packets), and their S_N terms.
+// Visibility of the batch's rays w.rays (made with their owner, value and weight, by the
+// scalar sampling or the ray budget) and of the hard-shadow rays, and their S_N terms.
 void TraceBatch(const EmbreeScene& accel, const LightingOptions& options, const Tile& tile, TileWork& w) {
-  auto t0 = Clock::now();
-  w.occluded.assign(w.rays.size(), 0);
-  if (!w.rays.empty()) accel.Occluded(w.rays, w.occluded);
-  w.hardOccluded.assign(w.hardRays.size(), 0);
-  if (!w.hardRays.empty()) accel.Occluded(w.hardRays, w.hardOccluded);
-  w.shadowRays += w.rays.size() + w.hardRays.size();
-  w.traceMs += MillisecondsSince(t0);
-  if (options.rayLog) {
-    auto& log = (*options.rayLog)[size_t(tile.index)];
-    log.insert(log.end(), w.rays.begin(), w.rays.end());
-    log.insert(log.end(), w.hardRays.begin(), w.hardRays.end());
-  }
-  t0 = Clock::now();
+  TraceRays(accel, options, tile, w.rays, w.occluded, w);
+  TraceRays(accel, options, tile, w.hardRays, w.hardOccluded, w);
+  const auto t0 = Clock::now();
   for (size_t r = 0; r < w.rays.size(); ++r) {
     if (w.occluded[r]) continue;
-    w.shadowedEstimate[w.rayOwner[r]] += w.rayValue[r];
-    w.visibleWeight[w.rayOwner[r]] += w.rayWeight[r];
+    const uint32_t k = w.rayOwner[r];
+    for (int c = 0; c < 3; ++c) w.shadowedEstimate[c][k] += w.rayValue[r][c];
+    w.visibleWeight[k] += w.rayWeight[r];
   }
   for (size_t r = 0; r < w.hardRays.size(); ++r)
     if (!w.hardOccluded[r]) w.hardVisibility[w.hardOwner[r]] = 1;
@@ -512,12 +605,13 @@ void SetUpTile(const PassInputs& in, const Tile& tile, TileWork& w) {
     }
   w.terms.resize(n);
   if (conditioned) w.clipped.resize(n);
-  w.unshadowedEstimate.resize(n);
-  w.shadowedEstimate.resize(n);
   w.hitWeight.resize(n);
   w.visibleWeight.resize(n);
   w.hardVisibility.resize(n);
-  for (auto& sum : w.sums) sum.assign(n, Vec3f{0});
+  // The sums hold one more, zero, entry: what WriteTile writes where a pixel is not valid.
+  for (int o : {U, UN, SN}) AssignPlanes(w.sums[o], n + 1);
+  if (in.perLightOutputs)
+    for (int o : {PerLightRatio, AverageVisibility, HardShadow}) AssignPlanes(w.sums[o], n + 1);
   w.lobeProbabilitySum.assign(n, 0);
   w.weightSum.assign(n, 0);
   w.raysCast.assign(n, 0);
@@ -529,10 +623,10 @@ void SetUpTile(const PassInputs& in, const Tile& tile, TileWork& w) {
 void SampleTileWithBudget(const PassInputs& in, const std::vector<uint32_t>& lights, const Tile& tile, TileWork& w) {
   const LightingOptions& options = in.options;
   const size_t n = w.pixel.size();
-  for (size_t k = 0; k < n; ++k) {
-    w.unshadowedEstimate[k] = w.shadowedEstimate[k] = Vec3f{0};
-    w.hitWeight[k] = w.visibleWeight[k] = 0;
-  }
+  AssignPlanes(w.unshadowedEstimate, n);
+  AssignPlanes(w.shadowedEstimate, n);
+  w.hitWeight.assign(n, 0.0f);
+  w.visibleWeight.assign(n, 0.0f);
   auto t0 = Clock::now();
   ShadeBudgetLights(in, lights, w);
   w.analyticMs += MillisecondsSince(t0);
@@ -544,10 +638,11 @@ void SampleTileWithBudget(const PassInputs& in, const std::vector<uint32_t>& lig
     TraceBatch(in.accel, options, tile, w);
   }
   const float inverseBudget = 1.0f / float(options.rayBudget);
-  for (size_t k = 0; k < n; ++k) {
-    w.sums[UN][k] = w.unshadowedEstimate[k] * inverseBudget;
-    w.sums[SN][k] = w.shadowedEstimate[k] * inverseBudget;
-  }
+  for (int c = 0; c < 3; ++c)
+    for (size_t k = 0; k < n; ++k) {
+      w.sums[UN][c][k] = w.unshadowedEstimate[c][k] * inverseBudget;
+      w.sums[SN][c][k] = w.shadowedEstimate[c][k] * inverseBudget;
+    }
 }
 
 // Samples first..last-1 of light l at every pixel with U_l > 0, by the scalar reference
@@ -574,7 +669,7 @@ void SampleBatchScalar(const PassInputs& in, uint32_t l, int first, int last, Ti
       const auto sample = mis.Sample(uStrategy, u, HashKey(options.seed, w.pixel[k], (uint64_t(l) << 32) | index));
       if (!sample || !sample->hitsLight) continue;
       ++w.raysHit[k];
-      w.unshadowedEstimate[k] += sample->value;
+      for (int c = 0; c < 3; ++c) w.unshadowedEstimate[c][k] += sample->value[c];
       w.hitWeight[k] += 1 / sample->pdf;
       w.rays.push_back(ShadowRay(s.position, s.ng, sample->wi, sample->distance));
       w.rayOwner.push_back(uint32_t(k));
@@ -587,7 +682,7 @@ void SampleBatchScalar(const PassInputs& in, uint32_t l, int first, int last, Ti
 // One ray per pixel towards light l's centroid (the hard-shadow method).
 void AddHardShadowRays(const PolygonLight& light, TileWork& w) {
   for (size_t k = 0; k < w.pixel.size(); ++k) {
-    if (!(MaxComponent(w.terms[k].unshadowed) > 0)) continue;
+    if (!(w.lit[k] > 0)) continue;
     const Vec3f position = w.points.Position(k), ng = w.points.GeometricNormal(k);
     const Vec3f d = light.Centroid() - position;
     const float distance = Length(d);
@@ -595,6 +690,42 @@ void AddHardShadowRays(const PolygonLight& light, TileWork& w) {
       w.hardRays.push_back(ShadowRay(position, ng, d / distance, distance));
       w.hardOwner.push_back(uint32_t(k));
     }
+  }
+}
+
+// This light's share of every method's image, at the pixels it lights: U_l, U_N and S_N (the
+// estimates over spp), and the per-light outputs where they are written.
+void AddLightShare(const PassInputs& in, TileWork& w) {
+  const size_t n = w.pixel.size();
+  const float inverseSpp = 1.0f / float(in.spp);
+  const float* __restrict lit = w.lit.data();
+  for (int c = 0; c < 3; ++c) {
+    const float* __restrict u = w.simdTerms.unshadowed[c].data();
+    const float* __restrict un = w.unshadowedEstimate[c].data();
+    const float* __restrict sn = w.shadowedEstimate[c].data();
+    float* __restrict sumU = w.sums[U][c].data();
+    float* __restrict sumUN = w.sums[UN][c].data();
+    float* __restrict sumSN = w.sums[SN][c].data();
+    for (size_t k = 0; k < n; ++k) {
+      const bool add = lit[k] > 0;
+      sumU[k] = add ? sumU[k] + u[k] : sumU[k];
+      sumUN[k] = add ? sumUN[k] + un[k] * inverseSpp : sumUN[k];
+      sumSN[k] = add ? sumSN[k] + sn[k] * inverseSpp : sumSN[k];
+    }
+  }
+  if (!in.perLightOutputs) return;
+  auto at = [](const auto& planes, size_t k) { return Vec3f{planes[0][k], planes[1][k], planes[2][k]}; };
+  auto add = [](Planes& planes, size_t k, Vec3f v) {
+    for (int c = 0; c < 3; ++c) planes[c][k] += v[c];
+  };
+  for (size_t k = 0; k < n; ++k) {
+    if (!(lit[k] > 0)) continue;
+    const Vec3f u = at(w.simdTerms.unshadowed, k);
+    const Vec3f un = at(w.unshadowedEstimate, k) * inverseSpp, sn = at(w.shadowedEstimate, k) * inverseSpp;
+    add(w.sums[PerLightRatio], k, PerLightRatioTerm(u, sn, un));
+    const float visibility = w.hitWeight[k] > 0 ? w.visibleWeight[k] / w.hitWeight[k] : 1;
+    add(w.sums[AverageVisibility], k, u * visibility);
+    add(w.sums[HardShadow], k, u * w.hardVisibility[k]);
   }
 }
 
@@ -625,39 +756,23 @@ void SampleTileLight(const PassInputs& in, uint32_t l, const Tile& tile, TileWor
             !simdSampling || in.conditioned, w);
   w.analyticMs += MillisecondsSince(t0);
 
-  for (size_t k = 0; k < n; ++k) {
-    w.unshadowedEstimate[k] = w.shadowedEstimate[k] = Vec3f{0};
-    w.hitWeight[k] = w.visibleWeight[k] = w.hardVisibility[k] = 0;
-  }
+  AssignPlanes(w.unshadowedEstimate, n);
+  AssignPlanes(w.shadowedEstimate, n);
+  w.hitWeight.assign(n, 0.0f);
+  w.visibleWeight.assign(n, 0.0f);
+  w.hardVisibility.assign(n, 0.0f);
   for (int first = 0; first < in.spp; first += SampleBatch) {
     const int last = std::min(in.spp, first + SampleBatch);
+    if (simdSampling) SampleLightSimd(in, in.samplingLights[l], l, first, last, tile, w);
     t0 = Clock::now();
     ClearBatch(w);
-    if (simdSampling)
-      SampleBatchSimd(options.isa, in.samplingLights[l], in.sampler, l, options.firstSample, first, last, w);
-    else
-      SampleBatchScalar(in, l, first, last, w);
+    if (!simdSampling) SampleBatchScalar(in, l, first, last, w);
     if (options.hardShadows && first == 0) AddHardShadowRays(light, w);
     w.samplingMs += MillisecondsSince(t0);
     TraceBatch(in.accel, options, tile, w);
   }
-
-  // This light's share of every method's image.
   t0 = Clock::now();
-  const float inverseSpp = 1.0f / float(in.spp);
-  for (size_t k = 0; k < n; ++k) {
-    const Vec3f u = w.terms[k].unshadowed;
-    if (!(MaxComponent(u) > 0)) continue;
-    const Vec3f un = w.unshadowedEstimate[k] * inverseSpp, sn = w.shadowedEstimate[k] * inverseSpp;
-    w.sums[U][k] += u;
-    w.sums[UN][k] += un;
-    w.sums[SN][k] += sn;
-    if (!in.perLightOutputs) continue;
-    w.sums[PerLightRatio][k] += PerLightRatioTerm(u, sn, un);
-    const float visibility = w.hitWeight[k] > 0 ? w.visibleWeight[k] / w.hitWeight[k] : 1;
-    w.sums[AverageVisibility][k] += u * visibility;
-    w.sums[HardShadow][k] += u * w.hardVisibility[k];
-  }
+  AddLightShare(in, w);
   w.compositeMs += MillisecondsSince(t0);
 }
 
@@ -667,31 +782,44 @@ void WriteTile(const PassInputs& in, const Tile& tile, Image* const* images, con
   const size_t n = w.pixel.size();
   const bool scalar = in.options.isa == SimdIsa::Scalar;
   auto t0 = Clock::now();
-  for (size_t k = 0; k < n; ++k) {
-    const float diffuse = Luminance(scalar ? w.shader[k].DiffuseAlbedo() : w.simdPoints.DiffuseAlbedo(k));
-    const float specular = Luminance(scalar ? w.shader[k].SpecularAlbedo() : w.simdPoints.SpecularAlbedo(k));
-    w.sums[Probabilities][k] = {w.weightSum[k] > 0 ? w.lobeProbabilitySum[k] / w.weightSum[k] : 0,
-                                diffuse + specular > 0 ? diffuse / (diffuse + specular) : 1,
-                                w.raysCast[k] > 0 ? float(w.raysHit[k]) / float(w.raysCast[k]) : 0};
+  if (written[Probabilities]) {
+    Planes& probabilities = w.sums[Probabilities];
+    AssignPlanes(probabilities, n + 1);
+    for (size_t k = 0; k < n; ++k) {
+      const float diffuse = Luminance(scalar ? w.shader[k].DiffuseAlbedo() : w.simdPoints.DiffuseAlbedo(k));
+      const float specular = Luminance(scalar ? w.shader[k].SpecularAlbedo() : w.simdPoints.SpecularAlbedo(k));
+      probabilities[0][k] = w.weightSum[k] > 0 ? w.lobeProbabilitySum[k] / w.weightSum[k] : 0;
+      probabilities[1][k] = diffuse + specular > 0 ? diffuse / (diffuse + specular) : 1;
+      probabilities[2][k] = w.raysCast[k] > 0 ? float(w.raysHit[k]) / float(w.raysCast[k]) : 0;
+    }
   }
   // Row by row: each output's row made here, then streamed to the image (util/stream_store.h).
   const size_t tileWidth = size_t(tile.x1 - tile.x0);
   w.outputRow.resize(tileWidth);
+  w.rowSource.resize(tileWidth);
+  uint32_t* __restrict source = w.rowSource.data();
   size_t next = 0;
   for (int y = tile.y0; y < tile.y1; ++y) {
     const size_t first = in.g.Index(tile.x0, y);
-    size_t rowEnd = next;  // the row's valid pixels are w.pixel[next, rowEnd)
-    while (rowEnd < n && w.pixel[rowEnd] < first + tileWidth) ++rowEnd;
+    // Each column's entry in the sums: its valid pixel's, or n (zero).
+    for (size_t j = 0; j < tileWidth; ++j) {
+      const bool valid = next < n && w.pixel[next] == first + j;
+      source[j] = valid ? uint32_t(next) : uint32_t(n);
+      next += valid;
+    }
     for (int o = 0; o < OutputCount; ++o) {
       if (!written[o]) continue;
-      for (size_t j = 0, k = next; j < tileWidth; ++j) {
-        const bool valid = k < rowEnd && w.pixel[k] == first + j;
-        w.outputRow[j] = valid ? w.sums[o][k] : Vec3f{0};
-        k += valid;
+      const float* __restrict r = w.sums[o][0].data();
+      const float* __restrict g = w.sums[o][1].data();
+      const float* __restrict b = w.sums[o][2].data();
+      float* __restrict row = &w.outputRow[0].x;
+      for (size_t j = 0; j < tileWidth; ++j) {
+        row[3 * j] = r[source[j]];
+        row[3 * j + 1] = g[source[j]];
+        row[3 * j + 2] = b[source[j]];
       }
       StreamBytes(images[o]->Data() + first * 3, w.outputRow.data(), tileWidth * sizeof(Vec3f));
     }
-    next = rowEnd;
   }
   StreamFence();
   w.compositeMs += MillisecondsSince(t0);
