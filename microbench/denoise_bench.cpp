@@ -93,10 +93,10 @@ void BM_Denoise1080p(benchmark::State& state) {
   const DenoiseOutputs wanted = state.range(1) ? DenoiseOutputs::All() : DenoiseOutputs{};
   ShadowDenoiser denoiser(DenoiseOptions{});
   DenoisedShadows out;
-  denoiser.Denoise(f.g, f.unshadowed, f.shadowed, f.estimate, 1, out, wanted);  // size the scratch
+  denoiser.Denoise(f.g.Guides(), f.unshadowed, f.shadowed, f.estimate, 1, out, wanted);  // size the scratch
   DenoiseTimings sum;
   for (auto _ : state) {
-    denoiser.Denoise(f.g, f.unshadowed, f.shadowed, f.estimate, 1, out, wanted);
+    denoiser.Denoise(f.g.Guides(), f.unshadowed, f.shadowed, f.estimate, 1, out, wanted);
     const DenoiseTimings& t = out.timings;
     sum.prepare += t.prepare, sum.noise += t.noise, sum.box += t.box;
     sum.filterH += t.filterH, sum.filterV += t.filterV, sum.composite += t.composite;
@@ -104,7 +104,7 @@ void BM_Denoise1080p(benchmark::State& state) {
   }
   for (const PassTiming& p : sum.Passes())
     state.counters[p.name + "_ms"] = benchmark::Counter(p.milliseconds, benchmark::Counter::kAvgIterations);
-  denoiser.Denoise(f.g, f.unshadowed, f.shadowed, f.estimate, 1, out, DenoiseOutputs{.radius = true});
+  denoiser.Denoise(f.g.Guides(), f.unshadowed, f.shadowed, f.estimate, 1, out, DenoiseOutputs{.radius = true});
   size_t filtered = 0;
   for (size_t i = 0; i < out.radius.PixelCount(); ++i) filtered += out.radius.Data()[i] > 0;
   state.counters["filtered"] = double(filtered) / double(out.radius.PixelCount());

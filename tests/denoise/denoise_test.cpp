@@ -225,7 +225,7 @@ TEST(Denoiser, PixelsBelowTheNoiseThresholdPassThroughUnchanged) {
   const Inputs in = MakeInputs(w, h, [](int x, int y) { return x < 32 ? Visible(0.5f, x, y) : 0.5f; });
   ShadowDenoiser denoiser(DenoiseOptions{});
   DenoisedShadows out;
-  denoiser.Denoise(g, in.unshadowed, in.shadowed, in.estimate, 1, out, DenoiseOutputs::All());
+  denoiser.Denoise(g.Guides(), in.unshadowed, in.shadowed, in.estimate, 1, out, DenoiseOutputs::All());
   // Noise lines reach R_e + 1 pixels, the box one more: beyond x = 32 + 10 nothing filters.
   int filtered = 0;
   for (int y = 0; y < h; ++y)
@@ -260,9 +260,9 @@ TEST(Denoiser, RadiusFollowsTheNoiseScaleOfItsRegime) {
   o.accumulatedNoiseScale = 3;
   ShadowDenoiser denoiser(o);
   DenoisedShadows single, accumulated;
-  denoiser.Denoise(g, in.unshadowed, in.shadowed, in.estimate, 1, single, DenoiseOutputs::All());
+  denoiser.Denoise(g.Guides(), in.unshadowed, in.shadowed, in.estimate, 1, single, DenoiseOutputs::All());
   const std::vector<float> scale(size_t(w) * h, 0.75f);
-  denoiser.Denoise(g, in.unshadowed, in.shadowed, in.estimate, 1, accumulated, DenoiseOutputs::All(), scale.data());
+  denoiser.Denoise(g.Guides(), in.unshadowed, in.shadowed, in.estimate, 1, accumulated, DenoiseOutputs::All(), scale.data());
   const auto sigma = [&](float s, float noise, float factor) {
     const float r = std::min(s * noise, 1.0f) * float(o.radius) * factor;
     return r > 0.5f ? r : 0.0f;
@@ -286,7 +286,7 @@ TEST(Denoiser, ReducesTheErrorOfANoisySoftShadow) {
   const Inputs in = MakeInputs(w, h, [&](int x, int y) { return Visible(truth(x, y), x, y); });
   ShadowDenoiser denoiser(DenoiseOptions{});
   DenoisedShadows out;
-  denoiser.Denoise(g, in.unshadowed, in.shadowed, in.estimate, 1, out, DenoiseOutputs::All());
+  denoiser.Denoise(g.Guides(), in.unshadowed, in.shadowed, in.estimate, 1, out, DenoiseOutputs::All());
   double rawError = 0, denoisedError = 0;
   for (int y = 8; y < h - 8; ++y)
     for (int x = 8; x < w - 8; ++x) {
@@ -316,8 +316,8 @@ void ExpectSidesDoNotMix(const char* what, const GBuffer& g, const std::function
   options.noiseScale = 16;
   ShadowDenoiser denoiser(options);
   DenoisedShadows outA, outB;
-  denoiser.Denoise(g, a.unshadowed, a.shadowed, a.estimate, 3, outA, DenoiseOutputs::All());
-  denoiser.Denoise(g, b.unshadowed, b.shadowed, b.estimate, 3, outB, DenoiseOutputs::All());
+  denoiser.Denoise(g.Guides(), a.unshadowed, a.shadowed, a.estimate, 3, outA, DenoiseOutputs::All());
+  denoiser.Denoise(g.Guides(), b.unshadowed, b.shadowed, b.estimate, 3, outB, DenoiseOutputs::All());
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
       if (leftSide(x, y)) ASSERT_EQ(outA.radius.At(x, y, 0), outB.radius.At(x, y, 0)) << x << "," << y;
@@ -377,8 +377,8 @@ TEST(Denoiser, BackgroundNeitherGivesNorReceives) {
       if (!hit(x, y)) b.shadowed.SetRgb(x, y, Vec3f(100.0f)), b.estimate.SetRgb(x, y, Vec3f(0.01f));
   ShadowDenoiser denoiser(DenoiseOptions{});
   DenoisedShadows outA, outB;
-  denoiser.Denoise(g, a.unshadowed, a.shadowed, a.estimate, 1, outA, DenoiseOutputs::All());
-  denoiser.Denoise(g, b.unshadowed, b.shadowed, b.estimate, 1, outB, DenoiseOutputs::All());
+  denoiser.Denoise(g.Guides(), a.unshadowed, a.shadowed, a.estimate, 1, outA, DenoiseOutputs::All());
+  denoiser.Denoise(g.Guides(), b.unshadowed, b.shadowed, b.estimate, 1, outB, DenoiseOutputs::All());
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
       for (int c = 0; c < 3; ++c) {
@@ -412,7 +412,7 @@ struct ForcedFilter {
   // Filters shadowed (and estimate) and returns the filtered planes' pixels as images.
   std::pair<Image, Image> Run(const Image& shadowed, const Image& estimate, int radius, int tileSize) {
     FilterSources src;
-    src.gbuffer = &g;
+    src.guides = g.Guides();
     src.unshadowed = &unshadowed;
     src.shadowed = &shadowed;
     src.estimate = &estimate;
@@ -490,8 +490,8 @@ TEST(Denoiser, ShadowedOnlyUsesTheSameWeights) {
   const Inputs in = MakeInputs(w, h, [](int x, int y) { return Visible(x / 64.0f, x, y); });
   ShadowDenoiser denoiser(DenoiseOptions{});
   DenoisedShadows both, alone;
-  denoiser.Denoise(g, in.unshadowed, in.shadowed, in.estimate, 9, both, DenoiseOutputs::All());
-  denoiser.DenoiseShadowedOnly(g, in.unshadowed, in.shadowed, in.estimate, 9, alone, DenoiseOutputs::All());
+  denoiser.Denoise(g.Guides(), in.unshadowed, in.shadowed, in.estimate, 9, both, DenoiseOutputs::All());
+  denoiser.DenoiseShadowedOnly(g.Guides(), in.unshadowed, in.shadowed, in.estimate, 9, alone, DenoiseOutputs::All());
   EXPECT_TRUE(SameBits(both.shadowed, alone.shadowed));
   EXPECT_TRUE(SameBits(alone.composite, alone.shadowed));
   EXPECT_TRUE(SameBits(both.radius, alone.radius));
@@ -528,12 +528,12 @@ TEST(Denoiser, DeterministicOnAnyThreadCount) {
   const Inputs in = MakeInputs(w, h, [](int x, int y) { return Visible(Clamp((x - 40) / 80.0f, 0, 1), x, y); });
   ShadowDenoiser denoiser(DenoiseOptions{});
   DenoisedShadows one;
-  test::RunOnThreads(1, [&] { denoiser.Denoise(g, in.unshadowed, in.shadowed, in.estimate, 5, one, DenoiseOutputs::All()); });
+  test::RunOnThreads(1, [&] { denoiser.Denoise(g.Guides(), in.unshadowed, in.shadowed, in.estimate, 5, one, DenoiseOutputs::All()); });
   for (const int threads : test::kThreadCounts) {
     SCOPED_TRACE(std::to_string(threads) + " threads");
     DenoisedShadows two;
     test::RunOnThreads(threads, [&] {
-      denoiser.Denoise(g, in.unshadowed, in.shadowed, in.estimate, 5, two, DenoiseOutputs::All());
+      denoiser.Denoise(g.Guides(), in.unshadowed, in.shadowed, in.estimate, 5, two, DenoiseOutputs::All());
     });
     EXPECT_TRUE(SameBits(one.shadowed, two.shadowed));
     EXPECT_TRUE(SameBits(one.estimate, two.estimate));
@@ -543,10 +543,10 @@ TEST(Denoiser, DeterministicOnAnyThreadCount) {
   // And a reused denoiser gives what a fresh one gives.
   ShadowDenoiser fresh(DenoiseOptions{});
   DenoisedShadows three;
-  fresh.Denoise(g, in.unshadowed, in.shadowed, in.estimate, 5, three, DenoiseOutputs::All());
+  fresh.Denoise(g.Guides(), in.unshadowed, in.shadowed, in.estimate, 5, three, DenoiseOutputs::All());
   EXPECT_TRUE(SameBits(one.composite, three.composite));
   // Another seed moves the noise lines.
-  denoiser.Denoise(g, in.unshadowed, in.shadowed, in.estimate, 6, three, DenoiseOutputs::All());
+  denoiser.Denoise(g.Guides(), in.unshadowed, in.shadowed, in.estimate, 6, three, DenoiseOutputs::All());
   EXPECT_FALSE(SameBits(one.noise, three.noise));
 }
 
@@ -556,8 +556,8 @@ TEST(Denoiser, RejectsMismatchedImages) {
   const Image small(8, 8, 3);
   ShadowDenoiser denoiser(DenoiseOptions{});
   DenoisedShadows out;
-  EXPECT_THROW(denoiser.Denoise(g, small, in.shadowed, in.estimate, 1, out), std::invalid_argument);
-  EXPECT_THROW(denoiser.Denoise(g, in.unshadowed, in.shadowed, small, 1, out), std::invalid_argument);
+  EXPECT_THROW(denoiser.Denoise(g.Guides(), small, in.shadowed, in.estimate, 1, out), std::invalid_argument);
+  EXPECT_THROW(denoiser.Denoise(g.Guides(), in.unshadowed, in.shadowed, small, 1, out), std::invalid_argument);
 }
 
 TEST(DenoiseOptionsTest, ValidationRejectsImpossibleValues) {

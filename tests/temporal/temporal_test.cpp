@@ -327,8 +327,8 @@ TEST(Temporal, DenoiserPassesConvergedPixelsThrough) {
   const float converged = std::pow(4.0f * float(DenoiseOptions{}.radius), 2.0f) * 1.01f;
   const std::vector<float> history(size_t(w) * h, FilterScale(converged, 0.0f));
   DenoisedShadows filtered, passed;
-  denoiser.Denoise(r.gbuffer, b.unshadowed, b.shadowedEstimate, b.unshadowedEstimate, 1, filtered);
-  denoiser.Denoise(r.gbuffer, b.unshadowed, b.shadowedEstimate, b.unshadowedEstimate, 1, passed, {}, history.data());
+  denoiser.Denoise(r.gbuffer.Guides(), b.unshadowed, b.shadowedEstimate, b.unshadowedEstimate, 1, filtered);
+  denoiser.Denoise(r.gbuffer.Guides(), b.unshadowed, b.shadowedEstimate, b.unshadowedEstimate, 1, passed, {}, history.data());
   size_t changed = 0;
   for (size_t k = 0; k < passed.composite.PixelCount() * 3; ++k) {
     if (!r.gbuffer.valid[k / 3] || b.unshadowedEstimate.Data()[k] < 1e-4f) continue;

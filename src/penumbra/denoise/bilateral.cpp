@@ -8,7 +8,6 @@
 #include "penumbra/denoise/denoise_options.h"
 #include "penumbra/denoise/fast_math.h"
 #include "penumbra/image/image.h"
-#include "penumbra/render/gbuffer.h"
 #include "penumbra/util/flush_to_zero.h"
 #include "penumbra/util/prefetch.h"
 
@@ -157,7 +156,7 @@ GuideRow GuidesAt(const Scratch& s, const TileLayout& l, int y, int x) {
 // counts as background.
 [[gnu::always_inline]] inline void Gather(const FilterSources& src, const TileLayout& l, int planes,
                                           const Scratch& s) {
-  const GBuffer& g = *src.gbuffer;
+  const DenoiseGuides& g = src.guides;
   const size_t regionPlane = l.regionPlane();
   const int n = l.regionWidth();
   uint32_t ok[MaxRegion];  // lane masks: all ones on surfaces
@@ -166,7 +165,7 @@ GuideRow GuidesAt(const Scratch& s, const TileLayout& l, int y, int x) {
     const uint8_t* __restrict valid = src.valid + first;
     const float* __restrict position = &g.position[first].x;
     const float* __restrict normal = &g.geometricNormal[first].x;
-    const float* __restrict depth = g.depth.data() + first;
+    const float* __restrict depth = g.depth + first;
     const float* __restrict analytic = src.unshadowed->Data() + 3 * first;
     float* __restrict plane[GuideCount];
     for (int k = 0; k < GuideCount; ++k) plane[k] = s.guides + k * regionPlane + local;
@@ -405,10 +404,10 @@ PENUMBRA_DENOISE_CLONES void FilterTile6(const FilterSources& src, const TileLay
 }  // namespace
 
 void TileFilter::Filter(const FilterSources& src, const Tile& tile, FilterStageTimes* times) {
-  if (!src.gbuffer || !src.unshadowed || !src.shadowed || !src.valid || !src.sigma)
+  if (!src.guides.position || !src.guides.geometricNormal || !src.guides.depth || !src.unshadowed || !src.shadowed || !src.valid || !src.sigma)
     throw std::invalid_argument("TileFilter: missing input");
   if (src.radius < 1 || src.radius > MaxDenoiseRadius) throw std::invalid_argument("TileFilter: radius out of range");
-  const int width = src.gbuffer->width, height = src.gbuffer->height, R = src.radius;
+  const int width = src.guides.width, height = src.guides.height, R = src.radius;
   if (tile.x1 - tile.x0 > MaxTile || tile.y1 - tile.y0 > MaxTile || tile.x0 < 0 || tile.y0 < 0 ||
       tile.x1 > width || tile.y1 > height || tile.x0 >= tile.x1 || tile.y0 >= tile.y1)
     throw std::invalid_argument("TileFilter: tile outside the image or larger than MaxTile");
@@ -425,11 +424,11 @@ void TileFilter::Filter(const FilterSources& src, const Tile& tile, FilterStageT
   const int planes = src.estimate ? 6 : 3;
   // The region's rows of every input, asked for at once (util/prefetch.h).
   const Tile area{tile.index, l.gx0, l.gy0, l.gx1, l.gy1};
-  const GBuffer& g = *src.gbuffer;
+  const DenoiseGuides& g = src.guides;
   PrefetchTile(src.valid, size_t(width), area);
-  PrefetchTile(g.position.data(), size_t(width), area);
-  PrefetchTile(g.geometricNormal.data(), size_t(width), area);
-  PrefetchTile(g.depth.data(), size_t(width), area);
+  PrefetchTile(g.position, size_t(width), area);
+  PrefetchTile(g.geometricNormal, size_t(width), area);
+  PrefetchTile(g.depth, size_t(width), area);
   PrefetchTile(src.sigma, size_t(width), area);
   for (const Image* image : {src.unshadowed, src.shadowed, src.estimate})
     if (image) PrefetchTile(reinterpret_cast<const Vec3f*>(image->Data()), size_t(width), area);

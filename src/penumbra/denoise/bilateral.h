@@ -12,12 +12,12 @@
 #include <cstdint>
 #include <vector>
 
+#include "penumbra/denoise/denoise_guides.h"
 #include "penumbra/util/parallel.h"
 #include "penumbra/util/pixel_memory.h"
 
 namespace penumbra {
 
-struct GBuffer;
 class Image;
 
 // Edge-stop weights per unit of each distance between the centre p and a tap q
@@ -32,7 +32,7 @@ struct EdgeStops {
 // 0 where p or q is background; p itself has weight 1 and out_p = Σ w·in_q / Σ w.
 // Pixels with σ <= 0.5 have no taps: they pass through with their bits unchanged.
 struct FilterSources {
-  const GBuffer* gbuffer = nullptr;
+  DenoiseGuides guides;               // position, geometric normal and depth
   const Image* unshadowed = nullptr;  // U (RGB): its luminance is an edge stop
   const Image* shadowed = nullptr;    // S_N (RGB)
   const Image* estimate = nullptr;    // U_N (RGB), or null to filter S_N alone

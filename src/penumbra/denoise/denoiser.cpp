@@ -11,7 +11,6 @@
 #include <stdexcept>
 
 #include "penumbra/denoise/fast_math.h"
-#include "penumbra/render/gbuffer.h"
 #include "penumbra/util/parallel.h"
 #include "penumbra/util/timer.h"
 #include "penumbra/util/flush_to_zero.h"
@@ -152,25 +151,24 @@ std::vector<PassTiming> DenoiseTimings::Passes(const std::string& prefix) const 
 
 ShadowDenoiser::ShadowDenoiser(const DenoiseOptions& options) : options_(options) { options_.Validate(); }
 
-void ShadowDenoiser::Denoise(const GBuffer& g, const Image& unshadowed, const Image& shadowed, const Image& estimate,
+void ShadowDenoiser::Denoise(const DenoiseGuides& g, const Image& unshadowed, const Image& shadowed, const Image& estimate,
                              uint64_t seed, DenoisedShadows& out, const DenoiseOutputs& wanted,
                              const float* filterScale) {
   Run(g, unshadowed, shadowed, estimate, seed, true, out, wanted, filterScale);
 }
 
-void ShadowDenoiser::DenoiseShadowedOnly(const GBuffer& g, const Image& unshadowed, const Image& shadowed,
+void ShadowDenoiser::DenoiseShadowedOnly(const DenoiseGuides& g, const Image& unshadowed, const Image& shadowed,
                                          const Image& estimate, uint64_t seed, DenoisedShadows& out,
                                          const DenoiseOutputs& wanted, const float* filterScale) {
   Run(g, unshadowed, shadowed, estimate, seed, false, out, wanted, filterScale);
 }
 
-void ShadowDenoiser::Run(const GBuffer& g, const Image& unshadowed, const Image& shadowed, const Image& estimate,
+void ShadowDenoiser::Run(const DenoiseGuides& g, const Image& unshadowed, const Image& shadowed, const Image& estimate,
                          uint64_t seed, bool withEstimate, DenoisedShadows& out, const DenoiseOutputs& wanted,
                          const float* filterScale) {
   const int width = g.width, height = g.height;
   const size_t n = size_t(width) * height;
-  if (width < 1 || height < 1 || g.valid.size() != n || g.position.size() != n || g.geometricNormal.size() != n ||
-      g.depth.size() != n)
+  if (width < 1 || height < 1 || !g.valid || !g.position || !g.geometricNormal || !g.depth)
     throw std::invalid_argument("ShadowDenoiser: the G-buffer is empty or its arrays do not match its size");
   CheckSize(unshadowed, width, height, "unshadowed (U)");
   CheckSize(shadowed, width, height, "shadowed (S_N)");
@@ -186,7 +184,7 @@ void ShadowDenoiser::Run(const GBuffer& g, const Image& unshadowed, const Image&
   sigma_.resize(n);
   ParallelRows(height, [&](int y) {
     const size_t row = size_t(y) * width;
-    PrepareRow(width, g.valid.data() + row, shadowed.Data() + 3 * row, estimate.Data() + 3 * row,
+    PrepareRow(width, g.valid + row, shadowed.Data() + 3 * row, estimate.Data() + 3 * row,
                unshadowed.Data() + 3 * row, valid_.data() + row, ratio_.Row(y));
   });
   timings.prepare = MillisecondsSince(start);
@@ -243,7 +241,7 @@ void ShadowDenoiser::Run(const GBuffer& g, const Image& unshadowed, const Image&
   if (wantRatio) EnsureImage(out.ratio, width, height, 3);
   else out.ratio = Image();
   FilterSources sources;
-  sources.gbuffer = &g;
+  sources.guides = g;
   sources.unshadowed = &unshadowed;
   sources.shadowed = &shadowed;
   sources.estimate = withEstimate ? &estimate : nullptr;

@@ -19,15 +19,14 @@
 #include <tbb/enumerable_thread_specific.h>
 
 #include "penumbra/denoise/bilateral.h"
+#include "penumbra/denoise/denoise_guides.h"
 #include "penumbra/denoise/denoise_options.h"
 #include "penumbra/denoise/noise_estimate.h"
 #include "penumbra/image/image.h"
-#include "penumbra/render/ratio.h"
-#include "penumbra/render/stats.h"
+#include "penumbra/math/ratio.h"
+#include "penumbra/util/render_stats.h"
 
 namespace penumbra {
-
-struct GBuffer;
 
 // Milliseconds of each pass of one Denoise call. filter_h, filter_v and composite run
 // fused, tile by tile: they share that pass's wall time in proportion to the threads' time
@@ -69,7 +68,8 @@ class ShadowDenoiser {
 
   // The ratio estimator: filters shadowed (S_N) and estimate (U_N) with the same weights,
   // from the noise of S_N/U_N and edge stops on the G-buffer and unshadowed (the analytic
-  // U); composite = U · S_den/U_den. All images RGB at the G-buffer's pixel centres.
+  // U); composite = U · S_den/U_den. All images RGB at the guides' pixels (a G-buffer's
+  // centres: g = gbuffer.Guides()).
   // Background (invalid) pixels pass through. seed keys the noise lines' random angles:
   // the same inputs and seed give the same bits on any thread count.
   //
@@ -77,17 +77,17 @@ class ShadowDenoiser {
   // that a caller whose inputs have converged (the temporal renderer's accumulated
   // histories, temporal/filter_scale.h) can step the filter back: σ = saturate(s·noise)·R·scale (s: DenoiseOptions::accumulatedNoiseScale;
   // without filterScale, σ = saturate(s·noise)·R with s = DenoiseOptions::noiseScale).
-  void Denoise(const GBuffer& g, const Image& unshadowed, const Image& shadowed, const Image& estimate, uint64_t seed,
+  void Denoise(const DenoiseGuides& g, const Image& unshadowed, const Image& shadowed, const Image& estimate, uint64_t seed,
                DenoisedShadows& out, const DenoiseOutputs& wanted = {}, const float* filterScale = nullptr);
 
   // "Go fully stochastic + denoise" (the talk's second straw man): the very weights of
   // Denoise (noise still from S_N/U_N) applied to S_N alone; composite = denoise(S_N).
-  void DenoiseShadowedOnly(const GBuffer& g, const Image& unshadowed, const Image& shadowed, const Image& estimate,
+  void DenoiseShadowedOnly(const DenoiseGuides& g, const Image& unshadowed, const Image& shadowed, const Image& estimate,
                            uint64_t seed, DenoisedShadows& out, const DenoiseOutputs& wanted = {},
                            const float* filterScale = nullptr);
 
  private:
-  void Run(const GBuffer& g, const Image& unshadowed, const Image& shadowed, const Image& estimate, uint64_t seed,
+  void Run(const DenoiseGuides& g, const Image& unshadowed, const Image& shadowed, const Image& estimate, uint64_t seed,
            bool withEstimate, DenoisedShadows& out, const DenoiseOutputs& wanted, const float* filterScale);
 
   // One per thread: the tile filter's scratch and the thread's time in each stage.
@@ -105,7 +105,7 @@ class ShadowDenoiser {
   tbb::enumerable_thread_specific<TileWorker> workers_;
 };
 
-// S_den/U_den per channel, 1 where U_den <= RatioGuard · U (render/ratio.h).
+// S_den/U_den per channel, 1 where U_den <= RatioGuard · U (math/ratio.h).
 Image ShadowRatio(const Image& unshadowed, const Image& shadowedDen, const Image& estimateDen);
 // U · S_den/U_den per channel with the same guard (emission not included).
 Image CompositeRatio(const Image& unshadowed, const Image& shadowedDen, const Image& estimateDen);

@@ -20,7 +20,7 @@
 #include "penumbra/denoise/denoise_options.h"
 #include "penumbra/render/frame.h"
 #include "penumbra/render/lighting.h"
-#include "penumbra/render/stats.h"
+#include "penumbra/util/render_stats.h"
 #include "penumbra/scene/scene.h"
 
 namespace penumbra {

@@ -23,7 +23,7 @@
 #include "penumbra/ltc/ltc.h"
 #include "penumbra/ltc/ltc_table.h"
 #include "penumbra/render/gbuffer.h"
-#include "penumbra/render/stats.h"
+#include "penumbra/util/render_stats.h"
 #include "penumbra/render/surface.h"
 #include "penumbra/util/simd_isa.h"
 

@@ -26,7 +26,7 @@
 #include "penumbra/image/image.h"
 #include "penumbra/render/edge_pixels.h"
 #include "penumbra/render/gbuffer.h"
-#include "penumbra/render/stats.h"
+#include "penumbra/util/render_stats.h"
 #include "penumbra/scene/scene.h"
 #include "penumbra/util/simd_isa.h"
 

@@ -59,9 +59,9 @@ const Image& FrameRenderer::Render(const Scene& scene, const EmbreeScene& accel,
 
   auto denoise = [&](const LightingBuffers& b, uint64_t seed) {
     if (options_.method == Method::Ratio)
-      denoiser_.Denoise(g, b.unshadowed, b.shadowedEstimate, b.unshadowedEstimate, seed, denoised_, wanted);
+      denoiser_.Denoise(g.Guides(), b.unshadowed, b.shadowedEstimate, b.unshadowedEstimate, seed, denoised_, wanted);
     else
-      denoiser_.DenoiseShadowedOnly(g, b.unshadowed, b.shadowedEstimate, b.unshadowedEstimate, seed, denoised_, wanted);
+      denoiser_.DenoiseShadowedOnly(g.Guides(), b.unshadowed, b.shadowedEstimate, b.unshadowedEstimate, seed, denoised_, wanted);
     for (const PassTiming& p : denoised_.timings.Passes("denoise_")) stats.AddPass(p.name, p.milliseconds);
   };
 

@@ -22,7 +22,7 @@
 #include "penumbra/render/gbuffer.h"
 #include "penumbra/render/lighting.h"
 #include "penumbra/render/methods.h"
-#include "penumbra/render/stats.h"
+#include "penumbra/util/render_stats.h"
 
 namespace penumbra {
 

@@ -32,6 +32,12 @@ void GBuffer::Resize(int w, int h) {
   material.resize(n);
 }
 
+DenoiseGuides GBuffer::Guides() const {
+  const size_t n = size_t(width) * size_t(height);
+  const auto plane = [n](const auto& v) { return v.size() == n ? v.data() : nullptr; };
+  return {width, height, plane(valid), plane(position), plane(geometricNormal), plane(depth)};
+}
+
 SurfacePoint GBuffer::Surface(size_t i) const {
   SurfacePoint s;
   s.position = position[i];

@@ -7,10 +7,11 @@
 #include <vector>
 
 #include "penumbra/accel/embree_fwd.h"
+#include "penumbra/denoise/denoise_guides.h"
 #include "penumbra/math/ray.h"
 #include "penumbra/image/image.h"
 #include "penumbra/render/camera.h"
-#include "penumbra/render/stats.h"
+#include "penumbra/util/render_stats.h"
 #include "penumbra/render/surface.h"
 #include "penumbra/util/parallel.h"
 #include "penumbra/util/pixel_memory.h"
@@ -34,6 +35,9 @@ struct GBuffer {
   void Resize(int w, int h);
   // The surface point of pixel i, with its shading frame rebuilt.
   SurfacePoint Surface(size_t i) const;
+  // The denoiser's view of its planes (denoise/denoise_guides.h); a plane whose size is not
+  // width × height is given as null, which the denoiser refuses.
+  DenoiseGuides Guides() const;
 };
 
 // subpixel: where in every pixel the ray goes, in [0, 1)^2 ((0.5, 0.5): the centre). The

@@ -13,7 +13,7 @@
 #include "penumbra/math/rng.h"
 #include "penumbra/render/analytic.h"
 #include "penumbra/render/analytic_simd.h"
-#include "penumbra/render/ratio.h"
+#include "penumbra/math/ratio.h"
 #include "penumbra/render/sampling_simd.h"
 #include "penumbra/render/shadow_ray_mis.h"
 #include "penumbra/util/parallel.h"

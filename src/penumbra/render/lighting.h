@@ -20,7 +20,7 @@
 #include "penumbra/image/image.h"
 #include "penumbra/math/screen_sampler.h"
 #include "penumbra/render/gbuffer.h"
-#include "penumbra/render/stats.h"
+#include "penumbra/util/render_stats.h"
 #include "penumbra/scene/scene.h"
 #include "penumbra/util/simd_isa.h"
 

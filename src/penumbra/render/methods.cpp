@@ -1,5 +1,5 @@
 #include "penumbra/render/methods.h"
-#include "penumbra/render/ratio.h"
+#include "penumbra/math/ratio.h"
 
 #include <stdexcept>
 

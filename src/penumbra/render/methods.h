@@ -35,7 +35,7 @@ bool UsesLightingPass(Method method);
 // stochastic estimate. No-op for a budget of 0.
 void CheckRayBudget(Method method, LightRatio lightRatio, int rayBudget);
 
-// S_N / U_N per channel (RatioChannel, render/ratio.h): the "correct soft shadow" image of the
+// S_N / U_N per channel (RatioChannel, math/ratio.h): the "correct soft shadow" image of the
 // talk, raw.
 Image ShadowRatio(const LightingBuffers& buffers);
 

@@ -19,7 +19,7 @@
 #include "penumbra/math/ray.h"
 #include "penumbra/image/image.h"
 #include "penumbra/render/light_selection.h"
-#include "penumbra/render/stats.h"
+#include "penumbra/util/render_stats.h"
 #include "penumbra/scene/scene.h"
 
 namespace penumbra {

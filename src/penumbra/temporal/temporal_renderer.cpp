@@ -10,7 +10,7 @@
 
 #include "penumbra/accel/embree_scene.h"
 #include "penumbra/render/methods.h"
-#include "penumbra/render/ratio.h"
+#include "penumbra/math/ratio.h"
 #include "penumbra/temporal/filter_scale.h"
 #include "penumbra/temporal/jitter.h"
 #include "penumbra/util/timer.h"
@@ -271,10 +271,10 @@ void TemporalRenderer::Compose(uint64_t seed, RenderStats& stats) {
     const Histories& h = history_;
     ComputeFilterScale();
     if (method == Method::Ratio)
-      denoiser_.Denoise(g, h.unshadowed, h.shadowedEstimate, h.unshadowedEstimate, seed, denoised_, wanted,
+      denoiser_.Denoise(g.Guides(), h.unshadowed, h.shadowedEstimate, h.unshadowedEstimate, seed, denoised_, wanted,
                         filterScale_.data());
     else
-      denoiser_.DenoiseShadowedOnly(g, h.unshadowed, h.shadowedEstimate, h.unshadowedEstimate, seed, denoised_, wanted,
+      denoiser_.DenoiseShadowedOnly(g.Guides(), h.unshadowed, h.shadowedEstimate, h.unshadowedEstimate, seed, denoised_, wanted,
                                     filterScale_.data());
     for (const PassTiming& p : denoised_.timings.Passes("denoise_")) stats.AddPass(p.name, p.milliseconds);
   }

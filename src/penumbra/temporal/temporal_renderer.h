@@ -42,7 +42,7 @@
 #include "penumbra/render/frame.h"
 #include "penumbra/render/gbuffer.h"
 #include "penumbra/render/lighting.h"
-#include "penumbra/render/stats.h"
+#include "penumbra/util/render_stats.h"
 #include "penumbra/temporal/reprojection.h"
 
 namespace penumbra {

@@ -18,7 +18,7 @@
 #include "penumbra/accel/embree_scene.h"
 #include "penumbra/image/image.h"
 #include "penumbra/render/gbuffer.h"
-#include "penumbra/render/stats.h"
+#include "penumbra/util/render_stats.h"
 #include "penumbra/temporal/temporal_renderer.h"
 #include "penumbra/view/display_image.h"
 #include "penumbra/view/view_state.h"

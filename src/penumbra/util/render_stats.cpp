@@ -1,4 +1,4 @@
-#include "penumbra/render/stats.h"
+#include "penumbra/util/render_stats.h"
 
 #include <nlohmann/json.hpp>
 
