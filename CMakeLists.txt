@@ -53,8 +53,86 @@ if(PENUMBRA_SANITIZE)
   add_link_options(${PENUMBRA_SANITIZERS})
 endif()
 
-# The library: one folder per concept (see DESIGN.md section 2).
-file(GLOB_RECURSE PENUMBRA_SOURCES CONFIGURE_DEPENDS src/penumbra/*.cpp)
+# The library: one folder per concept (docs/design.md section 2), every source named
+# (tests/library/cmake_lists_test.cpp checks that none is left out).
+set(PENUMBRA_SOURCES
+  src/penumbra/accel/embree_scene.cpp
+  src/penumbra/bsdf/bsdf.cpp
+  src/penumbra/bsdf/ggx.cpp
+  src/penumbra/denoise/bilateral.cpp
+  src/penumbra/denoise/denoise_options.cpp
+  src/penumbra/denoise/denoiser.cpp
+  src/penumbra/denoise/noise_estimate.cpp
+  src/penumbra/image/comparison.cpp
+  src/penumbra/image/convolution.cpp
+  src/penumbra/image/error_image.cpp
+  src/penumbra/image/flip.cpp
+  src/penumbra/image/image.cpp
+  src/penumbra/image/image_io.cpp
+  src/penumbra/image/metrics.cpp
+  src/penumbra/image/srgb.cpp
+  src/penumbra/image/ssim.cpp
+  src/penumbra/lights/polygon_light.cpp
+  src/penumbra/ltc/ltc.cpp
+  src/penumbra/ltc/ltc_fit.cpp
+  src/penumbra/ltc/ltc_polygon_sampler.cpp
+  src/penumbra/ltc/ltc_table.cpp
+  src/penumbra/ltc/polygon_integral.cpp
+  src/penumbra/math/blue_noise.cpp
+  src/penumbra/math/power_spectrum.cpp
+  src/penumbra/math/ray.cpp
+  src/penumbra/math/sampling.cpp
+  src/penumbra/math/screen_sampler.cpp
+  src/penumbra/math/transform.cpp
+  src/penumbra/profile/frame_bench.cpp
+  src/penumbra/render/analytic.cpp
+  src/penumbra/render/analytic_simd.cpp
+  src/penumbra/render/camera.cpp
+  src/penumbra/render/cost_estimate.cpp
+  src/penumbra/render/edge_antialias.cpp
+  src/penumbra/render/edge_pixels.cpp
+  src/penumbra/render/frame.cpp
+  src/penumbra/render/gbuffer.cpp
+  src/penumbra/render/gbuffer_simd.cpp
+  src/penumbra/render/light_selection.cpp
+  src/penumbra/render/lighting.cpp
+  src/penumbra/render/methods.cpp
+  src/penumbra/render/reference.cpp
+  src/penumbra/render/sampling_simd.cpp
+  src/penumbra/render/shadow_ray_mis.cpp
+  src/penumbra/scene/gltf_accessors.cpp
+  src/penumbra/scene/gltf_loader.cpp
+  src/penumbra/scene/json_scene.cpp
+  src/penumbra/scene/mesh_builder.cpp
+  src/penumbra/scene/obj_loader.cpp
+  src/penumbra/scene/scene.cpp
+  src/penumbra/scene/texture.cpp
+  src/penumbra/study/light_sweep.cpp
+  src/penumbra/study/regions.cpp
+  src/penumbra/study/report_html.cpp
+  src/penumbra/study/study.cpp
+  src/penumbra/study/svg_plot.cpp
+  src/penumbra/study/temporal_study.cpp
+  src/penumbra/temporal/camera_path.cpp
+  src/penumbra/temporal/filter_scale.cpp
+  src/penumbra/temporal/frame_pattern.cpp
+  src/penumbra/temporal/reprojection.cpp
+  src/penumbra/temporal/temporal_renderer.cpp
+  src/penumbra/util/input_file.cpp
+  src/penumbra/util/log.cpp
+  src/penumbra/util/output_file.cpp
+  src/penumbra/util/pixel_memory.cpp
+  src/penumbra/util/progress.cpp
+  src/penumbra/util/render_stats.cpp
+  src/penumbra/util/simd_isa.cpp
+  src/penumbra/view/display_image.cpp
+  src/penumbra/view/light_edit.cpp
+  src/penumbra/view/render_thread.cpp
+  src/penumbra/view/view_camera.cpp
+  src/penumbra/view/view_renderer.cpp
+  src/penumbra/view/view_script.cpp
+  src/penumbra/view/view_state.cpp
+)
 add_library(penumbra_lib STATIC ${PENUMBRA_SOURCES})
 add_library(penumbra::penumbra ALIAS penumbra_lib)
 target_compile_features(penumbra_lib PUBLIC cxx_std_20)  # its headers use C++20 (std::span, concepts)
@@ -180,8 +258,8 @@ set_target_properties(blue-noise PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BIN
 # Google Benchmark programs (not part of the test suite: timings are reported, not asserted).
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
-  file(GLOB PENUMBRA_BENCH_SOURCES CONFIGURE_DEPENDS microbench/*.cpp)
-  add_executable(penumbra_bench ${PENUMBRA_BENCH_SOURCES})
+  add_executable(penumbra_bench microbench/analytic_bench.cpp microbench/denoise_bench.cpp
+                                microbench/gbuffer_bench.cpp microbench/shadow_rays_bench.cpp)
   target_link_libraries(penumbra_bench PRIVATE penumbra_lib benchmark::benchmark_main)
   target_compile_definitions(penumbra_bench PRIVATE PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(penumbra_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

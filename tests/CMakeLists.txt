@@ -1,6 +1,65 @@
 find_package(GTest REQUIRED)
-file(GLOB_RECURSE PENUMBRA_TEST_SOURCES CONFIGURE_DEPENDS *_test.cpp)
-add_executable(penumbra_tests ${PENUMBRA_TEST_SOURCES} support/test_support.cpp render/render_helpers.cpp math/chi2.cpp)
+# Every test file named (library/cmake_lists_test.cpp checks that none is left out).
+set(PENUMBRA_TEST_SOURCES
+  bsdf/bsdf_test.cpp
+  cli/cli_errors_test.cpp
+  cli/compare_cli_test.cpp
+  cli/hostile_cli_test.cpp
+  cli/isa_cli_test.cpp
+  cli/temporal_cli_test.cpp
+  denoise/denoise_test.cpp
+  image/compare_io_test.cpp
+  image/compare_test.cpp
+  image/convolution_test.cpp
+  image/flip_test.cpp
+  image/metrics_test.cpp
+  image/ssim_test.cpp
+  library/cmake_lists_test.cpp
+  library/folder_order_test.cpp
+  lights/polygon_light_test.cpp
+  ltc/ltc_accuracy_test.cpp
+  ltc/ltc_fit_test.cpp
+  ltc/ltc_polygon_sampler_test.cpp
+  ltc/ltc_table_test.cpp
+  ltc/ltc_test.cpp
+  ltc/polygon_integral_test.cpp
+  math/blue_noise_test.cpp
+  math/chi2_test.cpp
+  math/sampler_test.cpp
+  math/sampling_test.cpp
+  math/screen_sampler_test.cpp
+  render/analytic_simd_test.cpp
+  render/analytic_test.cpp
+  render/edge_antialias_test.cpp
+  render/edge_pixels_test.cpp
+  render/frame_test.cpp
+  render/gbuffer_simd_test.cpp
+  render/light_selection_test.cpp
+  render/lighting_test.cpp
+  render/ray_budget_test.cpp
+  render/reference_test.cpp
+  render/sampling_simd_test.cpp
+  render/shadow_ray_mis_test.cpp
+  render/validation_test.cpp
+  scene/gltf_buffer_test.cpp
+  scene/gltf_features_test.cpp
+  scene/loaders_test.cpp
+  study/study_test.cpp
+  temporal/camera_path_test.cpp
+  temporal/filter_scale_test.cpp
+  temporal/temporal_test.cpp
+  util/parse_number_test.cpp
+  util/pixel_memory_test.cpp
+  view/display_image_test.cpp
+  view/light_edit_test.cpp
+  view/view_camera_test.cpp
+  view/view_cli_test.cpp
+  view/view_renderer_test.cpp
+  view/view_script_test.cpp
+  view/view_state_test.cpp
+)
+add_executable(penumbra_tests ${PENUMBRA_TEST_SOURCES} support/test_support.cpp render/render_helpers.cpp
+                              math/chi2.cpp)
 target_link_libraries(penumbra_tests PRIVATE penumbra_lib GTest::gtest_main)
 target_compile_definitions(penumbra_tests PRIVATE
   PENUMBRA_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
