@@ -121,6 +121,7 @@ set(PENUMBRA_SOURCES
   src/penumbra/util/input_file.cpp
   src/penumbra/util/log.cpp
   src/penumbra/util/output_file.cpp
+  src/penumbra/util/path.cpp
   src/penumbra/util/pixel_memory.cpp
   src/penumbra/util/progress.cpp
   src/penumbra/util/render_stats.cpp

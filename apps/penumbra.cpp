@@ -40,6 +40,7 @@
 #include "penumbra/util/log.h"
 #include "penumbra/util/output_file.h"
 #include "penumbra/util/parse_number.h"
+#include "penumbra/util/path.h"
 #include "penumbra/util/progress.h"
 #include "penumbra/util/simd_isa.h"
 #include "view/view_command.h"
@@ -207,8 +208,7 @@ void WriteRenderOutput(const std::string& output, const Image& color,
                        const std::vector<std::pair<std::string, Image>>& aovs, float exposure) {
   std::vector<ImageOutput> files = {{output, {{"", &color}}, {}}};
   files[0].png.exposure = exposure;
-  std::string extension = std::filesystem::path(output).extension().string();
-  for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
+  const std::string extension = LowercaseExtension(output);
   const std::string stem = (std::filesystem::path(output).parent_path() / std::filesystem::path(output).stem()).string();
   for (const auto& [name, image] : aovs) {
     if (extension == ".exr") files[0].layers.push_back({name, &image, name == "normal"});
@@ -271,8 +271,7 @@ int RunRender(const RenderArgs& args) {
     throw UsageError("--output must end in .exr or .png: '" + output + "'");
   // Every output is checked before the (possibly long) render, and again once the scene's
   // files are known: none may replace an input or a special file.
-  std::string extension = std::filesystem::path(output).extension().string();
-  for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
+  const std::string extension = LowercaseExtension(output);
   std::vector<std::string> outputs = {args.statsFile};
   for (int f = 0; f < (IsFramePattern(output) ? args.frames : 1); ++f) {
     const std::string file = IsFramePattern(output) ? FramePath(output, f) : output;
@@ -551,9 +550,7 @@ int RunCompare(const CompareArgs& args) {
   if (args.flip != "auto" && args.flip != "ldr" && args.flip != "hdr")
     throw UsageError("--flip must be auto, ldr or hdr, not '" + args.flip + "'");
   if (!(args.ppd > 0 && args.ppd <= 1000)) throw UsageError("--ppd must be in (0, 1000]");
-  std::string errorExtension = std::filesystem::path(args.errorImage).extension().string();
-  for (char& c : errorExtension) c = char(std::tolower(static_cast<unsigned char>(c)));
-  if (!args.errorImage.empty() && errorExtension != ".png")
+  if (!args.errorImage.empty() && LowercaseExtension(args.errorImage) != ".png")
     throw UsageError("--error-image must be a .png file, not '" + args.errorImage + "'");
   TrackCommandLineInputs({args.test, args.reference, args.emission});
   CheckOutputPaths({args.json, args.errorImage});

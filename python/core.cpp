@@ -15,7 +15,6 @@
 #include <pybind11/stl.h>
 #include <tbb/task_arena.h>
 
-#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -45,6 +44,7 @@
 #include "penumbra/temporal/camera_path.h"
 #include "penumbra/temporal/temporal_renderer.h"
 #include "penumbra/util/error.h"
+#include "penumbra/util/path.h"
 
 namespace py = pybind11;
 
@@ -500,9 +500,7 @@ void WriteImageFile(const py::object& path, const py::object& image, float expos
   std::vector<std::pair<std::string, Image>> images;
   images.emplace_back("", FromArray(image, "image"));
   if (!layers.is_none()) {
-    std::string extension = file.substr(file.size() - 4);
-    for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
-    if (extension != ".exr") throw std::invalid_argument("layers are written to .exr files only");
+    if (LowercaseExtension(file) != ".exr") throw std::invalid_argument("layers are written to .exr files only");
     for (const auto& [key, value] : layers.cast<py::dict>()) {
       const std::string name = key.cast<std::string>();
       if (name.empty()) throw std::invalid_argument("a layer needs a name");

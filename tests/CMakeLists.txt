@@ -49,6 +49,7 @@ set(PENUMBRA_TEST_SOURCES
   temporal/filter_scale_test.cpp
   temporal/temporal_test.cpp
   util/parse_number_test.cpp
+  util/path_test.cpp
   util/pixel_memory_test.cpp
   view/display_image_test.cpp
   view/light_edit_test.cpp

@@ -1,15 +1,14 @@
 #include "penumbra/image/comparison.h"
 
-#include <cctype>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "penumbra/image/error_image.h"
 #include "penumbra/image/ssim.h"
 #include "penumbra/util/error.h"
+#include "penumbra/util/path.h"
 
 namespace penumbra {
 
@@ -43,9 +42,7 @@ const char* FlipName(FlipVariant v) { return v == FlipVariant::Hdr ? "HDR-FLIP" 
 }  // namespace
 
 FlipVariant DefaultFlipVariant(const std::string& referencePath) {
-  std::string ext = std::filesystem::path(referencePath).extension().string();
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return ext == ".png" ? FlipVariant::Ldr : FlipVariant::Hdr;
+  return LowercaseExtension(referencePath) == ".png" ? FlipVariant::Ldr : FlipVariant::Hdr;
 }
 
 void CheckComparable(const Image& candidate, const std::string& candidatePath, const Image& reference,

@@ -24,6 +24,7 @@
 #include "penumbra/util/error.h"
 #include "penumbra/util/input_file.h"
 #include "penumbra/util/output_file.h"
+#include "penumbra/util/path.h"
 
 namespace penumbra {
 
@@ -36,11 +37,6 @@ void UseExrThreads() {
   std::call_once(once, [] { Imf::setGlobalThreadCount(int(std::max(1u, std::thread::hardware_concurrency()))); });
 }
 
-std::string Extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
 
 // Images beyond this are refused rather than allocated (as big as the largest render).
 constexpr uint64_t kMaxImagePixels = uint64_t(16384) * 16384;
@@ -158,7 +154,7 @@ Imf::Header ReadExrHeader(Imf::IStream& in) {
 }  // namespace
 
 bool IsSupportedImageExtension(const std::string& path) {
-  const std::string ext = Extension(path);
+  const std::string ext = LowercaseExtension(path);
   return ext == ".exr" || ext == ".png";
 }
 
@@ -239,7 +235,7 @@ void WritePngInto(OutputFile& file, const Image& image, const PngOptions& option
 
 // The file of 'output' by its extension into file's temporary (the caller commits it).
 void WriteImageInto(OutputFile& file, const ImageOutput& output) {
-  const std::string ext = Extension(output.path);
+  const std::string ext = LowercaseExtension(output.path);
   if (ext == ".exr") WriteExrInto(file, output.layers);
   else if (ext == ".png") WritePngInto(file, *output.layers.at(0).image, output.png);
 }
@@ -247,7 +243,7 @@ void WriteImageInto(OutputFile& file, const ImageOutput& output) {
 // Throws unless WriteImage knows the extension of 'path'.
 void CheckImageExtension(const std::string& path) {
   if (!IsSupportedImageExtension(path))
-    throw InputError(path, "unknown image format '" + Extension(path) + "' (expected .exr or .png)");
+    throw InputError(path, "unknown image format '" + LowercaseExtension(path) + "' (expected .exr or .png)");
 }
 
 }  // namespace
@@ -438,7 +434,7 @@ Image ReadPng(const std::string& path) {
 }
 
 Image ReadImage(const std::string& path) {
-  const std::string ext = Extension(path);
+  const std::string ext = LowercaseExtension(path);
   if (ext == ".exr") return ReadExr(path);
   if (ext == ".png") return ReadPng(path);
   if (!std::filesystem::exists(path)) throw InputError(path, "no such file");

@@ -8,7 +8,6 @@
 #include <tiny_gltf.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -27,6 +26,7 @@
 #include "penumbra/util/error.h"
 #include "penumbra/util/input_file.h"
 #include "penumbra/util/log.h"
+#include "penumbra/util/path.h"
 
 namespace penumbra {
 
@@ -625,9 +625,7 @@ Scene LoadGltf(const std::string& path) {
   std::string err, warn;
   // The extension is compared case-insensitively, like LoadScene does (a .GLB file is binary
   // glTF, not JSON).
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  const bool binary = ext == ".glb";
+  const bool binary = LowercaseExtension(path) == ".glb";
   if (binary) CheckGlbContainer(path, file);
   const std::string baseDir = std::filesystem::path(path).parent_path().string();
   files.buffers = ExternalBuffers(GltfJson(file, binary), baseDir);

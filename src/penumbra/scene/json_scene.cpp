@@ -12,7 +12,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -21,6 +20,7 @@
 #include "penumbra/scene/mesh_builder.h"
 #include "penumbra/util/error.h"
 #include "penumbra/util/input_file.h"
+#include "penumbra/util/path.h"
 
 namespace penumbra {
 
@@ -136,9 +136,7 @@ Scene JsonSceneReader::Read() {
     const std::filesystem::path mesh = std::filesystem::path(file_).parent_path() / root["mesh"].get<std::string>();
     // The extension is compared case-insensitively, as LoadScene does, so that a scene.JSON
     // naming itself is caught (it would recurse until the stack overflowed).
-    std::string ext = mesh.extension().string();
-    for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
-    if (ext == ".json") Fail("\"mesh\" must name a glTF or OBJ file, not another JSON scene");
+    if (LowercaseExtension(mesh) == ".json") Fail("\"mesh\" must name a glTF or OBJ file, not another JSON scene");
     // Errors in the mesh file also name this scene file (the user may never have typed the
     // mesh's name).
     try {

@@ -1,11 +1,11 @@
 #include "penumbra/scene/scene.h"
 
-#include <filesystem>
 #include <stdexcept>
 #include <string>
 
 #include "penumbra/scene/loaders.h"
 #include "penumbra/util/error.h"
+#include "penumbra/util/path.h"
 
 namespace penumbra {
 
@@ -22,8 +22,7 @@ void Scene::ComputeBounds() {
 }
 
 Scene LoadScene(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  const std::string ext = LowercaseExtension(path);
   Scene scene;
   if (ext == ".gltf" || ext == ".glb") scene = LoadGltf(path);
   else if (ext == ".obj") scene = LoadObj(path);

@@ -32,6 +32,7 @@
 #include "penumbra/study/temporal_study.h"
 #include "penumbra/util/error.h"
 #include "penumbra/util/log.h"
+#include "penumbra/util/path.h"
 #include "penumbra/util/progress.h"
 #include "penumbra/util/output_file.h"
 
@@ -177,9 +178,8 @@ int RunStudy(const StudyOptions& o) {
   if (!out.parent_path().empty() && !fs::is_directory(out.parent_path()))
     throw InputError(out.string(), "the folder above the --output folder does not exist");
   if (!o.referenceFile.empty()) {
-    std::string ext = fs::path(o.referenceFile).extension().string();
-    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-    if (ext != ".exr") throw InputError(o.referenceFile, "--reference must be an OpenEXR (.exr) file of linear radiance");
+    if (LowercaseExtension(o.referenceFile) != ".exr")
+      throw InputError(o.referenceFile, "--reference must be an OpenEXR (.exr) file of linear radiance");
     if (!fs::exists(o.referenceFile)) throw InputError(o.referenceFile, "the --reference file does not exist");
   }
   std::unique_ptr<tbb::global_control> threadLimit;
