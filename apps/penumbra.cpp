@@ -6,7 +6,6 @@
 #include <tbb/info.h>
 
 #include <cfloat>
-#include <chrono>
 #include <climits>
 #include <cmath>
 #include <cstdint>
@@ -43,6 +42,7 @@
 #include "penumbra/util/path.h"
 #include "penumbra/util/progress.h"
 #include "penumbra/util/simd_isa.h"
+#include "penumbra/util/timer.h"
 #include "view/view_command.h"
 
 using namespace penumbra;
@@ -217,9 +217,20 @@ void WriteRenderOutput(const std::string& output, const Image& color,
   WriteImages(files);
 }
 
-int RunRender(const RenderArgs& args) {
-  SetQuiet(args.quiet);
-  // Check everything the user typed before the (possibly long) render.
+// A render command once checked: what its arguments parse to.
+struct RenderJob {
+  Method method;
+  LightRatio lightRatio;
+  int spp;  // the method's default where --spp is not given
+  DenoiseOptions denoiseOptions;
+  bool temporal;  // --frames K
+  std::optional<std::pair<int, int>> forcedSize;  // --resolution
+  std::string output;  // --output, or SCENE-stem_METHOD.png
+};
+
+// Checks everything the user typed before the (possibly long) render; throws UsageError
+// (InputError for a bad --denoise-options file).
+RenderJob CheckRenderArgs(const RenderArgs& args) {
   const Method method = ParseMethod(args.method);
   const LightRatio lightRatio = ParseLightRatio(args.lightRatio);
   const int spp = args.spp > 0 ? args.spp : (method == Method::Reference ? 64 : 1);
@@ -269,8 +280,12 @@ int RunRender(const RenderArgs& args) {
       args.output.empty() ? std::filesystem::path(args.scene).stem().string() + "_" + args.method + ".png" : args.output;
   if (!IsSupportedImageExtension(output))
     throw UsageError("--output must end in .exr or .png: '" + output + "'");
-  // Every output is checked before the (possibly long) render, and again once the scene's
-  // files are known: none may replace an input or a special file.
+  return {method, lightRatio, spp, denoiseOptions, temporal, forcedSize, output};
+}
+
+// Every file the render writes: --stats, the image (one per frame for a frame pattern) and,
+// beside a PNG, its AOV files.
+std::vector<std::string> RenderOutputs(const RenderArgs& args, const std::string& output) {
   const std::string extension = LowercaseExtension(output);
   std::vector<std::string> outputs = {args.statsFile};
   for (int f = 0; f < (IsFramePattern(output) ? args.frames : 1); ++f) {
@@ -281,105 +296,92 @@ int RunRender(const RenderArgs& args) {
       for (const char* name : {"albedo", "normal", "depth"})
         outputs.push_back((p.parent_path() / p.stem()).string() + "." + name + ".exr");
   }
-  TrackCommandLineInputs({args.cameraPath});
-  TrackCommandLineInputs({args.scene, args.denoiseOptionsFile});
-  CheckOutputPaths(outputs);
+  return outputs;
+}
 
-  std::unique_ptr<tbb::global_control> threadLimit;
-  if (args.threads > 0)
-    threadLimit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, args.threads);
-
-  RenderStats stats;
-  stats.method = MethodName(method);
-  stats.threads = args.threads > 0 ? args.threads : tbb::info::default_concurrency();
-  const auto loadStart = std::chrono::steady_clock::now();
-  const Scene scene = LoadScene(args.scene);
-  CheckOutputPaths(outputs);
-  stats.passes.push_back({"load", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - loadStart).count()});
-  if (scene.lights.empty()) Warn(args.scene + ": the scene has no area lights; the image will be black but for emitters");
-  const Camera camera = SelectSceneCamera(scene, args.camera, args.scene);
-  const auto [width, height] = forcedSize ? *forcedSize : ImageSize(args, scene, camera);
-  stats.width = width;
-  stats.height = height;
-  // A scene whose light count makes the render explode: say so before the wait.
+// A scene whose light count makes the render explode: says so before the wait.
+void WarnOfLongRender(const RenderArgs& args, const RenderJob& job, const Scene& scene, int width, int height,
+                      int threads) {
   const double forecast =
-      EstimatedRenderSeconds(method, width, height, spp, scene.lights.size(), std::max(args.frames, 1), stats.threads,
+      EstimatedRenderSeconds(job.method, width, height, job.spp, scene.lights.size(), std::max(args.frames, 1), threads,
                              args.rayBudget, args.exactLights.value_or(DefaultExactLights));
   if (scene.lights.size() > 64 && forecast > 60) {
     char text[160];
     std::snprintf(text, sizeof text, ": %zu lights at %dx%d: this render will take about %.0f s on %d threads",
-                  scene.lights.size(), width, height, forecast, stats.threads);
+                  scene.lights.size(), width, height, forecast, threads);
     Warn(args.scene + text + " (its cost grows with pixels x lights; docs/methods.md, \"Cost\")");
   }
-  Info("penumbra: " + args.scene + ": " + std::to_string(scene.mesh.TriangleCount()) + " triangles, " +
-       std::to_string(scene.lights.size()) + " lights, camera '" + camera.name + "', " + std::to_string(width) + "x" +
-       std::to_string(height));
+}
 
-  // --camera-path: every frame's camera is checked before the render.
+// --camera-path, with every frame's camera checked before the render; none without it.
+std::optional<CameraPath> LoadCameraPath(const RenderArgs& args, const Camera& camera) {
   std::optional<CameraPath> path;
-  if (!args.cameraPath.empty()) {
-    path = CameraPath::Load(args.cameraPath, camera.yfov);
-    for (int f = 0; f < args.frames; ++f) try {
-        path->At(f, args.frames);
-      } catch (const std::invalid_argument& e) {
-        throw InputError(args.cameraPath, "frame " + std::to_string(f) + ": " + e.what());
-      }
-  }
-
-  EmbreeDevice device;
-  const EmbreeScene accel(device, scene);
-  stats.bvhBuildMs = accel.BuildMilliseconds();
-
-  // The G-buffer pass, for the methods that shade it and for the AOVs.
-  std::optional<GBuffer> gbuffer;
-  if (!temporal && (method != Method::Reference || args.aovs))
-    gbuffer = RenderGBuffer(scene, accel, camera, width, height, stats);
-
-  // --frames: the temporal path (docs/temporal.md), one camera per frame.
-  if (temporal) {
-    TemporalOptions options;
-    options.frame = MakeFrameOptions(args, method, lightRatio, spp, denoiseOptions);
-    options.frame.lighting.progressBar = false;
-    options.jitter = !args.noJitter;
-    // A still converges (no limit); a moving camera keeps 16 frames, bounding the lag of
-    // view-dependent shading (docs/temporal.md).
-    options.historyLimit = args.historyLimit.value_or(path ? 16 : 0);
-    TemporalRenderer renderer(options);
-    stats.frames = args.frames;
-    const bool sequence = IsFramePattern(output);
-    ProgressBar progress("frames", uint64_t(args.frames), !args.quiet);
-    for (int f = 0; f < args.frames; ++f) {
-      const Image& color = renderer.Render(scene, accel, path ? path->At(f, args.frames) : camera, width, height, stats);
-      progress.Advance(1);
-      if (!sequence && f + 1 < args.frames) continue;
-      const auto writeStart = std::chrono::steady_clock::now();
-      std::vector<std::pair<std::string, Image>> aovs;
-      if (args.aovs) aovs = GBufferAovs(renderer.CurrentGBuffer(), renderer.Aovs());
-      const std::string file = sequence ? FramePath(output, f) : output;
-      WriteRenderOutput(file, color, aovs, args.exposure);
-      stats.AddPass("write", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - writeStart).count());
+  if (args.cameraPath.empty()) return path;
+  path = CameraPath::Load(args.cameraPath, camera.yfov);
+  for (int f = 0; f < args.frames; ++f) try {
+      path->At(f, args.frames);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(args.cameraPath, "frame " + std::to_string(f) + ": " + e.what());
     }
-    progress.Done();
-    if (!args.statsFile.empty()) WriteTextFileAtomically(args.statsFile, stats.ToJson());
-    Info(stats.Summary());
-    Info("wrote " + (sequence ? std::to_string(args.frames) + " frames " + output : output));
-    return 0;
-  }
+  return path;
+}
 
+// --stats FILE and the summary line.
+void ReportStats(const RenderArgs& args, const RenderStats& stats) {
+  if (!args.statsFile.empty()) WriteTextFileAtomically(args.statsFile, stats.ToJson());
+  Info(stats.Summary());
+}
+
+// --frames: the temporal path (docs/temporal.md), one camera per frame; writes the last frame,
+// or every frame of a frame pattern.
+void RenderFrames(const RenderArgs& args, const RenderJob& job, const Scene& scene, const EmbreeScene& accel,
+                  const Camera& camera, int width, int height, const std::optional<CameraPath>& path,
+                  RenderStats& stats) {
+  TemporalOptions options;
+  options.frame = MakeFrameOptions(args, job.method, job.lightRatio, job.spp, job.denoiseOptions);
+  options.frame.lighting.progressBar = false;
+  options.jitter = !args.noJitter;
+  // A still converges (no limit); a moving camera keeps 16 frames, bounding the lag of
+  // view-dependent shading (docs/temporal.md).
+  options.historyLimit = args.historyLimit.value_or(path ? 16 : 0);
+  TemporalRenderer renderer(options);
+  stats.frames = args.frames;
+  const bool sequence = IsFramePattern(job.output);
+  ProgressBar progress("frames", uint64_t(args.frames), !args.quiet);
+  for (int f = 0; f < args.frames; ++f) {
+    const Image& color = renderer.Render(scene, accel, path ? path->At(f, args.frames) : camera, width, height, stats);
+    progress.Advance(1);
+    if (!sequence && f + 1 < args.frames) continue;
+    const auto writeStart = Clock::now();
+    std::vector<std::pair<std::string, Image>> aovs;
+    if (args.aovs) aovs = GBufferAovs(renderer.CurrentGBuffer(), renderer.Aovs());
+    const std::string file = sequence ? FramePath(job.output, f) : job.output;
+    WriteRenderOutput(file, color, aovs, args.exposure);
+    stats.AddPass("write", MillisecondsSince(writeStart));
+  }
+  progress.Done();
+  ReportStats(args, stats);
+  Info("wrote " + (sequence ? std::to_string(args.frames) + " frames " + job.output : job.output));
+}
+
+// One frame of the method: analytic U (edges anti-aliased), a lighting-pass method through
+// 'frameRenderer' (kept for its AOVs), or the Monte Carlo reference.
+Image RenderSingleFrame(const RenderArgs& args, const RenderJob& job, const Scene& scene, const EmbreeScene& accel,
+                        const Camera& camera, int width, int height, const std::optional<GBuffer>& gbuffer,
+                        std::optional<FrameRenderer>& frameRenderer, RenderStats& stats) {
   Image color;
-  std::optional<FrameRenderer> frameRenderer;
-  if (method == Method::Analytic) {
+  if (job.method == Method::Analytic) {
     color = RenderAnalytic(scene, *gbuffer, stats);
     EdgeAntialiasOptions edges;
     edges.samples = args.edgeSamples.value_or(edges.samples);
     edges.seed = args.seed;
     AntialiasEdges(scene, accel, *gbuffer, nullptr, edges, color, stats);
-  } else if (UsesLightingPass(method)) {
-    frameRenderer.emplace(MakeFrameOptions(args, method, lightRatio, spp, denoiseOptions));
+  } else if (UsesLightingPass(job.method)) {
+    frameRenderer.emplace(MakeFrameOptions(args, job.method, job.lightRatio, job.spp, job.denoiseOptions));
     color = frameRenderer->Render(scene, accel, *gbuffer, stats);
   } else {
     ReferenceOptions ref;
-    ref.spp = spp;
+    ref.spp = job.spp;
     ref.seed = args.seed;
     ref.pixelCenter = args.pixelCenter;
     ref.shadows = !args.noShadows;
@@ -391,16 +393,63 @@ int RunRender(const RenderArgs& args) {
     ref.progressBar = !args.quiet;
     color = RenderReference(scene, accel, camera, width, height, ref, stats);
   }
+  return color;
+}
+
+int RunRender(const RenderArgs& args) {
+  SetQuiet(args.quiet);
+  const RenderJob job = CheckRenderArgs(args);
+  // Every output is checked before the (possibly long) render, and again once the scene's
+  // files are known: none may replace an input or a special file.
+  const std::vector<std::string> outputs = RenderOutputs(args, job.output);
+  TrackCommandLineInputs({args.cameraPath});
+  TrackCommandLineInputs({args.scene, args.denoiseOptionsFile});
+  CheckOutputPaths(outputs);
+
+  std::unique_ptr<tbb::global_control> threadLimit;
+  if (args.threads > 0)
+    threadLimit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, args.threads);
+
+  RenderStats stats;
+  stats.method = MethodName(job.method);
+  stats.threads = args.threads > 0 ? args.threads : tbb::info::default_concurrency();
+  const auto loadStart = Clock::now();
+  const Scene scene = LoadScene(args.scene);
+  CheckOutputPaths(outputs);
+  stats.passes.push_back({"load", MillisecondsSince(loadStart)});
+  if (scene.lights.empty()) Warn(args.scene + ": the scene has no area lights; the image will be black but for emitters");
+  const Camera camera = SelectSceneCamera(scene, args.camera, args.scene);
+  const auto [width, height] = job.forcedSize ? *job.forcedSize : ImageSize(args, scene, camera);
+  stats.width = width;
+  stats.height = height;
+  WarnOfLongRender(args, job, scene, width, height, stats.threads);
+  Info("penumbra: " + args.scene + ": " + std::to_string(scene.mesh.TriangleCount()) + " triangles, " +
+       std::to_string(scene.lights.size()) + " lights, camera '" + camera.name + "', " + std::to_string(width) + "x" +
+       std::to_string(height));
+  const std::optional<CameraPath> path = LoadCameraPath(args, camera);
+
+  EmbreeDevice device;
+  const EmbreeScene accel(device, scene);
+  stats.bvhBuildMs = accel.BuildMilliseconds();
+  if (job.temporal) {
+    RenderFrames(args, job, scene, accel, camera, width, height, path, stats);
+    return 0;
+  }
+
+  // The G-buffer pass, for the methods that shade it and for the AOVs.
+  std::optional<GBuffer> gbuffer;
+  if (job.method != Method::Reference || args.aovs) gbuffer = RenderGBuffer(scene, accel, camera, width, height, stats);
+  std::optional<FrameRenderer> frameRenderer;
+  const Image color = RenderSingleFrame(args, job, scene, accel, camera, width, height, gbuffer, frameRenderer, stats);
 
   // AOVs: the G-buffer's, and the lighting pass's buffers (EXR layers, or files beside a PNG).
   std::vector<std::pair<std::string, Image>> aovs;
   if (args.aovs) aovs = GBufferAovs(*gbuffer, frameRenderer ? frameRenderer->Aovs() : decltype(aovs){});
-  const auto writeStart = std::chrono::steady_clock::now();
-  WriteRenderOutput(output, color, aovs, args.exposure);
-  stats.passes.push_back({"write", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - writeStart).count()});
-  if (!args.statsFile.empty()) WriteTextFileAtomically(args.statsFile, stats.ToJson());
-  Info(stats.Summary());
-  Info("wrote " + output);
+  const auto writeStart = Clock::now();
+  WriteRenderOutput(job.output, color, aovs, args.exposure);
+  stats.passes.push_back({"write", MillisecondsSince(writeStart)});
+  ReportStats(args, stats);
+  Info("wrote " + job.output);
   return 0;
 }
 

@@ -163,20 +163,37 @@ void ShadowDenoiser::DenoiseShadowedOnly(const DenoiseGuides& g, const Image& un
   Run(g, unshadowed, shadowed, estimate, seed, false, out, wanted, filterScale);
 }
 
+// The passes in order, each timed; filter_h, filter_v and composite time themselves.
 void ShadowDenoiser::Run(const DenoiseGuides& g, const Image& unshadowed, const Image& shadowed, const Image& estimate,
                          uint64_t seed, bool withEstimate, DenoisedShadows& out, const DenoiseOutputs& wanted,
                          const float* filterScale) {
-  const int width = g.width, height = g.height;
-  const size_t n = size_t(width) * height;
-  if (width < 1 || height < 1 || !g.valid || !g.position || !g.geometricNormal || !g.depth)
+  if (g.width < 1 || g.height < 1 || !g.valid || !g.position || !g.geometricNormal || !g.depth)
     throw std::invalid_argument("ShadowDenoiser: the G-buffer is empty or its arrays do not match its size");
-  CheckSize(unshadowed, width, height, "unshadowed (U)");
-  CheckSize(shadowed, width, height, "shadowed (S_N)");
-  CheckSize(estimate, width, height, "estimate (U_N)");
+  CheckSize(unshadowed, g.width, g.height, "unshadowed (U)");
+  CheckSize(shadowed, g.width, g.height, "shadowed (S_N)");
+  CheckSize(estimate, g.width, g.height, "estimate (U_N)");
   DenoiseTimings& timings = out.timings;
 
-  // Prepare: the ratio S_N/U_N on luminance (padded for the noise lines), and the surfaces.
   auto start = Clock::now();
+  Prepare(g, unshadowed, shadowed, estimate);
+  timings.prepare = MillisecondsSince(start);
+
+  start = Clock::now();
+  EstimateNoise(seed);
+  timings.noise = MillisecondsSince(start);
+
+  start = Clock::now();
+  BoxBlurAndSigma(g.width, g.height, filterScale, wanted, out);
+  timings.box = MillisecondsSince(start);
+
+  FilterAndComposite(g, unshadowed, shadowed, estimate, withEstimate, wanted, out);
+}
+
+// Prepare: the ratio S_N/U_N on luminance (padded for the noise lines), and the surfaces.
+void ShadowDenoiser::Prepare(const DenoiseGuides& g, const Image& unshadowed, const Image& shadowed,
+                             const Image& estimate) {
+  const int width = g.width, height = g.height;
+  const size_t n = size_t(width) * height;
   ratio_.Resize(width, height, options_.noiseRadius + 2);
   valid_.resize(n);
   rawNoise_.resize(n);
@@ -187,17 +204,18 @@ void ShadowDenoiser::Run(const DenoiseGuides& g, const Image& unshadowed, const 
     PrepareRow(width, g.valid + row, shadowed.Data() + 3 * row, estimate.Data() + 3 * row,
                unshadowed.Data() + 3 * row, valid_.data() + row, ratio_.Row(y));
   });
-  timings.prepare = MillisecondsSince(start);
+}
 
-  // Pass 1: the noise of the ratio, by total variation along lines.
-  start = Clock::now();
+// Pass 1: the noise of the ratio, by total variation along lines.
+void ShadowDenoiser::EstimateNoise(uint64_t seed) {
   noiseEstimator_.Estimate(ratio_, options_.noiseRadius, options_.lineCount, seed, rawNoise_);
-  timings.noise = MillisecondsSince(start);
+}
 
-  // Pass 2: 3×3 box blur of the estimate, then each pixel's σ = saturate(s·noise)·R (s =
-  // noiseScale; with the caller's per-pixel filter scale, s = accumulatedNoiseScale and σ
-  // times the scale), 0 where it passes through (σ <= 0.5: no shadow noise there).
-  start = Clock::now();
+// Pass 2: 3×3 box blur of the estimate, then each pixel's σ = saturate(s·noise)·R (s =
+// noiseScale; with the caller's per-pixel filter scale, s = accumulatedNoiseScale and σ
+// times the scale), 0 where it passes through (σ <= 0.5: no shadow noise there).
+void ShadowDenoiser::BoxBlurAndSigma(int width, int height, const float* filterScale, const DenoiseOutputs& wanted,
+                                     DenoisedShadows& out) {
   BoxBlur3x3(rawNoise_, valid_, width, height, noise_);
   const float R = float(options_.radius);
   const float noiseScale = filterScale ? options_.accumulatedNoiseScale : options_.noiseScale;
@@ -225,12 +243,16 @@ void ShadowDenoiser::Run(const DenoiseGuides& g, const Image& unshadowed, const 
   } else {
     out.radius = Image();
   }
-  timings.box = MillisecondsSince(start);
+}
 
-  // Pass 3 and 4, tile by tile: the cross-bilateral Gaussian (horizontal, vertical; the same
-  // weights for every plane), then the composite U · S_den/U_den. The background keeps its
-  // input. Depth and analytic distances are log2 in the guides: their weights × ln 2.
-  start = Clock::now();
+// Pass 3 and 4, tile by tile: the cross-bilateral Gaussian (horizontal, vertical; the same
+// weights for every plane), then the composite U · S_den/U_den. The background keeps its
+// input. Depth and analytic distances are log2 in the guides: their weights × ln 2.
+void ShadowDenoiser::FilterAndComposite(const DenoiseGuides& g, const Image& unshadowed, const Image& shadowed,
+                                        const Image& estimate, bool withEstimate, const DenoiseOutputs& wanted,
+                                        DenoisedShadows& out) {
+  const int width = g.width, height = g.height;
+  const auto start = Clock::now();
   const bool wantShadowed = wanted.shadowed, wantEstimate = wanted.estimate && withEstimate,
              wantRatio = wanted.ratio && withEstimate;
   EnsureImage(out.composite, width, height, 3);
@@ -296,9 +318,9 @@ void ShadowDenoiser::Run(const DenoiseGuides& g, const Image& unshadowed, const 
     c += w.compositeMs;
   }
   const double threadTotal = std::max(h + v + c, 1e-9);
-  timings.filterH = wall * h / threadTotal;
-  timings.filterV = wall * v / threadTotal;
-  timings.composite = wall * c / threadTotal;
+  out.timings.filterH = wall * h / threadTotal;
+  out.timings.filterV = wall * v / threadTotal;
+  out.timings.composite = wall * c / threadTotal;
 }
 
 Image ShadowRatio(const Image& unshadowed, const Image& shadowedDen, const Image& estimateDen) {

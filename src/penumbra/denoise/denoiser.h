@@ -89,6 +89,17 @@ class ShadowDenoiser {
  private:
   void Run(const DenoiseGuides& g, const Image& unshadowed, const Image& shadowed, const Image& estimate, uint64_t seed,
            bool withEstimate, DenoisedShadows& out, const DenoiseOutputs& wanted, const float* filterScale);
+  // The passes of Run, in its order:
+  // prepare: which pixels are surfaces, and the luminance ratio S_N/U_N (valid_, ratio_).
+  void Prepare(const DenoiseGuides& g, const Image& unshadowed, const Image& shadowed, const Image& estimate);
+  // noise: the ratio's noise by total variation along lines (rawNoise_).
+  void EstimateNoise(uint64_t seed);
+  // box: the 3×3 blur of the noise (noise_) and each pixel's σ (sigma_); the noise and radius AOVs.
+  void BoxBlurAndSigma(int width, int height, const float* filterScale, const DenoiseOutputs& wanted,
+                       DenoisedShadows& out);
+  // filter_h, filter_v, composite, tile by tile: the cross-bilateral filter and U · S_den/U_den.
+  void FilterAndComposite(const DenoiseGuides& g, const Image& unshadowed, const Image& shadowed,
+                          const Image& estimate, bool withEstimate, const DenoiseOutputs& wanted, DenoisedShadows& out);
 
   // One per thread: the tile filter's scratch and the thread's time in each stage.
   struct TileWorker {

@@ -164,11 +164,9 @@ float MedianDepth(const GBuffer& g) {
   return depth[depth.size() / 2];
 }
 
-}  // namespace
-
-int RunStudy(const StudyOptions& o) {
-  SetQuiet(o.quiet);
-  // Check every input before writing anything.
+// The checks of the options that need no scene, before anything is read or written; returns
+// the output folder.
+fs::path CheckStudyOptions(const StudyOptions& o) {
   if (o.spp.empty() || o.monteCarloSpp.empty()) throw std::invalid_argument("the --spp lists must not be empty");
   if (o.referenceSpp < 1) throw std::invalid_argument("--reference-spp must be at least 1");
   for (int k : o.frames)
@@ -182,51 +180,64 @@ int RunStudy(const StudyOptions& o) {
       throw InputError(o.referenceFile, "--reference must be an OpenEXR (.exr) file of linear radiance");
     if (!fs::exists(o.referenceFile)) throw InputError(o.referenceFile, "the --reference file does not exist");
   }
-  std::unique_ptr<tbb::global_control> threadLimit;
-  if (o.threads > 0)
-    threadLimit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, o.threads);
-  const int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
+  return out;
+}
 
-  const Scene scene = LoadScene(o.scene);
+// The scene, checked for lights to study and for the --lights counts.
+Scene LoadStudyScene(const StudyOptions& o) {
+  Scene scene = LoadScene(o.scene);
   if (scene.lights.empty()) throw InputError(o.scene, "the scene has no area lights: there are no shadows to study");
   for (int k : o.lightCounts)
     if (k < 1 || size_t(k) > scene.lights.size())
       throw InputError(o.scene, "--lights: " + std::to_string(k) + " is not between 1 and the scene's " +
                                     std::to_string(scene.lights.size()) + " lights");
-  Camera camera;
+  return scene;
+}
+
+// The --camera, a bad index reported against the scene file.
+Camera StudyCamera(const StudyOptions& o, const Scene& scene) {
   try {
-    camera = SelectCamera(scene, o.camera);
+    return SelectCamera(scene, o.camera);
   } catch (const std::invalid_argument& e) {
     throw InputError(o.scene, std::string("--camera: ") + e.what());
   }
+}
+
+// The image size: --resolution, else the scene's, else 512 wide at the camera's aspect.
+std::pair<int, int> StudyImageSize(const StudyOptions& o, const Scene& scene, const Camera& camera) {
   int width = 512, height = 512;
   if (o.resolution) std::tie(width, height) = *o.resolution;
   else if (scene.resolution) std::tie(width, height) = *scene.resolution;
   else height = std::max(1, int(std::lround(512 / camera.aspect.value_or(1.0f))));
+  return {width, height};
+}
 
+// The --reference file, checked against the study's size; empty when the study renders one.
+Image ReadGivenReference(const StudyOptions& o, int width, int height) {
   Image reference;
-  if (!o.referenceFile.empty()) {
-    reference = ReadExr(o.referenceFile);
-    if (reference.Width() != width || reference.Height() != height)
-      throw InputError(o.referenceFile, "the reference is " + std::to_string(reference.Width()) + "x" +
-                                            std::to_string(reference.Height()) + " but the study renders " +
-                                            std::to_string(width) + "x" + std::to_string(height) +
-                                            " (set --resolution to the reference's size)");
-    CheckComparable(reference, o.referenceFile, reference, o.referenceFile);
-  }
-  Info("penumbra study: " + o.scene + ": " + std::to_string(scene.mesh.TriangleCount()) + " triangles, " +
-       std::to_string(scene.lights.size()) + " lights, " + std::to_string(width) + "x" + std::to_string(height) + ", " +
-       std::to_string(threads) + " threads -> " + out.string());
+  if (o.referenceFile.empty()) return reference;
+  reference = ReadExr(o.referenceFile);
+  if (reference.Width() != width || reference.Height() != height)
+    throw InputError(o.referenceFile, "the reference is " + std::to_string(reference.Width()) + "x" +
+                                          std::to_string(reference.Height()) + " but the study renders " +
+                                          std::to_string(width) + "x" + std::to_string(height) +
+                                          " (set --resolution to the reference's size)");
+  CheckComparable(reference, o.referenceFile, reference, o.referenceFile);
+  return reference;
+}
 
-  // Create the folders; a report left from an earlier run goes first, so that a failure
-  // below never leaves a report that does not match its images.
+// Creates the folders; a report left from an earlier run goes first, so that a failure
+// later never leaves a report that does not match its images.
+void CreateOutputFolders(const fs::path& out) {
   fs::create_directories(out / "images");
   fs::create_directories(out / "errors");
   fs::create_directories(out / "crops");
   fs::remove(out / "report.html");
+}
 
-  // Count the work for the progress bar, roughly: samples per pixel of every frame (a
-  // G-buffer method renders one untimed and three timed frames).
+// The work for the progress bar, roughly: samples per pixel of every frame (a G-buffer
+// method renders one untimed and three timed frames).
+uint64_t StudyWork(const StudyOptions& o) {
   uint64_t work = o.referenceFile.empty() ? uint64_t(o.referenceSpp) : 0;
   for (int s : o.monteCarloSpp) work += uint64_t(s);
   for (int s : o.spp) work += 4 * uint64_t(s) * LightingMethods().size();
@@ -237,47 +248,39 @@ int RunStudy(const StudyOptions& o) {
     work += uint64_t(o.referenceSpp) + 4 * (1 + o.rayBudgets.size());
     for (int s : o.monteCarloSpp) work += uint64_t(s);
   }
-  ProgressBar progress("study", work, !o.quiet);
+  return work;
+}
 
-  EmbreeDevice device;
-  const EmbreeScene accel(device, scene);
+// What the stages of a study share: its options and output folder, the scene with its BVH
+// and camera, the image size and the progress bar; the G-buffer (cast again before every
+// timed frame) and the pass timings; the reference with the PNG exposure of every image; and
+// the runs measured so far.
+struct Study {
+  Study(const StudyOptions& options, fs::path folder, const Scene& studyScene, const EmbreeScene& bvh,
+        const Camera& view, int w, int h, ProgressBar& bar)
+      : o(options), out(std::move(folder)), scene(studyScene), accel(bvh), camera(view), width(w), height(h),
+        progress(bar) {}
+
+  const StudyOptions& o;
+  fs::path out;
+  const Scene& scene;
+  const EmbreeScene& accel;
+  Camera camera;
+  int width = 0, height = 0;
+  ProgressBar& progress;
   RenderStats stats;
   GBuffer gbuffer;
-  RenderGBuffer(scene, accel, camera, width, height, gbuffer, stats);  // untimed warm-up, and for the crops
-
-  // Render the reference with box-filtered pixels (what the eye integrates over a pixel, and
-  // what a jittered, accumulated frame converges to), with a seed apart from Monte Carlo's.
+  Image reference;
   std::string referenceDescription;
-  if (o.referenceFile.empty()) {
-    ReferenceOptions ref;
-    ref.spp = o.referenceSpp;
-    ref.seed = o.seed ^ 0x9e3779b97f4a7c15ull;
-    ref.pixelCenter = false;
-    ref.progressBar = false;
-    int done = 0;
-    reference = RenderReference(scene, accel, camera, width, height, ref, stats, [&](int samples, const Image&) {
-      progress.Advance(uint64_t(samples - done));
-      done = samples;
-    });
-    referenceDescription = "Monte Carlo (penumbra render --method reference), " + std::to_string(o.referenceSpp) +
-                           " samples per pixel spread over the pixel (box-filtered)";
-  } else {
-    referenceDescription = "the file " + o.referenceFile;
-  }
   PngOptions png;
-  if (o.exposure) {
-    png.exposure = *o.exposure;
-  } else {
-    png.exposure = AutoExposure(reference, EmitterMask(gbuffer));
-  }
-  WriteExr((out / "reference.exr").string(), {{"", &reference}});
-  WritePng((out / "reference.png").string(), reference, png);
-
-  // Measure one image against the reference and write it, its EXR and its error map.
   std::vector<StudyRun> runs;
-  std::vector<Image> shown;  // the images of the gallery, for the crops
-  auto record = [&](const std::string& key, const std::string& label, int spp, double ms, const Image& image,
-                    int frames = 1) {
+
+  // The smallest sample count: that of the gallery, the accumulated ratio and the stability.
+  int ShownSpp() const { return o.spp.front(); }
+
+  // Measures one image against the reference and writes it, its EXR and its error map.
+  void Record(const std::string& key, const std::string& label, int spp, double ms, const Image& image,
+              int frames = 1) {
     StudyRun run;
     run.method = key, run.label = label, run.spp = spp, run.frames = frames, run.milliseconds = ms;
     const ComparisonReport c = CompareImages(image, reference, {}, {});
@@ -289,163 +292,216 @@ int RunStudy(const StudyOptions& o) {
     WriteExr((out / run.exr).string(), {{"", &image}});
     WritePng((out / run.errorImage).string(), ComparisonErrorImage(c, {}));
     runs.push_back(run);
-    return run;
-  };
-
-  // Analytic U, once: no samples.
-  Image unshadowed;
-  {
-    const double ms = MedianMs([&] {
-      RenderGBuffer(scene, accel, camera, width, height, gbuffer, stats);
-      unshadowed = RenderAnalytic(scene, gbuffer, stats);
-      EdgeAntialiasOptions edges;  // as `penumbra render --method analytic` does
-      edges.seed = o.seed;
-      AntialiasEdges(scene, accel, gbuffer, nullptr, edges, unshadowed, stats);
-    });
-    record("analytic", "analytic", 0, ms, unshadowed);
-    progress.Advance(1);
   }
+};
 
-  // Every lighting-pass method at every sample count, G-buffer pass included in the time.
+// The reference, rendered unless given: box-filtered pixels (what the eye integrates over a
+// pixel, and what a jittered, accumulated frame converges to), with a seed apart from Monte
+// Carlo's; then the PNG exposure, and the reference's EXR and PNG.
+void PrepareReference(Study& s) {
+  const StudyOptions& o = s.o;
+  if (o.referenceFile.empty()) {
+    ReferenceOptions ref;
+    ref.spp = o.referenceSpp;
+    ref.seed = o.seed ^ 0x9e3779b97f4a7c15ull;
+    ref.pixelCenter = false;
+    ref.progressBar = false;
+    int done = 0;
+    s.reference = RenderReference(s.scene, s.accel, s.camera, s.width, s.height, ref, s.stats,
+                                  [&](int samples, const Image&) {
+                                    s.progress.Advance(uint64_t(samples - done));
+                                    done = samples;
+                                  });
+    s.referenceDescription = "Monte Carlo (penumbra render --method reference), " + std::to_string(o.referenceSpp) +
+                             " samples per pixel spread over the pixel (box-filtered)";
+  } else {
+    s.referenceDescription = "the file " + o.referenceFile;
+  }
+  if (o.exposure) {
+    s.png.exposure = *o.exposure;
+  } else {
+    s.png.exposure = AutoExposure(s.reference, EmitterMask(s.gbuffer));
+  }
+  WriteExr((s.out / "reference.exr").string(), {{"", &s.reference}});
+  WritePng((s.out / "reference.png").string(), s.reference, s.png);
+}
+
+// Analytic U, once (no samples), anti-aliased as `penumbra render --method analytic` is.
+Image MeasureAnalytic(Study& s) {
+  Image unshadowed;
+  const double ms = MedianMs([&] {
+    RenderGBuffer(s.scene, s.accel, s.camera, s.width, s.height, s.gbuffer, s.stats);
+    unshadowed = RenderAnalytic(s.scene, s.gbuffer, s.stats);
+    EdgeAntialiasOptions edges;
+    edges.seed = s.o.seed;
+    AntialiasEdges(s.scene, s.accel, s.gbuffer, nullptr, edges, unshadowed, s.stats);
+  });
+  s.Record("analytic", "analytic", 0, ms, unshadowed);
+  s.progress.Advance(1);
+  return unshadowed;
+}
+
+// Every lighting-pass method at every sample count, G-buffer pass included in the time.
+void MeasureLightingMethods(Study& s) {
   for (const StudyMethod& m : LightingMethods()) {
-    for (int spp : o.spp) {
+    for (int spp : s.o.spp) {
       FrameOptions frame;
       frame.method = m.method;
       frame.denoise = m.denoise;
       frame.lighting.spp = spp;
-      frame.lighting.seed = o.seed;
+      frame.lighting.seed = s.o.seed;
       frame.lighting.hardShadows = m.method == Method::HardShadow;
       // One untimed frame first, so that the timed ones are steady-state frames of a frame
       // loop (buffers allocated, caches warm), as `penumbra bench` measures them.
       FrameRenderer renderer(frame);
-      renderer.Render(scene, accel, gbuffer, stats);
+      renderer.Render(s.scene, s.accel, s.gbuffer, s.stats);
       const Image* image = nullptr;  // the renderer's, the same every frame
       const double ms = MedianMs([&] {
-        RenderGBuffer(scene, accel, camera, width, height, gbuffer, stats);
-        image = &renderer.Render(scene, accel, gbuffer, stats);
+        RenderGBuffer(s.scene, s.accel, s.camera, s.width, s.height, s.gbuffer, s.stats);
+        image = &renderer.Render(s.scene, s.accel, s.gbuffer, s.stats);
       });
-      record(m.key, m.label, spp, ms, *image);
-      progress.Advance(4 * uint64_t(spp));
+      s.Record(m.key, m.label, spp, ms, *image);
+      s.progress.Advance(4 * uint64_t(spp));
     }
   }
+}
 
-  // Plain Monte Carlo, box-filtered like the reference: the curve the speed-up is measured on.
-  for (int spp : o.monteCarloSpp) {
+// Plain Monte Carlo, box-filtered like the reference: the curve the speed-up is measured on.
+void MeasureMonteCarlo(Study& s) {
+  for (int spp : s.o.monteCarloSpp) {
     ReferenceOptions ref;
     ref.spp = spp;
-    ref.seed = o.seed;
+    ref.seed = s.o.seed;
     ref.pixelCenter = false;
     ref.progressBar = false;
     Image image;
-    const double ms = MedianMs([&] { image = RenderReference(scene, accel, camera, width, height, ref, stats); });
-    record("monte-carlo", "plain Monte Carlo", spp, ms, image);
-    progress.Advance(uint64_t(spp));
+    const double ms =
+        MedianMs([&] { image = RenderReference(s.scene, s.accel, s.camera, s.width, s.height, ref, s.stats); });
+    s.Record("monte-carlo", "plain Monte Carlo", spp, ms, image);
+    s.progress.Advance(uint64_t(spp));
   }
+}
 
-  // The temporally accumulated ratio (temporal_renderer.h) from the still camera: K jittered
-  // frames at the smallest sample count, timed by the sum of their passes.
-  const int shownSpp = o.spp.front();
-  for (int k : o.frames) {
-    const AccumulatedStill still = RenderAccumulatedStill(scene, accel, camera, width, height,
-                                                          TemporalMethod(Method::Ratio, shownSpp, o.seed, 0), k);
-    record("ratio-frames", "ratio --frames " + std::to_string(k), shownSpp, still.milliseconds, still.image, k);
-    progress.Advance(3 * uint64_t(k) * uint64_t(shownSpp));
+// The temporally accumulated ratio (temporal_renderer.h) from the still camera: K jittered
+// frames at the smallest sample count, timed by the sum of their passes.
+void MeasureAccumulatedRatio(Study& s) {
+  const int spp = s.ShownSpp();
+  for (int k : s.o.frames) {
+    const AccumulatedStill still = RenderAccumulatedStill(s.scene, s.accel, s.camera, s.width, s.height,
+                                                          TemporalMethod(Method::Ratio, spp, s.o.seed, 0), k);
+    s.Record("ratio-frames", "ratio --frames " + std::to_string(k), spp, still.milliseconds, still.image, k);
+    s.progress.Advance(3 * uint64_t(k) * uint64_t(spp));
   }
+}
 
-  // Temporal stability on the still camera and on a sideways dolly: the ratio with and
-  // without accumulation (a history of one frame: each frame its own single-frame ratio, with
-  // new samples, through the pixel centres, or jittered as `render --history-limit 1` does),
-  // stochastic + denoise with accumulation, and U.
+// Temporal stability on the still camera and on a sideways dolly of 'dollyStep' per frame:
+// the ratio with and without accumulation (a history of one frame: each frame its own
+// single-frame ratio, with new samples, through the pixel centres, or jittered as `render
+// --history-limit 1` does), stochastic + denoise with accumulation, and U.
+std::vector<StudyStability> MeasureStability(Study& s, float dollyStep) {
+  const int spp = s.ShownSpp();
+  const uint64_t seed = s.o.seed;
   std::vector<StudyStability> stability;
-  const float dollyStep = DollyStep(camera, height, MedianDepth(gbuffer), kStabilityPixels);
-  const std::vector<Camera> still = SidewaysDolly(camera, 0, kStabilityFrames);
-  const std::vector<Camera> dolly = SidewaysDolly(camera, dollyStep, kStabilityFrames);
-  {
-    TemporalOptions single = TemporalMethod(Method::Ratio, shownSpp, o.seed, 1);
-    single.jitter = false;
-    const std::tuple<std::string, std::string, TemporalOptions> configurations[] = {
-        {"ratio-accumulated", "ratio with accumulation",
-         TemporalMethod(Method::Ratio, shownSpp, o.seed, kStabilityHistory)},
-        {"ratio-single-frame", "ratio without accumulation (every frame its own)", single},
-        {"ratio-single-frame-jittered", "ratio without accumulation but jittered (--history-limit 1)",
-         TemporalMethod(Method::Ratio, shownSpp, o.seed, 1)},
-        {"stochastic-denoise-accumulated", "stochastic --denoise with accumulation",
-         TemporalMethod(Method::Stochastic, shownSpp, o.seed, kStabilityHistory)},
-    };
-    for (const auto& [key, label, options] : configurations) {
-      const TemporalStability a = MeasureTemporalStability(scene, accel, still, width, height, options, kStabilitySkip);
-      const TemporalStability b = MeasureTemporalStability(scene, accel, dolly, width, height, options, kStabilitySkip);
-      stability.push_back({key, label, a.meanStd, b.meanStd, a.meanLuminance});
-      progress.Advance(2 * uint64_t(kStabilityFrames) * uint64_t(shownSpp));
-    }
-    const TemporalStability a = MeasureAnalyticStability(scene, accel, still, width, height, kStabilitySkip);
-    const TemporalStability b = MeasureAnalyticStability(scene, accel, dolly, width, height, kStabilitySkip);
-    stability.push_back({"analytic", "analytic U (noise-free: the motion alone)", a.meanStd, b.meanStd, a.meanLuminance});
-    progress.Advance(2 * uint64_t(kStabilityFrames) * uint64_t(shownSpp));
+  const std::vector<Camera> still = SidewaysDolly(s.camera, 0, kStabilityFrames);
+  const std::vector<Camera> dolly = SidewaysDolly(s.camera, dollyStep, kStabilityFrames);
+  TemporalOptions single = TemporalMethod(Method::Ratio, spp, seed, 1);
+  single.jitter = false;
+  const std::tuple<std::string, std::string, TemporalOptions> configurations[] = {
+      {"ratio-accumulated", "ratio with accumulation", TemporalMethod(Method::Ratio, spp, seed, kStabilityHistory)},
+      {"ratio-single-frame", "ratio without accumulation (every frame its own)", single},
+      {"ratio-single-frame-jittered", "ratio without accumulation but jittered (--history-limit 1)",
+       TemporalMethod(Method::Ratio, spp, seed, 1)},
+      {"stochastic-denoise-accumulated", "stochastic --denoise with accumulation",
+       TemporalMethod(Method::Stochastic, spp, seed, kStabilityHistory)},
+  };
+  for (const auto& [key, label, options] : configurations) {
+    const TemporalStability a =
+        MeasureTemporalStability(s.scene, s.accel, still, s.width, s.height, options, kStabilitySkip);
+    const TemporalStability b =
+        MeasureTemporalStability(s.scene, s.accel, dolly, s.width, s.height, options, kStabilitySkip);
+    stability.push_back({key, label, a.meanStd, b.meanStd, a.meanLuminance});
+    s.progress.Advance(2 * uint64_t(kStabilityFrames) * uint64_t(spp));
   }
+  const TemporalStability a = MeasureAnalyticStability(s.scene, s.accel, still, s.width, s.height, kStabilitySkip);
+  const TemporalStability b = MeasureAnalyticStability(s.scene, s.accel, dolly, s.width, s.height, kStabilitySkip);
+  stability.push_back({"analytic", "analytic U (noise-free: the motion alone)", a.meanStd, b.meanStd, a.meanLuminance});
+  s.progress.Advance(2 * uint64_t(kStabilityFrames) * uint64_t(spp));
+  return stability;
+}
 
-  // The "correct soft shadow" S/U of the ratio estimator at the smallest sample count
-  // (an untimed extra render that keeps its AOVs).
-  {
-    FrameOptions frame;
-    frame.method = Method::Ratio;
-    frame.lighting.spp = shownSpp;
-    frame.lighting.seed = o.seed;
-    frame.aovs = true;
-    FrameRenderer renderer(frame);
-    RenderGBuffer(scene, accel, camera, width, height, gbuffer, stats);
-    renderer.Render(scene, accel, gbuffer, stats);
-    for (const auto& [name, image] : renderer.Aovs()) {
-      if (name == "shadow_ratio_denoised") WritePng((out / "shadow_ratio_denoised.png").string(), image);
-      if (name == "shadow_ratio") WritePng((out / "shadow_ratio_raw.png").string(), image);
-    }
+// The "correct soft shadow" S/U of the ratio estimator at the smallest sample count, raw and
+// denoised (an untimed extra render that keeps its AOVs).
+void WriteShadowRatios(Study& s) {
+  FrameOptions frame;
+  frame.method = Method::Ratio;
+  frame.lighting.spp = s.ShownSpp();
+  frame.lighting.seed = s.o.seed;
+  frame.aovs = true;
+  FrameRenderer renderer(frame);
+  RenderGBuffer(s.scene, s.accel, s.camera, s.width, s.height, s.gbuffer, s.stats);
+  renderer.Render(s.scene, s.accel, s.gbuffer, s.stats);
+  for (const auto& [name, image] : renderer.Aovs()) {
+    if (name == "shadow_ratio_denoised") WritePng((s.out / "shadow_ratio_denoised.png").string(), image);
+    if (name == "shadow_ratio") WritePng((s.out / "shadow_ratio_raw.png").string(), image);
   }
-  // The light-count sweep (light_sweep.h), with its own references.
-  std::vector<LightSweepRun> lightSweep;
-  if (!o.lightCounts.empty()) {
-    LightSweepOptions sweep;
-    sweep.lightCounts = o.lightCounts;
-    sweep.rayBudgets = o.rayBudgets;
-    sweep.monteCarloSpp = o.monteCarloSpp;
-    sweep.referenceSpp = o.referenceSpp;
-    sweep.seed = o.seed;
-    lightSweep = RunLightSweep(scene, accel, camera, width, height, sweep, [&](uint64_t done) { progress.Advance(done); });
-  }
-  progress.Done();
+}
 
-  // The equal-error speed-up of the (denoised) ratio at its smallest sample count.
-  std::vector<std::pair<double, double>> mcRelMse, mcFlip;
-  const StudyRun* ratio = nullptr;
-  for (const StudyRun& r : runs) {
-    if (r.method == "monte-carlo") mcRelMse.push_back({r.milliseconds, r.relMse}), mcFlip.push_back({r.milliseconds, r.flipMean});
-    if (r.method == "ratio" && r.spp == shownSpp) ratio = &r;
-  }
+// The light-count sweep (light_sweep.h), with its own references; empty without --lights.
+std::vector<LightSweepRun> MeasureLightSweep(Study& s) {
+  if (s.o.lightCounts.empty()) return {};
+  LightSweepOptions sweep;
+  sweep.lightCounts = s.o.lightCounts;
+  sweep.rayBudgets = s.o.rayBudgets;
+  sweep.monteCarloSpp = s.o.monteCarloSpp;
+  sweep.referenceSpp = s.o.referenceSpp;
+  sweep.seed = s.o.seed;
+  return RunLightSweep(s.scene, s.accel, s.camera, s.width, s.height, sweep,
+                       [&](uint64_t done) { s.progress.Advance(done); });
+}
 
-  StudyReport report;
-  report.speedup = EqualErrorSpeedup(mcRelMse, ratio->relMse, ratio->milliseconds);
-  report.speedupFlip = EqualErrorSpeedup(mcFlip, ratio->flipMean, ratio->milliseconds);
-  // And of the accumulated ratio at every K, each at its own error and summed time.
-  const StudyRun* longest = nullptr;  // the accumulated ratio at the largest K
+// The run of 'method' at 'spp' (the first such); null if there is none.
+const StudyRun* FindRun(const std::vector<StudyRun>& runs, const std::string& method, int spp) {
   for (const StudyRun& r : runs)
-    if (r.method == "ratio-frames") {
+    if (r.method == method && r.spp == spp) return &r;
+  return nullptr;
+}
+
+// The equal-error speed-ups over plain Monte Carlo, by relMSE and by FLIP: of the (denoised)
+// ratio at its smallest sample count, and of the accumulated ratio at every K, each at its own
+// error and summed time.
+void ComputeSpeedups(const std::vector<StudyRun>& runs, const StudyRun& ratio, StudyReport& report) {
+  std::vector<std::pair<double, double>> mcRelMse, mcFlip;
+  for (const StudyRun& r : runs)
+    if (r.method == "monte-carlo") {
+      mcRelMse.push_back({r.milliseconds, r.relMse});
+      mcFlip.push_back({r.milliseconds, r.flipMean});
+    }
+  report.speedup = EqualErrorSpeedup(mcRelMse, ratio.relMse, ratio.milliseconds);
+  report.speedupFlip = EqualErrorSpeedup(mcFlip, ratio.flipMean, ratio.milliseconds);
+  for (const StudyRun& r : runs)
+    if (r.method == "ratio-frames")
       report.framesSpeedups.push_back({r.frames, EqualErrorSpeedup(mcRelMse, r.relMse, r.milliseconds),
                                        EqualErrorSpeedup(mcFlip, r.flipMean, r.milliseconds)});
-      longest = &r;
-    }
+}
 
-  // The gallery: the reference, analytic, each method at the smallest count, and Monte
-  // Carlo at the count whose time is nearest the ratio's (equal time).
+// The gallery, each entry with the EXR its crops are cut from: the reference, analytic, each
+// method at the smallest count, the accumulated ratio at the largest K, and Monte Carlo at
+// the count whose time is nearest the ratio's (equal time).
+std::vector<std::pair<GalleryEntry, std::string>> Gallery(const Study& s, const StudyRun& ratio) {
+  const StudyRun* longest = nullptr;  // the accumulated ratio at the largest K
+  for (const StudyRun& r : s.runs)
+    if (r.method == "ratio-frames") longest = &r;
   const StudyRun* equalTime = nullptr;
-  for (const StudyRun& r : runs)
+  for (const StudyRun& r : s.runs)
     if (r.method == "monte-carlo" &&
-        (!equalTime || std::abs(std::log(r.milliseconds / ratio->milliseconds)) <
-                           std::abs(std::log(equalTime->milliseconds / ratio->milliseconds))))
+        (!equalTime || std::abs(std::log(r.milliseconds / ratio.milliseconds)) <
+                           std::abs(std::log(equalTime->milliseconds / ratio.milliseconds))))
       equalTime = &r;
-  std::vector<std::pair<GalleryEntry, std::string>> gallery;  // entry, EXR to crop
-  gallery.push_back({{"reference", referenceDescription, "reference.png", "", {}}, "reference.exr"});
-  for (const StudyRun& r : runs) {
+  std::vector<std::pair<GalleryEntry, std::string>> gallery;
+  gallery.push_back({{"reference", s.referenceDescription, "reference.png", "", {}}, "reference.exr"});
+  for (const StudyRun& r : s.runs) {
     const bool show = r.method == "analytic" || &r == equalTime || &r == longest ||
-                      (r.method != "monte-carlo" && r.method != "ratio-frames" && r.spp == shownSpp);
+                      (r.method != "monte-carlo" && r.method != "ratio-frames" && r.spp == s.ShownSpp());
     if (!show) continue;
     std::ostringstream caption;
     caption << std::fixed << std::setprecision(1) << r.milliseconds << " ms";
@@ -457,128 +513,187 @@ int RunStudy(const StudyOptions& o) {
                         caption.str(), r.image, r.errorImage, {}},
                        r.exr});
   }
+  return gallery;
+}
 
-  // The zoomed crops of the regions of interest, every gallery image cut the same way.
-  report.regions = ChooseCropRegions(reference, unshadowed, gbuffer);
-  const int scale = std::max(1, 128 / CropWindowSize(width, height));
+// The zoomed crops of the regions of interest, every gallery image cut the same way; fills
+// the report's regions and gallery.
+void WriteCrops(const Study& s, const Image& unshadowed, std::vector<std::pair<GalleryEntry, std::string>> gallery,
+                StudyReport& report) {
+  report.regions = ChooseCropRegions(s.reference, unshadowed, s.gbuffer);
+  const int scale = std::max(1, 128 / CropWindowSize(s.width, s.height));
   // Each region has its own exposure, the same for every method: AutoExposure of the
   // reference's crop (a highlight would be white at the whole image's).
   std::vector<PngOptions> cropPng;
   for (CropRegion& region : report.regions) {
-    region.exposure = AutoExposure(CropAndEnlarge(reference, region, 1), {});
+    region.exposure = AutoExposure(CropAndEnlarge(s.reference, region, 1), {});
     cropPng.push_back({region.exposure});
   }
   for (auto& [entry, exr] : gallery) {
-    const Image image = ReadExr((out / exr).string());
+    const Image image = ReadExr((s.out / exr).string());
     const std::string stem = fs::path(exr).stem().string();
     for (size_t k = 0; k < report.regions.size(); ++k) {
       const CropRegion& region = report.regions[k];
       const std::string path = "crops/" + region.name + "_" + stem + ".png";
-      WritePng((out / path).string(), CropAndEnlarge(image, region, scale), cropPng[k]);
+      WritePng((s.out / path).string(), CropAndEnlarge(image, region, scale), cropPng[k]);
       entry.crops.push_back(path);
     }
     report.gallery.push_back(entry);
   }
+}
 
-  // The CSV, the plot and, last, the report.
+// The CSVs of the runs and of the stability figure.
+void WriteCsvs(const Study& s, const std::vector<StudyStability>& stability) {
   std::ostringstream csv;
   csv << "method,label,spp,frames,time_ms,rmse,relmse,mrae,ssim,flip_mean,image,exr,error_image\n";
   csv << std::setprecision(8);
-  for (const StudyRun& r : runs)
+  for (const StudyRun& r : s.runs)
     csv << r.method << ',' << r.label << ',' << r.spp << ',' << r.frames << ',' << r.milliseconds << ',' << r.rmse << ',' << r.relMse << ','
         << r.mrae << ',' << r.ssim << ',' << r.flipMean << ',' << r.image << ',' << r.exr << ',' << r.errorImage << '\n';
-  WriteTextFileAtomically((out / "results.csv").string(), csv.str());
+  WriteTextFileAtomically((s.out / "results.csv").string(), csv.str());
   std::ostringstream stabilityCsv;
   stabilityCsv << "configuration,label,still_std,dolly_std,mean_luminance\n" << std::setprecision(8);
   for (const StudyStability& t : stability)
     stabilityCsv << t.key << ',' << t.label << ',' << t.stillStd << ',' << t.dollyStd << ',' << t.meanLuminance << '\n';
-  WriteTextFileAtomically((out / "stability.csv").string(), stabilityCsv.str());
+  WriteTextFileAtomically((s.out / "stability.csv").string(), stabilityCsv.str());
+}
 
-  // One plot per error measure: relative MSE and mean FLIP.
-  auto writePlot = [&](const std::string& file, const std::string& yLabel, double StudyRun::*metric) {
-    LogLogPlot plot;
-    plot.title = "Error against render time (log-log; lower left is better)";
-    plot.xLabel = "time per image, ms (G-buffer included; --frames K: K frames summed; " + std::to_string(threads) +
-                  " threads)";
-    plot.yLabel = yLabel;
-    for (const StudyMethod& m : LightingMethods()) {
-      PlotSeries s{m.label, m.color, {}, false};
-      for (const StudyRun& r : runs)
-        if (r.method == m.key) s.points.push_back({r.milliseconds, r.*metric});
-      plot.series.push_back(s);
-    }
-    PlotSeries analytic{"analytic (no shadows)", "#7f7f7f", {}, false}, mc{"plain Monte Carlo", "#000000", {}, true};
-    for (const StudyRun& r : runs) {
-      if (r.method == "analytic") analytic.points.push_back({r.milliseconds, r.*metric});
-      if (r.method == "monte-carlo") mc.points.push_back({r.milliseconds, r.*metric});
-    }
-    PlotSeries frames{"ratio --frames K (" + std::to_string(shownSpp) + " spp per frame)", "#7b0000", {}, false};
-    for (const StudyRun& r : runs)
-      if (r.method == "ratio-frames") frames.points.push_back({r.milliseconds, r.*metric});
-    if (!frames.points.empty()) plot.series.push_back(frames);
-    plot.series.push_back(analytic);
-    plot.series.push_back(mc);
-    WriteTextFileAtomically((out / file).string(), LogLogPlotSvg(plot));
-  };
-  writePlot("convergence.svg", "relative MSE against the reference", &StudyRun::relMse);
-  writePlot("convergence_flip.svg", "mean FLIP against the reference", &StudyRun::flipMean);
+// One convergence plot (error against time, log-log) of the error measure 'metric'.
+void WriteConvergencePlot(const Study& s, int threads, const std::string& file, const std::string& yLabel,
+                          double StudyRun::*metric) {
+  LogLogPlot plot;
+  plot.title = "Error against render time (log-log; lower left is better)";
+  plot.xLabel = "time per image, ms (G-buffer included; --frames K: K frames summed; " + std::to_string(threads) +
+                " threads)";
+  plot.yLabel = yLabel;
+  for (const StudyMethod& m : LightingMethods()) {
+    PlotSeries series{m.label, m.color, {}, false};
+    for (const StudyRun& r : s.runs)
+      if (r.method == m.key) series.points.push_back({r.milliseconds, r.*metric});
+    plot.series.push_back(series);
+  }
+  PlotSeries analytic{"analytic (no shadows)", "#7f7f7f", {}, false}, mc{"plain Monte Carlo", "#000000", {}, true};
+  for (const StudyRun& r : s.runs) {
+    if (r.method == "analytic") analytic.points.push_back({r.milliseconds, r.*metric});
+    if (r.method == "monte-carlo") mc.points.push_back({r.milliseconds, r.*metric});
+  }
+  PlotSeries frames{"ratio --frames K (" + std::to_string(s.ShownSpp()) + " spp per frame)", "#7b0000", {}, false};
+  for (const StudyRun& r : s.runs)
+    if (r.method == "ratio-frames") frames.points.push_back({r.milliseconds, r.*metric});
+  if (!frames.points.empty()) plot.series.push_back(frames);
+  plot.series.push_back(analytic);
+  plot.series.push_back(mc);
+  WriteTextFileAtomically((s.out / file).string(), LogLogPlotSvg(plot));
+}
 
-  // The light-count sweep: its CSV, its plot (relMSE x time against the light count) and table.
-  if (!o.lightCounts.empty()) {
-    report.lightSweep = lightSweep;
-    report.lightSweepCsv = "lights.csv";
-    report.lightSweepPlot = "lights.svg";
-    report.lightSweepReferenceSpp = o.referenceSpp;
-    WriteTextFileAtomically((out / "lights.csv").string(), LightSweepCsv(report.lightSweep));
-    LogLogPlot plot;
-    plot.title = "Efficiency against the light count (log-log; lower is better)";
-    plot.xLabel = "lights (the scene's first k)";
-    plot.yLabel = "relative MSE x time (ms)";
-    const char* colors[] = {"#d62728", "#ff7f0e", "#8c564b", "#e377c2", "#bcbd22"};
-    std::vector<std::string> labels;
+// The light-count sweep's CSV, its plot (relMSE x time against the light count) and table.
+void WriteLightSweep(const Study& s, const std::vector<LightSweepRun>& lightSweep, StudyReport& report) {
+  report.lightSweep = lightSweep;
+  report.lightSweepCsv = "lights.csv";
+  report.lightSweepPlot = "lights.svg";
+  report.lightSweepReferenceSpp = s.o.referenceSpp;
+  WriteTextFileAtomically((s.out / "lights.csv").string(), LightSweepCsv(report.lightSweep));
+  LogLogPlot plot;
+  plot.title = "Efficiency against the light count (log-log; lower is better)";
+  plot.xLabel = "lights (the scene's first k)";
+  plot.yLabel = "relative MSE x time (ms)";
+  const char* colors[] = {"#d62728", "#ff7f0e", "#8c564b", "#e377c2", "#bcbd22"};
+  std::vector<std::string> labels;
+  for (const LightSweepRun& r : report.lightSweep) {
+    const std::string label = r.method == "monte-carlo" ? r.label + " " + std::to_string(r.rays) + " spp" : r.label;
+    if (std::find(labels.begin(), labels.end(), label) == labels.end()) labels.push_back(label);
+  }
+  for (size_t i = 0; i < labels.size(); ++i) {
+    const bool mc = labels[i].rfind("plain Monte Carlo", 0) == 0;
+    PlotSeries series{labels[i], mc ? "#000000" : colors[i % 5], {}, mc};
     for (const LightSweepRun& r : report.lightSweep) {
       const std::string label = r.method == "monte-carlo" ? r.label + " " + std::to_string(r.rays) + " spp" : r.label;
-      if (std::find(labels.begin(), labels.end(), label) == labels.end()) labels.push_back(label);
+      if (label == labels[i] && r.relMse > 0) series.points.push_back({double(r.lights), r.relMse * r.milliseconds});
     }
-    for (size_t i = 0; i < labels.size(); ++i) {
-      const bool mc = labels[i].rfind("plain Monte Carlo", 0) == 0;
-      PlotSeries series{labels[i], mc ? "#000000" : colors[i % 5], {}, mc};
-      for (const LightSweepRun& r : report.lightSweep) {
-        const std::string label = r.method == "monte-carlo" ? r.label + " " + std::to_string(r.rays) + " spp" : r.label;
-        if (label == labels[i] && r.relMse > 0) series.points.push_back({double(r.lights), r.relMse * r.milliseconds});
-      }
-      plot.series.push_back(series);
-    }
-    WriteTextFileAtomically((out / "lights.svg").string(), LogLogPlotSvg(plot));
+    plot.series.push_back(series);
   }
+  WriteTextFileAtomically((s.out / "lights.svg").string(), LogLogPlotSvg(plot));
+}
+
+// The stability figure's camera path and measurement, in words.
+std::string StabilityDescription(int spp, float dollyStep) {
+  std::ostringstream d;
+  d << std::setprecision(3) << kStabilityFrames << " frames of the still camera, and of a sideways dolly of it that "
+    << "moves a surface at the median depth by " << kStabilityPixels << " pixel per frame (" << dollyStep
+    << " scene units per frame); histories of at most " << kStabilityHistory << " frames, "
+    << spp << " shadow ray" << (spp == 1 ? "" : "s") << " per light per pixel and frame; measured on frames "
+    << kStabilitySkip << " to " << kStabilityFrames - 1;
+  return d.str();
+}
+
+}  // namespace
+
+int RunStudy(const StudyOptions& o) {
+  SetQuiet(o.quiet);
+  // Check every input before writing anything.
+  const fs::path out = CheckStudyOptions(o);
+  std::unique_ptr<tbb::global_control> threadLimit;
+  if (o.threads > 0)
+    threadLimit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, o.threads);
+  const int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
+  const Scene scene = LoadStudyScene(o);
+  const Camera camera = StudyCamera(o, scene);
+  const std::pair<int, int> size = StudyImageSize(o, scene, camera);
+  Image reference = ReadGivenReference(o, size.first, size.second);
+  Info("penumbra study: " + o.scene + ": " + std::to_string(scene.mesh.TriangleCount()) + " triangles, " +
+       std::to_string(scene.lights.size()) + " lights, " + std::to_string(size.first) + "x" +
+       std::to_string(size.second) + ", " + std::to_string(threads) + " threads -> " + out.string());
+
+  CreateOutputFolders(out);
+  ProgressBar progress("study", StudyWork(o), !o.quiet);
+  EmbreeDevice device;
+  const EmbreeScene accel(device, scene);
+  Study s(o, out, scene, accel, camera, size.first, size.second, progress);
+  s.reference = std::move(reference);
+  RenderGBuffer(scene, accel, camera, s.width, s.height, s.gbuffer, s.stats);  // untimed warm-up, and for the crops
+  PrepareReference(s);
+
+  // The measured runs, then the stability figure, the S/U images and the light-count sweep.
+  const Image unshadowed = MeasureAnalytic(s);
+  MeasureLightingMethods(s);
+  MeasureMonteCarlo(s);
+  MeasureAccumulatedRatio(s);
+  const float dollyStep = DollyStep(camera, s.height, MedianDepth(s.gbuffer), kStabilityPixels);
+  const std::vector<StudyStability> stability = MeasureStability(s, dollyStep);
+  WriteShadowRatios(s);
+  const std::vector<LightSweepRun> lightSweep = MeasureLightSweep(s);
+  progress.Done();
+
+  // The write-up: speed-ups, gallery and crops, CSVs, plots and, last, the report.
+  const int shownSpp = s.ShownSpp();
+  const StudyRun& ratio = *FindRun(s.runs, "ratio", shownSpp);
+  StudyReport report;
+  ComputeSpeedups(s.runs, ratio, report);
+  WriteCrops(s, unshadowed, Gallery(s, ratio), report);
+  WriteCsvs(s, stability);
+  WriteConvergencePlot(s, threads, "convergence.svg", "relative MSE against the reference", &StudyRun::relMse);
+  WriteConvergencePlot(s, threads, "convergence_flip.svg", "mean FLIP against the reference", &StudyRun::flipMean);
+  if (!o.lightCounts.empty()) WriteLightSweep(s, lightSweep, report);
 
   report.scene = o.scene;
   report.camera = camera.name;
-  report.width = width, report.height = height;
+  report.width = s.width, report.height = s.height;
   report.lights = int(scene.lights.size());
   report.triangles = scene.mesh.TriangleCount();
   report.threads = threads;
-  report.referenceDescription = referenceDescription;
-  report.exposure = png.exposure;
+  report.referenceDescription = s.referenceDescription;
+  report.exposure = s.png.exposure;
   report.autoExposure = !o.exposure;
   report.shownSpp = shownSpp;
   report.shadowRatio = "shadow_ratio_denoised.png";
   report.shadowRatioRaw = "shadow_ratio_raw.png";
-  report.runs = runs;
+  report.runs = s.runs;
   report.plot = "convergence.svg";
   report.plotFlip = "convergence_flip.svg";
   report.csv = "results.csv";
   report.stability = stability;
   report.stabilityCsv = "stability.csv";
-  {
-    std::ostringstream d;
-    d << std::setprecision(3) << kStabilityFrames << " frames of the still camera, and of a sideways dolly of it that "
-      << "moves a surface at the median depth by " << kStabilityPixels << " pixel per frame (" << dollyStep
-      << " scene units per frame); histories of at most " << kStabilityHistory << " frames, "
-      << shownSpp << " shadow ray" << (shownSpp == 1 ? "" : "s") << " per light per pixel and frame; measured on frames "
-      << kStabilitySkip << " to " << kStabilityFrames - 1;
-    report.stabilityDescription = d.str();
-  }
+  report.stabilityDescription = StabilityDescription(shownSpp, dollyStep);
   WriteTextFileAtomically((out / "report.html").string(), StudyReportHtml(report));
   Info("wrote " + (out / "report.html").string());
   if (report.speedup.valid) {
