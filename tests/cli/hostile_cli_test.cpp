@@ -1,4 +1,4 @@
-// The CLI against what a careless or hostile user gives it (issue 15): inputs that are
+// The CLI against what a careless or hostile user gives it: inputs that are
 // FIFOs, folders or oversized files; outputs that alias an input or are special files; a
 // full disk; numbers that overflow or are not finite. Each ends in time with one
 // "penumbra: error:" line, status 1 (bad input, failed I/O) or 2 (usage), no output and

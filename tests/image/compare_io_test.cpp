@@ -105,8 +105,9 @@ TEST_F(CompareImageIo, ErrorsNameTheFile) {
   // fuzz target's finding, docs/fuzzing.md), with the sizes named.
   const std::string huge = test::DataPath("broken/huge_dimensions.png");
   EXPECT_EQ(message(huge), huge + ": declares 16000x16000 pixels, more than its 69 bytes can hold");
-  // 131 bytes, a 4x1 image with a zTXt chunk that declares 1.6 GB: libpng used to allocate
-  // that before finding the file ends (fuzz_png's finding under fuzz/run.sh 30).
+  // 131 bytes, a 4x1 image with a zTXt chunk that declares 1.6 GB, which libpng would allocate
+  // before finding the file ends were the chunk not skipped (fuzz_png's finding under
+  // fuzz/run.sh 30).
   const std::string chunk = test::DataPath("broken/huge_chunk.png");
   EXPECT_EQ(message(chunk).rfind(chunk + ": cannot read PNG: ", 0), 0u) << message(chunk);
 }
@@ -115,8 +116,8 @@ TEST_F(CompareImageIo, ErrorsNameTheFile) {
 // ReadExr allocates anything for them, with the sizes named.
 TEST_F(CompareImageIo, ExrHeadersThatCannotFitInTheFileAreRefused) {
   // 16000x16000 half RGB, ZIP: 1.5 GB of samples in 8313 bytes (deflate packs at most
-  // 1032:1). Its offset table is whole, so OpenEXR opens it: ReadExr used to allocate the
-  // 3 GB image here, and OpenEXR then found no pixels.
+  // 1032:1). Its offset table is whole, so OpenEXR opens it: without the check ReadExr would
+  // allocate the 3 GB image here, and OpenEXR then find no pixels.
   const std::string huge = test::DataPath("broken/huge_dimensions.exr");
   EXPECT_EQ(ReadError(huge), huge + ": declares 16000x16000 pixels, more than its 8313 bytes can hold");
   // 2^32 x 2^32: its pixel count is 2^64, 0 in 64-bit arithmetic.

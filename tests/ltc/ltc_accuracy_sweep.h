@@ -1,6 +1,6 @@
 #pragma once
 // The accuracy of an LTC lobe against the true GGX.cos lobe (F = 1) over polygonal lights: the
-// measure of issue 12 (docs/ltc.md). For each roughness and view angle the true integrals of
+// measure of docs/ltc.md. For each roughness and view angle the true integrals of
 // f cos over a set of lights placed relative to the view are computed by brute force
 // (test::BrdfPolygonIntegral's visible-normal sampling, one set of samples for all lights) and
 // compared with magnitude x the LTC's horizon-clipped polygon integral. Lights that receive at

@@ -1,4 +1,4 @@
-// The committed LTC table against the true GGX.cos lobe over lights (issue 12's goals): over
+// The committed LTC table against the true GGX.cos lobe over lights (docs/ltc.md's goals): over
 // roughness 0.05-1, view angles 0-85 degrees and lights ahead, overhead, beside, behind and
 // partly below the horizon, small and large, for lights that receive >= 1 % of the lobe:
 // mean relative error <= 1 % and max <= 5 % per roughness. docs/ltc.md has the figures.
@@ -27,9 +27,9 @@ TEST(LtcAccuracy, TableMeetsTheGoalsOverLights) {
   const test::LtcSweepResult r =
       test::SweepLtcError(roughnesses, thetas, test::TableModel, 512, mode == "verbose");
   test::PrintLtcSweep(r, "LTC error", mode == "placements" || mode == "verbose");
-  // The goal is met so far at roughness 0.05, 0.1 and 1 only (docs/ltc.md, issue 12 stays
-  // open): there the goals are asserted. Elsewhere the test asserts only a regression guard
-  // (mean 7 %, max 60 %; the table before issue 12 had 31 % and 588 %), not the goal.
+  // The goal is met at roughness 0.05, 0.1 and 1 only (docs/ltc.md): there the goals are
+  // asserted. Elsewhere the test asserts only a guard against a worse table (mean 7 %,
+  // max 60 %), not the goal.
   for (size_t i = 0; i < roughnesses.size(); ++i) {
     const test::LtcErrorStats& s = r.byRoughness[i];
     const float roughness = roughnesses[i];

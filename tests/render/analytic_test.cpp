@@ -45,9 +45,8 @@ TEST(AnalyticVsReference, DiffuseCornellMatchesWithinMonteCarloError) {
   EXPECT_LT(c.relMse, 1e-6);
 }
 
-// Glossy: the LTC fit's error. Issue 12's goal for whole images: means within 0.5 %
-// (measured 1.0041 and 0.9995, relMSE 7.9e-4 and 5.8e-5; before the fit over lights 0.981
-// and 1.010, 2.3e-3 and 1.8e-3; two-lights' dielectrics and gold before E_S(P) 1.0047, 6.1e-4).
+// Glossy: the LTC fit's error. docs/ltc.md's goal for whole images: means within 0.5 %
+// (measured 1.0041 and 0.9995, relMSE 7.9e-4 and 5.8e-5).
 TEST(AnalyticVsReference, GlossyScenesWithinTheLtcError) {
   for (const char* name : {"glossy/glossy.gltf", "two-lights/two_lights.gltf"}) {
     const Comparison c = CompareWithReference(name, 256);
@@ -58,11 +57,11 @@ TEST(AnalyticVsReference, GlossyScenesWithinTheLtcError) {
 
 // Dielectric floors (F0 = 0.04, F90 = 1): the Fresnel of the specular lobe follows the light
 // (E_S(P), docs/ltc.md "Dielectric Fresnel"); with the lobe's hemispherical albedo alone they
-// were 1.1-3.5 % bright with a diffuse base and 9-18 % without. Issue 12's goal for whole
-// images: means within 1 %, relMSE <= 1e-3. Met with a diffuse base at every roughness (measured
-// 0.2-0.3 %) and on the bare specular floor at roughness 0.25 (0.8 %); missed on the bare floor
-// at 0.5 and 0.75 (1.2 %, 2.5 %: the LTC's own shape error, which the Fresnel no longer hides),
-// where the bound is the 3 % that was measured to hold.
+// would be 1.1-3.5 % bright with a diffuse base and 9-18 % without. docs/ltc.md's goal for
+// whole images: means within 1 %, relMSE <= 1e-3. Met with a diffuse base at every roughness
+// (measured 0.2-0.3 %) and on the bare specular floor at roughness 0.25 (0.8 %); missed on the
+// bare floor at 0.5 and 0.75 (1.2 %, 2.5 %: the LTC's own shape error), where the bound is the
+// 3 % measured to hold.
 TEST(AnalyticVsReference, DielectricFloorsWithinTheLtcError) {
   for (const float roughness : {0.25f, 0.5f, 0.75f})
     for (const float base : {0.0f, 0.6f}) {

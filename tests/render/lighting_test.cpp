@@ -159,9 +159,9 @@ TEST(Lighting, LambertianRatioConvergesToTheReference) {
 // estimate cancels in the ratio, leaving the visibility noise of the penumbra alone.
 // The bundled glossy scene's highlight is cut by the sphere's and box's reflections: where the
 // few lobe samples miss the light, the ratio falls back on the visibility of low-weight light
-// samples, and at 1-2 spp it is worse than stochastic there (figures in the issue note; the
-// denoiser pools the neighbours' samples). Lobe samples conditioned on the light
-// (--shadow-sampling conditioned) cut that error 2-5x. Average visibility stays wrong as the
+// samples, and at 1-2 spp it is worse than stochastic there (the denoiser pools the
+// neighbours' samples). Lobe samples conditioned on the light (--shadow-sampling conditioned)
+// cut that error 2-5x (docs/methods.md, "Conditioned lobe samples"). Average visibility stays wrong as the
 // rays grow, the ratio converges.
 TEST(Lighting, RatioBeatsStochasticOnGlossyReceivers) {
   struct Figures {

@@ -1,8 +1,8 @@
-// The reference renderer against Blender Cycles (tests/data/validation, from
-// shared/validation): per-channel means within 1%, and a relative MSE no larger than
-// both renderers' Monte Carlo noise explain. On the Lambertian Cornell box, where the LTC is
-// exact, also the ratio estimator accumulated over jittered frames (TemporalRenderer): no
-// further from Cycles than Monte Carlo with as many samples per pixel.
+// The reference renderer against Blender Cycles (tests/data/validation): per-channel means
+// within 1%, and a relative MSE no larger than both renderers' Monte Carlo noise explain. On
+// the Lambertian Cornell box, where the LTC is exact, also the ratio estimator accumulated
+// over jittered frames (TemporalRenderer): no further from Cycles than Monte Carlo with as
+// many samples per pixel.
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

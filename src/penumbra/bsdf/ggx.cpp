@@ -9,10 +9,10 @@ namespace penumbra {
 float Ggx::D(Vec3f h) const {
   if (h.z <= 0) return 0;
   const float a2 = alpha * alpha;
-  // t = cos^2 (a2 - 1) + 1 = sin^2 + a2 cos^2. Fix (tests/bsdf/bsdf_test.cpp,
-  // Ggx.DistributionIsNormalised): the form 1 - cos^2 (1 - a2) cancels near the normal, where
-  // t ~ a2, and lost D's normalisation at small alpha (1.1 % at alpha = 1e-3, with errors up to
-  // 12 % at single directions from the rounding of h.z); x^2 + y^2 keeps full precision.
+  // t = cos^2 (a2 - 1) + 1 = sin^2 + a2 cos^2, with sin^2 as x^2 + y^2, which keeps full
+  // precision: the form 1 - cos^2 (1 - a2) cancels near the normal, where t ~ a2, and loses
+  // D's normalisation at small alpha (1.1 % at alpha = 1e-3, with errors up to 12 % at single
+  // directions from the rounding of h.z; tests/bsdf/bsdf_test.cpp, Ggx.DistributionIsNormalised).
   const float t = (h.x * h.x + h.y * h.y) + a2 * (h.z * h.z);
   return a2 / (Pi * t * t);
 }

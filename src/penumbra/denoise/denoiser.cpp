@@ -23,7 +23,7 @@ using denoise_detail::KeepBits;
 using denoise_detail::LaneMask;
 using denoise_detail::SelectBits;
 
-// Below this luminance of U_N the ratio S_N/U_N is undefined and taken as 1 (docs/design.md).
+// The fused filter and composite pass works on tiles this size, the largest the filter takes.
 constexpr int TileSize = TileFilter::MaxTile;
 
 // Compiled for AVX2 too where the compiler can dispatch at run time (the same bits).

@@ -46,10 +46,10 @@ PolygonLight::PolygonLight(std::vector<Vec3f> vertices, Vec3f radiance, bool two
     const Vec3f e0 = vertices_[(i + 1) % n] - vertices_[i], e1 = vertices_[(i + 2) % n] - vertices_[(i + 1) % n];
     if (Dot(Cross(e0, e1), normal_) < -1e-6f * extent * extent)
       throw std::invalid_argument("light polygon is not convex");
-    // Fix (tests/lights/polygon_light_test.cpp, RejectsInvalidPolygons): turns of one sign do not
-    // make a polygon convex. A pentagram (vertices 0 2 4 1 3 of a pentagon) turns the same way at
-    // every vertex but winds twice, so its fan triangles overlap and SolidAngle(), Sample() and
-    // PDF() disagree. Convex: every vertex lies on the inner side of every edge.
+    // Turns of one sign do not make a polygon convex. A pentagram (vertices 0 2 4 1 3 of a
+    // pentagon) turns the same way at every vertex but winds twice, so its fan triangles overlap
+    // and SolidAngle(), Sample() and PDF() would disagree. Convex: every vertex lies on the
+    // inner side of every edge (tests/lights/polygon_light_test.cpp, RejectsInvalidPolygons).
     for (size_t j = 0; j < n; ++j)
       if (Dot(Cross(e0, vertices_[j] - vertices_[i]), normal_) < -1e-6f * extent * extent)
         throw std::invalid_argument("light polygon is not convex");

@@ -17,7 +17,7 @@
 //     [[a, 0, b], [0, c, 0], [d, 0, 1]]); LtcFrame::Average fixes Z to the lobe's average
 //     direction as LTC 2016's code does, LtcFrame::Normal fixes Z = N (phi = 0: M itself is
 //     [[m11, 0, m13], [0, m22, 0], [0, 0, 1]]). Measured over polygon lights, Fitted has the
-//     lowest mean error at every roughness and Normal the highest (see the issue's note);
+//     lowest mean error at every roughness and Normal the highest;
 //   - warm start from the neighbouring entry: the table is walked from roughness 1 down at
 //     theta_o = 0 (where M is isotropic: m22 = m11, m13 = 0, phi = 0, one parameter), and from
 //     theta_o = 0 up within each roughness row (rows are independent, and fitted in parallel).
@@ -81,7 +81,7 @@ class LtcFitError {
   std::vector<BrdfSample> brdfSamples_;
 };
 
-// The error that polygon integrals see (issue 12, docs/ltc.md): over a fixed set of square
+// The error that polygon integrals see (docs/ltc.md): over a fixed set of square
 // lights around the hemisphere (LtcFitPolygons: centres every 15 degrees of elevation from 0
 // to 88 and 30 degrees of azimuth on one side of the plane of wo, the lobe being symmetric
 // about it; three sizes, 0.03 to 1.6 sr, and the whole sky), the mean of

@@ -73,7 +73,7 @@ struct LtcLookup {
   float magnitude = 1;  // A
   float fresnel = 0;    // B
   float cosineWeight = 0;  // w
-  // The normalised specular integral of a light (issue 12, docs/ltc.md): the lobe is modelled
+  // The normalised specular integral of a light (docs/ltc.md): the lobe is modelled
   // as A [(1 - w) D / H + w D_cos], D the LTC horizon-clipped, H its mass above the horizon
   // (Ltc::HorizonFraction; so the whole sky receives exactly A) and D_cos the clamped cosine,
   // whose integral over the light (Lambert's, I_D) the shader has anyway. Given the LTC's

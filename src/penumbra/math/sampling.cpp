@@ -41,10 +41,10 @@ std::optional<SphericalSample> SampleSphericalTriangle(Vec3f p, Vec3f a, Vec3f b
   nAB = Normalize(nAB);
   nCA = Normalize(nCA);
 
-  // Interior angle at A, and the solid angle.
-  // Fix (tests/math/sampling_test.cpp, Grazing): the area is Van Oosterom & Strackee's, as in
+  // Interior angle at A, and the solid angle. The area is Van Oosterom & Strackee's, as in
   // SphericalTriangleArea (so pdf = 1 / SphericalTriangleArea exactly), not Girard's
-  // alpha + beta + gamma - pi, which cancels in float for small and thin triangles.
+  // alpha + beta + gamma - pi, which cancels in float for small and thin triangles
+  // (tests/math/sampling_test.cpp, Grazing).
   const float alpha = AngleBetween(nAB, -nCA);
   const float area = 2 * std::atan2(std::abs(Dot(A, Cross(B, C))), 1 + Dot(A, B) + Dot(B, C) + Dot(C, A));
   if (!(area > 1e-7f)) return std::nullopt;
@@ -101,10 +101,10 @@ double DotD(Vec3f a, Vec3f b) { return double(a.x) * b.x + double(a.y) * b.y + d
 }  // namespace
 
 SphericalRectangle::SphericalRectangle(Vec3f p, Vec3f corner, Vec3f edgeU, Vec3f edgeV) : o_(p) {
-  // Fix (tests/math/sampling_test.cpp, SphericalRectangleTest Grazing and VeryFar): the solid
-  // angle g0 + g1 + g2 + g3 - 2 pi cancels, and in float it was off by up to 5e-4 (relative) at
-  // 1.5e-3 sr, so Sample() swept a wrong range of angles and piled samples onto an edge. The
-  // constructor and Sample() now compute in double; the interface stays float.
+  // The constructor and Sample() compute in double (the interface stays float): the solid
+  // angle g0 + g1 + g2 + g3 - 2 pi cancels, in float by up to 5e-4 (relative) at 1.5e-3 sr, so
+  // that Sample() would sweep a wrong range of angles and pile samples onto an edge
+  // (tests/math/sampling_test.cpp, SphericalRectangleTest Grazing and VeryFar).
   // Local reference system R = (x, y, z) with the rectangle in the plane z = z0 < 0.
   const double exl = std::sqrt(DotD(edgeU, edgeU)), eyl = std::sqrt(DotD(edgeV, edgeV));
   x_ = edgeU / float(exl);

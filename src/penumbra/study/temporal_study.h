@@ -1,5 +1,5 @@
 #pragma once
-// The study's temporal measurements (issue 11, docs/study.md): the progressive still of a
+// The study's temporal measurements (docs/study.md): the progressive still of a
 // static camera accumulated over K frames, and the flicker of a moving camera.
 
 #include <vector>
