@@ -579,7 +579,7 @@ int RunStudyCommand(const StudyArgs& args) {
 }
 
 // Exit status of compare when --threshold fails (README, "Errors and exit status").
-constexpr int kThresholdFailed = 3;
+constexpr int ThresholdFailed = 3;
 
 struct CompareArgs {
   std::string test, reference, emission;  // test: the candidate
@@ -587,7 +587,7 @@ struct CompareArgs {
   std::string metric;  // empty: flip
   std::optional<double> threshold;
   std::string flip = "auto";
-  float ppd = kDefaultPixelsPerDegree;
+  float ppd = DefaultPixelsPerDegree;
 };
 
 // Exit status: 0, or 2 when --threshold is given and the metric fails it.
@@ -623,7 +623,7 @@ int RunCompare(const CompareArgs& args) {
   std::fputs(ComparisonTable(report, args.test, args.reference, threshold).c_str(), stdout);
   if (!args.errorImage.empty()) WritePng(args.errorImage, ComparisonErrorImage(report, mask));
   if (!args.json.empty()) WriteTextFileAtomically(args.json, ComparisonJson(report, args.test, args.reference, threshold));
-  return threshold && !threshold->pass ? kThresholdFailed : 0;
+  return threshold && !threshold->pass ? ThresholdFailed : 0;
 }
 
 }  // namespace

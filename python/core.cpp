@@ -678,7 +678,7 @@ rays per light per pixel per frame; history_limit 0 = unlimited (what `penumbra 
       "without yfov_degrees.");
 
   m.def("_compare", &Compare, py::arg("candidate"), py::arg("reference"), py::arg("emission") = py::none(),
-        py::arg("flip") = "auto", py::arg("pixels_per_degree") = kDefaultPixelsPerDegree, py::arg("error_map") = false);
+        py::arg("flip") = "auto", py::arg("pixels_per_degree") = DefaultPixelsPerDegree, py::arg("error_map") = false);
   m.def("read_image", &ReadImageFile, py::arg("path"),
         "Reads an EXR (linear float RGB or Y) or PNG (8/16-bit, decoded from sRGB to linear) as float32 H x W x 3 "
         "(H x W for one channel).");

@@ -53,7 +53,7 @@ double UniformFieldFlip(Vec3f a, Vec3f b) {
 
 TEST(Flip, PixelsPerDegreeOfThePapersMonitor) {
   EXPECT_NEAR(PixelsPerDegree(0.7f, 3840, 0.7f), 67.0206f, 1e-3f);
-  EXPECT_NEAR(kDefaultPixelsPerDegree, 67.0206f, 1e-3f);
+  EXPECT_NEAR(DefaultPixelsPerDegree, 67.0206f, 1e-3f);
 }
 
 TEST(Flip, IdenticalImagesGiveZero) {

@@ -18,7 +18,7 @@ FlipVariant DefaultFlipVariant(const std::string& referencePath);
 
 struct CompareOptions {
   FlipVariant flip = FlipVariant::Hdr;
-  float pixelsPerDegree = kDefaultPixelsPerDegree;
+  float pixelsPerDegree = DefaultPixelsPerDegree;
 };
 
 struct ComparisonReport {
@@ -28,7 +28,7 @@ struct ComparisonReport {
   PixelErrors errors;  // RMSE, MSE, relMSE, MRAE
   ChannelMetric ssim;
   FlipVariant flipVariant = FlipVariant::Hdr;
-  float pixelsPerDegree = kDefaultPixelsPerDegree;
+  float pixelsPerDegree = DefaultPixelsPerDegree;
   FlipStatistics flip;
   float startExposure = 0, stopExposure = 0;  // HDR-FLIP only
   int exposures = 0;

@@ -11,7 +11,7 @@ namespace penumbra {
 
 namespace {
 
-constexpr int kBandRows = 64;
+constexpr int BandRows = 64;
 
 int Radius(const std::vector<float>& kernel) {
   if (kernel.size() % 2 != 1) throw std::invalid_argument("filter kernels must have an odd number of taps");
@@ -57,8 +57,8 @@ void FilterSeparably(int width, int height, int inputs, const std::vector<RowSta
     for (const RowStage& s : rowStages) factorsX.push_back(RenormalizationFactors(s.kernel, width));
     for (const ColumnStage& s : columnStages) factorsY.push_back(RenormalizationFactors(s.kernel, height));
   }
-  const int paddedWidth = width + 2 * padX, bandCapacity = kBandRows + 2 * haloY;
-  const int bands = (height + kBandRows - 1) / kBandRows;
+  const int paddedWidth = width + 2 * padX, bandCapacity = BandRows + 2 * haloY;
+  const int bands = (height + BandRows - 1) / BandRows;
 
   tbb::parallel_for(tbb::blocked_range<int>(0, bands, 1), [&](const tbb::blocked_range<int>& range) {
     // Scratch: padded input rows, the band's row-stage outputs, one row of column outputs.
@@ -74,7 +74,7 @@ void FilterSeparably(int width, int height, int inputs, const std::vector<RowSta
     auto stageRow = [&](size_t stage, int bandRow) { return rowBase + (stage * bandCapacity + bandRow) * width; };
 
     for (int band = range.begin(); band != range.end(); ++band) {
-      const int y0 = band * kBandRows, y1 = std::min(height, y0 + kBandRows);
+      const int y0 = band * BandRows, y1 = std::min(height, y0 + BandRows);
       const int first = y0 - haloY, last = y1 + haloY;  // source rows [first, last)
 
       // Filter along rows every source row the band's columns reach.

@@ -13,7 +13,7 @@ namespace penumbra {
 namespace {
 
 // Entries 0, 16, 32, ..., 240 and 255 of matplotlib's 256-entry magma table.
-constexpr std::array<Vec3f, 17> kMagmaSamples = {{
+constexpr std::array<Vec3f, 17> MagmaSamples = {{
     {0.001462f, 0.000466f, 0.013866f}, {0.039608f, 0.031090f, 0.133515f}, {0.113094f, 0.065492f, 0.276784f},
     {0.211718f, 0.061992f, 0.418647f}, {0.316654f, 0.071690f, 0.485380f}, {0.414709f, 0.110431f, 0.504662f},
     {0.512831f, 0.148179f, 0.507648f}, {0.613617f, 0.181811f, 0.498536f}, {0.716387f, 0.214982f, 0.475290f},
@@ -27,7 +27,7 @@ struct Glyph {
   char c;
   std::array<uint8_t, 5> rows;
 };
-constexpr Glyph kFont[] = {
+constexpr Glyph FontGlyphs[] = {
     {'0', {7, 5, 5, 5, 7}}, {'1', {2, 6, 2, 2, 7}}, {'2', {7, 1, 7, 4, 7}}, {'3', {7, 1, 3, 1, 7}},
     {'4', {5, 5, 7, 1, 1}}, {'5', {7, 4, 7, 1, 7}}, {'6', {7, 4, 7, 5, 7}}, {'7', {7, 1, 1, 2, 2}},
     {'8', {7, 5, 7, 5, 7}}, {'9', {7, 5, 7, 1, 7}}, {'A', {2, 5, 7, 5, 5}}, {'B', {6, 5, 6, 5, 6}},
@@ -44,7 +44,7 @@ constexpr Glyph kFont[] = {
 
 const Glyph* FindGlyph(char c) {
   c = char(std::toupper(static_cast<unsigned char>(c)));
-  for (const Glyph& g : kFont)
+  for (const Glyph& g : FontGlyphs)
     if (g.c == c) return &g;
   return nullptr;
 }
@@ -77,11 +77,11 @@ void DrawText(Image& image, int x, int y, const std::string& text, int scale, Ve
 }  // namespace
 
 Vec3f Magma(float t) {
-  constexpr int last = int(kMagmaSamples.size()) - 1;
+  constexpr int last = int(MagmaSamples.size()) - 1;
   const float index = Clamp(std::isfinite(t) ? t : 1.0f, 0, 1) * 255;  // position in the 256-entry table
   const int k = std::min(int(index / 16), last - 1);
   const float lo = 16.0f * k, hi = k + 1 == last ? 255.0f : 16.0f * (k + 1);
-  return Lerp((index - lo) / (hi - lo), kMagmaSamples[k], kMagmaSamples[k + 1]);
+  return Lerp((index - lo) / (hi - lo), MagmaSamples[k], MagmaSamples[k + 1]);
 }
 
 // Layout, in font-scale units s: 2 gap, 5 caption, 2 gap, 6 bar, 1 tick, 1 gap, 5 labels, 2 gap.

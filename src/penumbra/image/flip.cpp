@@ -16,9 +16,9 @@ Image Plane(const Image& like) { return Image(like.Width(), like.Height(), 1); }
 // ------------------------------------------------------------------------------ colour spaces
 
 // Linear Rec. 709 / sRGB primaries with D65 white (IEC 61966-2-1) to CIE XYZ, and back.
-constexpr float kXyzFromRgb[3][3] = {
+constexpr float XyzFromRgb[3][3] = {
     {0.4123908f, 0.3575843f, 0.1804808f}, {0.2126390f, 0.7151687f, 0.0721923f}, {0.0193308f, 0.1191948f, 0.9505322f}};
-constexpr float kRgbFromXyz[3][3] = {
+constexpr float RgbFromXyz[3][3] = {
     {3.2409699f, -1.5373832f, -0.4986108f}, {-0.9692436f, 1.8759675f, 0.0415551f}, {0.0556301f, -0.2039770f, 1.0569715f}};
 
 constexpr Vec3f Multiply(const float m[3][3], Vec3f v) {
@@ -27,17 +27,17 @@ constexpr Vec3f Multiply(const float m[3][3], Vec3f v) {
 }
 
 // The reference white (Xn, Yn, Zn): RGB (1, 1, 1), so that grey has a = b = 0 exactly.
-constexpr Vec3f kWhite = Multiply(kXyzFromRgb, Vec3f(1));
+constexpr Vec3f WhiteXyz = Multiply(XyzFromRgb, Vec3f(1));
 
 // YyCxCz, the linearised CIELAB opponent space in which FLIP filters (FLIP Sec. 4.1):
 // CIELAB with the cube root left out, so that spatial filtering is linear in XYZ.
 Vec3f YccFromXyz(Vec3f xyz) {
-  const Vec3f n = xyz / kWhite;
+  const Vec3f n = xyz / WhiteXyz;
   return {116 * n.y - 16, 500 * (n.x - n.y), 200 * (n.y - n.z)};
 }
 Vec3f XyzFromYcc(Vec3f ycc) {
   const float y = (ycc.x + 16) / 116;
-  return Vec3f{y + ycc.y / 500, y, y - ycc.z / 200} * kWhite;
+  return Vec3f{y + ycc.y / 500, y, y - ycc.z / 200} * WhiteXyz;
 }
 
 // CIELAB (CIE 15:2004) with the Hunt adjustment of FLIP Sec. 4.1: chroma scaled by
@@ -47,7 +47,7 @@ float LabF(float t) {
   return t > delta * delta * delta ? std::cbrt(t) : t / (3 * delta * delta) + 4.0f / 29.0f;
 }
 Vec3f HuntLabFromRgb(Vec3f rgb) {
-  const Vec3f n = Multiply(kXyzFromRgb, rgb) / kWhite;
+  const Vec3f n = Multiply(XyzFromRgb, rgb) / WhiteXyz;
   const float fx = LabF(n.x), fy = LabF(n.y), fz = LabF(n.z);
   const float L = 116 * fy - 16;
   return {L, 0.01f * L * 500 * (fx - fy), 0.01f * L * 200 * (fy - fz)};
@@ -163,12 +163,12 @@ FlipKernels MakeKernels(float ppd) {
 // The filter bank of both images. Per image i: inputs 4i + (Yy, Cx, Cz, Y / Yn); row stages
 // 7i + (CSF on Yy, Cx, Cz twice; feature Gaussian, first and second derivative on Y / Yn);
 // column stages 8i + (the four CSF ones; d/dx, d/dy, d2/dx2, d2/dy2).
-constexpr int kInputsPerImage = 4, kRowStagesPerImage = 7, kColumnStagesPerImage = 8;
+constexpr int InputsPerImage = 4, RowStagesPerImage = 7, ColumnStagesPerImage = 8;
 
 void MakeFilterBank(const FlipKernels& k, std::vector<RowStage>& rows, std::vector<ColumnStage>& columns) {
   const FeatureKernels& f = k.features;
   for (int image = 0; image < 2; ++image) {
-    const int in = kInputsPerImage * image, row = kRowStagesPerImage * image;
+    const int in = InputsPerImage * image, row = RowStagesPerImage * image;
     rows.insert(rows.end(), {{in + 0, k.csf.y}, {in + 1, k.csf.cx}, {in + 2, k.csf.cz1}, {in + 2, k.csf.cz2},
                              {in + 3, f.gaussian}, {in + 3, f.first}, {in + 3, f.second}});
     columns.insert(columns.end(), {{row + 0, k.csf.y}, {row + 1, k.csf.cx}, {row + 2, k.csf.cz1}, {row + 3, k.csf.cz2},
@@ -187,20 +187,20 @@ void ComputeFlip(const Image& test, const Image& reference, const FlipKernels& k
   const float cmax = MaxColorDistance(), pccmax = FlipConstants::pc * cmax;
   const Image* images[2] = {&test, &reference};
   FilterSeparably(
-      w, test.Height(), 2 * kInputsPerImage, rows, columns, Border::Clamp,
+      w, test.Height(), 2 * InputsPerImage, rows, columns, Border::Clamp,
       // Exposure and tone map, then linear RGB -> XYZ -> YyCxCz, and the luminance Y / Yn in
       // [0, 1] for the feature detectors.
       [&](int y, float* const* in) {
         for (int image = 0; image < 2; ++image) {
-          float* const* out = in + kInputsPerImage * image;
+          float* const* out = in + InputsPerImage * image;
           for (int x = 0; x < w; ++x) {
             const Vec3f v = images[image]->Rgb(x, y) * scale;
             const Vec3f rgb{ToneMap(v.x, toneMapper), ToneMap(v.y, toneMapper), ToneMap(v.z, toneMapper)};
-            const Vec3f xyz = Multiply(kXyzFromRgb, rgb), ycc = YccFromXyz(xyz);
+            const Vec3f xyz = Multiply(XyzFromRgb, rgb), ycc = YccFromXyz(xyz);
             out[0][x] = ycc.x;
             out[1][x] = ycc.y;
             out[2][x] = ycc.z;
-            out[3][x] = xyz.y / kWhite.y;
+            out[3][x] = xyz.y / WhiteXyz.y;
           }
         }
       },
@@ -212,9 +212,9 @@ void ComputeFlip(const Image& test, const Image& reference, const FlipKernels& k
           Vec3f lab[2];
           float edges[2], points[2];
           for (int image = 0; image < 2; ++image) {
-            const float* const* f = filtered + kColumnStagesPerImage * image;
+            const float* const* f = filtered + ColumnStagesPerImage * image;
             const Vec3f ycc{f[0][x], f[1][x], f[2][x] + f[3][x]};
-            lab[image] = HuntLabFromRgb(Clamp01(Multiply(kRgbFromXyz, XyzFromYcc(ycc))));
+            lab[image] = HuntLabFromRgb(Clamp01(Multiply(RgbFromXyz, XyzFromYcc(ycc))));
             edges[image] = std::sqrt(f[4][x] * f[4][x] + f[5][x] * f[5][x]);
             points[image] = std::sqrt(f[6][x] * f[6][x] + f[7][x] * f[7][x]);
           }

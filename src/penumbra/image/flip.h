@@ -18,7 +18,7 @@ namespace penumbra {
 // 'resolutionX' pixels, watched from 'distance' metres.
 float PixelsPerDegree(float distance, float resolutionX, float monitorWidth);
 // The paper's default viewer: 0.7 m from a 0.7 m wide 3840-pixel monitor (67.02 ppd).
-inline const float kDefaultPixelsPerDegree = PixelsPerDegree(0.7f, 3840.0f, 0.7f);
+inline const float DefaultPixelsPerDegree = PixelsPerDegree(0.7f, 3840.0f, 0.7f);
 
 // The parameters of the paper (Sec. 4-5), fixed.
 struct FlipConstants {
@@ -31,7 +31,7 @@ struct FlipConstants {
 
 // LDR-FLIP of two linear-RGB images (the sRGB-decoded pixels of LDR images), values
 // clamped to [0, 1]. Returns the FLIP map (one channel, the images' size).
-Image LdrFlip(const Image& test, const Image& reference, float pixelsPerDegree = kDefaultPixelsPerDegree);
+Image LdrFlip(const Image& test, const Image& reference, float pixelsPerDegree = DefaultPixelsPerDegree);
 
 // HDR-FLIP's tone mappers. Aces: the ACES filmic fit of Narkowicz 2015 with its 0.6
 // pre-exposure cancelled (the paper's choice); Clamp: no tone curve at all (values are
@@ -40,7 +40,7 @@ enum class ToneMapper { Aces, Clamp };
 float ToneMap(float value, ToneMapper toneMapper);
 
 struct HdrFlipOptions {
-  float pixelsPerDegree = kDefaultPixelsPerDegree;
+  float pixelsPerDegree = DefaultPixelsPerDegree;
   ToneMapper toneMapper = ToneMapper::Aces;
   // Exposures in stops; unset: from the reference (HdrFlipExposureRange).
   std::optional<float> startExposure, stopExposure;

@@ -39,7 +39,7 @@ void UseExrThreads() {
 
 
 // Images beyond this are refused rather than allocated (as big as the largest render).
-constexpr uint64_t kMaxImagePixels = uint64_t(16384) * 16384;
+constexpr uint64_t MaxImagePixels = uint64_t(16384) * 16384;
 
 std::string TooManyPixels(int64_t w, int64_t h) {
   return "is " + std::to_string(w) + "x" + std::to_string(h) + " pixels, more than the 16384x16384 penumbra reads";
@@ -115,7 +115,7 @@ uint64_t RawSampleBytes(const Imf::Header& header, uint64_t w, uint64_t h) {
 }
 
 // Throws InputError unless the header's data window can be read from a file of
-// 'fileBytes': w x h within kMaxImagePixels, its raw samples within the file's bytes times
+// 'fileBytes': w x h within MaxImagePixels, its raw samples within the file's bytes times
 // the compression's ratio, and its chunks (each with an 8-byte entry in the offset table)
 // within the file. Checked before Imf::InputFile, which allocates the offset table and
 // chunk buffers from the header, and before the image is allocated.
@@ -123,7 +123,7 @@ void CheckExrHeader(const std::string& path, const Imf::Header& header, uint64_t
   const Imath::Box2i dw = header.dataWindow();
   const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
   if (w < 1 || h < 1) throw InputError(path, "has an empty data window");
-  if (uint64_t(w) > kMaxImagePixels / uint64_t(h)) throw InputError(path, TooManyPixels(w, h));
+  if (uint64_t(w) > MaxImagePixels / uint64_t(h)) throw InputError(path, TooManyPixels(w, h));
   const ExrCompressionLimits limits = CompressionLimits(header.compression());
   const auto declares = [&](const std::string& what) {
     return "declares " + std::to_string(w) + "x" + std::to_string(h) + " pixels" + what + ", more than its " +
@@ -375,8 +375,8 @@ Image ReadPng(const std::string& path) {
   // The ancillary chunks libpng reads whole into a buffer of their declared length (up to
   // 2 GiB, allocated before reading: fuzz_png's finding, 131 bytes with a zTXt chunk of
   // 1.6 GB) are text and metadata penumbra does not use: skipped unread, as unknown ones are.
-  static const png_byte kSkipped[] = "tEXt\0zTXt\0iTXt\0iCCP\0sPLT\0eXIf\0pCAL\0sCAL";
-  png_set_keep_unknown_chunks(png, PNG_HANDLE_CHUNK_NEVER, kSkipped, int(sizeof kSkipped / 5));
+  static const png_byte SkippedChunks[] = "tEXt\0zTXt\0iTXt\0iCCP\0sPLT\0eXIf\0pCAL\0sCAL";
+  png_set_keep_unknown_chunks(png, PNG_HANDLE_CHUNK_NEVER, SkippedChunks, int(sizeof SkippedChunks / 5));
   png_read_info(png, info);
   // A header can declare any size: before allocating, the pixels must fit in the file. Its
   // image data, one filter byte and w samples per row (PNG sec. 7), is deflated, and deflate
@@ -404,7 +404,7 @@ Image ReadPng(const std::string& path) {
   png_read_update_info(png, info);
 
   const int w = int(png_get_image_width(png, info)), h = int(png_get_image_height(png, info));
-  if (uint64_t(w) * uint64_t(h) > kMaxImagePixels) {
+  if (uint64_t(w) * uint64_t(h) > MaxImagePixels) {
     png_destroy_read_struct(&png, &info, nullptr);
     std::fclose(fp);
     throw InputError(path, TooManyPixels(w, h));

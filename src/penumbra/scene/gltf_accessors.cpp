@@ -13,7 +13,7 @@ namespace {
 
 // The most elements penumbra makes up for an accessor without a bufferView (zeros), so that a
 // few bytes of JSON cannot ask for gigabytes.
-constexpr size_t kMaxZeroFilledElements = size_t(1) << 24;
+constexpr size_t MaxZeroFilledElements = size_t(1) << 24;
 
 // Little-endian unsigned integer of 1, 2 or 4 bytes (glTF 2.0 sec. 3.6.2.2: data is little-endian).
 uint32_t ReadUnsigned(const uint8_t* p, int size) {
@@ -104,9 +104,9 @@ std::vector<uint8_t> GltfAccessors::Elements(const tinygltf::Accessor& accessor,
     out.resize(accessor.count * elementSize);  // no overflow: ViewData bounded it by the buffer
     for (size_t i = 0; i < accessor.count; ++i) std::memcpy(&out[i * elementSize], data + i * stride, elementSize);
   } else {
-    if (accessor.count > kMaxZeroFilledElements)
+    if (accessor.count > MaxZeroFilledElements)
       Fail(what + ": an accessor without a bufferView of " + std::to_string(accessor.count) +
-           " elements, more than the " + std::to_string(kMaxZeroFilledElements) + " penumbra reads");
+           " elements, more than the " + std::to_string(MaxZeroFilledElements) + " penumbra reads");
     out.assign(accessor.count * elementSize, 0);
   }
   if (!accessor.sparse.isSparse) return out;

@@ -590,13 +590,13 @@ struct GltfFiles {
   }
 
   std::vector<unsigned char> ReadFile(const std::string& path) {
-    InputFile file(path, kAnyFileSize);
+    InputFile file(path, AnyFileSize);
     // tinygltf reads the buffers in order, before any image: the first buffer not yet read
     // that names this file is the one asked for.
     const auto buffer =
         std::find_if(buffers.begin(), buffers.end(), [&](const ExternalBuffer& b) { return b.id == file.Id(); });
     if (buffer == buffers.end()) {
-      file.CheckSize(kMaxInputFileBytes);
+      file.CheckSize(MaxInputFileBytes);
       return file.Read(file.Size());
     }
     const ExternalBuffer b = *buffer;
@@ -605,8 +605,8 @@ struct GltfFiles {
     const std::string what = name + "'s byteLength of " + ByteCount(b.byteLength);
     if (b.byteLength == 0) throw InputError(path, name + " declares a byteLength of 0 (glTF 2.0 requires at least 1)");
     if (b.byteLength > file.Size()) throw InputError(path, "is " + ByteCount(file.Size()) + ", shorter than " + what);
-    if (b.byteLength > kMaxInputFileBytes)
-      throw InputError(path, what + " is more than the " + ByteCount(kMaxInputFileBytes) + " penumbra reads from one file");
+    if (b.byteLength > MaxInputFileBytes)
+      throw InputError(path, what + " is more than the " + ByteCount(MaxInputFileBytes) + " penumbra reads from one file");
     return file.Read(b.byteLength);
   }
 };
@@ -629,7 +629,7 @@ Scene LoadGltf(const std::string& path) {
   if (binary) CheckGlbContainer(path, file);
   const std::string baseDir = std::filesystem::path(path).parent_path().string();
   files.buffers = ExternalBuffers(GltfJson(file, binary), baseDir);
-  // kMaxInputFileBytes (2 GiB) fits tinygltf's unsigned int length.
+  // MaxInputFileBytes (2 GiB) fits tinygltf's unsigned int length.
   const bool ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, file.data(), unsigned(file.size()), baseDir)
                          : loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(file.data()),
                                                       unsigned(file.size()), baseDir);

@@ -20,7 +20,7 @@ std::string Number(double v, int digits = 4) {
 }
 
 // What each method is, for a reader who has not seen the code or the paper.
-const char* kMethods = R"(
+const char* MethodsHtml = R"(
 <dl>
 <dt>reference</dt><dd>Monte Carlo ground truth: many random directions per pixel towards the lights and the
 material, each checked for occluders with a shadow ray. Slow but exact in the limit.</dd>
@@ -113,7 +113,7 @@ std::string StudyReportHtml(const StudyReport& r) {
   h << "<p>The ratio estimator is consistent but not unbiased (the LTC fit and the denoiser), so its error stops "
        "falling at some point while Monte Carlo's keeps falling: the speed-up holds at the error level named.</p>\n</div>\n";
 
-  h << "<h2>The methods</h2>\n" << kMethods;
+  h << "<h2>The methods</h2>\n" << MethodsHtml;
 
   // The gallery.
   h << "<h2>Images</h2>\n<p>The G-buffer methods at " << r.shownSpp << " shadow ray" << (r.shownSpp == 1 ? "" : "s")

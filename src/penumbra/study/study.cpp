@@ -149,11 +149,11 @@ TemporalOptions TemporalMethod(Method method, int spp, uint64_t seed, int histor
 }
 
 // The camera path of the temporal-stability figure (docs/study.md): a sideways dolly of
-// the study's camera over kStabilityFrames frames that moves a surface at the G-buffer's
-// median depth by kStabilityPixels pixels per frame; frames before kStabilitySkip are
-// left out (the histories filling), histories are at most kStabilityHistory frames long.
-constexpr int kStabilityFrames = 24, kStabilitySkip = 8, kStabilityHistory = 16;
-constexpr float kStabilityPixels = 0.25f;
+// the study's camera over StabilityFrames frames that moves a surface at the G-buffer's
+// median depth by StabilityPixels pixels per frame; frames before StabilitySkip are
+// left out (the histories filling), histories are at most StabilityHistory frames long.
+constexpr int StabilityFrames = 24, StabilitySkip = 8, StabilityHistory = 16;
+constexpr float StabilityPixels = 0.25f;
 
 float MedianDepth(const GBuffer& g) {
   std::vector<float> depth;
@@ -242,7 +242,7 @@ uint64_t StudyWork(const StudyOptions& o) {
   for (int s : o.monteCarloSpp) work += uint64_t(s);
   for (int s : o.spp) work += 4 * uint64_t(s) * LightingMethods().size();
   for (int k : o.frames) work += 3 * uint64_t(k) * uint64_t(o.spp.front());
-  work += uint64_t(10 * kStabilityFrames) * uint64_t(o.spp.front());
+  work += uint64_t(10 * StabilityFrames) * uint64_t(o.spp.front());
   work += 1;  // analytic
   for (size_t k = 0; k < o.lightCounts.size(); ++k) {
     work += uint64_t(o.referenceSpp) + 4 * (1 + o.rayBudgets.size());
@@ -402,30 +402,30 @@ std::vector<StudyStability> MeasureStability(Study& s, float dollyStep) {
   const int spp = s.ShownSpp();
   const uint64_t seed = s.o.seed;
   std::vector<StudyStability> stability;
-  const std::vector<Camera> still = SidewaysDolly(s.camera, 0, kStabilityFrames);
-  const std::vector<Camera> dolly = SidewaysDolly(s.camera, dollyStep, kStabilityFrames);
+  const std::vector<Camera> still = SidewaysDolly(s.camera, 0, StabilityFrames);
+  const std::vector<Camera> dolly = SidewaysDolly(s.camera, dollyStep, StabilityFrames);
   TemporalOptions single = TemporalMethod(Method::Ratio, spp, seed, 1);
   single.jitter = false;
   const std::tuple<std::string, std::string, TemporalOptions> configurations[] = {
-      {"ratio-accumulated", "ratio with accumulation", TemporalMethod(Method::Ratio, spp, seed, kStabilityHistory)},
+      {"ratio-accumulated", "ratio with accumulation", TemporalMethod(Method::Ratio, spp, seed, StabilityHistory)},
       {"ratio-single-frame", "ratio without accumulation (every frame its own)", single},
       {"ratio-single-frame-jittered", "ratio without accumulation but jittered (--history-limit 1)",
        TemporalMethod(Method::Ratio, spp, seed, 1)},
       {"stochastic-denoise-accumulated", "stochastic --denoise with accumulation",
-       TemporalMethod(Method::Stochastic, spp, seed, kStabilityHistory)},
+       TemporalMethod(Method::Stochastic, spp, seed, StabilityHistory)},
   };
   for (const auto& [key, label, options] : configurations) {
     const TemporalStability a =
-        MeasureTemporalStability(s.scene, s.accel, still, s.width, s.height, options, kStabilitySkip);
+        MeasureTemporalStability(s.scene, s.accel, still, s.width, s.height, options, StabilitySkip);
     const TemporalStability b =
-        MeasureTemporalStability(s.scene, s.accel, dolly, s.width, s.height, options, kStabilitySkip);
+        MeasureTemporalStability(s.scene, s.accel, dolly, s.width, s.height, options, StabilitySkip);
     stability.push_back({key, label, a.meanStd, b.meanStd, a.meanLuminance});
-    s.progress.Advance(2 * uint64_t(kStabilityFrames) * uint64_t(spp));
+    s.progress.Advance(2 * uint64_t(StabilityFrames) * uint64_t(spp));
   }
-  const TemporalStability a = MeasureAnalyticStability(s.scene, s.accel, still, s.width, s.height, kStabilitySkip);
-  const TemporalStability b = MeasureAnalyticStability(s.scene, s.accel, dolly, s.width, s.height, kStabilitySkip);
+  const TemporalStability a = MeasureAnalyticStability(s.scene, s.accel, still, s.width, s.height, StabilitySkip);
+  const TemporalStability b = MeasureAnalyticStability(s.scene, s.accel, dolly, s.width, s.height, StabilitySkip);
   stability.push_back({"analytic", "analytic U (noise-free: the motion alone)", a.meanStd, b.meanStd, a.meanLuminance});
-  s.progress.Advance(2 * uint64_t(kStabilityFrames) * uint64_t(spp));
+  s.progress.Advance(2 * uint64_t(StabilityFrames) * uint64_t(spp));
   return stability;
 }
 
@@ -618,11 +618,11 @@ void WriteLightSweep(const Study& s, const std::vector<LightSweepRun>& lightSwee
 // The stability figure's camera path and measurement, in words.
 std::string StabilityDescription(int spp, float dollyStep) {
   std::ostringstream d;
-  d << std::setprecision(3) << kStabilityFrames << " frames of the still camera, and of a sideways dolly of it that "
-    << "moves a surface at the median depth by " << kStabilityPixels << " pixel per frame (" << dollyStep
-    << " scene units per frame); histories of at most " << kStabilityHistory << " frames, "
+  d << std::setprecision(3) << StabilityFrames << " frames of the still camera, and of a sideways dolly of it that "
+    << "moves a surface at the median depth by " << StabilityPixels << " pixel per frame (" << dollyStep
+    << " scene units per frame); histories of at most " << StabilityHistory << " frames, "
     << spp << " shadow ray" << (spp == 1 ? "" : "s") << " per light per pixel and frame; measured on frames "
-    << kStabilitySkip << " to " << kStabilityFrames - 1;
+    << StabilitySkip << " to " << StabilityFrames - 1;
   return d.str();
 }
 
@@ -658,7 +658,7 @@ int RunStudy(const StudyOptions& o) {
   MeasureLightingMethods(s);
   MeasureMonteCarlo(s);
   MeasureAccumulatedRatio(s);
-  const float dollyStep = DollyStep(camera, s.height, MedianDepth(s.gbuffer), kStabilityPixels);
+  const float dollyStep = DollyStep(camera, s.height, MedianDepth(s.gbuffer), StabilityPixels);
   const std::vector<StudyStability> stability = MeasureStability(s, dollyStep);
   WriteShadowRatios(s);
   const std::vector<LightSweepRun> lightSweep = MeasureLightSweep(s);

@@ -15,9 +15,9 @@
 namespace penumbra {
 
 // The largest input file penumbra reads: 2 GiB (docs/scenes.md).
-inline constexpr uint64_t kMaxInputFileBytes = uint64_t(2) << 30;
+inline constexpr uint64_t MaxInputFileBytes = uint64_t(2) << 30;
 // For a file of which only a declared prefix is read (a glTF buffer): no cap on its size.
-inline constexpr uint64_t kAnyFileSize = UINT64_MAX;
+inline constexpr uint64_t AnyFileSize = UINT64_MAX;
 
 // A file's identity: two paths name the same file when both fields agree.
 struct FileId {
@@ -29,14 +29,14 @@ struct FileId {
 // Throws InputError(path, ...) unless 'path' is a regular file (after symbolic links) of
 // at most 'maxBytes' bytes: "no such file", "is a folder, not a file", "is not a regular
 // file (a FIFO)", "is N bytes, more than the limit of M". Returns its size. Never blocks.
-uint64_t CheckInputFile(const std::string& path, uint64_t maxBytes = kMaxInputFileBytes);
+uint64_t CheckInputFile(const std::string& path, uint64_t maxBytes = MaxInputFileBytes);
 
 // An open, checked input file (the descriptor is closed by the destructor).
 class InputFile {
  public:
   // Opens without blocking (O_NONBLOCK, so that a FIFO cannot hang us), then checks as
   // CheckInputFile does on what was opened.
-  explicit InputFile(const std::string& path, uint64_t maxBytes = kMaxInputFileBytes);
+  explicit InputFile(const std::string& path, uint64_t maxBytes = MaxInputFileBytes);
   ~InputFile();
   InputFile(const InputFile&) = delete;
   InputFile& operator=(const InputFile&) = delete;
@@ -61,8 +61,8 @@ class InputFile {
 };
 
 // The whole file, checked as above.
-std::vector<unsigned char> ReadInputFile(const std::string& path, uint64_t maxBytes = kMaxInputFileBytes);
-std::string ReadInputText(const std::string& path, uint64_t maxBytes = kMaxInputFileBytes);
+std::vector<unsigned char> ReadInputFile(const std::string& path, uint64_t maxBytes = MaxInputFileBytes);
+std::string ReadInputText(const std::string& path, uint64_t maxBytes = MaxInputFileBytes);
 
 // "2 GiB", "144 bytes": a size for messages.
 std::string ByteCount(uint64_t bytes);
