@@ -374,10 +374,12 @@ TEST_F(GltfFeatures, QuantizedPositionsEqualTheFloatOnesWithinTheStep) {
   // 1 / max dequantizes, as optimisers do). World positions must be within half a step.
   const std::vector<float> signedTriangle = {-1, -0.5f, 0.25f, 0.8f, -0.3f, -1, 0.1f, 1, 0.6f};
   const std::vector<float> unsignedTriangle = {0, 0.2f, 0.9f, 1, 0.35f, 0.05f, 0.4f, 1, 0.5f};
+  // clang-format off
   const Quantized types[] = {{kByte, true, 127, true},           {kByte, false, 127, true},
                              {kUnsignedByte, true, 255, false},  {kUnsignedByte, false, 255, false},
                              {kShort, true, 32767, true},        {kShort, false, 32767, true},
                              {kUnsignedShort, true, 65535, false}, {kUnsignedShort, false, 65535, false}};
+  // clang-format on
   for (const Quantized& q : types) {
     SCOPED_TRACE("componentType " + std::to_string(q.componentType) + (q.normalized ? " normalized" : ""));
     const std::vector<float>& expected = q.isSigned ? signedTriangle : unsignedTriangle;

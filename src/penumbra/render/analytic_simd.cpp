@@ -466,6 +466,7 @@ void AnalyticPoints::Set(size_t i, const AnalyticShader& s) {
   const Frame& frame = s.LtcFrame();
   const LtcMatrix& inv = s.SpecularLtc().CosineFromLocal();
   const LtcMatrix& m = s.SpecularLtc().LocalFromCosine();
+  // clang-format off
   const float values[FieldCount] = {
       s.Position().x, s.Position().y, s.Position().z,
       frame.x.x, frame.x.y, frame.x.z,
@@ -481,6 +482,7 @@ void AnalyticPoints::Set(size_t i, const AnalyticShader& s) {
       s.WoLtc().x, s.WoLtc().y, s.WoLtc().z,
       s.F0().x, s.F0().y, s.F0().z, s.F90().x, s.F90().y, s.F90().z,
       s.HasSpecular() ? s.SpecularModel().magnitude : 0.0f, s.LobeFresnel()};
+  // clang-format on
   for (int f = 0; f < FieldCount; ++f) field[f][i] = values[f];
 }
 

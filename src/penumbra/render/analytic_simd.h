@@ -58,6 +58,7 @@ struct LightGeometry {
 
 // Shading points in structure-of-arrays form: what AnalyticShader keeps per point, in float.
 struct AnalyticPoints {
+  // clang-format off
   enum Field {
     Px, Py, Pz,              // position, world
     T1x, T1y, T1z,           // LTC frame (T1, T2, N), world (AnalyticShader::LtcFrame)
@@ -75,6 +76,7 @@ struct AnalyticPoints {
     Magnitude, LobeFresnel,  // A and B / A of the specular lobe
     FieldCount
   };
+  // clang-format on
   size_t count = 0;  // points; the arrays hold PaddedSimdCount(count), the padding repeats the last
   std::vector<float> field[FieldCount];
 
@@ -90,6 +92,7 @@ struct AnalyticPoints {
 // Shading points as the G-buffer stores them, SoA, padded like AnalyticPoints: the input of
 // SetupAnalyticSimd, read once per tile (the shading normal, its frame not yet built).
 struct SurfacePoints {
+  // clang-format off
   enum Field {
     Px, Py, Pz,                       // position
     Ngx, Ngy, Ngz,                    // geometric normal
@@ -100,6 +103,7 @@ struct SurfacePoints {
     F0R, F0G, F0B, F90R, F90G, F90B,
     FieldCount
   };
+  // clang-format on
   size_t count = 0;
   std::vector<float> field[FieldCount];
 

@@ -608,6 +608,7 @@ void SamplingPoints::Set(size_t i, const SurfacePoint& s, Vec3f woLocal, Vec3f d
   const float diffuse = Luminance(diffuseAlbedo), specular = Luminance(specularAlbedo);
   const float total = diffuse + specular;
   const float pDiff = total > 0 ? Clamp(diffuse / total, 0, 1) : 1;
+  // clang-format off
   const float values[FieldCount] = {
       s.position.x, s.position.y, s.position.z,
       s.shading.x.x, s.shading.x.y, s.shading.x.z,
@@ -619,6 +620,7 @@ void SamplingPoints::Set(size_t i, const SurfacePoint& s, Vec3f woLocal, Vec3f d
       b.f0.x, b.f0.y, b.f0.z, b.f90.x, b.f90.y, b.f90.z,
       b.alpha, b.HasSpecular() ? 1.0f : 0.0f,
       pDiff};
+  // clang-format on
   for (int f = 0; f < FieldCount; ++f) field[f][i] = values[f];
 }
 

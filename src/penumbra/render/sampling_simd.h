@@ -53,6 +53,7 @@ inline bool SimdSamplingSupports(const PolygonLight& light) { return light.IsRec
 
 // The light-independent per-point inputs, SoA, padded like AnalyticPoints.
 struct SamplingPoints {
+  // clang-format off
   enum Field {
     Px, Py, Pz,                       // position
     Sxx, Sxy, Sxz, Syx, Syy, Syz, Szx, Szy, Szz,  // the shading frame's x, y, z (world)
@@ -64,6 +65,7 @@ struct SamplingPoints {
     DiffuseProbability,               // P_diff (ShadowRayMis)
     FieldCount
   };
+  // clang-format on
   size_t count = 0;
   std::vector<float> field[FieldCount];
 
@@ -83,6 +85,7 @@ inline constexpr float GrazingRatio = 16;
 
 // The per-(point, light) set-up: the mixture's weights and the light seen from the point.
 struct SamplingSetup {
+  // clang-format off
   enum Field {
     LobeProbability,  // P_brdf
     LightWeight,      // 1 - P_brdf
@@ -95,6 +98,7 @@ struct SamplingSetup {
     NeedsDouble,      // 1 where the rectangle is seen too obliquely for float (GrazingRatio)
     FieldCount
   };
+  // clang-format on
   std::vector<float> field[FieldCount];
   std::vector<std::optional<SphericalRectangle>> exact;  // the NeedsDouble lanes' rectangles
   void Resize(size_t padded);
