@@ -24,6 +24,7 @@
 #include "penumbra/util/error.h"
 #include "penumbra/util/input_file.h"
 #include "penumbra/util/output_file.h"
+#include "penumbra/util/path.h"
 
 namespace penumbra {
 
@@ -36,14 +37,9 @@ void UseExrThreads() {
   std::call_once(once, [] { Imf::setGlobalThreadCount(int(std::max(1u, std::thread::hardware_concurrency()))); });
 }
 
-std::string Extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
 
 // Images beyond this are refused rather than allocated (as big as the largest render).
-constexpr uint64_t kMaxImagePixels = uint64_t(16384) * 16384;
+constexpr uint64_t MaxImagePixels = uint64_t(16384) * 16384;
 
 std::string TooManyPixels(int64_t w, int64_t h) {
   return "is " + std::to_string(w) + "x" + std::to_string(h) + " pixels, more than the 16384x16384 penumbra reads";
@@ -119,7 +115,7 @@ uint64_t RawSampleBytes(const Imf::Header& header, uint64_t w, uint64_t h) {
 }
 
 // Throws InputError unless the header's data window can be read from a file of
-// 'fileBytes': w x h within kMaxImagePixels, its raw samples within the file's bytes times
+// 'fileBytes': w x h within MaxImagePixels, its raw samples within the file's bytes times
 // the compression's ratio, and its chunks (each with an 8-byte entry in the offset table)
 // within the file. Checked before Imf::InputFile, which allocates the offset table and
 // chunk buffers from the header, and before the image is allocated.
@@ -127,7 +123,7 @@ void CheckExrHeader(const std::string& path, const Imf::Header& header, uint64_t
   const Imath::Box2i dw = header.dataWindow();
   const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
   if (w < 1 || h < 1) throw InputError(path, "has an empty data window");
-  if (uint64_t(w) > kMaxImagePixels / uint64_t(h)) throw InputError(path, TooManyPixels(w, h));
+  if (uint64_t(w) > MaxImagePixels / uint64_t(h)) throw InputError(path, TooManyPixels(w, h));
   const ExrCompressionLimits limits = CompressionLimits(header.compression());
   const auto declares = [&](const std::string& what) {
     return "declares " + std::to_string(w) + "x" + std::to_string(h) + " pixels" + what + ", more than its " +
@@ -158,7 +154,7 @@ Imf::Header ReadExrHeader(Imf::IStream& in) {
 }  // namespace
 
 bool IsSupportedImageExtension(const std::string& path) {
-  const std::string ext = Extension(path);
+  const std::string ext = LowercaseExtension(path);
   return ext == ".exr" || ext == ".png";
 }
 
@@ -239,7 +235,7 @@ void WritePngInto(OutputFile& file, const Image& image, const PngOptions& option
 
 // The file of 'output' by its extension into file's temporary (the caller commits it).
 void WriteImageInto(OutputFile& file, const ImageOutput& output) {
-  const std::string ext = Extension(output.path);
+  const std::string ext = LowercaseExtension(output.path);
   if (ext == ".exr") WriteExrInto(file, output.layers);
   else if (ext == ".png") WritePngInto(file, *output.layers.at(0).image, output.png);
 }
@@ -247,7 +243,7 @@ void WriteImageInto(OutputFile& file, const ImageOutput& output) {
 // Throws unless WriteImage knows the extension of 'path'.
 void CheckImageExtension(const std::string& path) {
   if (!IsSupportedImageExtension(path))
-    throw InputError(path, "unknown image format '" + Extension(path) + "' (expected .exr or .png)");
+    throw InputError(path, "unknown image format '" + LowercaseExtension(path) + "' (expected .exr or .png)");
 }
 
 }  // namespace
@@ -379,8 +375,8 @@ Image ReadPng(const std::string& path) {
   // The ancillary chunks libpng reads whole into a buffer of their declared length (up to
   // 2 GiB, allocated before reading: fuzz_png's finding, 131 bytes with a zTXt chunk of
   // 1.6 GB) are text and metadata penumbra does not use: skipped unread, as unknown ones are.
-  static const png_byte kSkipped[] = "tEXt\0zTXt\0iTXt\0iCCP\0sPLT\0eXIf\0pCAL\0sCAL";
-  png_set_keep_unknown_chunks(png, PNG_HANDLE_CHUNK_NEVER, kSkipped, int(sizeof kSkipped / 5));
+  static const png_byte SkippedChunks[] = "tEXt\0zTXt\0iTXt\0iCCP\0sPLT\0eXIf\0pCAL\0sCAL";
+  png_set_keep_unknown_chunks(png, PNG_HANDLE_CHUNK_NEVER, SkippedChunks, int(sizeof SkippedChunks / 5));
   png_read_info(png, info);
   // A header can declare any size: before allocating, the pixels must fit in the file. Its
   // image data, one filter byte and w samples per row (PNG sec. 7), is deflated, and deflate
@@ -408,7 +404,7 @@ Image ReadPng(const std::string& path) {
   png_read_update_info(png, info);
 
   const int w = int(png_get_image_width(png, info)), h = int(png_get_image_height(png, info));
-  if (uint64_t(w) * uint64_t(h) > kMaxImagePixels) {
+  if (uint64_t(w) * uint64_t(h) > MaxImagePixels) {
     png_destroy_read_struct(&png, &info, nullptr);
     std::fclose(fp);
     throw InputError(path, TooManyPixels(w, h));
@@ -438,7 +434,7 @@ Image ReadPng(const std::string& path) {
 }
 
 Image ReadImage(const std::string& path) {
-  const std::string ext = Extension(path);
+  const std::string ext = LowercaseExtension(path);
   if (ext == ".exr") return ReadExr(path);
   if (ext == ".png") return ReadPng(path);
   if (!std::filesystem::exists(path)) throw InputError(path, "no such file");
