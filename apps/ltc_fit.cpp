@@ -15,8 +15,8 @@
 #include <memory>
 
 #include "penumbra/util/log.h"
-#include "penumbra/util/progress.h"
 #include "penumbra/util/output_file.h"
+#include "penumbra/util/progress.h"
 
 using namespace penumbra;
 

@@ -1,9 +1,9 @@
 // penumbra: the command-line renderer. `penumbra render SCENE [options]`; see --help.
 
-#include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <cfloat>
 #include <climits>
@@ -16,10 +16,10 @@
 #include <sstream>
 
 #include "penumbra/accel/embree_scene.h"
-#include "penumbra/profile/frame_bench.h"
 #include "penumbra/image/comparison.h"
 #include "penumbra/image/image_io.h"
 #include "penumbra/image/metrics.h"
+#include "penumbra/profile/frame_bench.h"
 #include "penumbra/render/analytic.h"
 #include "penumbra/render/camera.h"
 #include "penumbra/render/cost_estimate.h"
@@ -86,7 +86,7 @@ const CLI::Validator Finite(
 struct RenderArgs {
   std::string scene;
   std::string method = "reference";
-  int spp = 0;  // 0: the method's default (64 for reference, 1 per light otherwise)
+  int spp = 0;        // 0: the method's default (64 for reference, 1 per light otherwise)
   int rayBudget = 0;  // 0: off (LightingOptions::rayBudget)
   std::string resolution;
   std::string output;
@@ -209,7 +209,8 @@ void WriteRenderOutput(const std::string& output, const Image& color,
   std::vector<ImageOutput> files = {{output, {{"", &color}}, {}}};
   files[0].png.exposure = exposure;
   const std::string extension = LowercaseExtension(output);
-  const std::string stem = (std::filesystem::path(output).parent_path() / std::filesystem::path(output).stem()).string();
+  const std::string stem =
+      (std::filesystem::path(output).parent_path() / std::filesystem::path(output).stem()).string();
   for (const auto& [name, image] : aovs) {
     if (extension == ".exr") files[0].layers.push_back({name, &image, name == "normal"});
     else files.push_back({stem + "." + name + ".exr", {{"", &image}}, {}});
@@ -223,9 +224,9 @@ struct RenderJob {
   LightRatio lightRatio;
   int spp;  // the method's default where --spp is not given
   DenoiseOptions denoiseOptions;
-  bool temporal;  // --frames K
+  bool temporal;                                  // --frames K
   std::optional<std::pair<int, int>> forcedSize;  // --resolution
-  std::string output;  // --output, or SCENE-stem_METHOD.png
+  std::string output;                             // --output, or SCENE-stem_METHOD.png
 };
 
 // Checks everything the user typed before the (possibly long) render; throws UsageError
@@ -235,16 +236,19 @@ RenderJob CheckRenderArgs(const RenderArgs& args) {
   const LightRatio lightRatio = ParseLightRatio(args.lightRatio);
   const int spp = args.spp > 0 ? args.spp : (method == Method::Reference ? 64 : 1);
   if (method != Method::Reference && (args.noShadows || args.pixelCenter))
-    throw UsageError("--no-shadows and --pixel-center are options of --method reference (the G-buffer "
-                                "methods shade pixel centres and sub-sample edges, --edge-samples; --method "
-                                "analytic is the unshadowed one)");
+    throw UsageError(
+        "--no-shadows and --pixel-center are options of --method reference (the G-buffer "
+        "methods shade pixel centres and sub-sample edges, --edge-samples; --method "
+        "analytic is the unshadowed one)");
   if (method != Method::Reference &&
       (!args.lightSelection.empty() || args.lightFloor || args.exactLights || !args.lobeSelection.empty()))
-    throw UsageError("--light-selection, --light-floor, --exact-lights and --lobe-selection are options of --method "
-                     "reference (the lighting-pass methods shade every light)");
+    throw UsageError(
+        "--light-selection, --light-floor, --exact-lights and --lobe-selection are options of --method "
+        "reference (the lighting-pass methods shade every light)");
   if ((args.lightFloor || args.exactLights || args.lobeSelection == "analytic") && args.lightSelection == "power")
-    throw UsageError("--light-floor, --exact-lights and --lobe-selection analytic need --light-selection analytic (its "
-                     "terms)");
+    throw UsageError(
+        "--light-floor, --exact-lights and --lobe-selection analytic need --light-selection analytic (its "
+        "terms)");
   if (args.edgeSamples && method == Method::Reference)
     throw UsageError("--edge-samples is an option of the G-buffer methods (the reference box-filters every pixel)");
   if (args.edgeSamples && args.frames > 0)
@@ -276,10 +280,10 @@ RenderJob CheckRenderArgs(const RenderArgs& args) {
     throw UsageError("--camera-path renders a sequence: give --output a frame number, e.g. frame_%04d.exr");
   std::optional<std::pair<int, int>> forcedSize;
   if (!args.resolution.empty()) forcedSize = ParseResolution(args.resolution);
-  const std::string output =
-      args.output.empty() ? std::filesystem::path(args.scene).stem().string() + "_" + args.method + ".png" : args.output;
-  if (!IsSupportedImageExtension(output))
-    throw UsageError("--output must end in .exr or .png: '" + output + "'");
+  const std::string output = args.output.empty()
+                                 ? std::filesystem::path(args.scene).stem().string() + "_" + args.method + ".png"
+                                 : args.output;
+  if (!IsSupportedImageExtension(output)) throw UsageError("--output must end in .exr or .png: '" + output + "'");
   return {method, lightRatio, spp, denoiseOptions, temporal, forcedSize, output};
 }
 
@@ -417,7 +421,8 @@ int RunRender(const RenderArgs& args) {
   const Scene scene = LoadScene(args.scene);
   CheckOutputPaths(outputs);
   stats.passes.push_back({"load", MillisecondsSince(loadStart)});
-  if (scene.lights.empty()) Warn(args.scene + ": the scene has no area lights; the image will be black but for emitters");
+  if (scene.lights.empty())
+    Warn(args.scene + ": the scene has no area lights; the image will be black but for emitters");
   const Camera camera = SelectSceneCamera(scene, args.camera, args.scene);
   const auto [width, height] = job.forcedSize ? *job.forcedSize : ImageSize(args, scene, camera);
   stats.width = width;
@@ -529,16 +534,17 @@ int RunBench(const BenchArgs& args) {
   bool any = false;
   for (int k : options.lightCounts) any = any || k <= int(scene.lights.size());
   if (!any)
-    throw InputError(args.scene, "has " + std::to_string(scene.lights.size()) + " lights, fewer than every count of --lights");
+    throw InputError(args.scene,
+                     "has " + std::to_string(scene.lights.size()) + " lights, fewer than every count of --lights");
   for (int k : options.lightCounts)
     if (k > int(scene.lights.size()))
       Warn(args.scene + ": " + std::to_string(k) + " lights asked for, the scene has " +
            std::to_string(scene.lights.size()) + ": row skipped");
   EmbreeDevice device;
   const EmbreeScene accel(device, scene);
-  Info("penumbra bench: " + args.scene + ", " + std::to_string(threads) + " threads, SIMD " + SimdIsaName(DefaultSimdIsa()) +
-       ", " + std::to_string(args.repeats) +
-       " frames per row after " + std::to_string(args.warmup) + " warm-up");
+  Info("penumbra bench: " + args.scene + ", " + std::to_string(threads) + " threads, SIMD " +
+       SimdIsaName(DefaultSimdIsa()) + ", " + std::to_string(args.repeats) + " frames per row after " +
+       std::to_string(args.warmup) + " warm-up");
   const std::vector<BenchRow> rows = RunFrameBench(scene, accel, options, !args.quiet);
   std::fputs(BenchTable(rows).c_str(), stdout);
   if (!args.json.empty()) WriteTextFileAtomically(args.json, BenchJson(rows, args.scene, threads));
@@ -615,14 +621,16 @@ int RunCompare(const CompareArgs& args) {
   }
   CompareOptions options;
   options.pixelsPerDegree = args.ppd;
-  options.flip = args.flip == "auto" ? DefaultFlipVariant(args.reference) : (args.flip == "hdr" ? FlipVariant::Hdr : FlipVariant::Ldr);
+  options.flip = args.flip == "auto" ? DefaultFlipVariant(args.reference)
+                                     : (args.flip == "hdr" ? FlipVariant::Hdr : FlipVariant::Ldr);
   const ComparisonReport report = CompareImages(test, reference, mask, options);
   std::optional<ThresholdTest> threshold;
   if (args.threshold) threshold = TestThreshold(report, metric, *args.threshold);
 
   std::fputs(ComparisonTable(report, args.test, args.reference, threshold).c_str(), stdout);
   if (!args.errorImage.empty()) WritePng(args.errorImage, ComparisonErrorImage(report, mask));
-  if (!args.json.empty()) WriteTextFileAtomically(args.json, ComparisonJson(report, args.test, args.reference, threshold));
+  if (!args.json.empty())
+    WriteTextFileAtomically(args.json, ComparisonJson(report, args.test, args.reference, threshold));
   return threshold && !threshold->pass ? ThresholdFailed : 0;
 }
 
@@ -634,87 +642,104 @@ int main(int argc, char** argv) {
   RenderArgs args;
   CLI::App* render = app.add_subcommand("render", "Render a scene (glTF, OBJ or penumbra JSON) to an EXR or PNG image");
   render->add_option("scene", args.scene, "Scene file: .gltf, .glb, .obj or .json")->required();
-  render->add_option("--method,-m", args.method,
-                     "reference: Monte Carlo ground truth; analytic: unshadowed LTC shading U; ratio: U S_N/U_N "
-                     "(the paper); stochastic: S_N; average-visibility: U x mean visibility; hard-shadow: U x "
-                     "visibility of the light centre")
+  render
+      ->add_option("--method,-m", args.method,
+                   "reference: Monte Carlo ground truth; analytic: unshadowed LTC shading U; ratio: U S_N/U_N "
+                   "(the paper); stochastic: S_N; average-visibility: U x mean visibility; hard-shadow: U x "
+                   "visibility of the light centre")
       ->check(CLI::IsMember({"reference", "analytic", "ratio", "stochastic", "average-visibility", "hard-shadow"}))
       ->capture_default_str()
       ->group("Method");
-  render->add_flag("--no-shadows", args.noShadows, "Reference without visibility: the unshadowed truth U")->group("Method");
+  render->add_flag("--no-shadows", args.noShadows, "Reference without visibility: the unshadowed truth U")
+      ->group("Method");
   render->add_option("--mis", args.mis, "MIS heuristic of the reference renderer")
       ->check(CLI::IsMember({"power", "balance"}))
       ->capture_default_str()
       ->group("Method");
-  render->add_option("--light-selection", args.lightSelection,
-                     "Reference: the light each sample shades by, chosen in proportion to the analytic unshadowed "
-                     "shading U_l mixed with a floor of the power pmf (analytic, the default), or to luminance x "
-                     "solid angle (power)")
+  render
+      ->add_option("--light-selection", args.lightSelection,
+                   "Reference: the light each sample shades by, chosen in proportion to the analytic unshadowed "
+                   "shading U_l mixed with a floor of the power pmf (analytic, the default), or to luminance x "
+                   "solid angle (power)")
       ->check(CLI::IsMember({"power", "analytic"}))
       ->group("Method");
-  render->add_option("--light-floor", args.lightFloor,
-                     "Reference, --light-selection analytic: the floor's share e in p = (1 - e) U_l / sum U + e "
-                     "p_floor, p_floor ~ luminance x the light's solid angle as a point light (default 0.1; in (0, 1])")
+  render
+      ->add_option("--light-floor", args.lightFloor,
+                   "Reference, --light-selection analytic: the floor's share e in p = (1 - e) U_l / sum U + e "
+                   "p_floor, p_floor ~ luminance x the light's solid angle as a point light (default 0.1; in (0, 1])")
       ->check(Finite)
       ->check(CLI::Range(1e-6, 1.0))
       ->group("Method");
-  render->add_option("--exact-lights", args.exactLights,
-                     "Reference, --light-selection analytic: how many lights of each tile's list (ranked by their "
-                     "analytic shading at a few of its points) get their LTC terms at every point; the others use "
-                     "calibrated point-light estimates (default 32; docs/methods.md, \"Tile light lists\")")
+  render
+      ->add_option("--exact-lights", args.exactLights,
+                   "Reference, --light-selection analytic: how many lights of each tile's list (ranked by their "
+                   "analytic shading at a few of its points) get their LTC terms at every point; the others use "
+                   "calibrated point-light estimates (default 32; docs/methods.md, \"Tile light lists\")")
       ->check(Integer<int>(1, 65536))
       ->group("Method");
-  render->add_option("--lobe-selection", args.lobeSelection,
-                     "Reference, --light-selection analytic: the BSDF samples' choice of lobe, in proportion to the "
-                     "analytic specular and diffuse shading (analytic, the default) or to the lobes' albedos (albedo)")
+  render
+      ->add_option("--lobe-selection", args.lobeSelection,
+                   "Reference, --light-selection analytic: the BSDF samples' choice of lobe, in proportion to the "
+                   "analytic specular and diffuse shading (analytic, the default) or to the lobes' albedos (albedo)")
       ->check(CLI::IsMember({"albedo", "analytic"}))
       ->group("Method");
-  render->add_option("--spp,-s", args.spp,
-                     "Samples per pixel (reference, default 64), or shadow rays per light per pixel (the "
-                     "lighting-pass methods, default 1)")
+  render
+      ->add_option("--spp,-s", args.spp,
+                   "Samples per pixel (reference, default 64), or shadow rays per light per pixel (the "
+                   "lighting-pass methods, default 1)")
       ->check(Integer<int>(1, 1 << 20))
       ->group("Sampling");
-  render->add_option("--ray-budget", args.rayBudget,
-                     "Ratio and stochastic: K shadow rays per pixel in all, each choosing its light in proportion "
-                     "to the light's analytic U (instead of --spp rays per light; docs/methods.md)")
+  render
+      ->add_option("--ray-budget", args.rayBudget,
+                   "Ratio and stochastic: K shadow rays per pixel in all, each choosing its light in proportion "
+                   "to the light's analytic U (instead of --spp rays per light; docs/methods.md)")
       ->check(Integer<int>(1, 1024))
       ->group("Sampling");
-  render->add_option("--sampler", args.sampler,
-                     "Random numbers of the lighting pass: blue-noise (Sobol, decorrelated across pixels by a "
-                     "blue-noise mask), sobol (independent per pixel) or white")
+  render
+      ->add_option("--sampler", args.sampler,
+                   "Random numbers of the lighting pass: blue-noise (Sobol, decorrelated across pixels by a "
+                   "blue-noise mask), sobol (independent per pixel) or white")
       ->check(CLI::IsMember({"blue-noise", "sobol", "white"}))
       ->capture_default_str()
       ->group("Sampling");
-  render->add_option("--light-ratio", args.lightRatio,
-                     "ratio: one RGB ratio of the sums over lights (summed) or one ratio per light (per-light)")
+  render
+      ->add_option("--light-ratio", args.lightRatio,
+                   "ratio: one RGB ratio of the sums over lights (summed) or one ratio per light (per-light)")
       ->check(CLI::IsMember({"summed", "per-light"}))
       ->capture_default_str()
       ->group("Method");
-  render->add_option("--shadow-sampling", args.shadowSampling,
-                     "Lobe strategies of the shadow-ray MIS: paper (the BSDF's lobes; samples may miss the light) "
-                     "or conditioned (the LTC lobes conditioned on the light: none miss)")
+  render
+      ->add_option("--shadow-sampling", args.shadowSampling,
+                   "Lobe strategies of the shadow-ray MIS: paper (the BSDF's lobes; samples may miss the light) "
+                   "or conditioned (the LTC lobes conditioned on the light: none miss)")
       ->check(CLI::IsMember({"paper", "conditioned"}))
       ->capture_default_str()
       ->group("Sampling");
-  render->add_flag("--no-denoise", args.noDenoise, "ratio: the raw U S_N/U_N, without the shadow denoiser")->group("Denoiser");
-  render->add_flag("--denoise", args.denoise,
-                   "stochastic: apply the ratio's denoiser to S_N alone (\"fully stochastic + denoise\")")
+  render->add_flag("--no-denoise", args.noDenoise, "ratio: the raw U S_N/U_N, without the shadow denoiser")
       ->group("Denoiser");
-  render->add_option("--denoise-options", args.denoiseOptionsFile,
-                     "JSON file of denoiser parameters, e.g. {\"radius\": 4, \"depth_weight\": 16} (docs/denoiser.md); "
-                     "the flags below override it")
+  render
+      ->add_flag("--denoise", args.denoise,
+                 "stochastic: apply the ratio's denoiser to S_N alone (\"fully stochastic + denoise\")")
+      ->group("Denoiser");
+  render
+      ->add_option("--denoise-options", args.denoiseOptionsFile,
+                   "JSON file of denoiser parameters, e.g. {\"radius\": 4, \"depth_weight\": 16} (docs/denoiser.md); "
+                   "the flags below override it")
       ->group("Denoiser");
   const DenoiseOptions defaults;
-  render->add_option("--denoise-radius", args.denoiseRadius,
-                     "Largest filter radius R in pixels (default " + std::to_string(defaults.radius) + ")")
+  render
+      ->add_option("--denoise-radius", args.denoiseRadius,
+                   "Largest filter radius R in pixels (default " + std::to_string(defaults.radius) + ")")
       ->check(Integer<int>(INT_MIN, INT_MAX))
       ->group("Denoiser");
-  render->add_option("--denoise-noise-radius", args.denoiseNoiseRadius,
-                     "Half length of the noise-estimate lines (default " + std::to_string(defaults.noiseRadius) + ")")
+  render
+      ->add_option("--denoise-noise-radius", args.denoiseNoiseRadius,
+                   "Half length of the noise-estimate lines (default " + std::to_string(defaults.noiseRadius) + ")")
       ->check(Integer<int>(INT_MIN, INT_MAX))
       ->group("Denoiser");
-  render->add_option("--denoise-lines", args.denoiseLines,
-                     "Lines of the noise estimate (default " + std::to_string(defaults.lineCount) + ")")
+  render
+      ->add_option("--denoise-lines", args.denoiseLines,
+                   "Lines of the noise estimate (default " + std::to_string(defaults.lineCount) + ")")
       ->check(Integer<int>(INT_MIN, INT_MAX))
       ->group("Denoiser");
   auto number = [](float v) {
@@ -722,24 +747,29 @@ int main(int argc, char** argv) {
     text << v;
     return text.str();
   };
-  render->add_option("--denoise-depth-weight", args.denoiseDepthWeight,
-                     "Edge stop on depth (default " + number(defaults.depthWeight) + ")")
+  render
+      ->add_option("--denoise-depth-weight", args.denoiseDepthWeight,
+                   "Edge stop on depth (default " + number(defaults.depthWeight) + ")")
       ->check(Finite)
       ->group("Denoiser");
-  render->add_option("--denoise-normal-weight", args.denoiseNormalWeight,
-                     "Edge stop on normals (default " + number(defaults.normalWeight) + ")")
+  render
+      ->add_option("--denoise-normal-weight", args.denoiseNormalWeight,
+                   "Edge stop on normals (default " + number(defaults.normalWeight) + ")")
       ->check(Finite)
       ->group("Denoiser");
-  render->add_option("--denoise-plane-weight", args.denoisePlaneWeight,
-                     "Edge stop on plane distance (default " + number(defaults.planeWeight) + ")")
+  render
+      ->add_option("--denoise-plane-weight", args.denoisePlaneWeight,
+                   "Edge stop on plane distance (default " + number(defaults.planeWeight) + ")")
       ->check(Finite)
       ->group("Denoiser");
-  render->add_option("--denoise-analytic-weight", args.denoiseAnalyticWeight,
-                     "Edge stop on the analytic shading U (default " + number(defaults.analyticWeight) + ")")
+  render
+      ->add_option("--denoise-analytic-weight", args.denoiseAnalyticWeight,
+                   "Edge stop on the analytic shading U (default " + number(defaults.analyticWeight) + ")")
       ->check(Finite)
       ->group("Denoiser");
-  render->add_flag("--no-tile-culling", args.noTileCulling,
-                   "Shade every light in every tile (for measuring what tile light culling saves)")
+  render
+      ->add_flag("--no-tile-culling", args.noTileCulling,
+                 "Shade every light in every tile (for measuring what tile light culling saves)")
       ->group("Performance");
   render->add_option("--seed", args.seed, "Random seed (same seed, same image, any thread count)")
       ->check(Integer<uint64_t>(0, UINT64_MAX))
@@ -747,9 +777,10 @@ int main(int argc, char** argv) {
       ->group("Sampling");
   render->add_flag("--pixel-center", args.pixelCenter, "Trace every sample through the pixel centre (no box filter)")
       ->group("Sampling");
-  render->add_option("--edge-samples", args.edgeSamples,
-                     "G-buffer methods, single frames: sub-pixel camera rays per pixel on a geometric edge, which "
-                     "box-filter it with analytic shading (default 8; 0: pixel centres only; docs/antialias.md)")
+  render
+      ->add_option("--edge-samples", args.edgeSamples,
+                   "G-buffer methods, single frames: sub-pixel camera rays per pixel on a geometric edge, which "
+                   "box-filter it with analytic shading (default 8; 0: pixel centres only; docs/antialias.md)")
       ->check(Integer<int>(0, 1024))
       ->group("Sampling");
   render->add_option("--resolution,-r", args.resolution, "Image size WxH (default: the scene's, else 512 wide)")
@@ -763,46 +794,57 @@ int main(int argc, char** argv) {
       ->check(Finite)
       ->capture_default_str()
       ->group("Output");
-  render->add_flag("--aov", args.aovs, "Also write albedo, normal, depth and, for the lighting-pass methods, unshadowed (U), "
-                   "unshadowed_estimate (U_N), shadowed_estimate (S_N), shadow_ratio (S_N/U_N) and probabilities "
-                   "(P_brdf, P_diff, hit fraction): EXR layers, or NAME.<aov>.exr beside a PNG")
+  render
+      ->add_flag("--aov", args.aovs,
+                 "Also write albedo, normal, depth and, for the lighting-pass methods, unshadowed (U), "
+                 "unshadowed_estimate (U_N), shadowed_estimate (S_N), shadow_ratio (S_N/U_N) and probabilities "
+                 "(P_brdf, P_diff, hit fraction): EXR layers, or NAME.<aov>.exr beside a PNG")
       ->group("Output");
   render->add_option("--stats", args.statsFile, "Write timings and ray counts as JSON to this file")->group("Output");
   render->add_option("--threads,-t", args.threads, "Worker threads (default: all cores)")
       ->check(Integer<int>(1, 1024))
       ->group("Performance");
   render->add_flag("--quiet,-q", args.quiet, "No progress bar or summary")->group("Output");
-  render->add_option("--frames,-k", args.frames,
-                     "Render K jittered frames through the temporal accumulation (ratio, stochastic, "
-                     "average-visibility, hard-shadow) and write the last, or every frame for an --output "
-                     "pattern like frame_%04d.exr (docs/temporal.md)")
+  render
+      ->add_option("--frames,-k", args.frames,
+                   "Render K jittered frames through the temporal accumulation (ratio, stochastic, "
+                   "average-visibility, hard-shadow) and write the last, or every frame for an --output "
+                   "pattern like frame_%04d.exr (docs/temporal.md)")
       ->check(Integer<int>(1, 65536))
       ->group("Temporal");
-  render->add_option("--camera-path", args.cameraPath,
-                     "JSON camera keys interpolated over the --frames (docs/temporal.md); needs an --output pattern")
+  render
+      ->add_option("--camera-path", args.cameraPath,
+                   "JSON camera keys interpolated over the --frames (docs/temporal.md); needs an --output pattern")
       ->group("Temporal");
-  render->add_option("--history-limit", args.historyLimit,
-                     "Longest history in frames (default: unlimited for a still, which converges; 16 with --camera-path)")
+  render
+      ->add_option("--history-limit", args.historyLimit,
+                   "Longest history in frames (default: unlimited for a still, which converges; 16 with --camera-path)")
       ->check(Integer<int>(1, 65536))
       ->group("Temporal");
   render->add_flag("--no-jitter", args.noJitter, "Every frame through the pixel centres (no temporal anti-aliasing)")
       ->group("Temporal");
 
   BenchArgs benchArgs;
-  CLI::App* bench = app.add_subcommand(
-      "bench", "Time every pass of a ratio-estimator frame, against the same rays cast bare through Embree");
+  CLI::App* bench =
+      app.add_subcommand("bench",
+                         "Time every pass of a ratio-estimator frame, against the same rays cast bare through Embree");
   bench->add_option("scene", benchArgs.scene, "Scene file: .gltf, .glb, .obj or .json")->required();
   bench->add_option("--resolution,-r", benchArgs.resolutions, "Image sizes, comma-separated (e.g. 960x540,1920x1080)")
       ->capture_default_str();
   bench->add_option("--lights", benchArgs.lights, "Light counts: the scene's first k lights, comma-separated")
       ->capture_default_str();
-  bench->add_option("--spp,-s", benchArgs.spp, "Shadow rays per light per pixel")->check(Integer<int>(1, 1024))->capture_default_str();
+  bench->add_option("--spp,-s", benchArgs.spp, "Shadow rays per light per pixel")
+      ->check(Integer<int>(1, 1024))
+      ->capture_default_str();
   bench->add_option("--repeats", benchArgs.repeats, "Timed frames per row (medians are reported)")
       ->check(Integer<int>(1, 1000))
       ->capture_default_str();
-  bench->add_option("--warmup", benchArgs.warmup, "Untimed frames before them")->check(Integer<int>(0, 1000))->capture_default_str();
+  bench->add_option("--warmup", benchArgs.warmup, "Untimed frames before them")
+      ->check(Integer<int>(0, 1000))
+      ->capture_default_str();
   bench->add_option("--seed", benchArgs.seed, "Random seed")
-      ->check(Integer<uint64_t>(0, UINT64_MAX))->capture_default_str();
+      ->check(Integer<uint64_t>(0, UINT64_MAX))
+      ->capture_default_str();
   bench->add_option("--sampler", benchArgs.sampler, "blue-noise, sobol or white")
       ->check(CLI::IsMember({"blue-noise", "sobol", "white"}))
       ->capture_default_str();
@@ -810,38 +852,47 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"paper", "conditioned"}))
       ->capture_default_str();
   bench->add_flag("--no-denoise", benchArgs.noDenoise, "Time the raw ratio, without the shadow denoiser");
-  bench->add_option("--edge-samples", benchArgs.edgeSamples, "Sub-pixel rays per geometric-edge pixel (0: off; see render --help)")
+  bench
+      ->add_option("--edge-samples", benchArgs.edgeSamples,
+                   "Sub-pixel rays per geometric-edge pixel (0: off; see render --help)")
       ->check(Integer<int>(0, 1024))
       ->capture_default_str();
-  bench->add_option("--ray-budget", benchArgs.rayBudgets,
-                    "Shadow rays per pixel over all lights, chosen by U, comma-separated: a row each (0: --spp "
-                    "per light; see render --help)")
+  bench
+      ->add_option("--ray-budget", benchArgs.rayBudgets,
+                   "Shadow rays per pixel over all lights, chosen by U, comma-separated: a row each (0: --spp "
+                   "per light; see render --help)")
       ->capture_default_str();
   bench->add_option("--camera,-c", benchArgs.camera, "Index of the scene camera")->check(Integer<int>(0, 1 << 20));
-  bench->add_option("--threads,-t", benchArgs.threads, "Worker threads (default: all cores)")->check(Integer<int>(1, 1024));
+  bench->add_option("--threads,-t", benchArgs.threads, "Worker threads (default: all cores)")
+      ->check(Integer<int>(1, 1024));
   bench->add_option("--json", benchArgs.json, "Also write the table as JSON to this file");
   bench->add_flag("--quiet,-q", benchArgs.quiet, "No progress bar");
 
   StudyArgs studyArgs;
   CLI::App* study = app.add_subcommand(
-      "study", "Render every method at several sample counts, time and measure each against a reference, and write "
-               "an HTML report with images, crops, error maps, a convergence plot and the speed-up (docs/study.md)");
+      "study",
+      "Render every method at several sample counts, time and measure each against a reference, and write "
+      "an HTML report with images, crops, error maps, a convergence plot and the speed-up (docs/study.md)");
   study->add_option("scene", studyArgs.scene, "Scene file: .gltf, .glb, .obj or .json")->required();
   study->add_option("--output,-o", studyArgs.output, "Folder for the report (default: SCENE_study)")->group("Output");
-  study->add_option("--spp,-s", studyArgs.spp, "Shadow rays per light per pixel of the G-buffer methods, comma-separated")
+  study
+      ->add_option("--spp,-s", studyArgs.spp,
+                   "Shadow rays per light per pixel of the G-buffer methods, comma-separated")
       ->capture_default_str()
       ->group("Sampling");
   study->add_option("--mc-spp", studyArgs.monteCarloSpp, "Samples per pixel of the plain Monte Carlo curve")
       ->capture_default_str()
       ->group("Sampling");
-  study->add_option("--frames,-k", studyArgs.frames,
-                    "Frame counts K of the temporally accumulated ratio (a still camera, the smallest --spp per frame)")
+  study
+      ->add_option("--frames,-k", studyArgs.frames,
+                   "Frame counts K of the temporally accumulated ratio (a still camera, the smallest --spp per frame)")
       ->capture_default_str()
       ->group("Sampling");
-  study->add_option("--lights", studyArgs.lights,
-                    "Light-count sweep: the scene lit by its first k lights for each k of this comma-separated list, "
-                    "the ratio with one ray per light and with each --ray-budget, and plain Monte Carlo at each "
-                    "--mc-spp, against a reference of --reference-spp per count (docs/study.md)")
+  study
+      ->add_option("--lights", studyArgs.lights,
+                   "Light-count sweep: the scene lit by its first k lights for each k of this comma-separated list, "
+                   "the ratio with one ray per light and with each --ray-budget, and plain Monte Carlo at each "
+                   "--mc-spp, against a reference of --reference-spp per count (docs/study.md)")
       ->group("Light-count sweep");
   study->add_option("--ray-budget", studyArgs.rayBudgets, "Ray budgets of the light-count sweep, comma-separated")
       ->capture_default_str()
@@ -854,11 +905,17 @@ int main(int argc, char** argv) {
       ->group("Reference");
   study->add_option("--resolution,-r", studyArgs.resolution, "Image size WxH (default: the scene's, else 512 wide)")
       ->group("Camera");
-  study->add_option("--camera,-c", studyArgs.camera, "Index of the scene camera")->check(Integer<int>(0, 1 << 20))->group("Camera");
+  study->add_option("--camera,-c", studyArgs.camera, "Index of the scene camera")
+      ->check(Integer<int>(0, 1 << 20))
+      ->group("Camera");
   study->add_option("--seed", studyArgs.seed, "Random seed")
-      ->check(Integer<uint64_t>(0, UINT64_MAX))->capture_default_str()->group("Sampling");
-  study->add_option("--exposure", studyArgs.exposure,
-                    "PNG exposure in stops, the same for every image (default: the reference's 99th percentile is white)")
+      ->check(Integer<uint64_t>(0, UINT64_MAX))
+      ->capture_default_str()
+      ->group("Sampling");
+  study
+      ->add_option(
+          "--exposure", studyArgs.exposure,
+          "PNG exposure in stops, the same for every image (default: the reference's 99th percentile is white)")
       ->check(Finite)
       ->group("Output");
   study->add_option("--threads,-t", studyArgs.threads, "Worker threads (default: all cores)")
@@ -867,27 +924,33 @@ int main(int argc, char** argv) {
   study->add_flag("--quiet,-q", studyArgs.quiet, "No progress bar or summary")->group("Output");
 
   CompareArgs compareArgs;
-  CLI::App* compare = app.add_subcommand(
-      "compare", "Measure an image against a reference: RMSE, MSE, relMSE, MRAE, SSIM, FLIP (docs/compare.md)");
+  CLI::App* compare =
+      app.add_subcommand("compare",
+                         "Measure an image against a reference: RMSE, MSE, relMSE, MRAE, SSIM, FLIP (docs/compare.md)");
   compare->add_option("candidate", compareArgs.test, "Image to measure (.exr or .png)")->required();
   compare->add_option("reference", compareArgs.reference, "Reference image (.exr or .png)")->required();
   compare->add_option("--mask-emission", compareArgs.emission, "Leave out pixels where this image is non-zero")
       ->group("Input");
-  compare->add_option("--flip", compareArgs.flip,
-                      "FLIP variant: ldr, hdr, or auto (HDR-FLIP for an EXR reference, LDR-FLIP for a PNG one)")
+  compare
+      ->add_option("--flip", compareArgs.flip,
+                   "FLIP variant: ldr, hdr, or auto (HDR-FLIP for an EXR reference, LDR-FLIP for a PNG one)")
       ->capture_default_str()
       ->group("Metrics");
-  compare->add_option("--ppd", compareArgs.ppd, "FLIP's pixels per degree of visual angle (67: 0.7 m from a 0.7 m 4K monitor)")
+  compare
+      ->add_option("--ppd", compareArgs.ppd,
+                   "FLIP's pixels per degree of visual angle (67: 0.7 m from a 0.7 m 4K monitor)")
       ->check(Finite)
       ->capture_default_str()
       ->group("Metrics");
   compare->add_option("--json", compareArgs.json, "Also write every metric as JSON to this file")->group("Output");
-  compare->add_option("--error-image", compareArgs.errorImage,
-                      "Write the FLIP map in false colour (magma), with a legend, to this .png")
+  compare
+      ->add_option("--error-image", compareArgs.errorImage,
+                   "Write the FLIP map in false colour (magma), with a legend, to this .png")
       ->group("Output");
-  compare->add_option("--metric", compareArgs.metric,
-                      "Metric that --threshold tests: rmse, mse, relmse, mrae, flip (the default; pass if <= T) or "
-                      "ssim (pass if >= T)")
+  compare
+      ->add_option("--metric", compareArgs.metric,
+                   "Metric that --threshold tests: rmse, mse, relmse, mrae, flip (the default; pass if <= T) or "
+                   "ssim (pass if >= T)")
       ->group("Pass/fail");
   compare->add_option("--threshold", compareArgs.threshold, "Exit with status 2 when the metric fails this threshold")
       ->group("Pass/fail");
@@ -895,11 +958,13 @@ int main(int argc, char** argv) {
   ViewArgs viewArgs;
   std::string viewResolution;
   CLI::App* view = app.add_subcommand(
-      "view", "Open a window on a scene: fly through it, move its lights, watch the ratio estimator's soft shadows "
-              "update live (docs/viewer.md). Mouse: left drag orbits, shift + left or middle drag pans, the wheel "
-              "dollies, right drag looks around, a click picks a light, ctrl + left drag moves it and alt + left drag turns it. Keys: W A S D and "
-              "Page Up / Down fly, F frames the scene, C prints the camera, P saves a PNG, E an EXR, H hides the "
-              "panel, Esc quits");
+      "view",
+      "Open a window on a scene: fly through it, move its lights, watch the ratio estimator's soft shadows "
+      "update live (docs/viewer.md). Mouse: left drag orbits, shift + left or middle drag pans, the wheel "
+      "dollies, right drag looks around, a click picks a light, ctrl + left drag moves it and alt + left drag turns "
+      "it. Keys: W A S D and "
+      "Page Up / Down fly, F frames the scene, C prints the camera, P saves a PNG, E an EXR, H hides the "
+      "panel, Esc quits");
   view->add_option("scene", viewArgs.scene, "Scene file: .gltf, .glb, .obj or .json")->required();
   view->add_option("--method,-m", viewArgs.method,
                    "ratio, stochastic, average-visibility, hard-shadow, analytic or reference (progressive)")
@@ -910,15 +975,21 @@ int main(int argc, char** argv) {
       ->check(Integer<int>(1, 1024))
       ->capture_default_str()
       ->group("Method");
-  view->add_flag("--no-denoise", viewArgs.noDenoise, "Without the shadow denoiser (ratio: the raw ratio; stochastic: S_N alone, as `render --method stochastic`)")
+  view->add_flag(
+          "--no-denoise", viewArgs.noDenoise,
+          "Without the shadow denoiser (ratio: the raw ratio; stochastic: S_N alone, as `render --method stochastic`)")
       ->group("Method");
-  view->add_flag("--no-accumulate", viewArgs.noAccumulate, "Every frame alone (no temporal accumulation)")->group("Method");
+  view->add_flag("--no-accumulate", viewArgs.noAccumulate, "Every frame alone (no temporal accumulation)")
+      ->group("Method");
   view->add_option("--aov", viewArgs.aov,
                    "What to show: colour, u, ratio-raw, ratio-denoised, noise, filter-radius, probabilities, history, "
                    "albedo, normal, depth")
       ->capture_default_str()
       ->group("Display");
-  view->add_option("--exposure", viewArgs.exposure, "Exposure in stops")->check(Finite)->capture_default_str()->group("Display");
+  view->add_option("--exposure", viewArgs.exposure, "Exposure in stops")
+      ->check(Finite)
+      ->capture_default_str()
+      ->group("Display");
   view->add_option("--resolution,-r", viewResolution, "Window and image size WxH (default: the scene's, else 512 wide)")
       ->group("Camera");
   view->add_option("--camera,-c", viewArgs.camera, "Index of the scene camera to start from (default: the first)")
@@ -931,7 +1002,8 @@ int main(int argc, char** argv) {
                    "--method ratio --frames K`")
       ->check(Integer<int>(1, 65536))
       ->group("Scripted");
-  view->add_option("--screenshot", viewArgs.screenshot, "With --frames: write the last frame as shown, without the UI (.png)")
+  view->add_option("--screenshot", viewArgs.screenshot,
+                   "With --frames: write the last frame as shown, without the UI (.png)")
       ->group("Scripted");
   view->add_option("--ui-screenshot", viewArgs.uiScreenshot, "With --frames: write the whole window with its UI (.png)")
       ->group("Scripted");

@@ -13,11 +13,11 @@
 
 #include "penumbra/accel/embree_scene.h"
 #include "penumbra/math/rng.h"
-#include "penumbra/render/analytic.h"
 #include "penumbra/math/screen_sampler.h"
+#include "penumbra/render/analytic.h"
 #include "penumbra/render/analytic_simd.h"
-#include "penumbra/render/sampling_simd.h"
 #include "penumbra/render/camera.h"
+#include "penumbra/render/sampling_simd.h"
 #include "penumbra/render/shadow_ray_mis.h"
 #include "penumbra/scene/loaders.h"
 
@@ -56,12 +56,18 @@ void BM_AnalyticPixelQuad(benchmark::State& state) {
     for (const SurfacePoint& s : f.surfaces) sum += AnalyticShader(s, form).Shade(light).unshadowed;
     benchmark::DoNotOptimize(sum);
   }
-  state.counters["ns/eval"] = benchmark::Counter(double(f.surfaces.size()),
-                                                 benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["ns/eval"] =
+      benchmark::Counter(double(f.surfaces.size()),
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.SetLabel(form == EdgeForm::Fast ? "fast edges" : "exact edges");
 }
 
-BENCHMARK(BM_AnalyticPixelQuad)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_AnalyticPixelQuad)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
 
 // The ISA benchmarks' arguments: every instruction set (unsupported ones skip), medians of 5.
 // The ISA of an EveryIsa run, or nothing (the run skipped) where this CPU or build lacks it.
@@ -103,8 +109,9 @@ void BM_AnalyticShadeIsa(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(sum);
   }
-  state.counters["ns/eval"] = benchmark::Counter(double(f.surfaces.size()),
-                                                 benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["ns/eval"] =
+      benchmark::Counter(double(f.surfaces.size()),
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.SetLabel(SimdIsaName(isa));
 }
 
@@ -141,8 +148,8 @@ void BM_PointSetupIsa(benchmark::State& state) {
     benchmark::DoNotOptimize(analytic.field[0].data());
     benchmark::DoNotOptimize(sampling.field[0].data());
   }
-  state.counters["ns/pixel"] = benchmark::Counter(double(n), benchmark::Counter::kIsIterationInvariantRate |
-                                                                 benchmark::Counter::kInvert);
+  state.counters["ns/pixel"] =
+      benchmark::Counter(double(n), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.SetLabel(SimdIsaName(isa));
 }
 
@@ -175,8 +182,9 @@ void BM_ShadowRaySampling(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(sum);
   }
-  state.counters["ns/eval"] = benchmark::Counter(double(f.surfaces.size()),
-                                                 benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["ns/eval"] =
+      benchmark::Counter(double(f.surfaces.size()),
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.SetLabel("scalar");
 }
 
@@ -238,7 +246,8 @@ void BM_ShadowRaySamplingIsa(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(sum);
   }
-  state.counters["ns/eval"] = benchmark::Counter(double(n), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["ns/eval"] =
+      benchmark::Counter(double(n), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.SetLabel(SimdIsaName(isa));
 }
 
@@ -280,11 +289,17 @@ void BM_ScreenSamplerNumbers(benchmark::State& state) {
     ++index;
     benchmark::DoNotOptimize(sum);
   }
-  state.counters["ns/eval"] = benchmark::Counter(320.0 * 180.0, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["ns/eval"] =
+      benchmark::Counter(320.0 * 180.0, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.SetLabel(batch ? "per tile" : "per pixel");
 }
 
-BENCHMARK(BM_ScreenSamplerNumbers)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_ScreenSamplerNumbers)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
 
 }  // namespace
 }  // namespace penumbra

@@ -111,7 +111,10 @@ void BM_FindEdgePixels1080p(benchmark::State& state) {
   }
   state.counters["edge_pixels"] = double(edges);
 }
-BENCHMARK(BM_FindEdgePixels1080p)->Unit(benchmark::kMillisecond)->Repetitions(5)->ComputeStatistics("min", MinOfRepetitions);
+BENCHMARK(BM_FindEdgePixels1080p)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ComputeStatistics("min", MinOfRepetitions);
 
 }  // namespace
 }  // namespace penumbra

@@ -137,4 +137,3 @@ BENCHMARK(BM_ShadowEmbreeOccluded1)->Unit(benchmark::kMillisecond)->Repetitions(
 
 }  // namespace
 }  // namespace penumbra
-

@@ -79,9 +79,7 @@ Image FromArray(const py::handle& object, const std::string& what) {
   return image;
 }
 
-bool IsPath(const py::handle& object) {
-  return py::isinstance<py::str>(object) || py::hasattr(object, "__fspath__");
-}
+bool IsPath(const py::handle& object) { return py::isinstance<py::str>(object) || py::hasattr(object, "__fspath__"); }
 std::string PathString(const py::handle& object) {
   return py::str(py::module_::import("os").attr("fspath")(object)).cast<std::string>();
 }
@@ -143,8 +141,8 @@ std::pair<int, int> ResolveSize(const Scene& scene, const Camera& camera, std::o
   if (width.has_value() != height.has_value()) throw std::invalid_argument("give both width and height, or neither");
   if (width) {
     if (*width < 1 || *height < 1 || *width > 16384 || *height > 16384)
-      throw std::invalid_argument("width and height must be between 1 and 16384, not " + std::to_string(*width) +
-                                  "x" + std::to_string(*height));
+      throw std::invalid_argument("width and height must be between 1 and 16384, not " + std::to_string(*width) + "x" +
+                                  std::to_string(*height));
     return {*width, *height};
   }
   if (scene.resolution) return *scene.resolution;
@@ -226,11 +224,13 @@ class PyRenderer {
     if (rayBudget < 0) throw std::invalid_argument("ray_budget must be 0 (off) or positive");
     if (method_ != Method::Reference && (!shadows || pixelCenter || lightSelection != "analytic" || lightFloor ||
                                          exactLights || lobeSelection || mis != "power"))
-      throw std::invalid_argument("shadows, pixel_center, light_selection, light_floor, exact_lights, lobe_selection "
-                                  "and mis are options of method 'reference'");
+      throw std::invalid_argument(
+          "shadows, pixel_center, light_selection, light_floor, exact_lights, lobe_selection "
+          "and mis are options of method 'reference'");
     if ((lightFloor || exactLights || lobeSelection == "analytic") && lightSelection == "power")
-      throw std::invalid_argument("light_floor, exact_lights and lobe_selection 'analytic' need light_selection "
-                                  "'analytic' (its terms)");
+      throw std::invalid_argument(
+          "light_floor, exact_lights and lobe_selection 'analytic' need light_selection "
+          "'analytic' (its terms)");
     if (exactLights && !(*exactLights >= 1 && *exactLights <= 65536))
       throw std::invalid_argument("exact_lights must be from 1 to 65536");
     if (lightFloor && !(*lightFloor >= 1e-6f && *lightFloor <= 1))
@@ -240,12 +240,15 @@ class PyRenderer {
     if (mis != "power" && mis != "balance")
       throw std::invalid_argument("mis must be 'power' or 'balance', not '" + mis + "'");
     if (edgeSamples && method_ == Method::Reference)
-      throw std::invalid_argument("edge_samples is an option of the G-buffer methods (the reference box-filters every pixel)");
+      throw std::invalid_argument(
+          "edge_samples is an option of the G-buffer methods (the reference box-filters every pixel)");
     if (edgeSamples && *edgeSamples < 0) throw std::invalid_argument("edge_samples must be 0 (off) or positive");
-    if (method_ == Method::Analytic && spp) throw std::invalid_argument("method 'analytic' takes no samples: leave out spp");
+    if (method_ == Method::Analytic && spp)
+      throw std::invalid_argument("method 'analytic' takes no samples: leave out spp");
     if (rayBudget > 0) {
       if (spp) throw std::invalid_argument("ray_budget K replaces spp: K shadow rays per pixel over all lights");
-      if (!UsesLightingPass(method_)) throw std::invalid_argument("ray_budget is an option of methods 'ratio' and 'stochastic'");
+      if (!UsesLightingPass(method_))
+        throw std::invalid_argument("ray_budget is an option of methods 'ratio' and 'stochastic'");
       CheckRayBudget(method_, ratio, rayBudget);
     }
     spp_ = spp.value_or(method_ == Method::Reference ? 64 : 1);
@@ -254,8 +257,8 @@ class PyRenderer {
     size_ = ResolveSize(s, camera_, width, height);
     const DenoiseOptions denoiseOptions = ResolveDenoiser(denoiser);
     if (UsesLightingPass(method_)) {
-      FrameOptions frame = MakeFrame(method_, ratio, spp_, seed, denoise, sampler, shadowSampling, rayBudget,
-                                     denoiseOptions, aovs);
+      FrameOptions frame =
+          MakeFrame(method_, ratio, spp_, seed, denoise, sampler, shadowSampling, rayBudget, denoiseOptions, aovs);
       frame.edgeSamples = edgeSamples.value_or(frame.edgeSamples);
       frame_.emplace(frame);
     } else if (denoise.has_value() || !denoiser.is_none()) {
@@ -361,8 +364,10 @@ class PyTemporalRenderer {
     const Scene& s = scene.Get();
     const Method m = ParseMethod(method);
     if (m != Method::Ratio && m != Method::Stochastic && m != Method::AverageVisibility && m != Method::HardShadow)
-      throw std::invalid_argument("TemporalRenderer renders methods 'ratio', 'stochastic', 'average-visibility' and "
-                                  "'hard-shadow', not '" + method + "'");
+      throw std::invalid_argument(
+          "TemporalRenderer renders methods 'ratio', 'stochastic', 'average-visibility' and "
+          "'hard-shadow', not '" +
+          method + "'");
     if (spp < 1) throw std::invalid_argument("spp must be at least 1, not " + std::to_string(spp));
     if (historyLimit < 0) throw std::invalid_argument("history_limit must be 0 (unlimited) or positive");
     threads_ = CheckThreads(threads);
@@ -392,9 +397,7 @@ class PyTemporalRenderer {
       stats_.bvhBuildMs = accel.BuildMilliseconds();
       tbb::task_arena arena(threads_);
       stats_.threads = arena.max_concurrency();
-      arena.execute([&] {
-        result = renderer_->Render(scene_.Get(), accel, view, size_.first, size_.second, stats_);
-      });
+      arena.execute([&] { result = renderer_->Render(scene_.Get(), accel, view, size_.first, size_.second, stats_); });
       ++stats_.frames;
     }
     return ToArray(result);
@@ -495,7 +498,8 @@ py::array_t<float> ReadImageFile(const py::object& path) {
 
 void WriteImageFile(const py::object& path, const py::object& image, float exposure, const py::object& layers) {
   const std::string file = PathString(path);
-  if (!IsSupportedImageExtension(file)) throw std::invalid_argument("the file must end in .exr or .png: '" + file + "'");
+  if (!IsSupportedImageExtension(file))
+    throw std::invalid_argument("the file must end in .exr or .png: '" + file + "'");
   if (!std::isfinite(exposure)) throw std::invalid_argument("exposure must be finite");
   std::vector<std::pair<std::string, Image>> images;
   images.emplace_back("", FromArray(image, "image"));
@@ -527,10 +531,12 @@ PYBIND11_MODULE(_core, m) {
   m.attr("__version__") = PENUMBRA_VERSION;
   py::register_exception<InputError>(m, "InputError", PyExc_RuntimeError);
 
-  py::class_<Camera>(m, "Camera", "A pinhole camera: position, an orthonormal right-handed frame, vertical field of view.")
+  py::class_<Camera>(m, "Camera",
+                     "A pinhole camera: position, an orthonormal right-handed frame, vertical field of view.")
       .def_static(
           "look_at",
-          [](const py::object& eye, const py::object& target, const py::object& up, float yfov, const std::string& name) {
+          [](const py::object& eye, const py::object& target, const py::object& up, float yfov,
+             const std::string& name) {
             Camera c = LookAt(ToVec3(eye, "eye"), ToVec3(target, "target"), ToVec3(up, "up"), yfov);
             c.name = name;
             return c;
@@ -543,8 +549,10 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("forward", [](const Camera& c) { return FromVec3(c.forward); })
       .def_property_readonly("up", [](const Camera& c) { return FromVec3(c.up); })
       .def_property_readonly("right", [](const Camera& c) { return FromVec3(c.right); })
-      .def_property_readonly("yfov", [](const Camera& c) { return c.yfov; }, "vertical field of view, radians")
-      .def_property_readonly("aspect", [](const Camera& c) { return c.aspect; }, "width / height if the file gives one")
+      .def_property_readonly(
+          "yfov", [](const Camera& c) { return c.yfov; }, "vertical field of view, radians")
+      .def_property_readonly(
+          "aspect", [](const Camera& c) { return c.aspect; }, "width / height if the file gives one")
       .def("__repr__", [](const Camera& c) {
         return "<penumbra.Camera '" + c.name + "' at (" + std::to_string(c.position.x) + ", " +
                std::to_string(c.position.y) + ", " + std::to_string(c.position.z) + ")>";
@@ -553,8 +561,9 @@ PYBIND11_MODULE(_core, m) {
   py::class_<PyScene>(m, "Scene", "A loaded scene (penumbra.load_scene); its Embree BVH is built on its first render.")
       .def_property_readonly("path", [](const PyScene& s) { return s.Get().sourcePath; })
       .def_property_readonly("triangle_count", [](const PyScene& s) { return s.Get().mesh.TriangleCount(); })
-      .def_property_readonly("light_count", [](const PyScene& s) { return s.Get().lights.size(); },
-                             "polygonal area lights (emissive quads merged, other emissive triangles one each)")
+      .def_property_readonly(
+          "light_count", [](const PyScene& s) { return s.Get().lights.size(); },
+          "polygonal area lights (emissive quads merged, other emissive triangles one each)")
       .def_property_readonly(
           "lights",
           [](const PyScene& s) {
@@ -575,12 +584,15 @@ PYBIND11_MODULE(_core, m) {
           },
           "the lights, described: [{name, vertices, normal, radiance (RGB, W sr^-1 m^-2), area, two_sided}]")
       .def_property_readonly("material_count", [](const PyScene& s) { return s.Get().materials.size(); })
-      .def_property_readonly("cameras", [](const PyScene& s) { return s.Get().cameras; }, "the scene's cameras (copies)")
-      .def_property_readonly("resolution", [](const PyScene& s) { return s.Get().resolution; },
-                             "(width, height) from a JSON scene file, else None")
-      .def_property_readonly("bounds", [](const PyScene& s) {
-        return py::make_tuple(FromVec3(s.Get().boundsMin), FromVec3(s.Get().boundsMax));
-      })
+      .def_property_readonly(
+          "cameras", [](const PyScene& s) { return s.Get().cameras; }, "the scene's cameras (copies)")
+      .def_property_readonly(
+          "resolution", [](const PyScene& s) { return s.Get().resolution; },
+          "(width, height) from a JSON scene file, else None")
+      .def_property_readonly("bounds",
+                             [](const PyScene& s) {
+                               return py::make_tuple(FromVec3(s.Get().boundsMin), FromVec3(s.Get().boundsMax));
+                             })
       .def("__repr__", [](const PyScene& s) {
         return "<penumbra.Scene '" + s.Get().sourcePath + "': " + std::to_string(s.Get().mesh.TriangleCount()) +
                " triangles, " + std::to_string(s.Get().lights.size()) + " lights, " +
@@ -611,36 +623,38 @@ G-buffer's and lighting pass's images for aovs().)")
       .def(py::init<const PyScene&, const std::string&, std::optional<int>, std::optional<int>, const py::object&,
                     std::optional<int>, uint64_t, std::optional<bool>, std::optional<int>, const std::string&,
                     const std::string&, const std::string&, int, bool, bool, const std::string&, std::optional<float>,
-                    std::optional<int>, const std::optional<std::string>&, const std::string&, std::optional<int>, const py::object&, bool>(),
+                    std::optional<int>, const std::optional<std::string>&, const std::string&, std::optional<int>,
+                    const py::object&, bool>(),
            py::arg("scene"), py::arg("method") = "ratio", py::kw_only(), py::arg("width") = py::none(),
            py::arg("height") = py::none(), py::arg("camera") = py::none(), py::arg("spp") = py::none(),
            py::arg("seed") = 0, py::arg("denoise") = py::none(), py::arg("edge_samples") = py::none(),
            py::arg("sampler") = "blue-noise", py::arg("shadow_sampling") = "paper", py::arg("light_ratio") = "summed",
            py::arg("ray_budget") = 0, py::arg("shadows") = true, py::arg("pixel_center") = false,
            py::arg("light_selection") = "analytic", py::arg("light_floor") = py::none(),
-           py::arg("exact_lights") = py::none(), py::arg("lobe_selection") = py::none(), py::arg("mis") = "power", py::arg("threads") = py::none(),
-           py::arg("denoiser") = py::none(),
-           py::arg("aovs") = false)
+           py::arg("exact_lights") = py::none(), py::arg("lobe_selection") = py::none(), py::arg("mis") = "power",
+           py::arg("threads") = py::none(), py::arg("denoiser") = py::none(), py::arg("aovs") = false)
       .def("render", &PyRenderer::Render, py::arg("camera") = py::none(),
            "Renders a frame (from camera, else the renderer's) and returns it: float32 H x W x 3, linear radiance.")
       .def("aovs", &PyRenderer::Aovs,
            "After render() with aovs=True: {name: array} of albedo, normal, depth and, for the lighting-pass "
            "methods, unshadowed (U), unshadowed_estimate (U_N), shadowed_estimate (S_N), shadow_ratio "
            "(S_N/U_N raw), shadow_ratio_denoised, noise, filter_radius, probabilities (docs/images.md).")
-      .def_property_readonly("stats", &PyRenderer::Stats, "The last render's per-pass milliseconds and ray counts (a dict, as --stats), or None.")
+      .def_property_readonly("stats", &PyRenderer::Stats,
+                             "The last render's per-pass milliseconds and ray counts (a dict, as --stats), or None.")
       .def_property_readonly("size", &PyRenderer::Size, "(width, height)")
       .def_property_readonly("method", &PyRenderer::MethodString)
       .def_property_readonly("spp", &PyRenderer::Spp)
       .def_property_readonly("camera", &PyRenderer::DefaultView);
 
-  py::class_<PyTemporalRenderer>(m, "TemporalRenderer", R"(Temporal accumulation (docs/temporal.md): one jittered frame per render(camera) call,
+  py::class_<PyTemporalRenderer>(
+      m, "TemporalRenderer", R"(Temporal accumulation (docs/temporal.md): one jittered frame per render(camera) call,
 estimates carried from frame to frame; a still camera converges to the box-filtered truth.
 method: 'ratio' (default), 'stochastic', 'average-visibility' or 'hard-shadow'; spp shadow
 rays per light per pixel per frame; history_limit 0 = unlimited (what `penumbra render
 --frames K` uses for a still; it uses 16 on a camera path).)")
       .def(py::init<const PyScene&, const std::string&, std::optional<int>, std::optional<int>, const py::object&, int,
-                    uint64_t, std::optional<bool>, const std::string&, const std::string&, bool, int, std::optional<int>,
-                    const py::object&, bool>(),
+                    uint64_t, std::optional<bool>, const std::string&, const std::string&, bool, int,
+                    std::optional<int>, const py::object&, bool>(),
            py::arg("scene"), py::arg("method") = "ratio", py::kw_only(), py::arg("width") = py::none(),
            py::arg("height") = py::none(), py::arg("camera") = py::none(), py::arg("spp") = 1, py::arg("seed") = 0,
            py::arg("denoise") = py::none(), py::arg("sampler") = "blue-noise", py::arg("shadow_sampling") = "paper",
@@ -655,7 +669,8 @@ rays per light per pixel per frame; history_limit 0 = unlimited (what `penumbra 
       .def("aovs", &PyTemporalRenderer::Aovs,
            "After render() with aovs=True: albedo, normal, depth, the accumulated unshadowed, unshadowed_estimate, "
            "shadowed_estimate, shadow_ratio, shadow_ratio_denoised, noise, filter_radius and history_length.")
-      .def_property_readonly("stats", &PyTemporalRenderer::Stats, "Passes summed over the frames rendered (a dict), or None.")
+      .def_property_readonly("stats", &PyTemporalRenderer::Stats,
+                             "Passes summed over the frames rendered (a dict), or None.")
       .def_property_readonly("size", &PyTemporalRenderer::Size, "(width, height)")
       .def_property_readonly("camera", &PyTemporalRenderer::DefaultView);
 

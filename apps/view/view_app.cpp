@@ -16,9 +16,6 @@
 #include <stdexcept>
 
 #include "gl_frame.h"
-#include "view_command.h"
-#include "view_input.h"
-#include "view_panel.h"
 #include "penumbra/image/image_io.h"
 #include "penumbra/render/camera.h"
 #include "penumbra/scene/loaders.h"
@@ -28,6 +25,9 @@
 #include "penumbra/util/output_file.h"
 #include "penumbra/view/render_thread.h"
 #include "penumbra/view/view_script.h"
+#include "view_command.h"
+#include "view_input.h"
+#include "view_panel.h"
 
 namespace penumbra {
 
@@ -46,8 +46,9 @@ class ViewWindow {
     const char* display = std::getenv("DISPLAY");
     const char* wayland = std::getenv("WAYLAND_DISPLAY");
     if ((!display || !*display) && (!wayland || !*wayland))
-      throw std::runtime_error("view: no display to open a window on (DISPLAY is not set): run it in a desktop "
-                               "session, or headless under xvfb-run (docs/viewer.md)");
+      throw std::runtime_error(
+          "view: no display to open a window on (DISPLAY is not set): run it in a desktop "
+          "session, or headless under xvfb-run (docs/viewer.md)");
     if (!glfwInit()) throw std::runtime_error("view: cannot open a window: " + lastGlfwError);
     glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
@@ -139,8 +140,8 @@ class FrameTiming {
   std::string Summary() const {
     char text[256];
     const double seconds = std::chrono::duration<double>(last_ - first_).count();
-    std::snprintf(text, sizeof text, "%.1f ms per frame rendered, %.2f frames/s shown after the first", renderMs_ / std::max(count_, 1),
-                  count_ > 1 ? (count_ - 1) / seconds : 0.0);
+    std::snprintf(text, sizeof text, "%.1f ms per frame rendered, %.2f frames/s shown after the first",
+                  renderMs_ / std::max(count_, 1), count_ > 1 ? (count_ - 1) / seconds : 0.0);
     std::string summary = text;
     if (lightEdits_ > 0) {
       std::snprintf(text, sizeof text, "; a light edit to its first frame: %.1f ms", lightLatencyMs_ / lightEdits_);
@@ -161,8 +162,11 @@ int RunView(const ViewArgs& args) {
   SetQuiet(args.quiet);
   // Everything the user typed is checked before the scene is loaded.
   const std::optional<ViewMethod> method = ParseViewMethod(args.method);
-  if (!method) throw UsageError("--method must be ratio, stochastic, average-visibility, hard-shadow, analytic or "
-                                "reference, not '" + args.method + "'");
+  if (!method)
+    throw UsageError(
+        "--method must be ratio, stochastic, average-visibility, hard-shadow, analytic or "
+        "reference, not '" +
+        args.method + "'");
   const std::optional<ViewAov> aov = ParseViewAov(args.aov);
   if (!aov) throw UsageError("--aov '" + args.aov + "' is not an AOV of the viewer (see --help)");
   if ((!args.screenshot.empty() || !args.uiScreenshot.empty()) && args.frames == 0)
@@ -180,7 +184,8 @@ int RunView(const ViewArgs& args) {
 
   const Scene scene = LoadScene(args.scene);
   CheckOutputPaths(outputs);
-  if (scene.lights.empty()) Warn(args.scene + ": the scene has no area lights; the image will be black but for emitters");
+  if (scene.lights.empty())
+    Warn(args.scene + ": the scene has no area lights; the image will be black but for emitters");
   const Camera camera = SelectSceneCamera(scene, args.camera, args.scene);
   const ViewScript script = args.script.empty() ? ViewScript{} : ViewScript::Load(args.script, scene);
   const auto [width, height] = ViewSize(args, scene, camera);

@@ -12,17 +12,17 @@ namespace penumbra {
 struct ViewArgs {
   std::string scene;
   std::optional<std::pair<int, int>> size;  // --resolution; none: the scene's, else 512 wide
-  int camera = -1;             // scene camera index; -1: the first
+  int camera = -1;                          // scene camera index; -1: the first
   std::string method = "ratio";
   int spp = 1;
   bool noDenoise = false, noAccumulate = false;
   std::string aov = "colour";
   float exposure = 0;
-  int frames = 0;              // > 0: render this many frames, then exit
-  std::string screenshot;      // with --frames: the last frame as displayed, without the UI (.png)
-  std::string uiScreenshot;    // with --frames: the whole window with its UI (.png)
-  std::string script;          // recorded input (view_script.h)
-  std::string saveCamera;      // at exit: the camera as a --camera-path file
+  int frames = 0;            // > 0: render this many frames, then exit
+  std::string screenshot;    // with --frames: the last frame as displayed, without the UI (.png)
+  std::string uiScreenshot;  // with --frames: the whole window with its UI (.png)
+  std::string script;        // recorded input (view_script.h)
+  std::string saveCamera;    // at exit: the camera as a --camera-path file
   int threads = 0;
   bool quiet = false;
 };

@@ -9,8 +9,9 @@ namespace penumbra {
 bool ViewerAvailable() { return false; }
 
 int RunView(const ViewArgs&) {
-  throw UsageError("this penumbra was built without the viewer: install libglfw3-dev and libimgui-dev "
-                   "(scripts/install-deps.sh) and configure with -DPENUMBRA_VIEWER=ON");
+  throw UsageError(
+      "this penumbra was built without the viewer: install libglfw3-dev and libimgui-dev "
+      "(scripts/install-deps.sh) and configure with -DPENUMBRA_VIEWER=ON");
 }
 
 }  // namespace penumbra

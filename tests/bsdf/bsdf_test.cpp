@@ -46,8 +46,11 @@ struct Dir {
 double IntegrateHemisphere(const std::function<double(Dir)>& f, double alpha, double relTol = 1e-5) {
   auto ring = [&](double theta) {
     const double st = std::sin(theta), ct = std::cos(theta);
-    return st * AdaptiveSimpson([&](double phi) { return f(Dir{st * std::cos(phi), st * std::sin(phi), ct}); }, 0,
-                                2 * kPiD, 1e-12, 16, 20, relTol / 10);
+    return st * AdaptiveSimpson(
+                    [&](double phi) {
+                      return f(Dir{st * std::cos(phi), st * std::sin(phi), ct});
+                    },
+                    0, 2 * kPiD, 1e-12, 16, 20, relTol / 10);
   };
   const double split = std::min(kPiD / 2, 8 * alpha);
   double total = AdaptiveSimpson(ring, 0, split, 1e-10, 16, 16, relTol);
@@ -80,7 +83,8 @@ TEST(Ggx, DistributionIsNormalised) {
     const double split = std::min(kPiD / 2, 8.0 * alpha);
     auto f = [&](double t) { return ggx.D({float(std::sin(t)), 0, float(std::cos(t))}) * std::cos(t) * std::sin(t); };
     const double integral =
-        2 * kPiD * (AdaptiveSimpson(f, 0, split, 1e-12, 16, 24, 1e-7) + AdaptiveSimpson(f, split, kPiD / 2, 1e-12, 16, 24, 1e-7));
+        2 * kPiD *
+        (AdaptiveSimpson(f, 0, split, 1e-12, 16, 24, 1e-7) + AdaptiveSimpson(f, split, kPiD / 2, 1e-12, 16, 24, 1e-7));
     EXPECT_NEAR(integral, 1, 1e-3) << "alpha " << alpha;
   }
 }
@@ -132,7 +136,9 @@ TEST(GgxChi2, VisibleNormalSampling) {
     opt.numTests = kBsdfChi2Tests;
     const SphereDomain domain = c.zoom ? SphereDomain::Cap({0, 0, 1}, 8 * c.alpha) : SphereDomain::Sphere();
     const Chi2Result r = Chi2Test(
-        [&](Rng& rng) { return std::optional<Vec3f>(ggx.SampleVisibleNormal(wo, {rng.Uniform(), rng.Uniform()})); },
+        [&](Rng& rng) {
+          return std::optional<Vec3f>(ggx.SampleVisibleNormal(wo, {rng.Uniform(), rng.Uniform()}));
+        },
         [&](Vec3f h) { return double(ggx.VisibleNormalPDF(wo, h)); }, domain, opt);
     EXPECT_TRUE(r.passed) << "alpha " << c.alpha << " theta_o " << c.thetaO << ": " << r.message;
   }
@@ -145,8 +151,8 @@ struct BsdfCase {
 };
 // Roughness 0.1 to 1, dielectric, metal and a mix, from normal incidence to grazing.
 const BsdfCase kBsdfs[kBsdfCases] = {
-    {0.1f, 1, 0},    {0.1f, 1, 60},   {0.1f, 0, 45},  {0.3f, 1, 0},   {0.3f, 0, 30}, {0.3f, 1, 80},
-    {0.7f, 0.5f, 45}, {0.7f, 1, 85}, {1.0f, 0, 0},   {1.0f, 1, 70},  {1.0f, 1, 89}, {0.5f, 0, 85},
+    {0.1f, 1, 0},     {0.1f, 1, 60}, {0.1f, 0, 45}, {0.3f, 1, 0},  {0.3f, 0, 30}, {0.3f, 1, 80},
+    {0.7f, 0.5f, 45}, {0.7f, 1, 85}, {1.0f, 0, 0},  {1.0f, 1, 70}, {1.0f, 1, 89}, {0.5f, 0, 85},
 };
 const Vec3f kBaseColor{0.8f, 0.5f, 0.3f};
 
@@ -271,8 +277,9 @@ TEST(Bsdf, WhiteFurnaceLambert) {
   const Bsdf bsdf(BsdfParams::FromMetallicRoughness(Vec3f(1), 0, 0.5f, 0));
   for (float thetaO : {0.0f, 45.0f, 85.0f}) {
     const Vec3f wo = Direction(thetaO, 0.3f);
-    const double albedo = test::IntegrateAdaptive(
-        [&](Vec3f wi) { return double(bsdf.Eval(wo, wi).y) * std::max(0.0f, wi.z); }, SphereDomain::Sphere(), 21, 41);
+    const double albedo =
+        test::IntegrateAdaptive([&](Vec3f wi) { return double(bsdf.Eval(wo, wi).y) * std::max(0.0f, wi.z); },
+                                SphereDomain::Sphere(), 21, 41);
     EXPECT_NEAR(albedo, 1, 1e-3) << "theta_o " << thetaO;
   }
 }

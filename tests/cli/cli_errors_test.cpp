@@ -14,12 +14,12 @@
 #include <string>
 #include <vector>
 
-#include "../support/cli_fixture.h"
-#include "../support/test_support.h"
 #include <ImfChannelList.h>
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
 #include <nlohmann/json.hpp>
+#include "../support/cli_fixture.h"
+#include "../support/test_support.h"
 
 #include "penumbra/image/image_io.h"
 
@@ -103,13 +103,16 @@ TEST_F(CliTest, RayBudgetWithSppOrOnTheWrongMethod) {
                    {"--ray-budget", "--spp"});
   ExpectUsageError({"render", kScene, "-o", "out.png", "-m", "reference", "--ray-budget", "4"}, {"--ray-budget"});
   ExpectUsageError({"render", kScene, "-o", "out.png", "-m", "hard-shadow", "--ray-budget", "4"}, {"hard-shadow"});
-  ExpectUsageError({"render", kScene, "-o", "out.png", "-m", "ratio", "--light-ratio", "per-light", "--ray-budget", "4"},
+  ExpectUsageError({"render", kScene, "-o", "out.png", "-m", "ratio", "--light-ratio", "per-light", "--ray-budget",
+                    "4"},
                    {"per-light"});
 }
 
 TEST_F(CliTest, LightSelectionOptionsBelongToTheReference) {
-  ExpectUsageError({"render", kScene, "-o", "out.png", "-m", "ratio", "--light-selection", "power"}, {"--light-selection"});
-  ExpectUsageError({"render", kScene, "-o", "out.png", "-m", "ratio", "--lobe-selection", "albedo"}, {"--lobe-selection"});
+  ExpectUsageError({"render", kScene, "-o", "out.png", "-m", "ratio", "--light-selection", "power"},
+                   {"--light-selection"});
+  ExpectUsageError({"render", kScene, "-o", "out.png", "-m", "ratio", "--lobe-selection", "albedo"},
+                   {"--lobe-selection"});
   ExpectUsageError({"render", kScene, "-o", "out.png", "--light-selection", "tree"}, {"--light-selection"});
   ExpectUsageError({"render", kScene, "-o", "out.png", "--light-selection", "power", "--light-floor", "0.2"},
                    {"--light-floor"});
@@ -183,8 +186,8 @@ TEST_F(CliTest, TinyRenderWritesPngAndExr) {
   EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
   // IHDR width and height, big-endian.
   auto be32 = [&](size_t at) {
-    return uint32_t(uint8_t(png[at])) << 24 | uint32_t(uint8_t(png[at + 1])) << 16 | uint32_t(uint8_t(png[at + 2])) << 8 |
-           uint32_t(uint8_t(png[at + 3]));
+    return uint32_t(uint8_t(png[at])) << 24 | uint32_t(uint8_t(png[at + 1])) << 16 |
+           uint32_t(uint8_t(png[at + 2])) << 8 | uint32_t(uint8_t(png[at + 3]));
   };
   EXPECT_EQ(be32(16), 16u);
   EXPECT_EQ(be32(20), 16u);
@@ -213,12 +216,13 @@ namespace {
 // --stats: JSON with per-pass times and ray counts.
 TEST_F(CliTest, AovsAndStats) {
   const std::string scene = std::string(PENUMBRA_SOURCE_DIR) + "/scenes/cornell/cornell.gltf";
-  CliResult r = Run({"render", scene, "-o", "aov.exr", "-r", "16x16", "--spp", "2", "-q", "--aov", "--stats", "s.json"});
+  CliResult r =
+      Run({"render", scene, "-o", "aov.exr", "-r", "16x16", "--spp", "2", "-q", "--aov", "--stats", "s.json"});
   ASSERT_EQ(r.status, 0) << r.err;
   {
     Imf::InputFile in((work() / "aov.exr").c_str());
-    for (const char* name : {"R", "G", "B", "albedo.R", "albedo.G", "albedo.B", "normal.X", "normal.Y", "normal.Z",
-                             "depth.Z"})
+    for (const char* name :
+         {"R", "G", "B", "albedo.R", "albedo.G", "albedo.B", "normal.X", "normal.Y", "normal.Z", "depth.Z"})
       EXPECT_NE(in.header().channels().findChannel(name), nullptr) << name;
   }
   const nlohmann::json stats = nlohmann::json::parse(ReadAll(work() / "s.json"));
@@ -250,7 +254,8 @@ TEST_F(CliTest, LightingPassMethodsAndTheirAovs) {
   const std::string scene = std::string(PENUMBRA_SOURCE_DIR) + "/scenes/glossy/glossy.gltf";
   for (const char* method : {"ratio", "stochastic", "average-visibility", "hard-shadow"}) {
     const std::string out = std::string(method) + ".exr";
-    const CliResult r = Run({"render", scene, "-m", method, "-o", out, "-r", "24x16", "-q", "--aov", "--stats", "s.json"});
+    const CliResult r =
+        Run({"render", scene, "-m", method, "-o", out, "-r", "24x16", "-q", "--aov", "--stats", "s.json"});
     ASSERT_EQ(r.status, 0) << method << ": " << r.err;
     Imf::InputFile in((work() / out).c_str());
     for (const char* name : {"R", "unshadowed.R", "unshadowed_estimate.G", "shadowed_estimate.B", "shadow_ratio.R",
@@ -358,12 +363,13 @@ TEST_F(CliTest, DenoiserOptionsAndAovs) {
   ExpectPenumbraError({"render", scene, "-m", "ratio", "--denoise-options", "missing.json", "-o", "x.png"},
                       {"missing.json"});
   std::ofstream(root_ / "bad.json") << R"({"radius": 4, "sharpness": 2})";
-  ExpectPenumbraError({"render", scene, "-m", "ratio", "--denoise-options", (root_ / "bad.json").string(), "-o", "x.png"},
+  ExpectPenumbraError({"render", scene, "-m", "ratio", "--denoise-options", (root_ / "bad.json").string(), "-o",
+                       "x.png"},
                       {"bad.json", "sharpness"});
   std::ofstream(root_ / "broken.json") << R"({"radius": )";
-  ExpectPenumbraError(
-      {"render", scene, "-m", "ratio", "--denoise-options", (root_ / "broken.json").string(), "-o", "x.png"},
-      {"broken.json"});
+  ExpectPenumbraError({"render", scene, "-m", "ratio", "--denoise-options", (root_ / "broken.json").string(), "-o",
+                       "x.png"},
+                      {"broken.json"});
 }
 
 }  // namespace

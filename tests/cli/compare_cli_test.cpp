@@ -85,8 +85,8 @@ TEST_F(CompareCliTest, JsonHasEveryMetric) {
 
 TEST_F(CompareCliTest, ThresholdDecidesTheExitStatus) {
   const std::string c = input("candidate.exr"), ref = input("reference.exr");
-  EXPECT_EQ(Run({c, ref, "--threshold", "1"}).status, 0);                          // flip <= 1 always
-  EXPECT_EQ(Run({c, ref, "--metric", "rmse", "--threshold", "0.2"}).status, 0);   // 0.1 <= 0.2
+  EXPECT_EQ(Run({c, ref, "--threshold", "1"}).status, 0);                        // flip <= 1 always
+  EXPECT_EQ(Run({c, ref, "--metric", "rmse", "--threshold", "0.2"}).status, 0);  // 0.1 <= 0.2
   const CliResult fail = Run({c, ref, "--metric", "rmse", "--threshold", "0.05", "--json", "t.json"});
   EXPECT_EQ(fail.status, 3) << fail.err;  // 3: the threshold failed (2 is a usage error)
   EXPECT_NE(fail.out.find("FAIL"), std::string::npos) << fail.out;

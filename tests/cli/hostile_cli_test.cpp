@@ -67,7 +67,8 @@ TEST_F(HostileCliTest, FifoSceneAndMtllibAreRefusedWithoutHanging) {
 TEST_F(HostileCliTest, FileBeyondTheSizeCapIsRefusedBeforeReading) {
   // A sparse 3 GiB texture: refused by its size, not read.
   fs::resize_file(inputs() / "checker.png", uint64_t(3) << 30);
-  ExpectPenumbraError(Render(input("hierarchy.gltf"), {"-o", "out.png"}), {"checker.png", "3 GiB", "more than the 2 GiB"});
+  ExpectPenumbraError(Render(input("hierarchy.gltf"), {"-o", "out.png"}),
+                      {"checker.png", "3 GiB", "more than the 2 GiB"});
 }
 
 TEST_F(HostileCliTest, OutputsThatAliasAnInputAreRefusedAndTheInputIsUnchanged) {
@@ -79,7 +80,8 @@ TEST_F(HostileCliTest, OutputsThatAliasAnInputAreRefusedAndTheInputIsUnchanged) 
   ExpectPenumbraError(Render(scene, {"-o", "out.png", "--stats", other}), {other, "input"});
   // A file the scene names: known only once the scene is loaded, still before the render.
   ExpectPenumbraError(Render(scene, {"-o", texture}), {texture, "input"});
-  ExpectPenumbraError({"bench", scene, "-r", "4x4", "--lights", "1", "--repeats", "1", "--json", scene}, {scene, "input"});
+  ExpectPenumbraError({"bench", scene, "-r", "4x4", "--lights", "1", "--repeats", "1", "--json", scene},
+                      {scene, "input"});
   EXPECT_EQ(ReadAll(scene), sceneBytes);
   EXPECT_EQ(ReadAll(texture), textureBytes);
 }
@@ -97,7 +99,8 @@ TEST_F(HostileCliTest, CompareOutputsThatAliasAnInputAreRefused) {
 }
 
 TEST_F(HostileCliTest, SpecialFilesAndFoldersAreNotReplaced) {
-  ExpectPenumbraError(Render(input("hierarchy.gltf"), {"-o", "out.png", "--stats", "/dev/full"}), {"/dev/full", "special file"});
+  ExpectPenumbraError(Render(input("hierarchy.gltf"), {"-o", "out.png", "--stats", "/dev/full"}),
+                      {"/dev/full", "special file"});
   struct stat st {};
   ASSERT_EQ(::stat("/dev/full", &st), 0);
   EXPECT_TRUE(S_ISCHR(st.st_mode)) << "/dev/full is no longer a device";
@@ -111,18 +114,21 @@ TEST_F(HostileCliTest, FullDiskFailsAndLeavesNoOutput) {
   // A file size limit of one 512-byte block makes the writes of a noisy image fail (EFBIG), as a full
   // disk does (ENOSPC), and leaves room for the error message in the test's stderr file.
   for (const char* output : {"out.png", "out.exr"})
-    ExpectError(1, {"render", std::string(PENUMBRA_SOURCE_DIR) + "/scenes/cornell/cornell.gltf", "-r", "64x64", "--spp", "1", "-q", "-o", output},
+    ExpectError(1,
+                {"render", std::string(PENUMBRA_SOURCE_DIR) + "/scenes/cornell/cornell.gltf", "-r", "64x64", "--spp",
+                 "1", "-q", "-o", output},
                 {output, "cannot write"}, "ulimit -f 1; trap '' XFSZ");
 }
 
 // A million shadow rays per pixel: the lighting pass traces them in batches, so its memory
 // stays bounded (measured: 16 MB peak on 4x4 pixels; all rays at once would need over 1 GB).
 TEST_F(HostileCliTest, HugeSampleCountsRunInBoundedMemory) {
-  const test::CliResult r = Run({"render", std::string(PENUMBRA_SOURCE_DIR) + "/scenes/cornell/cornell.gltf", "-m", "ratio",
-                           "-r", "4x4", "--spp", "1000000", "-q", "-o", "out.exr"},
-                          // Under ASan, its resident-memory limit instead of `ulimit -v` (test_support.h).
-                          test::kAddressSanitizer ? "export ASAN_OPTIONS=\"${ASAN_OPTIONS:+$ASAN_OPTIONS:}hard_rss_limit_mb=600\""
-                                                  : "ulimit -v 600000");
+  const test::CliResult r =
+      Run({"render", std::string(PENUMBRA_SOURCE_DIR) + "/scenes/cornell/cornell.gltf", "-m", "ratio", "-r", "4x4",
+           "--spp", "1000000", "-q", "-o", "out.exr"},
+          // Under ASan, its resident-memory limit instead of `ulimit -v` (test_support.h).
+          test::kAddressSanitizer ? "export ASAN_OPTIONS=\"${ASAN_OPTIONS:+$ASAN_OPTIONS:}hard_rss_limit_mb=600\""
+                                  : "ulimit -v 600000");
   ASSERT_TRUE(r.exited) << r.err;
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(fs::is_regular_file(work() / "out.exr"));
@@ -165,7 +171,8 @@ TEST_F(HostileCliTest, AovSideFilesAreWrittenAllOrNone) {
   std::sort(left.begin(), left.end());
   std::sort(expected.begin(), expected.end());
   EXPECT_EQ(left, expected) << "files written or temporaries left";
-  for (const std::string& name : earlier) EXPECT_EQ(ReadAll(work() / name), "earlier " + name) << name << " was replaced";
+  for (const std::string& name : earlier)
+    EXPECT_EQ(ReadAll(work() / name), "earlier " + name) << name << " was replaced";
 
   // Without the folder the whole set is written, the earlier files replaced.
   fs::remove(work() / "out.shadow_ratio.exr");

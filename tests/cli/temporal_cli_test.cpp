@@ -34,10 +34,12 @@ class TemporalCliTest : public test::CliFixture {
 };
 
 const std::string kScene = std::string(PENUMBRA_SOURCE_DIR) + "/scenes/cornell/cornell.gltf";
-const std::string kPath = R"({"keys": [{"eye": [0, 1, 3.5], "target": [0, 1, 0]}, {"eye": [0.3, 1, 3.5], "target": [0.3, 1, 0]}]})";
+const std::string kPath =
+    R"({"keys": [{"eye": [0, 1, 3.5], "target": [0, 1, 0]}, {"eye": [0.3, 1, 3.5], "target": [0.3, 1, 0]}]})";
 
 TEST_F(TemporalCliTest, FramesWriteTheLastFrameAndSumTheStats) {
-  const CliResult r = Run({kScene, "-m", "ratio", "--frames", "4", "-r", "24x16", "-o", "still.exr", "--stats", "s.json", "-q"});
+  const CliResult r =
+      Run({kScene, "-m", "ratio", "--frames", "4", "-r", "24x16", "-o", "still.exr", "--stats", "s.json", "-q"});
   ASSERT_EQ(r.status, 0) << r.err;
   std::vector<std::string> files = WorkFiles();
   std::sort(files.begin(), files.end());
@@ -70,7 +72,7 @@ TEST_F(TemporalCliTest, FramesNeedATemporalMethod) {
   ExpectUsageError({kScene, "--frames", "4", "-o", "out.exr"}, {"--frames", "ratio"});
   ExpectUsageError({kScene, "-m", "analytic", "--frames", "4", "-o", "out.exr"}, {"--frames"});
   ExpectUsageError({kScene, "-m", "ratio", "--light-ratio", "per-light", "--frames", "4", "-o", "out.exr"},
-                      {"per-light"});
+                   {"per-light"});
   ExpectUsageError({kScene, "-m", "ratio", "--history-limit", "4", "-o", "out.exr"}, {"--frames"});
   ExpectUsageError({kScene, "-m", "ratio", "-o", "frame_%04d.exr"}, {"--frames"});
 }
@@ -79,7 +81,7 @@ TEST_F(TemporalCliTest, BadOutputPatterns) {
   ExpectUsageError({kScene, "-m", "ratio", "--frames", "2", "-o", "f_%d_%d.exr"}, {"exactly one"});
   ExpectUsageError({kScene, "-m", "ratio", "--frames", "2", "-o", "f_%s.exr"}, {"%d"});
   ExpectUsageError({kScene, "-m", "ratio", "--frames", "2", "--camera-path", WritePath(kPath), "-o", "still.exr"},
-                      {"--camera-path", "%04d"});
+                   {"--camera-path", "%04d"});
 }
 
 TEST_F(TemporalCliTest, BadCameraPaths) {
@@ -92,7 +94,8 @@ TEST_F(TemporalCliTest, BadCameraPaths) {
   };
   for (const auto& [text, hint] : cases) {
     const std::string path = WritePath(text);
-    ExpectPenumbraError({kScene, "-m", "ratio", "--frames", "3", "--camera-path", path, "-o", "f_%02d.exr"}, {path, hint});
+    ExpectPenumbraError({kScene, "-m", "ratio", "--frames", "3", "--camera-path", path, "-o", "f_%02d.exr"},
+                        {path, hint});
   }
   ExpectPenumbraError({kScene, "-m", "ratio", "--frames", "3", "--camera-path", "missing.json", "-o", "f_%02d.exr"},
                       {"missing.json"});

@@ -11,12 +11,12 @@
 #include <functional>
 #include <limits>
 
+#include "../support/threads.h"
 #include "penumbra/denoise/bilateral.h"
 #include "penumbra/denoise/denoiser.h"
 #include "penumbra/denoise/noise_estimate.h"
 #include "penumbra/math/rng.h"
 #include "penumbra/render/gbuffer.h"
-#include "../support/threads.h"
 #include "penumbra/util/error.h"
 
 namespace penumbra {
@@ -88,8 +88,8 @@ PaddedPlane RatioPlane(const std::function<float(int, int)>& ratio, int width, i
   return r;
 }
 
-std::vector<float> EstimateNoise(const std::function<float(int, int)>& ratio, int width, int height,
-                                 int halfLength = 8, uint64_t seed = 1) {
+std::vector<float> EstimateNoise(const std::function<float(int, int)>& ratio, int width, int height, int halfLength = 8,
+                                 uint64_t seed = 1) {
   std::vector<float> noise(size_t(width) * height);
   NoiseEstimator estimator;
   estimator.Estimate(RatioPlane(ratio, width, height, halfLength), halfLength, 4, seed, noise);
@@ -262,7 +262,8 @@ TEST(Denoiser, RadiusFollowsTheNoiseScaleOfItsRegime) {
   DenoisedShadows single, accumulated;
   denoiser.Denoise(g.Guides(), in.unshadowed, in.shadowed, in.estimate, 1, single, DenoiseOutputs::All());
   const std::vector<float> scale(size_t(w) * h, 0.75f);
-  denoiser.Denoise(g.Guides(), in.unshadowed, in.shadowed, in.estimate, 1, accumulated, DenoiseOutputs::All(), scale.data());
+  denoiser.Denoise(g.Guides(), in.unshadowed, in.shadowed, in.estimate, 1, accumulated, DenoiseOutputs::All(),
+                   scale.data());
   const auto sigma = [&](float s, float noise, float factor) {
     const float r = std::min(s * noise, 1.0f) * float(o.radius) * factor;
     return r > 0.5f ? r : 0.0f;
@@ -335,8 +336,10 @@ void ExpectSidesDoNotMix(const char* what, const GBuffer& g, const std::function
     }
   sideMean /= count;
   rawMean /= count;
-  std::printf("[ figures  ] %s: the other side's change moves this side by at most %.2g; its mean ratio %.4f "
-              "(raw %.4f)\n", what, maxChange, sideMean, rawMean);
+  std::printf(
+      "[ figures  ] %s: the other side's change moves this side by at most %.2g; its mean ratio %.4f "
+      "(raw %.4f)\n",
+      what, maxChange, sideMean, rawMean);
   EXPECT_GT(filtered, count / 2);
   EXPECT_LT(maxChange, 1e-4);
   // Its level is its own: no pull towards the other side (0.9 or 0.05).
@@ -528,7 +531,9 @@ TEST(Denoiser, DeterministicOnAnyThreadCount) {
   const Inputs in = MakeInputs(w, h, [](int x, int y) { return Visible(Clamp((x - 40) / 80.0f, 0, 1), x, y); });
   ShadowDenoiser denoiser(DenoiseOptions{});
   DenoisedShadows one;
-  test::RunOnThreads(1, [&] { denoiser.Denoise(g.Guides(), in.unshadowed, in.shadowed, in.estimate, 5, one, DenoiseOutputs::All()); });
+  test::RunOnThreads(1, [&] {
+    denoiser.Denoise(g.Guides(), in.unshadowed, in.shadowed, in.estimate, 5, one, DenoiseOutputs::All());
+  });
   for (const int threads : test::kThreadCounts) {
     SCOPED_TRACE(std::to_string(threads) + " threads");
     DenoisedShadows two;
@@ -594,7 +599,8 @@ TEST(DenoiseOptionsTest, ParsesJsonAndNamesTheFileInErrors) {
   using nlohmann::json;
   EXPECT_EQ(DenoiseOptionsFromJson(json::object(), "scene.json"), DenoiseOptions{});
   const DenoiseOptions o = DenoiseOptionsFromJson(
-      json::parse(R"({"radius": 6, "noise_scale": 1, "accumulated_noise_scale": 2, "noise_radius": 6, "lines": 3, "depth_weight": 2.5, "normal_weight": 0,
+      json::parse(
+          R"({"radius": 6, "noise_scale": 1, "accumulated_noise_scale": 2, "noise_radius": 6, "lines": 3, "depth_weight": 2.5, "normal_weight": 0,
                       "plane_weight": 7, "analytic_weight": 0.25})"),
       "scene.json");
   EXPECT_EQ(o.radius, 6);

@@ -3,9 +3,9 @@
 
 #include <gtest/gtest.h>
 
-#include "../support/test_support.h"
 #include <png.h>
 #include <unistd.h>
+#include "../support/test_support.h"
 
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
@@ -122,7 +122,8 @@ TEST_F(CompareImageIo, ExrHeadersThatCannotFitInTheFileAreRefused) {
   EXPECT_EQ(ReadError(huge), huge + ": declares 16000x16000 pixels, more than its 8313 bytes can hold");
   // 2^32 x 2^32: its pixel count is 2^64, 0 in 64-bit arithmetic.
   const std::string overflow = test::DataPath("broken/overflow_dimensions.exr");
-  EXPECT_EQ(ReadError(overflow), overflow + ": is 4294967296x4294967296 pixels, more than the 16384x16384 penumbra reads");
+  EXPECT_EQ(ReadError(overflow),
+            overflow + ": is 4294967296x4294967296 pixels, more than the 16384x16384 penumbra reads");
 }
 
 // The compression ratios ReadExr assumes are upper bounds: an image of zeros, which every

@@ -55,7 +55,8 @@ TEST(CompareReport, IdenticalImagesAreAPerfectMatch) {
 }
 
 TEST(CompareReport, MetricNamesAndThresholds) {
-  for (const char* name : {"rmse", "mse", "relmse", "mrae", "ssim", "flip"}) EXPECT_STREQ(MetricName(ParseMetric(name)), name);
+  for (const char* name : {"rmse", "mse", "relmse", "mrae", "ssim", "flip"})
+    EXPECT_STREQ(MetricName(ParseMetric(name)), name);
   EXPECT_THROW(ParseMetric("psnr"), std::invalid_argument);
   EXPECT_NO_THROW(CheckThreshold(Metric::Flip, 0.1));
   EXPECT_NO_THROW(CheckThreshold(Metric::Ssim, -0.5));
@@ -104,8 +105,8 @@ TEST(CompareErrorImage, SizeLegendAndColours) {
   EXPECT_EQ(ErrorImageLegendHeight(40), 24);
   EXPECT_EQ(ErrorImageLegendHeight(1920), 96);
   // The map's pixels are magma (display values, stored linear for WritePng).
-  EXPECT_LT(Luminance(picture.Rgb(0, 3)), 1e-3f);    // 0: near black
-  EXPECT_GT(Luminance(picture.Rgb(39, 3)), 0.6f);    // 1: pale yellow
+  EXPECT_LT(Luminance(picture.Rgb(0, 3)), 1e-3f);                // 0: near black
+  EXPECT_GT(Luminance(picture.Rgb(39, 3)), 0.6f);                // 1: pale yellow
   EXPECT_NEAR(picture.At(5, 0, 0), picture.At(5, 0, 2), 1e-6f);  // masked out: grey
   // The legend strip holds a bright colour bar and white text.
   float brightest = 0;

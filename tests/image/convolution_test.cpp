@@ -45,12 +45,14 @@ void CheckAgainstDirect(int w, int h, Border border) {
   const std::vector<float> a = Plane(w, h, 1), b = Plane(w, h, 2);
   const std::vector<float> wide = GaussianKernel(3.0f, 9), narrow = {0.25f, 0.5f, 0.25f};
   // Clamp: an antisymmetric derivative; Renormalize (meant for positive kernels): a lopsided one.
-  const std::vector<float> derivative =
-      border == Border::Clamp ? std::vector<float>{-1, -2, 0, 2, 1} : std::vector<float>{0.1f, 0.2f, 0.3f, 0.25f, 0.15f};
+  const std::vector<float> derivative = border == Border::Clamp ? std::vector<float>{-1, -2, 0, 2, 1}
+                                                                : std::vector<float>{0.1f, 0.2f, 0.3f, 0.25f, 0.15f};
   const std::vector<RowStage> rows = {{0, wide}, {1, narrow}, {1, derivative}};
   const std::vector<ColumnStage> columns = {{0, narrow}, {1, wide}, {2, wide}, {0, derivative}};
-  const std::vector<std::pair<const std::vector<float>*, const std::vector<float>*>> kernels = {
-      {&wide, &narrow}, {&narrow, &wide}, {&derivative, &wide}, {&wide, &derivative}};
+  const std::vector<std::pair<const std::vector<float>*, const std::vector<float>*>> kernels = {{&wide, &narrow},
+                                                                                                {&narrow, &wide},
+                                                                                                {&derivative, &wide},
+                                                                                                {&wide, &derivative}};
   const std::vector<const std::vector<float>*> inputs = {&a, &b, &b, &a};
   std::vector<std::vector<float>> out(columns.size(), std::vector<float>(size_t(w) * h, -99));
   std::vector<int> seen(h, 0);
@@ -68,8 +70,8 @@ void CheckAgainstDirect(int w, int h, Border border) {
   for (size_t c = 0; c < columns.size(); ++c)
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x)
-        EXPECT_NEAR(out[c][size_t(y) * w + x], Direct(*inputs[c], w, h, x, y, *kernels[c].first, *kernels[c].second, border),
-                    1e-4)
+        EXPECT_NEAR(out[c][size_t(y) * w + x],
+                    Direct(*inputs[c], w, h, x, y, *kernels[c].first, *kernels[c].second, border), 1e-4)
             << "stage " << c << " at " << x << ", " << y;
 }
 

@@ -68,10 +68,10 @@ TEST(Flip, IdenticalImagesGiveZero) {
 
 TEST(Flip, UniformFieldsMatchThePapersColourPipeline) {
   const Vec3f pairs[][2] = {
-      {{0, 0, 0}, {1, 1, 1}},            // black vs white: near the top of the scale
+      {{0, 0, 0}, {1, 1, 1}},                       // black vs white: near the top of the scale
       {{0.2f, 0.2f, 0.2f}, {0.25f, 0.25f, 0.25f}},  // a small grey step: the linear part
       {{0.5f, 0.1f, 0.1f}, {0.1f, 0.5f, 0.1f}},     // red vs green
-      {{0, 1, 0}, {0, 0, 1}},            // green vs blue: cmax itself, FLIP = 1
+      {{0, 1, 0}, {0, 0, 1}},                       // green vs blue: cmax itself, FLIP = 1
   };
   for (const auto& p : pairs) {
     const double expected = UniformFieldFlip(p[0], p[1]);
@@ -252,9 +252,7 @@ TEST(Flip, PoolingMeanAndWeightedPercentiles) {
   EXPECT_NEAR(masked.mean, 0.3, 1e-7);
 }
 
-TEST(Flip, DifferentSizesThrow) {
-  EXPECT_THROW(LdrFlip(Image(4, 4, 3), Image(4, 5, 3)), std::invalid_argument);
-}
+TEST(Flip, DifferentSizesThrow) { EXPECT_THROW(LdrFlip(Image(4, 4, 3), Image(4, 5, 3)), std::invalid_argument); }
 
 }  // namespace
 }  // namespace penumbra

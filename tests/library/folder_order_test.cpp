@@ -15,9 +15,8 @@ namespace {
 // The levels of docs/design.md: a folder may include the folders of lower levels only.
 const std::map<std::string, int>& FolderLevels() {
   static const std::map<std::string, int> levels = {
-      {"util", 1},   {"math", 1},     {"image", 2},   {"bsdf", 2},  {"lights", 2},
-      {"scene", 3},  {"ltc", 3},      {"accel", 4},   {"denoise", 4}, {"render", 5},
-      {"temporal", 6}, {"study", 7},  {"profile", 7}, {"view", 7},
+      {"util", 1},  {"math", 1},    {"image", 2},  {"bsdf", 2},     {"lights", 2}, {"scene", 3},   {"ltc", 3},
+      {"accel", 4}, {"denoise", 4}, {"render", 5}, {"temporal", 6}, {"study", 7},  {"profile", 7}, {"view", 7},
   };
   return levels;
 }
@@ -30,8 +29,8 @@ TEST(FolderOrder, EveryIncludeGoesDown) {
   for (const fs::directory_entry& entry : fs::recursive_directory_iterator(root)) {
     if (!entry.is_regular_file()) continue;
     const std::string folder = fs::relative(entry.path(), root).begin()->string();
-    ASSERT_TRUE(FolderLevels().count(folder)) << "src/penumbra/" << folder
-                                              << "/ has no level: add it to docs/design.md and to this test";
+    ASSERT_TRUE(FolderLevels().count(folder))
+        << "src/penumbra/" << folder << "/ has no level: add it to docs/design.md and to this test";
     ++files;
     std::ifstream in(entry.path());
     std::string line;

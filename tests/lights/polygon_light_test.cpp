@@ -36,13 +36,17 @@ std::vector<Vec3f> RegularPolygon(int n, Vec3f centre, float radius, float phase
 // Lights in the plane z = 1 facing down (-z), seen mostly from below.
 std::vector<Vec3f> Rectangle() { return {{-1, -0.5f, 1}, {-1, 0.5f, 1}, {1, 0.5f, 1}, {1, -0.5f, 1}}; }
 std::vector<Vec3f> Triangle() { return {{-1, -0.8f, 1}, {0.2f, 1, 1}, {1.2f, -0.6f, 1}}; }
-std::vector<Vec3f> Quad() { return {{-1, -0.6f, 1}, {-0.7f, 0.9f, 1}, {1.1f, 0.5f, 1}, {0.8f, -0.7f, 1}}; }  // not a rectangle
+std::vector<Vec3f> Quad() {
+  return {{-1, -0.6f, 1}, {-0.7f, 0.9f, 1}, {1.1f, 0.5f, 1}, {0.8f, -0.7f, 1}};
+}  // not a rectangle
 std::vector<Vec3f> Pentagon() {
   std::vector<Vec3f> v = RegularPolygon(5, {0.1f, 0, 1}, 0.9f);
   return {v.rbegin(), v.rend()};  // clockwise seen from +z: the normal is -z
 }
 // 1 cm square 10 m away: 1e-6 sr, sampled by area.
-std::vector<Vec3f> TinyFar() { return {{-0.005f, -0.005f, 10}, {-0.005f, 0.005f, 10}, {0.005f, 0.005f, 10}, {0.005f, -0.005f, 10}}; }
+std::vector<Vec3f> TinyFar() {
+  return {{-0.005f, -0.005f, 10}, {-0.005f, 0.005f, 10}, {0.005f, 0.005f, 10}, {0.005f, -0.005f, 10}};
+}
 
 double NumericalSolidAngle(Vec3f p, const std::vector<Vec3f>& v) {
   return test::IntegrateAdaptive([&](Vec3f w) { return test::RayHitsConvexPolygon(p, v, w) ? 1.0 : 0.0; },
@@ -67,17 +71,19 @@ bool OnPolygon(const PolygonLight& light, Vec3f x, float relTol) {
 // ---- Validation ----
 
 TEST(PolygonLight, RejectsInvalidPolygons) {
-  auto make = [](std::vector<Vec3f> v, Vec3f radiance = kRadiance) { PolygonLight light(std::move(v), radiance, false); };
+  auto make = [](std::vector<Vec3f> v, Vec3f radiance = kRadiance) {
+    PolygonLight light(std::move(v), radiance, false);
+  };
   const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
-  EXPECT_THROW(make({{0, 0, 0}, {1, 0, 0}}), std::invalid_argument);                                   // too few
-  EXPECT_THROW(make(RegularPolygon(MaxPolygonVertices + 1, {0, 0, 0}, 1)), std::invalid_argument);    // too many
-  EXPECT_THROW(make({{0, 0, 0}, {1, 0, 0}, {1, 1, 0.1f}, {0, 1, 0}}), std::invalid_argument);        // not planar
-  EXPECT_THROW(make({{0, 0, 0}, {2, 0, 0}, {0.5f, 0.5f, 0}, {0, 2, 0}}), std::invalid_argument);     // a dart
-  EXPECT_THROW(make({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}), std::invalid_argument);                      // collinear
-  EXPECT_THROW(make({{1, 1, 1}, {1, 1, 1}, {1, 1, 1}, {1, 1, 1}}), std::invalid_argument);           // a point
-  EXPECT_THROW(make({{0, 0, 0}, {1, nan, 0}, {0, 1, 0}}), std::invalid_argument);                    // NaN
-  EXPECT_THROW(make({{0, 0, 0}, {1, 0, 0}, {0, inf, 0}}), std::invalid_argument);                    // infinite
-  EXPECT_THROW(make(Rectangle(), {1, -0.1f, 1}), std::invalid_argument);                             // negative
+  EXPECT_THROW(make({{0, 0, 0}, {1, 0, 0}}), std::invalid_argument);                                // too few
+  EXPECT_THROW(make(RegularPolygon(MaxPolygonVertices + 1, {0, 0, 0}, 1)), std::invalid_argument);  // too many
+  EXPECT_THROW(make({{0, 0, 0}, {1, 0, 0}, {1, 1, 0.1f}, {0, 1, 0}}), std::invalid_argument);       // not planar
+  EXPECT_THROW(make({{0, 0, 0}, {2, 0, 0}, {0.5f, 0.5f, 0}, {0, 2, 0}}), std::invalid_argument);    // a dart
+  EXPECT_THROW(make({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}), std::invalid_argument);                     // collinear
+  EXPECT_THROW(make({{1, 1, 1}, {1, 1, 1}, {1, 1, 1}, {1, 1, 1}}), std::invalid_argument);          // a point
+  EXPECT_THROW(make({{0, 0, 0}, {1, nan, 0}, {0, 1, 0}}), std::invalid_argument);                   // NaN
+  EXPECT_THROW(make({{0, 0, 0}, {1, 0, 0}, {0, inf, 0}}), std::invalid_argument);                   // infinite
+  EXPECT_THROW(make(Rectangle(), {1, -0.1f, 1}), std::invalid_argument);                            // negative
   EXPECT_THROW(make(Rectangle(), {1, nan, 1}), std::invalid_argument);
   EXPECT_THROW(make(Rectangle(), {inf, 1, 1}), std::invalid_argument);
   // A pentagram: every turn has the same sign, but the boundary winds twice around its centre.

@@ -101,9 +101,8 @@ inline LtcSweepResult SweepLtcError(const std::vector<float>& roughnesses, const
     const std::vector<double> truth = BrdfPolygonIntegrals(lobe, polys, n, 17 + cell);
     for (size_t k = 0; k < np; ++k) {
       const int count = int(polys[k].size());
-      const double approx =
-          m.magnitude * (m.ltcScale * m.ltc.PolygonIntegral(polys[k].data(), count, false) +
-                         m.cosineWeight * ClampedCosineIntegral(polys[k].data(), count, false));
+      const double approx = m.magnitude * (m.ltcScale * m.ltc.PolygonIntegral(polys[k].data(), count, false) +
+                                           m.cosineWeight * ClampedCosineIntegral(polys[k].data(), count, false));
       if (verbose)
         std::printf("[ LTC sweep ] r %.2f theta %4.1f %-20s BRDF %.5f LTC %.5f (%+.4f)\n", roughness, theta,
                     lights[k].name.c_str(), truth[k], approx, truth[k] > 0 ? approx / truth[k] - 1 : 0.0);

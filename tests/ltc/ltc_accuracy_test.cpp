@@ -21,11 +21,10 @@ std::string ErrorTableMode() {
 
 TEST(LtcAccuracy, TableMeetsTheGoalsOverLights) {
   const std::string mode = ErrorTableMode();
-  const std::vector<float> roughnesses = {0.05f, 0.1f, 0.15f, 0.2f, 0.25f, 0.3f, 0.35f, 0.4f, 0.45f, 0.5f,
-                                          0.55f, 0.6f, 0.65f, 0.7f, 0.8f,  0.9f, 1.0f};
+  const std::vector<float> roughnesses = {0.05f, 0.1f,  0.15f, 0.2f,  0.25f, 0.3f, 0.35f, 0.4f, 0.45f,
+                                          0.5f,  0.55f, 0.6f,  0.65f, 0.7f,  0.8f, 0.9f,  1.0f};
   const std::vector<float> thetas = {0, 10, 20, 30, 40, 50, 60, 65, 70, 75, 80, 85};
-  const test::LtcSweepResult r =
-      test::SweepLtcError(roughnesses, thetas, test::TableModel, 512, mode == "verbose");
+  const test::LtcSweepResult r = test::SweepLtcError(roughnesses, thetas, test::TableModel, 512, mode == "verbose");
   test::PrintLtcSweep(r, "LTC error", mode == "placements" || mode == "verbose");
   // The goal is met at roughness 0.05, 0.1 and 1 only (docs/ltc.md): there the goals are
   // asserted. Elsewhere the test asserts only a guard against a worse table (mean 7 %,

@@ -149,7 +149,7 @@ TEST(LtcFit, TableSourceRoundTrips) {
   ASSERT_NE(line, std::string::npos);
   const size_t open = source.rfind('{', line);
   const char* p = source.c_str() + open + 1;
-  const float expected[] = {r.inv11, r.inv13, r.inv31, r.inv33, r.magnitude, r.fresnel,
+  const float expected[] = {r.inv11, r.inv13, r.inv31, r.inv33, r.magnitude,   r.fresnel,
                             r.m11,   r.m22,   r.m13,   r.phi,   r.cosineWeight};
   for (float e : expected) {
     char* end = nullptr;

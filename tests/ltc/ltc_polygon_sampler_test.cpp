@@ -97,8 +97,8 @@ std::vector<Case> Cases() {
   cases.push_back({"cosine half below horizon", cosine, true, horizonWall, false, {0, 0, 1}, 4});
   cases.push_back({"cosine across ng plane", cosine, true, tiltWall, false, tiltedNg, 3});
   // 10 cm square 3 m away: P ~ 3e-4, so most rays fail even with 64 tries.
-  cases.push_back({"cosine small far", cosine, true, FacingSquare(SphericalDirection(30, 45), 3, 0.05f), false,
-                   {0, 0, 1}, 64});
+  cases.push_back(
+      {"cosine small far", cosine, true, FacingSquare(SphericalDirection(30, 45), 3, 0.05f), false, {0, 0, 1}, 64});
   cases.push_back({"cosine two-sided back", cosine, true, Reversed(overhead), true});
   // GGX lobes from the table: a light centred on the highlight and one whose edge runs through it.
   for (const float roughness : {0.2f, 0.5f})
@@ -114,8 +114,8 @@ std::vector<Case> Cases() {
   // A 10 cm light 2 m away on the mirror direction of a sharp lobe.
   cases.push_back({"ggx r=0.2 0 deg small far", Ggx(0.2f, 0), false, FacingSquare(Peak(Ggx(0.2f, 0)), 2, 0.05f)});
   // Mirror side, below the horizon in part, and across a tilted geometric normal's plane.
-  cases.push_back({"ggx r=0.5 60 deg across horizon and ng", Ggx(0.5f, 60), false, Wall(-0.8f, -0.6f, 0.6f, -0.3f, 0.9f),
-                   false, Normalize(Vec3f{0.3f, 0.6f, 1}), 3});
+  cases.push_back({"ggx r=0.5 60 deg across horizon and ng", Ggx(0.5f, 60), false,
+                   Wall(-0.8f, -0.6f, 0.6f, -0.3f, 0.9f), false, Normalize(Vec3f{0.3f, 0.6f, 1}), 3});
   cases.push_back({"ggx r=0.5 0 deg two-sided back", Ggx(0.5f, 0), false,
                    Reversed(FacingSquare(Peak(Ggx(0.5f, 0)), 2, 0.5f)), true});
   return cases;
@@ -149,7 +149,7 @@ TEST(LtcPolygonSampler, Chi2SamplerMatchesPdf) {
     options.phiResolution = 25;
     options.numTests = int(cases.size());
     options.seed = 5 + uint64_t(&c - cases.data());  // independent samples for each test of the family
-    if (c.maxTries >= 64) {  // few samples are accepted: fewer, larger cells
+    if (c.maxTries >= 64) {                          // few samples are accepted: fewer, larger cells
       options.sampleCount = 300000;
       options.sResolution = options.phiResolution = 15;
     }
@@ -168,8 +168,9 @@ TEST(LtcPolygonSampler, Chi2SamplerMatchesPdf) {
 // region's box (for one case of each kind: the chi-square test checks all of them to ~1e-3), and
 // a stratified estimate over the whole sphere.
 TEST(LtcPolygonSampler, PdfIntegratesToAcceptanceProbability) {
-  for (const char* name : {"cosine half below horizon", "cosine across ng plane", "cosine small far",
-                           "ggx r=0.2 0 deg edge", "ggx r=0.2 0 deg small far", "ggx r=0.5 60 deg across horizon and ng"}) {
+  for (const char* name :
+       {"cosine half below horizon", "cosine across ng plane", "cosine small far", "ggx r=0.2 0 deg edge",
+        "ggx r=0.2 0 deg small far", "ggx r=0.5 60 deg across horizon and ng"}) {
     const Case c = CaseNamed(name);
     const Prepared p = Prepare(c);
     const float accept = p.sampler.AcceptanceProbability();
@@ -181,8 +182,8 @@ TEST(LtcPolygonSampler, PdfIntegratesToAcceptanceProbability) {
   }
   // The whole sphere, for a case whose region is not small (the stratified error is ~1e-3).
   const Prepared p = Prepare(CaseNamed("cosine across ng plane"));
-  const double stratified = test::IntegrateStratified(
-      [&](Vec3f w) { return double(p.sampler.PDF(Normalize(w))); }, test::SphereDomain::Sphere(), 800);
+  const double stratified = test::IntegrateStratified([&](Vec3f w) { return double(p.sampler.PDF(Normalize(w))); },
+                                                      test::SphereDomain::Sphere(), 800);
   EXPECT_NEAR(stratified, p.sampler.AcceptanceProbability(), 3e-3);
 }
 
@@ -199,9 +200,10 @@ TEST(LtcPolygonSampler, SupportIsTheClippedPolygon) {
     const int n = 40000;
     for (int i = 0; i < 2 * n; ++i) {
       const Vec2f u{rng.Uniform(), rng.Uniform()};
-      const Vec3f w = i < n ? SampleUniformSphere(u)
-                            : Normalize(p.domain.Direction(p.domain.sMin + (p.domain.sMax - p.domain.sMin) * u.x,
-                                                           p.domain.phiMin + (p.domain.phiMax - p.domain.phiMin) * u.y));
+      const Vec3f w = i < n
+                          ? SampleUniformSphere(u)
+                          : Normalize(p.domain.Direction(p.domain.sMin + (p.domain.sMax - p.domain.sMin) * u.x,
+                                                         p.domain.phiMin + (p.domain.phiMax - p.domain.phiMin) * u.y));
       const bool reference = test::RayHitsConvexPolygon(Vec3f{0}, c.light, w) && w.z > 0 && Dot(w, c.ng) > 0;
       const bool contains = p.sampler.Contains(w);
       mismatches += contains != reference;
@@ -314,13 +316,12 @@ TEST(LtcPolygonSampler, DeterministicRetriesFailChi2) {
   options.sampleCount = 200000;
   options.sResolution = options.phiResolution = 31;
   options.seed = 5;
-  const test::Chi2Result r =
-      test::Chi2Test(shifted, [&](Vec3f w) { return double(p.sampler.PDF(w)); }, p.domain, options);
+  const test::Chi2Result r = test::Chi2Test(
+      shifted, [&](Vec3f w) { return double(p.sampler.PDF(w)); }, p.domain, options);
   EXPECT_FALSE(r.passed) << r.message;
   EXPECT_LT(r.pValue, 1e-6) << r.message;
-  std::printf("[ figures  ] deterministic R2 retries, %s: acceptance %.4f vs %.4f, chi2 p-value %.3g\n",
-              c.name.c_str(), 1 - double(r.nullSamples) / options.sampleCount, p.sampler.AcceptanceProbability(),
-              r.pValue);
+  std::printf("[ figures  ] deterministic R2 retries, %s: acceptance %.4f vs %.4f, chi2 p-value %.3g\n", c.name.c_str(),
+              1 - double(r.nullSamples) / options.sampleCount, p.sampler.AcceptanceProbability(), r.pValue);
 }
 
 // The sampler in a mixture, as the ratio estimator uses it: when Sample() fails, the light is
@@ -346,7 +347,8 @@ TEST(LtcPolygonSampler, LightFallbackMixtureIsUnbiased) {
       const uint64_t key = (uint64_t(rng.NextU32()) << 32) | rng.NextU32();
       std::optional<Vec3f> w = p.sampler.Sample(u, key);
       if (!w) {
-        const auto ls = light.Sample(Vec3f{0}, reuseU ? u : LtcPolygonSampler::RetryNumbers(key, c.maxTries), solidAngle);
+        const auto ls =
+            light.Sample(Vec3f{0}, reuseU ? u : LtcPolygonSampler::RetryNumbers(key, c.maxTries), solidAngle);
         if (!ls) continue;
         w = ls->wi;
       }

@@ -171,7 +171,8 @@ TEST(LtcTable, RefitReproducesEntries) {
   // The sanitized build (GCC 12, RelWithDebInfo, ASan + UBSan) refits these entries the same
   // way every run but up to 5% away from the table (3e-5 at 63, 0), with no sanitizer report;
   // the cause is not found yet (docs/sanitizers.md).
-  if (test::kAddressSanitizer) GTEST_SKIP() << "the refit differs from the table in the sanitized build (docs/sanitizers.md)";
+  if (test::kAddressSanitizer)
+    GTEST_SKIP() << "the refit differs from the table in the sanitized build (docs/sanitizers.md)";
   const LtcFitOptions options;  // the options in the header of ltc_table_data.inc
   ASSERT_EQ(options.size, GgxLtcTableSize());
   auto stored = [](int i, int j) {
@@ -184,10 +185,10 @@ TEST(LtcTable, RefitReproducesEntries) {
     const LtcParameters start = j > 0 ? stored(i, j - 1) : i < options.size - 1 ? stored(i + 1, 0) : LtcParameters{};
     const LtcTableRecord fit = ToTableRecord(FitLtcEntry(i, j, start, options));
     const LtcTableRecord& want = GgxLtcTableEntry(i, j);
-    const float got[] = {fit.m11,       fit.m22,     fit.m13,   fit.phi,   fit.magnitude,
-                         fit.fresnel,   fit.inv11,   fit.inv33, fit.cosineWeight};
-    const float ref[] = {want.m11,      want.m22,    want.m13,  want.phi,  want.magnitude,
-                         want.fresnel,  want.inv11,  want.inv33, want.cosineWeight};
+    const float got[] = {fit.m11,     fit.m22,   fit.m13,   fit.phi,         fit.magnitude,
+                         fit.fresnel, fit.inv11, fit.inv33, fit.cosineWeight};
+    const float ref[] = {want.m11,     want.m22,   want.m13,   want.phi,         want.magnitude,
+                         want.fresnel, want.inv11, want.inv33, want.cosineWeight};
     for (int k = 0; k < 9; ++k) {
       const double diff = std::abs(double(got[k]) - ref[k]) / std::max(std::abs(double(ref[k])), 1e-3);
       worst = std::max(worst, diff);

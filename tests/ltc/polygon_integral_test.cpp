@@ -58,7 +58,8 @@ void ExpectMatches(const std::vector<Vec3f>& poly, double tolerance, const char*
   const double exact = BruteForceExtrapolated(poly, 300);
   for (EdgeForm form : {EdgeForm::Exact, EdgeForm::Fast}) {
     const float twoSided = ClampedCosineIntegral(poly.data(), int(poly.size()), true, form);
-    EXPECT_NEAR(twoSided, exact, tolerance * std::max(exact, 1e-6)) << what << (form == EdgeForm::Fast ? " (fast)" : "");
+    EXPECT_NEAR(twoSided, exact, tolerance * std::max(exact, 1e-6))
+        << what << (form == EdgeForm::Fast ? " (fast)" : "");
   }
 }
 

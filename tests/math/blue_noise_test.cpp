@@ -258,8 +258,8 @@ TEST(BlueNoiseGeneration, CommittedDataMatchesAFreshGeneration) {
   for (int c : {0, texture.Channels() - 1}) {
     VoidAndClusterOptions channel = options;
     channel.seed = BlueNoiseChannelSeed(options.seed, c);
-    EXPECT_EQ(GenerateVoidAndCluster(channel), texture.ChannelRanks(c)) << "channel " << c
-        << ": regenerate blue_noise_data.inc with the command in its header";
+    EXPECT_EQ(GenerateVoidAndCluster(channel), texture.ChannelRanks(c))
+        << "channel " << c << ": regenerate blue_noise_data.inc with the command in its header";
   }
 }
 

@@ -102,14 +102,12 @@ double RegularizedGammaQ(double a, double x) {
 
 double Chi2PValue(double chi2, double dof) { return RegularizedGammaQ(dof / 2, chi2 / 2); }
 
-double SidakSignificance(double alpha, int numTests) {
-  return -std::expm1(std::log1p(-alpha) / std::max(numTests, 1));
-}
+double SidakSignificance(double alpha, int numTests) { return -std::expm1(std::log1p(-alpha) / std::max(numTests, 1)); }
 
 // ---- Quadrature ----
 
-double AdaptiveSimpson(const std::function<double(double)>& f, double a, double b, double tol, int panels,
-                       int maxDepth, double relTol) {
+double AdaptiveSimpson(const std::function<double(double)>& f, double a, double b, double tol, int panels, int maxDepth,
+                       double relTol) {
   struct Rec {
     const std::function<double(double)>& f;
     double operator()(double a, double b, double fa, double fm, double fb, double whole, double tol, int depth) const {
@@ -119,7 +117,8 @@ double AdaptiveSimpson(const std::function<double(double)>& f, double a, double 
       const double delta = left + right - whole;
       if (std::abs(delta) <= 15 * tol) return left + right + delta / 15;
       if (depth <= 0) return left + right;
-      return (*this)(a, m, fa, flm, fm, left, tol / 2, depth - 1) + (*this)(m, b, fm, frm, fb, right, tol / 2, depth - 1);
+      return (*this)(a, m, fa, flm, fm, left, tol / 2, depth - 1) +
+             (*this)(m, b, fm, frm, fb, right, tol / 2, depth - 1);
     }
   };
   const Rec rec{f};
@@ -163,7 +162,8 @@ SphereDomain SphereDomain::Cap(Vec3f axis, double halfAngle) {
 Vec3f SphereDomain::Direction(double s, double phi) const {
   const double z = 1 - s, r = std::sqrt(std::max(0.0, s * (2 - s)));
   const double x = r * std::cos(phi), y = r * std::sin(phi);
-  return Vec3f{float(frame.x.x * x + frame.y.x * y + frame.z.x * z), float(frame.x.y * x + frame.y.y * y + frame.z.y * z),
+  return Vec3f{float(frame.x.x * x + frame.y.x * y + frame.z.x * z),
+               float(frame.x.y * x + frame.y.y * y + frame.z.y * z),
                float(frame.x.z * x + frame.y.z * y + frame.z.z * z)};
 }
 
@@ -257,7 +257,8 @@ SphereDomain PolygonDomain(Vec3f p, const std::vector<Vec3f>& vertices, std::opt
   d.phiMin = phic + pLo - pPad;
   d.phiMax = phic + pHi + pPad;
   // Around a pole inside the polygon the box spans all azimuths and reaches the pole.
-  const bool north = RayHitsConvexPolygon(p, vertices, d.frame.z), south = RayHitsConvexPolygon(p, vertices, -d.frame.z);
+  const bool north = RayHitsConvexPolygon(p, vertices, d.frame.z),
+             south = RayHitsConvexPolygon(p, vertices, -d.frame.z);
   if (north || south || d.phiMax - d.phiMin > 0.9 * kTwoPi) {
     d.phiMin = 0;
     d.phiMax = kTwoPi;
@@ -323,7 +324,8 @@ Chi2Result Chi2Test(const DirectionSampler& sampler, const DirectionFunction& pd
   const double absTol = 0.02 / n;  // a fiftieth of a sample per cell
   auto cellBounds = [&](int c, double& s0, double& s1, double& p0, double& p1) {
     const int i = c / np, j = c % np;
-    s0 = domain.sMin + (domain.sMax - domain.sMin) * i / ns, s1 = domain.sMin + (domain.sMax - domain.sMin) * (i + 1) / ns;
+    s0 = domain.sMin + (domain.sMax - domain.sMin) * i / ns,
+    s1 = domain.sMin + (domain.sMax - domain.sMin) * (i + 1) / ns;
     p0 = domain.phiMin + (domain.phiMax - domain.phiMin) * j / np;
     p1 = domain.phiMin + (domain.phiMax - domain.phiMin) * (j + 1) / np;
   };
@@ -335,7 +337,8 @@ Chi2Result Chi2Test(const DirectionSampler& sampler, const DirectionFunction& pd
       double integral = IntegrateCell(g, s0, s1, p0, p1, opt.cellRelTolerance, absTol);
       // A cell that holds samples but seemed empty may hold a sliver of the support that the
       // start points missed: integrate it again from a finer start before judging it.
-      if (integral == 0 && observed[c] > 0) integral = IntegrateCell(g, s0, s1, p0, p1, opt.cellRelTolerance, absTol, 32);
+      if (integral == 0 && observed[c] > 0)
+        integral = IntegrateCell(g, s0, s1, p0, p1, opt.cellRelTolerance, absTol, 32);
       expected[c] = std::max(0.0, integral);
     }
   });
@@ -363,7 +366,8 @@ Chi2Result Chi2Test(const DirectionSampler& sampler, const DirectionFunction& pd
   // itself is below minExpected, the next smallest), then sum the statistic.
   Category pool{0, 0, -2};
   size_t first = 0;
-  while (first < cats.size() && (cats[first].e < opt.minExpected || ((pool.o > 0 || pool.e > 0) && pool.e < opt.minExpected))) {
+  while (first < cats.size() &&
+         (cats[first].e < opt.minExpected || ((pool.o > 0 || pool.e > 0) && pool.e < opt.minExpected))) {
     pool.e += cats[first].e;
     pool.o += cats[first].o;
     ++first;

@@ -114,7 +114,7 @@ struct Chi2Options {
   int phiResolution = 101;  // cells in phi
   int sampleCount = 1000000;
   uint64_t seed = 1;
-  double minExpected = 5;   // pool cells expected to hold fewer samples
+  double minExpected = 5;      // pool cells expected to hold fewer samples
   double significance = 0.01;  // family-wise, over numTests
   int numTests = 1;            // tests in the suite, for the Sidak correction
   // Samples tolerated in zero-probability cells and at zero-pdf directions (pbrt-v3 allows
@@ -127,13 +127,13 @@ struct Chi2Result {
   bool passed = false;
   double chi2 = 0, pValue = 0, threshold = 0;
   int dof = 0;
-  double pdfIntegral = 0;          // integral of the pdf over the domain
-  int64_t nullSamples = 0;         // rejected by the sampler or outside the domain
-  double nullExpected = 0;         // N * (1 - pdfIntegral)
-  int64_t zeroCellSamples = 0;     // in cells of zero expected count
-  int64_t zeroPdfSamples = 0;      // at directions where pdf == 0
-  int64_t invalidSamples = 0;      // not finite, or of zero length
-  std::string message;             // a summary, and the worst cells when it fails
+  double pdfIntegral = 0;       // integral of the pdf over the domain
+  int64_t nullSamples = 0;      // rejected by the sampler or outside the domain
+  double nullExpected = 0;      // N * (1 - pdfIntegral)
+  int64_t zeroCellSamples = 0;  // in cells of zero expected count
+  int64_t zeroPdfSamples = 0;   // at directions where pdf == 0
+  int64_t invalidSamples = 0;   // not finite, or of zero length
+  std::string message;          // a summary, and the worst cells when it fails
 };
 
 // A sampler draws its random numbers from rng and returns a direction (any length > 0;

@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "penumbra/math/constants.h"
 #include "chi2.h"
+#include "penumbra/math/constants.h"
 #include "penumbra/math/sampling.h"
 
 namespace penumbra::test {
@@ -58,8 +58,8 @@ TEST(Chi2Tools, AdaptiveQuadrature) {
   const SphereDomain sphere = SphereDomain::Sphere(Frame::FromZ(Normalize(Vec3f{1, 2, 3})));
   EXPECT_NEAR(IntegrateAdaptive([](Vec3f w) { return double(w.z) * w.z; }, sphere, 11, 21), 4 * 3.14159265358979 / 3,
               1e-6);
-  EXPECT_NEAR(IntegrateStratified([](Vec3f w) { return w.z > 0 ? 1.0 : 0.0; }, sphere, 1000),
-              2 * 3.14159265358979, 1e-3);
+  EXPECT_NEAR(IntegrateStratified([](Vec3f w) { return w.z > 0 ? 1.0 : 0.0; }, sphere, 1000), 2 * 3.14159265358979,
+              1e-3);
 }
 
 TEST(Chi2Tools, DomainCoordinatesRoundTrip) {
@@ -86,8 +86,11 @@ TEST(Chi2Tools, ConvexPolygonConeIndicator) {
   EXPECT_TRUE(RayHitsConvexPolygon({0, 0, 0}, reversed, {-0.4f, 0.4f, 1}));
   // Octant, from the origin: a quarter of the upper hemisphere.
   const std::vector<Vec3f> octant{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-  const double omega = IntegrateStratified([&](Vec3f w) { return RayHitsConvexPolygon({0, 0, 0}, octant, w) ? 1.0 : 0.0; },
-                                           SphereDomain::Sphere(), 1000);
+  const double omega = IntegrateStratified(
+      [&](Vec3f w) {
+        return RayHitsConvexPolygon({0, 0, 0}, octant, w) ? 1.0 : 0.0;
+      },
+      SphereDomain::Sphere(), 1000);
   EXPECT_NEAR(omega, Pi / 2, 2e-4);
 }
 
@@ -98,8 +101,11 @@ TEST(Chi2Tools, AcceptsAnExactSampler) {
   Chi2Options opt;
   opt.numTests = kToolChi2Tests;
   opt.sampleCount = 300000;
-  const Chi2Result r = Chi2Test([](Rng& rng) { return std::optional<Vec3f>(SampleUniformSphere({rng.Uniform(), rng.Uniform()})); },
-                                [](Vec3f) { return double(Inv4Pi); }, SphereDomain::Sphere(), opt);
+  const Chi2Result r = Chi2Test(
+      [](Rng& rng) {
+        return std::optional<Vec3f>(SampleUniformSphere({rng.Uniform(), rng.Uniform()}));
+      },
+      [](Vec3f) { return double(Inv4Pi); }, SphereDomain::Sphere(), opt);
   EXPECT_TRUE(r.passed) << r.message;
   EXPECT_NEAR(r.pdfIntegral, 1, 1e-6);
   // A sampler that rejects the lower hemisphere matches a pdf that integrates to 1/2.
@@ -121,7 +127,9 @@ TEST(Chi2Tools, RejectsWrongSamplers) {
   auto uniformHemisphere = [](Vec3f w) { return w.z > 0 ? double(Inv2Pi) : 0.0; };
   // Cosine-weighted samples are not uniform.
   const Chi2Result cosine = Chi2Test(
-      [](Rng& rng) { return std::optional<Vec3f>(SampleCosineHemisphere({rng.Uniform(), rng.Uniform()})); },
+      [](Rng& rng) {
+        return std::optional<Vec3f>(SampleCosineHemisphere({rng.Uniform(), rng.Uniform()}));
+      },
       uniformHemisphere, SphereDomain::Sphere(), opt);
   EXPECT_FALSE(cosine.passed) << cosine.message;
   // A mild distortion: z -> z^1.06.
@@ -151,7 +159,9 @@ TEST(Chi2Tools, RejectsSamplesWherePdfIsZero) {
   // Uniform on the sphere, but the pdf says upper hemisphere only (and twice as dense): the
   // lower half holds samples in cells of zero expected count, at directions of zero pdf.
   const Chi2Result r = Chi2Test(
-      [](Rng& rng) { return std::optional<Vec3f>(SampleUniformSphere({rng.Uniform(), rng.Uniform()})); },
+      [](Rng& rng) {
+        return std::optional<Vec3f>(SampleUniformSphere({rng.Uniform(), rng.Uniform()}));
+      },
       [](Vec3f w) { return w.z > 0 ? double(Inv2Pi) : 0.0; }, SphereDomain::Sphere(), opt);
   EXPECT_FALSE(r.passed);
   EXPECT_GT(r.zeroCellSamples, 100000);
@@ -165,7 +175,9 @@ TEST(Chi2Tools, CapDomainCountsOutsideSamplesAsNull) {
   // Uniform sphere samples binned in a cap: those outside form the null category.
   const SphereDomain cap = SphereDomain::Cap(Normalize(Vec3f{1, 1, 0}), 1.0);
   const Chi2Result r = Chi2Test(
-      [](Rng& rng) { return std::optional<Vec3f>(SampleUniformSphere({rng.Uniform(), rng.Uniform()})); },
+      [](Rng& rng) {
+        return std::optional<Vec3f>(SampleUniformSphere({rng.Uniform(), rng.Uniform()}));
+      },
       [](Vec3f) { return double(Inv4Pi); }, cap, opt);
   EXPECT_TRUE(r.passed) << r.message;
   EXPECT_NEAR(r.pdfIntegral, (1 - std::cos(1.0)) / 2, 1e-6);

@@ -97,14 +97,10 @@ TEST(PixelSampler, DirectAccessMatchesTheSequenceAndPinnedValues) {
   };
   // PixelSampler(HashKey(3, pixel, 0), index): the (dimension + 1)-th Get2D().
   const Pinned pinned[] = {
-      {0ull, 0u, 0, 0x1.1397cp-5f, 0x1.912bb8p-3f},
-      {0ull, 1u, 1, 0x1.53ba4p-1f, 0x1.08316p-4f},
-      {0ull, 5u, 2, 0x1.74f76p-1f, 0x1.08ef8p-4f},
-      {7ull, 0u, 0, 0x1.cd62bp-1f, 0x1.5ab6d8p-2f},
-      {7ull, 1u, 1, 0x1.d8bbfcp-2f, 0x1.8bb292p-1f},
-      {7ull, 5u, 2, 0x1.209fdp-1f, 0x1.d6ab92p-1f},
-      {123456ull, 0u, 0, 0x1.12cefcp-2f, 0x1.faa4a6p-1f},
-      {123456ull, 1u, 1, 0x1.bc4dccp-1f, 0x1.6ef97ap-1f},
+      {0ull, 0u, 0, 0x1.1397cp-5f, 0x1.912bb8p-3f},       {0ull, 1u, 1, 0x1.53ba4p-1f, 0x1.08316p-4f},
+      {0ull, 5u, 2, 0x1.74f76p-1f, 0x1.08ef8p-4f},        {7ull, 0u, 0, 0x1.cd62bp-1f, 0x1.5ab6d8p-2f},
+      {7ull, 1u, 1, 0x1.d8bbfcp-2f, 0x1.8bb292p-1f},      {7ull, 5u, 2, 0x1.209fdp-1f, 0x1.d6ab92p-1f},
+      {123456ull, 0u, 0, 0x1.12cefcp-2f, 0x1.faa4a6p-1f}, {123456ull, 1u, 1, 0x1.bc4dccp-1f, 0x1.6ef97ap-1f},
       {123456ull, 5u, 2, 0x1.876p-11f, 0x1.cc70e6p-1f},
   };
   for (const Pinned& p : pinned) {

@@ -225,7 +225,8 @@ TEST_P(SphericalRectangleTest, SolidAngleMatchesTrianglesAndIntegration) {
   const RectangleCase& c = GetParam();
   const SphericalRectangle rect(c.p, c.corner, c.edgeU, c.edgeV);
   const std::vector<Vec3f> v = c.Polygon();
-  const double halves = double(SphericalTriangleArea(c.p, v[0], v[1], v[2])) + SphericalTriangleArea(c.p, v[0], v[2], v[3]);
+  const double halves =
+      double(SphericalTriangleArea(c.p, v[0], v[1], v[2])) + SphericalTriangleArea(c.p, v[0], v[2], v[3]);
   EXPECT_NEAR(rect.SolidAngle(), halves, 1e-5 * halves + 1e-6) << c.name;
   const double numerical = NumericalSolidAngle(c.p, v);
   EXPECT_NEAR(rect.SolidAngle(), numerical, 1e-3 * numerical) << c.name;
@@ -254,7 +255,8 @@ TEST_P(SphericalRectangleTest, SamplesLieOnTheRectangle) {
     for (const Vec3f& corner : v) best = std::min(best, Length(x - corner));
     return best;
   };
-  for (Vec2f u : {Vec2f{0, 0}, Vec2f{OneMinusEpsilon, 0}, Vec2f{0, OneMinusEpsilon}, Vec2f{OneMinusEpsilon, OneMinusEpsilon}})
+  for (Vec2f u :
+       {Vec2f{0, 0}, Vec2f{OneMinusEpsilon, 0}, Vec2f{0, OneMinusEpsilon}, Vec2f{OneMinusEpsilon, OneMinusEpsilon}})
     EXPECT_LT(nearestCorner(rect.Sample(u)), 2e-3f * scale) << c.name << " u " << u.x << " " << u.y;
 }
 
@@ -272,7 +274,9 @@ TEST_P(SphericalRectangleTest, Chi2UniformInSolidAngle) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Configurations, SphericalRectangleTest, testing::ValuesIn(kRectangles),
-                         [](const testing::TestParamInfo<RectangleCase>& info) { return std::string(info.param.name); });
+                         [](const testing::TestParamInfo<RectangleCase>& info) {
+                           return std::string(info.param.name);
+                         });
 
 }  // namespace
 }  // namespace penumbra

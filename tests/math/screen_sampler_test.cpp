@@ -7,8 +7,8 @@
 
 #include <cmath>
 #include <functional>
-#include <string>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "penumbra/math/power_spectrum.h"
@@ -36,7 +36,8 @@ TEST(ScreenSampler, ParsesAndFormatsKinds) {
   EXPECT_STREQ(SamplerKindName(SamplerKind::BlueNoise), "blue-noise");
   EXPECT_EQ(ParseSamplerKind("sobol"), SamplerKind::Sobol);
   EXPECT_EQ(ParseSamplerKind("white"), SamplerKind::White);
-  for (const char* bad : {"", "blue", "Sobol", "blue_noise"}) EXPECT_THROW(ParseSamplerKind(bad), std::invalid_argument);
+  for (const char* bad : {"", "blue", "Sobol", "blue_noise"})
+    EXPECT_THROW(ParseSamplerKind(bad), std::invalid_argument);
 }
 
 TEST(ScreenSampler, ValuesLieInTheUnitSquareAndGet1DIsTheFirstCoordinate) {
@@ -278,7 +279,8 @@ TEST(ScreenSampler, BlueNoiseKeepsSobolsStratificationAtFourSamples) {
     const ErrorPower white = MeasureErrorPower(SamplerKind::White, integrand, 4);
     const ErrorPower blue = MeasureErrorPower(SamplerKind::BlueNoise, integrand, 4);
     const ErrorPower sobol = MeasureErrorPower(SamplerKind::Sobol, integrand, 4);
-    RecordProperty(name + "_blue_over_sobol", std::to_string(blue.total / sobol.total) + " " + std::to_string(blue.low / sobol.low));
+    RecordProperty(name + "_blue_over_sobol",
+                   std::to_string(blue.total / sobol.total) + " " + std::to_string(blue.low / sobol.low));
     EXPECT_LT(sobol.total / white.total, 0.6) << name;
     EXPECT_LT(blue.total / sobol.total, 1.1) << name;
     EXPECT_LT(blue.low / sobol.low, 1.0) << name;

@@ -50,8 +50,8 @@ BsdfParams RandomMaterial(Rng& rng) {
   const float roughness = 0.02f + 0.98f * rng.Uniform();
   switch (int(rng.Uniform() * 3)) {
     case 0: return BsdfParams::FromMetallicRoughness(Vec3f(0.8f, 0.5f, 0.3f), 0, 1, /*specular=*/0);  // diffuse
-    case 1: return BsdfParams::FromMetallicRoughness(Vec3f(0.9f, 0.7f, 0.5f), 1, roughness);           // metal
-    default: return BsdfParams::FromMetallicRoughness(Vec3f(0.5f, 0.3f, 0.2f), 0, roughness);        // dielectric
+    case 1: return BsdfParams::FromMetallicRoughness(Vec3f(0.9f, 0.7f, 0.5f), 1, roughness);          // metal
+    default: return BsdfParams::FromMetallicRoughness(Vec3f(0.5f, 0.3f, 0.2f), 0, roughness);         // dielectric
   }
 }
 
@@ -106,25 +106,34 @@ std::vector<Case> Cases() {
   cases.push_back(RandomCase());
   const Vec3f down{0, 0, -1};
   // Views within a degree of the surface: cos theta_o ~ 1e-3 (the LTC table's last row).
-  cases.push_back(PlaneCase("grazing", {RegularLight({0, 0, 2}, down, 1, 4, false), RegularLight({3, 0, 0.3f}, {-1, 0, -0.2f}, 0.5f, 5, false)},
+  cases.push_back(PlaneCase("grazing",
+                            {RegularLight({0, 0, 2}, down, 1, 4, false),
+                             RegularLight({3, 0, 0.3f}, {-1, 0, -0.2f}, 0.5f, 5, false)},
                             [](Rng& rng) {
                               const float phi = TwoPi * rng.Uniform();
                               return Vec3f{std::cos(phi), std::sin(phi), 1e-3f * rng.Uniform()};
                             }));
   // Lights standing on the horizon, half below it, facing the points from the side.
-  cases.push_back(PlaneCase("horizon", {RegularLight({2, 0, 0}, {-1, 0, 0}, 1, 4, false, 0.3f), RegularLight({0, -1.5f, 0.05f}, {0, 1, 0.1f}, 0.7f, 16, true),
-                                        RegularLight({0, 0, 0.5f}, {0, 0, 1}, 3, 6, true)},
+  cases.push_back(PlaneCase("horizon",
+                            {RegularLight({2, 0, 0}, {-1, 0, 0}, 1, 4, false, 0.3f),
+                             RegularLight({0, -1.5f, 0.05f}, {0, 1, 0.1f}, 0.7f, 16, true),
+                             RegularLight({0, 0, 0.5f}, {0, 0, 1}, 3, 6, true)},
                             UpperHemisphere));
   // 1 mm at 10 m and 1 cm at 100 m: solid angles of 1e-8 sr.
-  cases.push_back(PlaneCase("tiny", {RegularLight({0, 0, 10}, down, 1e-3f, 4, false), RegularLight({0.5f, 0, 100}, down, 1e-2f, 3, false)},
-                            UpperHemisphere));
+  cases.push_back(
+      PlaneCase("tiny",
+                {RegularLight({0, 0, 10}, down, 1e-3f, 4, false), RegularLight({0.5f, 0, 100}, down, 1e-2f, 3, false)},
+                UpperHemisphere));
   // A light far larger than its distance (nearly the whole hemisphere) and one 1 mm above.
-  cases.push_back(PlaneCase("huge", {RegularLight({0, 0, 1}, down, 1000, 4, false), RegularLight({0, 0, 1e-3f}, down, 50, 8, true)},
-                            UpperHemisphere));
+  cases.push_back(
+      PlaneCase("huge", {RegularLight({0, 0, 1}, down, 1000, 4, false), RegularLight({0, 0, 1e-3f}, down, 50, 8, true)},
+                UpperHemisphere));
   // Points behind one-sided lights (nothing), behind two-sided ones, and on the light's plane.
-  cases.push_back(PlaneCase("behind", {RegularLight({0, 0, 1}, {0, 0, 1}, 1, 4, false), RegularLight({0, 0, 1}, {0, 0, 1}, 1, 4, true),
-                                       RegularLight({0, 0, 0}, {0, 0, 1}, 5, 4, true), RegularLight({0, 0, 0}, {0, 0, -1}, 5, 7, false)},
-                            UpperHemisphere));
+  cases.push_back(
+      PlaneCase("behind",
+                {RegularLight({0, 0, 1}, {0, 0, 1}, 1, 4, false), RegularLight({0, 0, 1}, {0, 0, 1}, 1, 4, true),
+                 RegularLight({0, 0, 0}, {0, 0, 1}, 5, 4, true), RegularLight({0, 0, 0}, {0, 0, -1}, 5, 7, false)},
+                UpperHemisphere));
   return cases;
 }
 
@@ -158,25 +167,30 @@ TEST(AnalyticSimd, EveryIsaMatchesTheScalarShaderLaneByLane) {
           if (isa == isas[1]) lit += r.diffuseIntegral > 0 || r.specularIntegral > 0;
           differ[slot] += d != r.diffuseIntegral || s != r.specularIntegral;
           worst[slot] = std::max({worst[slot], std::abs(d - r.diffuseIntegral), std::abs(s - r.specularIntegral)});
-          ASSERT_NEAR(d, r.diffuseIntegral, Tolerance(r.diffuseIntegral)) << c.name << " " << SimdIsaName(isa) << " point " << i;
-          ASSERT_NEAR(s, r.specularIntegral, Tolerance(r.specularIntegral)) << c.name << " " << SimdIsaName(isa) << " point " << i;
+          ASSERT_NEAR(d, r.diffuseIntegral, Tolerance(r.diffuseIntegral))
+              << c.name << " " << SimdIsaName(isa) << " point " << i;
+          ASSERT_NEAR(s, r.specularIntegral, Tolerance(r.specularIntegral))
+              << c.name << " " << SimdIsaName(isa) << " point " << i;
           const Vec3f L = light.Radiance();
           for (int k = 0; k < 3; ++k) {
             // The specular model (1 - w) I_S / H + w I_D carries both integrals' tolerances.
             const LtcLookup& model = shaders[i].SpecularModel();
             const float specularTolerance =
                 model.ltcScale * Tolerance(r.specularIntegral) + model.cosineWeight * Tolerance(r.diffuseIntegral);
-            const float bound = L[k] * (r.diffuseAlbedo[k] * Tolerance(r.diffuseIntegral) +
-                                        r.specularAlbedo[k] * specularTolerance);
-            ASSERT_NEAR(out.unshadowed[k][i], r.unshadowed[k], bound) << c.name << " " << SimdIsaName(isa) << " point " << i;
+            const float bound =
+                L[k] * (r.diffuseAlbedo[k] * Tolerance(r.diffuseIntegral) + r.specularAlbedo[k] * specularTolerance);
+            ASSERT_NEAR(out.unshadowed[k][i], r.unshadowed[k], bound)
+                << c.name << " " << SimdIsaName(isa) << " point " << i;
           }
         }
       }
     }
     for (SimdIsa isa : isas)
       if (isa != SimdIsa::Scalar)
-        std::printf("[ figures  ] %-7s %-6s: %5zu of %5zu (point, light) pairs lit, %4zu not bit-identical, largest difference %.3g\n",
-                    c.name, SimdIsaName(isa), lit, shaders.size() * c.lights.size(), differ[int(isa)], worst[int(isa)]);
+        std::printf(
+            "[ figures  ] %-7s %-6s: %5zu of %5zu (point, light) pairs lit, %4zu not bit-identical, largest difference "
+            "%.3g\n",
+            c.name, SimdIsaName(isa), lit, shaders.size() * c.lights.size(), differ[int(isa)], worst[int(isa)]);
   }
 }
 
@@ -193,10 +207,10 @@ TEST(AnalyticSimd, SetupMatchesTheScalarShaderBitForBit) {
   for (int i = 0; i < 64; ++i) {
     SurfacePoint s = MakeSurface(UniformSphere(rng), UniformSphere(rng), UniformSphere(rng), 0.4f, rng);
     switch (i % 4) {
-      case 0: s.wo = s.shading.z; break;                                   // normal incidence
-      case 1: s.wo = -s.wo; break;                                         // may be below the horizon
-      case 2: s.bsdf.f0 = s.bsdf.f90 = Vec3f{0}; break;                    // no specular lobe
-      default: s.bsdf.alpha = i % 8 == 3 ? MinGgxAlpha : 1.0f; break;      // roughness at the table's ends
+      case 0: s.wo = s.shading.z; break;                               // normal incidence
+      case 1: s.wo = -s.wo; break;                                     // may be below the horizon
+      case 2: s.bsdf.f0 = s.bsdf.f90 = Vec3f{0}; break;                // no specular lobe
+      default: s.bsdf.alpha = i % 8 == 3 ? MinGgxAlpha : 1.0f; break;  // roughness at the table's ends
     }
     points.push_back(s);
   }
@@ -270,8 +284,9 @@ TEST(AnalyticSimd, LightingPassMatchesTheScalarPassOnEveryIsa) {
       size_t estimatesDiffer = 0;
       for (size_t i = 0; i < values; ++i) {
         ASSERT_NEAR(u[i], uScalar[i], 1e-4f + 1e-4f * std::abs(uScalar[i])) << SimdIsaName(isa) << " value " << i;
-        estimatesDiffer += std::abs(simd.buffers.shadowedEstimate.Data()[i] - scalar.buffers.shadowedEstimate.Data()[i]) >
-                           1e-4f + 1e-3f * std::abs(scalar.buffers.shadowedEstimate.Data()[i]);
+        estimatesDiffer +=
+            std::abs(simd.buffers.shadowedEstimate.Data()[i] - scalar.buffers.shadowedEstimate.Data()[i]) >
+            1e-4f + 1e-3f * std::abs(scalar.buffers.shadowedEstimate.Data()[i]);
       }
       EXPECT_LE(estimatesDiffer, values / 1000) << SimdIsaName(isa);
       if (!firstSimd) {
@@ -295,7 +310,8 @@ TEST(AnalyticSimd, AnalyticMethodMatchesTheScalarOneOnEveryIsa) {
   for (SimdIsa isa : SupportedSimdIsas()) {
     const Image image = RenderAnalytic(scene, r.gbuffer, stats, isa);
     for (size_t i = 0; i < image.PixelCount() * 3; ++i)
-      ASSERT_NEAR(image.Data()[i], scalar.Data()[i], 1e-5f + 1e-4f * std::abs(scalar.Data()[i])) << SimdIsaName(isa) << " value " << i;
+      ASSERT_NEAR(image.Data()[i], scalar.Data()[i], 1e-5f + 1e-4f * std::abs(scalar.Data()[i]))
+          << SimdIsaName(isa) << " value " << i;
   }
 }
 

@@ -146,8 +146,9 @@ TEST(AnalyticVsReference, SmoothNormalsOnACoarseSphereMatch) {
     }
   AppendPrimitive(scene, sphere, Transform{}, 0, 0, "test", "sphere");
   // A light beside and above the sphere, so that the terminator crosses it.
-  scene.lights.emplace_back(std::vector<Vec3f>{{1.5f, 1.5f, -0.5f}, {1.5f, 1.5f, 0.5f}, {2.5f, 1.0f, 0.5f}, {2.5f, 1.0f, -0.5f}},
-                            Vec3f(4), true, "side");
+  scene.lights.emplace_back(
+      std::vector<Vec3f>{{1.5f, 1.5f, -0.5f}, {1.5f, 1.5f, 0.5f}, {2.5f, 1.0f, 0.5f}, {2.5f, 1.0f, -0.5f}}, Vec3f(4),
+      true, "side");
   Camera camera;
   camera.position = {0, 0, 4};
   camera.yfov = 0.6f;

@@ -26,7 +26,8 @@ Scene FloorAndPanel() {
   scene.materials.push_back(test::LambertMaterial(Vec3f(0.8f), "floor"));
   scene.materials.push_back(test::LambertMaterial(Vec3f(0.3f, 0.6f, 0.2f), "panel"));
   test::AddQuad(scene, {{-3, 0, -3}, {-3, 0, 3}, {3, 0, 3}, {3, 0, -3}}, 0, "floor");
-  test::AddQuad(scene, {{-0.6f, 0.7f, -0.5f}, {-0.2f, 0.7f, 0.6f}, {0.7f, 0.7f, 0.4f}, {0.4f, 0.7f, -0.6f}}, 1, "panel");
+  test::AddQuad(scene, {{-0.6f, 0.7f, -0.5f}, {-0.2f, 0.7f, 0.6f}, {0.7f, 0.7f, 0.4f}, {0.4f, 0.7f, -0.6f}}, 1,
+                "panel");
   scene.lights.emplace_back(std::vector<Vec3f>{{-0.4f, 2, -0.4f}, {0.4f, 2, -0.4f}, {0.4f, 2, 0.4f}, {-0.4f, 2, 0.4f}},
                             Vec3f(6), false, "light");
   Camera camera;
@@ -121,7 +122,7 @@ TEST(EdgeAntialias, AnalyticEdgesConvergeToTheBoxFilteredReference) {
   std::printf("[ figures  ] analytic edge pixels relMSE: centres %.3g, 64 sub-samples %.3g, reference noise %.3g\n",
               centreError, aaError, noise);
   EXPECT_LT(aaError, centreError / 50);  // measured: 480x
-  EXPECT_GT(aaError, noise);              // what is left is the 64 sub-samples' own variance
+  EXPECT_GT(aaError, noise);             // what is left is the 64 sub-samples' own variance
   // Off the edges nothing changes.
   PixelMask rest(edges.size());
   for (size_t i = 0; i < rest.size(); ++i) rest[i] = !edges[i];
@@ -143,7 +144,7 @@ TEST(EdgeAntialias, RatioEdgesKeepTheirShadowsAndApproachTheBoxFilter) {
   PixelMask all(edges.size(), 1);
   std::printf("[ figures  ] ratio 16 spp relMSE, edge pixels: centres %.3g, 16 sub-samples %.3g; image: %.3g, %.3g\n",
               centreError, aaError, RelativeMse(centre.image, truth, all), RelativeMse(aa.image, truth, all));
-  EXPECT_LT(aaError, centreError / 4);  // measured: 21x
+  EXPECT_LT(aaError, centreError / 4);                                                        // measured: 21x
   EXPECT_LT(RelativeMse(aa.image, truth, all), RelativeMse(centre.image, truth, all) / 1.5);  // measured: 3.6x
   const Vec3f meanAa = MaskedMean(aa.image, all), meanTruth = MaskedMean(truth, all);
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(meanAa[c] / meanTruth[c], 1.0, 0.01) << c;
@@ -153,8 +154,9 @@ TEST(EdgeAntialias, RatioEdgesKeepTheirShadowsAndApproachTheBoxFilter) {
 // anti-aliased analytic image bit for bit.
 TEST(EdgeAntialias, UnshadowedRatioFrameIsTheAntialiasedAnalyticImage) {
   Scene scene = FloorAndPanel();
-  scene.lights[0] = PolygonLight(std::vector<Vec3f>{{-0.4f, 0.5f, -0.4f}, {0.4f, 0.5f, -0.4f}, {0.4f, 0.5f, 0.4f}, {-0.4f, 0.5f, 0.4f}},
-                                 Vec3f(6), false, "light");  // under the panel: nothing casts a shadow
+  scene.lights[0] = PolygonLight(
+      std::vector<Vec3f>{{-0.4f, 0.5f, -0.4f}, {0.4f, 0.5f, -0.4f}, {0.4f, 0.5f, 0.4f}, {-0.4f, 0.5f, 0.4f}}, Vec3f(6),
+      false, "light");  // under the panel: nothing casts a shadow
   const Rendered analytic = AnalyticFrame(scene, 16), ratio = RatioFrame(scene, 16, 2);
   ASSERT_FALSE(FindEdgePixels(ratio.gbuffer).empty());
   size_t differ = 0;

@@ -34,7 +34,8 @@ TEST(EdgePixels, SimdFindsTheScalarPixelsOnRenderedScenes) {
     const EmbreeScene accel(device, scene);
     // 16-lane vectors: 97 and 33 leave partial vectors, 16 one whole vector plus the first
     // pixel, 1 and 2 no vector at all.
-    for (const auto& [w, h] : {std::pair{97, 61}, std::pair{33, 20}, std::pair{16, 9}, std::pair{2, 3}, std::pair{1, 5}}) {
+    for (const auto& [w, h] :
+         {std::pair{97, 61}, std::pair{33, 20}, std::pair{16, 9}, std::pair{2, 3}, std::pair{1, 5}}) {
       RenderStats stats;
       const GBuffer g = RenderGBuffer(scene, accel, SelectCamera(scene, -1), w, h, stats);
       const std::string what = name + " at " + std::to_string(w) + "x" + std::to_string(h);
@@ -52,8 +53,13 @@ TEST(EdgePixels, SimdFindsTheScalarPixelsOnHostileRecords) {
   Rng rng(3);
   GBuffer g;
   g.Resize(w, h);
-  const float specials[] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
-                            -std::numeric_limits<float>::infinity(), 0.0f, -0.0f, 1e30f, 1e-30f};
+  const float specials[] = {std::numeric_limits<float>::quiet_NaN(),
+                            std::numeric_limits<float>::infinity(),
+                            -std::numeric_limits<float>::infinity(),
+                            0.0f,
+                            -0.0f,
+                            1e30f,
+                            1e-30f};
   auto value = [&](float scale) {
     return rng.Uniform() < 0.05f ? specials[size_t(rng.Uniform() * 7) % 7] : (2 * rng.Uniform() - 1) * scale;
   };
@@ -70,7 +76,8 @@ TEST(EdgePixels, SimdFindsTheScalarPixelsOnHostileRecords) {
     g.depth[i] = rng.Uniform() < 0.95f ? 5 + rng.Uniform() : value(10);
   }
   Image image(w, h, 3);
-  for (size_t i = 0; i < n; ++i) image.SetRgb(int(i % w), int(i / w), Vec3f(rng.Uniform() < 0.05f ? value(1) : rng.Uniform()));
+  for (size_t i = 0; i < n; ++i)
+    image.SetRgb(int(i % w), int(i / w), Vec3f(rng.Uniform() < 0.05f ? value(1) : rng.Uniform()));
   ExpectSameOnEveryIsa(g, nullptr, 0, "hostile records");
   ExpectSameOnEveryIsa(g, &image, 0.05f, "hostile records with contrast");
 }

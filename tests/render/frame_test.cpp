@@ -53,8 +53,9 @@ TEST(Frame, DenoisedRatioKeepsUnshadowedShadingExactly) {
   data.positions = {{-2, 0, -2}, {-2, 0, 2}, {2, 0, 2}, {2, 0, -2}};
   data.indices = {0, 1, 2, 0, 2, 3};
   AppendPrimitive(floor, data, Transform{}, 0, 0, "test", "floor");
-  floor.lights.emplace_back(std::vector<Vec3f>{{-0.5f, 1.5f, -0.5f}, {0.5f, 1.5f, -0.5f}, {0.5f, 1.5f, 0.5f}, {-0.5f, 1.5f, 0.5f}},
-                            Vec3f(4), false, "light");
+  floor.lights.emplace_back(
+      std::vector<Vec3f>{{-0.5f, 1.5f, -0.5f}, {0.5f, 1.5f, -0.5f}, {0.5f, 1.5f, 0.5f}, {-0.5f, 1.5f, 0.5f}}, Vec3f(4),
+      false, "light");
   Camera camera;
   camera.position = {0, 2.5f, 3};
   camera.forward = Normalize(Vec3f{0, -2.5f, -3});
@@ -125,9 +126,10 @@ TEST(Frame, DenoisedRatioBeatsTheAlternatives) {
         e.stochastic += error(Method::Stochastic, spp, false, seed) / seeds;
         e.averageVisibility += error(Method::AverageVisibility, spp, false, seed) / seeds;
       }
-      std::printf("[ figures  ] %s %d spp relMSE: ratio denoised %.3g, raw %.3g, stochastic+denoise %.3g, "
-                  "stochastic %.3g, average visibility %.3g\n",
-                  name, spp, e.denoised, e.raw, e.stochasticDenoised, e.stochastic, e.averageVisibility);
+      std::printf(
+          "[ figures  ] %s %d spp relMSE: ratio denoised %.3g, raw %.3g, stochastic+denoise %.3g, "
+          "stochastic %.3g, average visibility %.3g\n",
+          name, spp, e.denoised, e.raw, e.stochasticDenoised, e.stochastic, e.averageVisibility);
       SCOPED_TRACE(std::string(name) + " at " + std::to_string(spp) + " spp");
       // Against the same denoiser on S_N alone, measured at 160x96 (2 seeds): glossy 1.4x and
       // 1.3x better at 1 and 2 spp, two-lights 2.3x and 1.2x, cornell 9x and 3x. The ratio

@@ -37,9 +37,9 @@ void ExpectSameRecords(const GBuffer& a, const GBuffer& b, const std::string& wh
 
 TEST(GBufferSimd, RecordsAreTheScalarRecordsOnEveryIsa) {
   const std::string root = std::string(PENUMBRA_SOURCE_DIR);
-  for (const std::string path : {"/scenes/glossy/glossy.gltf", "/scenes/cornell/cornell.gltf",
-                                 "/scenes/two-lights/two_lights.gltf", "/scenes/many-lights/many_lights.gltf",
-                                 "/tests/data/scenes/hierarchy.gltf", "/tests/data/scenes/room.obj"}) {
+  for (const std::string path :
+       {"/scenes/glossy/glossy.gltf", "/scenes/cornell/cornell.gltf", "/scenes/two-lights/two_lights.gltf",
+        "/scenes/many-lights/many_lights.gltf", "/tests/data/scenes/hierarchy.gltf", "/tests/data/scenes/room.obj"}) {
     const Scene scene = LoadScene(root + path);
     EmbreeDevice device;
     const EmbreeScene accel(device, scene);
@@ -59,8 +59,8 @@ TEST(GBufferSimd, RecordsAreTheScalarRecordsOnEveryIsa) {
         if (w == 97 && path.find("hierarchy") != std::string::npos) EXPECT_GT(textured, 100u) << path;
         for (SimdIsa isa : SupportedSimdIsas()) {
           const GBuffer simd = RenderGBuffer(scene, accel, camera, w, h, stats, subpixel, isa);
-          ExpectSameRecords(simd, scalar, path + " " + std::to_string(w) + "x" + std::to_string(h) + " on " +
-                                              SimdIsaName(isa));
+          ExpectSameRecords(simd, scalar,
+                            path + " " + std::to_string(w) + "x" + std::to_string(h) + " on " + SimdIsaName(isa));
         }
       }
   }

@@ -237,9 +237,9 @@ TEST(TileLightList, SampleFrequenciesMatchTheStatedPmfChiSquare) {
 // analytic specular share, and leaves single-lobe BSDFs alone.
 TEST(LightSelection, AnalyticSpecularProbabilityKeepsBothLobes) {
   const float e = AnalyticSelectionFloor;
-  EXPECT_EQ(AnalyticSpecularProbability(0, 1, 0.2f), 0);  // no specular lobe
-  EXPECT_EQ(AnalyticSpecularProbability(1, 1, 0.2f), 1);  // no diffuse lobe
-  EXPECT_EQ(AnalyticSpecularProbability(0.3f, 0, 0), 0.3f);  // no analytic light: the albedos
+  EXPECT_EQ(AnalyticSpecularProbability(0, 1, 0.2f), 0);                              // no specular lobe
+  EXPECT_EQ(AnalyticSpecularProbability(1, 1, 0.2f), 1);                              // no diffuse lobe
+  EXPECT_EQ(AnalyticSpecularProbability(0.3f, 0, 0), 0.3f);                           // no analytic light: the albedos
   EXPECT_NEAR(AnalyticSpecularProbability(0.04f, 1, 0), (1 - e) + e * 0.04f, 1e-6f);  // all specular
   EXPECT_NEAR(AnalyticSpecularProbability(0.04f, 1, 1), e * 0.04f, 1e-6f);            // all diffuse
   EXPECT_NEAR(AnalyticSpecularProbability(0.5f, 2, 0.5f), (1 - e) * 0.75f + e * 0.5f, 1e-6f);

@@ -7,12 +7,12 @@
 
 #include <cmath>
 
+#include "../support/threads.h"
 #include "penumbra/image/metrics.h"
 #include "penumbra/render/analytic.h"
 #include "penumbra/render/methods.h"
 #include "penumbra/scene/loaders.h"
 #include "penumbra/scene/mesh_builder.h"
-#include "../support/threads.h"
 #include "render_helpers.h"
 
 namespace penumbra {
@@ -25,10 +25,12 @@ Scene LoadBundled(const std::string& name) { return LoadScene(std::string(PENUMB
 // (which lights nothing on the floor: tile light culling skips it).
 Scene FloorScene(bool occluder, bool upwardLight = false) {
   Scene scene = test::GlossyFloorScene(occluder);
-  scene.lights.emplace_back(std::vector<Vec3f>{{-0.5f, 1.5f, -0.5f}, {0.5f, 1.5f, -0.5f}, {0.5f, 1.5f, 0.5f}, {-0.5f, 1.5f, 0.5f}},
-                            Vec3f{4, 4, 3.5f}, false, "down");
+  scene.lights.emplace_back(
+      std::vector<Vec3f>{{-0.5f, 1.5f, -0.5f}, {0.5f, 1.5f, -0.5f}, {0.5f, 1.5f, 0.5f}, {-0.5f, 1.5f, 0.5f}},
+      Vec3f{4, 4, 3.5f}, false, "down");
   if (upwardLight)
-    scene.lights.emplace_back(std::vector<Vec3f>{{1, 2, 1}, {1, 2, 1.5f}, {1.5f, 2, 1.5f}, {1.5f, 2, 1}}, Vec3f(3), false, "up");
+    scene.lights.emplace_back(std::vector<Vec3f>{{1, 2, 1}, {1, 2, 1.5f}, {1.5f, 2, 1.5f}, {1.5f, 2, 1}}, Vec3f(3),
+                              false, "up");
   scene.ComputeBounds();
   return scene;
 }
@@ -73,8 +75,8 @@ TEST(Lighting, WithoutOccludersEveryMethodButStochasticIsAnalytic) {
 // Per-pixel z-scores of 'mean' (over 'seeds' renders, per-pixel variance 'variance') against a
 // reference with its own mean and variance (of one render, over refSeeds renders).
 struct ZScores {
-  double imageZ = 0;         // of the image mean
-  double beyond = 0;         // fraction of pixel channels with |z| > 4.5
+  double imageZ = 0;  // of the image mean
+  double beyond = 0;  // fraction of pixel channels with |z| > 4.5
   int counted = 0;
 };
 
@@ -99,7 +101,9 @@ ZScores Compare(const test::SeedStatistics& a, int aSeeds, const test::SeedStati
 // Mean and variance over seeds of a lighting-pass image (f picks it from the buffers).
 template <typename F>
 test::SeedStatistics LightingSeeds(const Scene& scene, int w, int h, int spp, int count, F pick) {
-  return test::SeedStatisticsOf(count, [&](int k) { return pick(test::RenderLightingPass(scene, w, h, Options(spp, 500 + k))); });
+  return test::SeedStatisticsOf(count, [&](int k) {
+    return pick(test::RenderLightingPass(scene, w, h, Options(spp, 500 + k)));
+  });
 }
 
 // U_N converges to the reference without shadows and S_N to the reference with them: both
@@ -183,9 +187,10 @@ TEST(Lighting, RatioBeatsStochasticOnGlossyReceivers) {
           m.stochastic += RelativeMse(Compose(Method::Stochastic, r), truth, {}) / seeds;
           m.averageVisibility += RelativeMse(Compose(Method::AverageVisibility, r), truth, {}) / seeds;
         }
-        std::printf("[ figures  ] %s, %s MIS, %d spp: relMSE ratio %.3g, stochastic %.3g (%.1fx), average visibility %.3g\n",
-                    bundled ? "glossy" : "glossy floor", mode == ShadowSampling::Paper ? "paper" : "conditioned", spp,
-                    m.ratio, m.stochastic, m.stochastic / m.ratio, m.averageVisibility);
+        std::printf(
+            "[ figures  ] %s, %s MIS, %d spp: relMSE ratio %.3g, stochastic %.3g (%.1fx), average visibility %.3g\n",
+            bundled ? "glossy" : "glossy floor", mode == ShadowSampling::Paper ? "paper" : "conditioned", spp, m.ratio,
+            m.stochastic, m.stochastic / m.ratio, m.averageVisibility);
       }
       const Figures& paper = f[int(ShadowSampling::Paper)];
       const Figures& conditioned = f[int(ShadowSampling::Conditioned)];
@@ -265,19 +270,22 @@ TEST(Lighting, SummedAndPerLightRatiosBothConverge) {
   const int w = 48, h = 32;
   const Image truth = Truth(scene, w, h, 2048);
   const Image analytic = test::RenderAnalyticImage(scene, w, h);
-  const double ltcError = RelativeMse(analytic, test::RenderReferenceImage(scene, w, h, [] {
-    ReferenceOptions o;
-    o.spp = 2048;
-    o.pixelCenter = true;
-    o.shadows = false;
-    return o;
-  }()), {});
+  const double ltcError = RelativeMse(analytic,
+                                      test::RenderReferenceImage(scene, w, h,
+                                                                 [] {
+                                                                   ReferenceOptions o;
+                                                                   o.spp = 2048;
+                                                                   o.pixelCenter = true;
+                                                                   o.shadows = false;
+                                                                   return o;
+                                                                 }()),
+                                      {});
   for (const int spp : {2, 64}) {
     const test::LightingRender r = test::RenderLightingPass(scene, w, h, Options(spp));
     const double summed = RelativeMse(Compose(Method::Ratio, r), truth, {});
     const double perLight = RelativeMse(Compose(Method::Ratio, r, LightRatio::PerLight), truth, {});
-    std::printf("[ figures  ] two-lights at %d spp: relMSE summed %.3g, per-light %.3g (LTC alone: %.3g)\n", spp, summed,
-                perLight, ltcError);
+    std::printf("[ figures  ] two-lights at %d spp: relMSE summed %.3g, per-light %.3g (LTC alone: %.3g)\n", spp,
+                summed, perLight, ltcError);
     if (spp == 64) {
       EXPECT_LT(summed, 3 * ltcError + 1e-4);
       EXPECT_LT(perLight, 3 * ltcError + 1e-4);

@@ -12,11 +12,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "../support/threads.h"
 #include "penumbra/render/frame.h"
 #include "penumbra/render/methods.h"
 #include "penumbra/scene/loaders.h"
 #include "render_helpers.h"
-#include "../support/threads.h"
 
 namespace penumbra {
 namespace {
@@ -43,13 +43,15 @@ LightingOptions PerLight(int spp, uint64_t seed) {
 // square between them and the floor.
 Scene ThreeLights(bool occluder) {
   Scene scene = test::GlossyFloorScene(occluder);
-  scene.lights.emplace_back(std::vector<Vec3f>{{-0.5f, 1.5f, -0.5f}, {0.5f, 1.5f, -0.5f}, {0.5f, 1.5f, 0.5f}, {-0.5f, 1.5f, 0.5f}},
-                            Vec3f{4, 4, 3.5f}, false, "big");
+  scene.lights.emplace_back(
+      std::vector<Vec3f>{{-0.5f, 1.5f, -0.5f}, {0.5f, 1.5f, -0.5f}, {0.5f, 1.5f, 0.5f}, {-0.5f, 1.5f, 0.5f}},
+      Vec3f{4, 4, 3.5f}, false, "big");
   scene.lights.emplace_back(std::vector<Vec3f>{{1, 1, 0.5f}, {1.2f, 1, 0.5f}, {1.2f, 1, 0.7f}, {1, 1, 0.7f}},
                             Vec3f{40, 30, 20}, false, "small");
   scene.lights.emplace_back(std::vector<Vec3f>{{-1.5f, 1.2f, 0}, {-1.1f, 1.2f, 0.3f}, {-1.2f, 1.2f, -0.4f}},
                             Vec3f{2, 3, 6}, true, "triangle");
-  scene.lights.emplace_back(std::vector<Vec3f>{{1, 2, 1}, {1, 2, 1.5f}, {1.5f, 2, 1.5f}, {1.5f, 2, 1}}, Vec3f(3), false, "up");
+  scene.lights.emplace_back(std::vector<Vec3f>{{1, 2, 1}, {1, 2, 1.5f}, {1.5f, 2, 1.5f}, {1.5f, 2, 1}}, Vec3f(3), false,
+                            "up");
   scene.ComputeBounds();
   return scene;
 }
@@ -78,8 +80,8 @@ TEST(RayBudget, WithoutOccludersTheRatioIsAnalytic) {
 }
 
 // Mean and variance over seeds of U_N or S_N.
-test::SeedStatistics Seeds(const Scene& scene, int w, int h, int count, const std::function<LightingOptions(uint64_t)>& options,
-                           bool shadowed) {
+test::SeedStatistics Seeds(const Scene& scene, int w, int h, int count,
+                           const std::function<LightingOptions(uint64_t)>& options, bool shadowed) {
   return test::SeedStatisticsOf(count, [&](int k) {
     const test::LightingRender r = test::RenderLightingPass(scene, w, h, options(700 + k));
     return shadowed ? r.buffers.shadowedEstimate : r.buffers.unshadowedEstimate;
@@ -109,18 +111,24 @@ TEST(RayBudget, EstimatesAreUnbiased) {
     const char* name = v.name;
     const Scene scene = v.manyLights ? LoadBundled("many-lights/many_lights.gltf") : ThreeLights(true);
     for (const bool shadowed : {false, true}) {
-      const test::SeedStatistics budget = Seeds(scene, w, h, seeds, [&](uint64_t s) {
-        LightingOptions o = Budget(8, s, v.isa);
-        o.shadowSampling = v.sampling;
-        o.sampler = SamplerKind::White;
-        return o;
-      }, shadowed);
-      const test::SeedStatistics perLight = Seeds(scene, w, h, seeds, [&](uint64_t s) {
-        LightingOptions o = PerLight(4, s);
-        o.shadowSampling = v.sampling;
-        o.sampler = SamplerKind::White;
-        return o;
-      }, shadowed);
+      const test::SeedStatistics budget = Seeds(
+          scene, w, h, seeds,
+          [&](uint64_t s) {
+            LightingOptions o = Budget(8, s, v.isa);
+            o.shadowSampling = v.sampling;
+            o.sampler = SamplerKind::White;
+            return o;
+          },
+          shadowed);
+      const test::SeedStatistics perLight = Seeds(
+          scene, w, h, seeds,
+          [&](uint64_t s) {
+            LightingOptions o = PerLight(4, s);
+            o.shadowSampling = v.sampling;
+            o.sampler = SamplerKind::White;
+            return o;
+          },
+          shadowed);
       double diff = 0, var = 0;
       int counted = 0, beyond = 0;
       for (size_t i = 0; i < budget.mean.PixelCount() * 3; ++i) {
@@ -133,8 +141,8 @@ TEST(RayBudget, EstimatesAreUnbiased) {
         beyond += std::abs(d) / std::sqrt(v) > 4.5;
       }
       const double z = diff / std::sqrt(var);
-      std::printf("[ figures  ] %s %s: budget 8 vs 4 per light, image z %.2f, %d of %d channels beyond 4.5 sigma\n", name,
-                  shadowed ? "S_N" : "U_N", z, beyond, counted);
+      std::printf("[ figures  ] %s %s: budget 8 vs 4 per light, image z %.2f, %d of %d channels beyond 4.5 sigma\n",
+                  name, shadowed ? "S_N" : "U_N", z, beyond, counted);
       EXPECT_GT(counted, w * h);
       EXPECT_LT(std::abs(z), 4.0) << name;
       EXPECT_LE(beyond, counted / 200) << name;
@@ -172,7 +180,8 @@ TEST(RayBudget, SameImageOnAnyThreadCount) {
     const test::LightingRender b = render(threads);
     for (size_t i = 0; i < a.buffers.shadowedEstimate.PixelCount() * 3; ++i) {
       ASSERT_EQ(a.buffers.shadowedEstimate.Data()[i], b.buffers.shadowedEstimate.Data()[i]) << threads << " threads";
-      ASSERT_EQ(a.buffers.unshadowedEstimate.Data()[i], b.buffers.unshadowedEstimate.Data()[i]) << threads << " threads";
+      ASSERT_EQ(a.buffers.unshadowedEstimate.Data()[i], b.buffers.unshadowedEstimate.Data()[i])
+          << threads << " threads";
     }
   }
 }

@@ -130,9 +130,9 @@ TEST(ReferenceRobustness, NoLightLeaksUnderAWallStandingOnTheFloor) {
   AppendPrimitive(scene, wall, Transform{}, 0, 1, "test", "wall");
   // A low light on the x < 0 side, facing +x and slightly down; it reaches the floor at x > 0
   // only under or through the wall.
-  scene.lights.emplace_back(std::vector<Vec3f>{{-0.5f, 0.05f, -0.3f}, {-0.5f, 0.6f, -0.3f}, {-0.5f, 0.6f, 0.3f},
-                                               {-0.5f, 0.05f, 0.3f}},
-                            Vec3f(50), false, "low");
+  scene.lights.emplace_back(
+      std::vector<Vec3f>{{-0.5f, 0.05f, -0.3f}, {-0.5f, 0.6f, -0.3f}, {-0.5f, 0.6f, 0.3f}, {-0.5f, 0.05f, 0.3f}},
+      Vec3f(50), false, "low");
   ASSERT_GT(scene.lights[0].Normal().x, 0.99f);
   // Above the wall's plane, straight down at the floor on both sides of its foot (x in
   // [-0.19, 0.19]).
@@ -245,8 +245,8 @@ void ExpectUnbiased(const std::string& path, int size) {
   EXPECT_LT(double(outliers) / tested, 0.006) << outliers << " of " << tested << " pixels off by more than 4 sigma";
   const double zImage = diffSum / std::sqrt(varSum);
   EXPECT_LT(std::abs(zImage), 4.0) << "image mean z-score";
-  std::printf("[ figures  ] %s: %d of %d pixel channels beyond 4 sigma, image z = %.2f\n", path.c_str(), outliers, tested,
-              zImage);
+  std::printf("[ figures  ] %s: %d of %d pixel channels beyond 4 sigma, image z = %.2f\n", path.c_str(), outliers,
+              tested, zImage);
 }
 
 TEST(ReferenceUnbiased, CornellMeanOfShortRendersMatchesLongRender) { ExpectUnbiased(CornellPath, 32); }
@@ -358,7 +358,9 @@ void ExpectAnalyticSelectionUnbiasedAndBetter(const std::string& path, int width
               path.c_str(), z.outliers, z.tested, z.zImage, ratio);
 }
 
-TEST(ReferenceLightSelection, AnalyticMatchesPowerOnTwoLights) { ExpectAnalyticSelectionUnbiasedAndBetter(TwoLightsPath, 48, 27); }
+TEST(ReferenceLightSelection, AnalyticMatchesPowerOnTwoLights) {
+  ExpectAnalyticSelectionUnbiasedAndBetter(TwoLightsPath, 48, 27);
+}
 TEST(ReferenceLightSelection, AnalyticMatchesPowerOn64Lights) {
   ExpectAnalyticSelectionUnbiasedAndBetter(ManyLights64Path, 48, 27);
 }
@@ -437,10 +439,10 @@ TEST(ReferenceLightSelection, LambertFloorUnderNineLightsMatchesFormFactors) {
           varSum += var;
         }
       }
-    EXPECT_LE(outliers, tested / 200) << LightSelectionName(selection) << " e = " << floor << " K " << exactLights 
+    EXPECT_LE(outliers, tested / 200) << LightSelectionName(selection) << " e = " << floor << " K " << exactLights
                                       << " shadows " << shadows;
-    EXPECT_LT(std::abs(diffSum / std::sqrt(varSum)), 4.0) << LightSelectionName(selection) << " e = " << floor
-                                                          << " K " << exactLights << " shadows " << shadows;
+    EXPECT_LT(std::abs(diffSum / std::sqrt(varSum)), 4.0)
+        << LightSelectionName(selection) << " e = " << floor << " K " << exactLights << " shadows " << shadows;
   }
 }
 

@@ -46,7 +46,8 @@ Scene GlossyFloorScene(bool occluder) {
   floor.roughness = 0.35f;
   scene.materials.push_back(floor);
   AddQuad(scene, {{-2, 0, -2}, {-2, 0, 2}, {2, 0, 2}, {2, 0, -2}}, 0, "floor");
-  if (occluder) AddQuad(scene, {{-0.3f, 0.6f, -0.3f}, {-0.3f, 0.6f, 0.3f}, {0.3f, 0.6f, 0.3f}, {0.3f, 0.6f, -0.3f}}, 0, "blocker");
+  if (occluder)
+    AddQuad(scene, {{-0.3f, 0.6f, -0.3f}, {-0.3f, 0.6f, 0.3f}, {0.3f, 0.6f, 0.3f}, {0.3f, 0.6f, -0.3f}}, 0, "blocker");
   Camera camera;
   camera.position = {0, 2.5f, 3};
   camera.forward = Normalize(Vec3f{0, -2.5f, -3});

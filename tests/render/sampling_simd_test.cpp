@@ -34,11 +34,12 @@
 namespace penumbra {
 namespace {
 
-constexpr double DirectionTolerance = 2e-4;      // radians
-constexpr double DistanceTolerance = 1e-3;       // relative
-constexpr double PdfTolerance = 5e-3;            // relative, against the scalar pdf of the scalar direction
-constexpr double SameDirectionTolerance = 1e-4;  // relative: pdf and f L cos / q against the scalar ones at the same direction
-constexpr double DisagreeFraction = 2e-3;        // lanes whose outcome differs
+constexpr double DirectionTolerance = 2e-4;  // radians
+constexpr double DistanceTolerance = 1e-3;   // relative
+constexpr double PdfTolerance = 5e-3;        // relative, against the scalar pdf of the scalar direction
+constexpr double SameDirectionTolerance =
+    1e-4;  // relative: pdf and f L cos / q against the scalar ones at the same direction
+constexpr double DisagreeFraction = 2e-3;  // lanes whose outcome differs
 
 using test::UniformSphere;
 
@@ -105,28 +106,37 @@ std::vector<Case> Cases() {
   std::vector<Case> cases;
   cases.push_back(RandomCase());
   const Vec3f down{0, 0, -1};
-  cases.push_back(PlaneCase("grazing-view", {Rectangle({0, 0, 2}, down, 1, 0.5f), Rectangle({3, 0, 0.3f}, {-1, 0, -0.2f}, 0.5f, 0.3f)},
+  cases.push_back(PlaneCase("grazing-view",
+                            {Rectangle({0, 0, 2}, down, 1, 0.5f), Rectangle({3, 0, 0.3f}, {-1, 0, -0.2f}, 0.5f, 0.3f)},
                             [](Rng& rng) {
                               const float phi = TwoPi * rng.Uniform();
                               return Vec3f{std::cos(phi), std::sin(phi), 1e-3f * rng.Uniform()};
                             }));
-  cases.push_back(PlaneCase("horizon", {Rectangle({2, 0, 0}, {-1, 0, 0}, 1, 1, false, 0.3f), Rectangle({0, -1.5f, 0.05f}, {0, 1, 0.1f}, 0.7f, 0.4f, true),
-                                        Rectangle({0, 0, 0.5f}, {0, 0, 1}, 3, 2, true)},
+  cases.push_back(PlaneCase("horizon",
+                            {Rectangle({2, 0, 0}, {-1, 0, 0}, 1, 1, false, 0.3f),
+                             Rectangle({0, -1.5f, 0.05f}, {0, 1, 0.1f}, 0.7f, 0.4f, true),
+                             Rectangle({0, 0, 0.5f}, {0, 0, 1}, 3, 2, true)},
                             UpperHemisphere));
   // 1e-8 sr (area sampling), and 1.2e-3 to 1e-2 sr (the float spherical rectangle's hardest range).
-  cases.push_back(PlaneCase("tiny", {Rectangle({0, 0, 10}, down, 5e-4f, 5e-4f), Rectangle({0.5f, 0, 100}, down, 5e-3f, 5e-3f)},
+  cases.push_back(PlaneCase("tiny",
+                            {Rectangle({0, 0, 10}, down, 5e-4f, 5e-4f), Rectangle({0.5f, 0, 100}, down, 5e-3f, 5e-3f)},
                             UpperHemisphere));
-  cases.push_back(PlaneCase("small", {Rectangle({0, 0, 1}, down, 0.018f, 0.018f), Rectangle({0.3f, 0, 1}, down, 0.03f, 0.02f),
-                                      Rectangle({0, 0, 1}, down, 0.05f, 0.05f), Rectangle({3, 0, 0.5f}, {-1, 0, 0}, 0.1f, 0.1f)},
+  cases.push_back(PlaneCase("small",
+                            {Rectangle({0, 0, 1}, down, 0.018f, 0.018f), Rectangle({0.3f, 0, 1}, down, 0.03f, 0.02f),
+                             Rectangle({0, 0, 1}, down, 0.05f, 0.05f), Rectangle({3, 0, 0.5f}, {-1, 0, 0}, 0.1f, 0.1f)},
                             UpperHemisphere));
-  cases.push_back(PlaneCase("huge", {Rectangle({0, 0, 1}, down, 1000, 1000), Rectangle({0, 0, 1e-3f}, down, 50, 30, true)},
+  cases.push_back(PlaneCase("huge",
+                            {Rectangle({0, 0, 1}, down, 1000, 1000), Rectangle({0, 0, 1e-3f}, down, 50, 30, true)},
                             UpperHemisphere));
-  cases.push_back(PlaneCase("behind", {Rectangle({0, 0, 1}, {0, 0, 1}, 1, 1), Rectangle({0, 0, 1}, {0, 0, 1}, 1, 1, true),
-                                       Rectangle({0, 0, 0}, {0, 0, 1}, 5, 5, true), Rectangle({0, 0, 0}, {0, 0, -1}, 5, 3)},
+  cases.push_back(PlaneCase("behind",
+                            {Rectangle({0, 0, 1}, {0, 0, 1}, 1, 1), Rectangle({0, 0, 1}, {0, 0, 1}, 1, 1, true),
+                             Rectangle({0, 0, 0}, {0, 0, 1}, 5, 5, true), Rectangle({0, 0, 0}, {0, 0, -1}, 5, 3)},
                             UpperHemisphere));
   // Rectangles seen edge-on: the points lie 1e-3 to 1e-2 above the light's plane, beside it.
-  cases.push_back(PlaneCase("edge-on", {Rectangle({0, 0, 0.003f}, {0, 0, -1}, 0.3f, 0.3f, true), Rectangle({0, 0, -0.01f}, {0, 0, 1}, 0.5f, 0.2f, true),
-                                        Rectangle({3, 0, 0.5f}, {0, 0, -1}, 0.4f, 0.4f, true)},
+  cases.push_back(PlaneCase("edge-on",
+                            {Rectangle({0, 0, 0.003f}, {0, 0, -1}, 0.3f, 0.3f, true),
+                             Rectangle({0, 0, -0.01f}, {0, 0, 1}, 0.5f, 0.2f, true),
+                             Rectangle({3, 0, 0.5f}, {0, 0, -1}, 0.4f, 0.4f, true)},
                             UpperHemisphere, 2.0f));
   return cases;
 }
@@ -197,8 +207,9 @@ TEST(SamplingSimd, EveryIsaMatchesTheScalarMixtureLaneByLane) {
           SetupSamplingSimd(isa, in.points, geometry, iD.data(), iS.data(), setup);
           SampleShadowRaysSimd(isa, in.points, geometry, setup, numbers, out);
           if (first) {
-            for (auto [a, b] : {std::pair{&out.hit, &first->hit}, std::pair{&out.wx, &first->wx}, std::pair{&out.pdf, &first->pdf},
-                                std::pair{&out.valueR, &first->valueR}, std::pair{&out.distance, &first->distance}})
+            for (auto [a, b] :
+                 {std::pair{&out.hit, &first->hit}, std::pair{&out.wx, &first->wx}, std::pair{&out.pdf, &first->pdf},
+                  std::pair{&out.valueR, &first->valueR}, std::pair{&out.distance, &first->distance}})
               ASSERT_EQ(0, std::memcmp(a->data(), b->data(), n * sizeof(float))) << c.name << " " << SimdIsaName(isa);
             continue;
           }
@@ -208,7 +219,8 @@ TEST(SamplingSimd, EveryIsaMatchesTheScalarMixtureLaneByLane) {
             const LightFromPoint view(light, s.position);
             const Bsdf bsdf(s.bsdf);
             const ShadowRayMis mis(s, bsdf, in.woLocal[i], light, view, terms[i]);
-            ASSERT_NEAR(setup[SamplingSetup::LobeProbability][i], mis.LobeProbability(), 1e-6f) << c.name << " point " << i;
+            ASSERT_NEAR(setup[SamplingSetup::LobeProbability][i], mis.LobeProbability(), 1e-6f)
+                << c.name << " point " << i;
             const auto r = mis.Sample(numbers.strategy[i], {numbers.u0[i], numbers.u1[i]});
             const bool scalarHit = r && r->hitsLight, simdHit = out.hit[i] > 0;
             ++worst.compared;
@@ -226,19 +238,21 @@ TEST(SamplingSimd, EveryIsaMatchesTheScalarMixtureLaneByLane) {
               if (e <= w) return;
               w = e;
               char text[256];
-              std::snprintf(text, sizeof text, "light %zu point %zu (%s sample, solid angle %.3g): pdf %.7g vs %.7g, wi (%g %g %g) vs (%g %g %g)",
-                            l, i, numbers.strategy[i] < setup[SamplingSetup::LobeProbability][i] ? "lobe" : "light",
-                            setup[SamplingSetup::SolidAngle][i], out.pdf[i], r->pdf, wi.x, wi.y, wi.z, r->wi.x, r->wi.y,
-                            r->wi.z);
+              std::snprintf(
+                  text, sizeof text,
+                  "light %zu point %zu (%s sample, solid angle %.3g): pdf %.7g vs %.7g, wi (%g %g %g) vs (%g %g %g)", l,
+                  i, numbers.strategy[i] < setup[SamplingSetup::LobeProbability][i] ? "lobe" : "light",
+                  setup[SamplingSetup::SolidAngle][i], out.pdf[i], r->pdf, wi.x, wi.y, wi.z, r->wi.x, r->wi.y, r->wi.z);
               where = text;
             };
             // The scalar density and value at the kernel's own direction.
             const Vec3f wl = s.shading.ToLocal(wi);
             const bool lightSample = numbers.strategy[i] >= mis.LobeProbability();
             // The light's density of the kernel's own sample: by area (dist^2 / (A cos)) or 1 / S.
-            const float qLight = setup[SamplingSetup::AreaSampling][i] > 0
-                                     ? out.distance[i] * out.distance[i] / (light.Area() * std::abs(Dot(light.Normal(), wi)))
-                                     : 1 / view.SolidAngle();
+            const float qLight =
+                setup[SamplingSetup::AreaSampling][i] > 0
+                    ? out.distance[i] * out.distance[i] / (light.Area() * std::abs(Dot(light.Normal(), wi)))
+                    : 1 / view.SolidAngle();
             const float lobeP = mis.LobeProbability();
             const float qAt = lightSample ? (1 - lobeP) * qLight + lobeP * mis.LobePDF(wl) : mis.PDF(wi);
             const double pdfSame = RelativeDifference(out.pdf[i], qAt);
@@ -250,15 +264,17 @@ TEST(SamplingSimd, EveryIsaMatchesTheScalarMixtureLaneByLane) {
             note(worst.pdf, pdf, worst.pdfAt);
             note(worst.value, v, worst.valueAt);
             note(worst.distance, dist, worst.distanceAt);
-            }
+          }
           first = std::move(out);
         }
       }
     }
-    std::printf("[ figures  ] %-12s: %6zu samples, %3zu outcomes differ, %3zu on an edge; largest differences: direction %.2g rad, "
-                "distance %.2g, pdf %.2g, value %.2g (relative); at the kernel's direction: pdf %.2g, value %.2g\n",
-                c.name.c_str(), worst.compared, worst.disagree, worst.edge, worst.direction, worst.distance, worst.pdf,
-                worst.value, worst.pdfSame, worst.valueSame);
+    std::printf(
+        "[ figures  ] %-12s: %6zu samples, %3zu outcomes differ, %3zu on an edge; largest differences: direction %.2g "
+        "rad, "
+        "distance %.2g, pdf %.2g, value %.2g (relative); at the kernel's direction: pdf %.2g, value %.2g\n",
+        c.name.c_str(), worst.compared, worst.disagree, worst.edge, worst.direction, worst.distance, worst.pdf,
+        worst.value, worst.pdfSame, worst.valueSame);
     EXPECT_LE(double(worst.disagree), DisagreeFraction * double(worst.compared)) << c.name;
     EXPECT_LE(worst.direction, DirectionTolerance) << c.name << " " << worst.directionAt;
     EXPECT_LE(worst.pdf, PdfTolerance) << c.name << " " << worst.pdfAt;
@@ -379,8 +395,8 @@ TEST(SamplingSimd, RatioFrameMatchesTheScalarPathOnEveryIsa) {
       options.isa = isa;
       test::LightingRender simd = test::RenderLightingPass(scene, 96, 64, options);
       const double simdUn = Mean(simd.buffers.unshadowedEstimate), simdSn = Mean(simd.buffers.shadowedEstimate);
-      std::printf("[ figures  ] %s %s: mean U_N %.6g vs scalar %.6g, S_N %.6g vs %.6g\n", file, SimdIsaName(isa), simdUn, un,
-                  simdSn, sn);
+      std::printf("[ figures  ] %s %s: mean U_N %.6g vs scalar %.6g, S_N %.6g vs %.6g\n", file, SimdIsaName(isa),
+                  simdUn, un, simdSn, sn);
       EXPECT_NEAR(simdUn, un, 2e-3 * un) << file << " " << SimdIsaName(isa);
       EXPECT_NEAR(simdSn, sn, 2e-3 * un) << file << " " << SimdIsaName(isa);
       // The kernel ran: float and double round differently somewhere in the image.
@@ -393,8 +409,10 @@ TEST(SamplingSimd, RatioFrameMatchesTheScalarPathOnEveryIsa) {
       }
       const size_t values = simd.buffers.unshadowedEstimate.PixelCount() * 3;
       for (size_t i = 0; i < values; ++i) {
-        ASSERT_EQ(simd.buffers.unshadowedEstimate.Data()[i], first->buffers.unshadowedEstimate.Data()[i]) << SimdIsaName(isa);
-        ASSERT_EQ(simd.buffers.shadowedEstimate.Data()[i], first->buffers.shadowedEstimate.Data()[i]) << SimdIsaName(isa);
+        ASSERT_EQ(simd.buffers.unshadowedEstimate.Data()[i], first->buffers.unshadowedEstimate.Data()[i])
+            << SimdIsaName(isa);
+        ASSERT_EQ(simd.buffers.shadowedEstimate.Data()[i], first->buffers.shadowedEstimate.Data()[i])
+            << SimdIsaName(isa);
       }
     }
   }
@@ -411,8 +429,8 @@ TEST(SamplingSimd, ShadowRayEndsAreShadowRaysOnEveryIsa) {
   for (auto& f : points.field) f.assign(PaddedSimdCount(n), 0.0f);
   SamplingResults samples;
   samples.Resize(PaddedSimdCount(n));
-  const float scales[] = {1e-3f, 1.0f / 32, std::nextafter(1.0f / 32, 0.0f), std::nextafter(1.0f / 32, 1.0f), 0.5f,
-                          7.0f, 1e4f, 3e7f};
+  const float scales[] = {
+      1e-3f, 1.0f / 32, std::nextafter(1.0f / 32, 0.0f), std::nextafter(1.0f / 32, 1.0f), 0.5f, 7.0f, 1e4f, 3e7f};
   std::vector<Vec3f> p(n), ng(n), w(n);
   for (size_t k = 0; k < n; ++k) {
     for (int c = 0; c < 3; ++c) {

@@ -77,8 +77,8 @@ class ShadowRayMisTest : public testing::TestWithParam<int> {
     if (conditioned_) {
       lobes_.ltcFrame = &shader_->LtcFrame();
       if (Luminance(shader_->DiffuseAlbedo()) > 0)
-        lobes_.diffuse = &diffuse_.emplace(Ltc(), clipped_.vertices, clipped_.count, false, shader_->GeometricNormalLtc(),
-                                           terms_.diffuseIntegral);
+        lobes_.diffuse = &diffuse_.emplace(Ltc(), clipped_.vertices, clipped_.count, false,
+                                           shader_->GeometricNormalLtc(), terms_.diffuseIntegral);
       if (shader_->HasSpecular() && Luminance(shader_->SpecularAlbedo()) > 0)
         lobes_.specular = &specular_.emplace(shader_->SpecularLtc(), clipped_.vertices, clipped_.count, false,
                                              shader_->GeometricNormalLtc(), terms_.specularIntegral);
@@ -207,11 +207,12 @@ TEST_P(ShadowRayMisTest, UnshadowedEstimateIsUnbiased) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Cases, ShadowRayMisTest, testing::Range(0, kParams), [](const testing::TestParamInfo<int>& info) {
-  const int c = info.param % kCases;
-  return std::string(kMaterials[c / std::size(kLights)].name) + "_" + kLights[c % std::size(kLights)].name +
-         (info.param >= kCases ? "_conditioned" : "");
-});
+INSTANTIATE_TEST_SUITE_P(Cases, ShadowRayMisTest, testing::Range(0, kParams),
+                         [](const testing::TestParamInfo<int>& info) {
+                           const int c = info.param % kCases;
+                           return std::string(kMaterials[c / std::size(kLights)].name) + "_" +
+                                  kLights[c % std::size(kLights)].name + (info.param >= kCases ? "_conditioned" : "");
+                         });
 
 }  // namespace
 }  // namespace penumbra

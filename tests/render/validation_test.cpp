@@ -65,9 +65,10 @@ void ExpectMatchesCycles(const std::string& name, int spp, int ratioFrames = 0) 
   const double monteCarlo = ownVariance * spp / ratioFrames + referenceVariance;
   const double ratioError = RelativeMse(ratio, reference, mask);
   EXPECT_LT(ratioError, 1.5 * monteCarlo) << name << ": ratio --frames " << ratioFrames << " relMSE " << ratioError;
-  std::printf("[ figures  ] %s ratio --frames %d: mean ratio %.5f %.5f %.5f, relMSE %.3g (Monte Carlo at %d spp: %.3g)\n",
-              name.c_str(), ratioFrames, meanRatio.x / meanRef.x, meanRatio.y / meanRef.y, meanRatio.z / meanRef.z,
-              ratioError, ratioFrames, monteCarlo);
+  std::printf(
+      "[ figures  ] %s ratio --frames %d: mean ratio %.5f %.5f %.5f, relMSE %.3g (Monte Carlo at %d spp: %.3g)\n",
+      name.c_str(), ratioFrames, meanRatio.x / meanRef.x, meanRatio.y / meanRef.y, meanRatio.z / meanRef.z, ratioError,
+      ratioFrames, monteCarlo);
 }
 
 TEST(ValidationCycles, CornellBox) { ExpectMatchesCycles("cornell", 64, 64); }

@@ -123,7 +123,8 @@ std::string LoadInBoundedChild(const std::string& path, uint64_t budget, unsigne
   ::close(pipeFds[0]);
   int status = 0;
   ::waitpid(pid, &status, 0);
-  if (WIFSIGNALED(status)) return "killed by signal " + std::to_string(WTERMSIG(status)) + " (SIGALRM: over the time limit)";
+  if (WIFSIGNALED(status))
+    return "killed by signal " + std::to_string(WTERMSIG(status)) + " (SIGALRM: over the time limit)";
   return WEXITSTATUS(status) == 0 ? "" : message;
 }
 

@@ -15,11 +15,11 @@
 #include <string>
 #include <vector>
 
+#include "../support/test_support.h"
 #include "penumbra/image/srgb.h"
 #include "penumbra/render/surface.h"
 #include "penumbra/scene/loaders.h"
 #include "penumbra/util/error.h"
-#include "../support/test_support.h"
 
 namespace penumbra {
 namespace {
@@ -70,7 +70,8 @@ struct GltfFile {
   }
   // A mesh of one primitive on a new root node (with 'node' merged into it).
   void AddMesh(json primitive, json node = json::object()) {
-    doc["meshes"].push_back({{"name", "mesh" + std::to_string(doc["meshes"].size())}, {"primitives", json::array({primitive})}});
+    doc["meshes"].push_back(
+        {{"name", "mesh" + std::to_string(doc["meshes"].size())}, {"primitives", json::array({primitive})}});
     node["mesh"] = doc["meshes"].size() - 1;
     node["name"] = "node" + std::to_string(doc["nodes"].size());
     doc["nodes"].push_back(node);
@@ -78,8 +79,7 @@ struct GltfFile {
   }
   void Write(const std::string& path) {
     if (!bin.empty())
-      doc["buffers"] = {{{"byteLength", bin.size()},
-                         {"uri", "data:application/octet-stream;base64," + Base64(bin)}}};
+      doc["buffers"] = {{{"byteLength", bin.size()}, {"uri", "data:application/octet-stream;base64," + Base64(bin)}}};
     std::ofstream(path) << doc.dump(1);
   }
 };
@@ -124,8 +124,8 @@ std::vector<std::string> StderrLines(const std::function<void()>& load) {
 // What the camera sees at barycentrics (u, v) of triangle t, looking down -z.
 SurfacePoint SeenAt(const Scene& scene, uint32_t t, float u, float v) {
   const uint32_t* idx = &scene.mesh.indices[3 * t];
-  const Vec3f p = scene.mesh.positions[idx[0]] * (1 - u - v) + scene.mesh.positions[idx[1]] * u +
-                  scene.mesh.positions[idx[2]] * v;
+  const Vec3f p =
+      scene.mesh.positions[idx[0]] * (1 - u - v) + scene.mesh.positions[idx[1]] * u + scene.mesh.positions[idx[2]] * v;
   Ray ray;
   ray.origin = p + Vec3f{0, 0, 1};
   ray.direction = {0, 0, -1};
@@ -170,7 +170,8 @@ class GltfFeatures : public ::testing::Test {
     f.AddMesh({{"attributes", {{"POSITION", pos}, {"TEXCOORD_0", uv0}, {"TEXCOORD_1", uv1}}}, {"material", 0}});
     textureInfo["index"] = 0;
     json material = {{"name", "textured"},
-                     {"pbrMetallicRoughness", {{"baseColorFactor", {0.5, 0.5, 0.5, 1}}, {"baseColorTexture", textureInfo}}}};
+                     {"pbrMetallicRoughness",
+                      {{"baseColorFactor", {0.5, 0.5, 0.5, 1}}, {"baseColorTexture", textureInfo}}}};
     if (!baseColorOnly) {
       material["pbrMetallicRoughness"]["metallicRoughnessTexture"] = textureInfo;
       material["normalTexture"] = textureInfo;
@@ -312,7 +313,8 @@ TEST_F(GltfFeatures, TextureTransformRotationScaleOffsetOnEveryTexture) {
   f.Write(Path("rotation.gltf"));
   const Scene scene = LoadGltf(Path("rotation.gltf"));
   const Material& m = scene.materials[0];
-  for (const TextureRef* ref : {&m.baseColorTexture, &m.metallicRoughnessTexture, &m.normalTexture, &m.emissiveTexture}) {
+  for (const TextureRef* ref :
+       {&m.baseColorTexture, &m.metallicRoughnessTexture, &m.normalTexture, &m.emissiveTexture}) {
     ASSERT_TRUE(ref->Valid());
     const Vec2f uv = ref->transform.Apply({0.75f, 0.25f});
     EXPECT_NEAR(uv.x, 0.125f, 1e-6f);
@@ -328,8 +330,8 @@ TEST_F(GltfFeatures, TextureTransformRotationScaleOffsetOnEveryTexture) {
 TEST_F(GltfFeatures, TextureTransformTexCoordOverridesTheTextureInfo) {
   // texCoord 1 in the extension wins over the textureInfo's 0. TEXCOORD_1 mirrors u, so
   // barycentrics giving uv0 (0.75, 0.25) give uv1 (0.25, 0.25): the top-left texel.
-  GltfFile f = TexturedTriangle(
-      {{"texCoord", 0}, {"extensions", {{"KHR_texture_transform", {{"texCoord", 1}}}}}}, true);
+  GltfFile f =
+      TexturedTriangle({{"texCoord", 0}, {"extensions", {{"KHR_texture_transform", {{"texCoord", 1}}}}}}, true);
   f.doc["extensionsUsed"] = {"KHR_texture_transform"};
   f.Write(Path("texcoord_override.gltf"));
   const Scene scene = LoadGltf(Path("texcoord_override.gltf"));
@@ -389,8 +391,11 @@ TEST_F(GltfFeatures, QuantizedPositionsEqualTheFloatOnesWithinTheStep) {
     else if (q.componentType == kUnsignedByte) view = f.View(Quantize<uint8_t>(expected, q.maxValue, 3, 4), 4);
     else if (q.componentType == kShort) view = f.View(Quantize<int16_t>(expected, q.maxValue, 3, 4), 8);
     else view = f.View(Quantize<uint16_t>(expected, q.maxValue, 3, 4), 8);
-    const int pos = f.Accessor(
-        {{"bufferView", view}, {"componentType", q.componentType}, {"normalized", q.normalized}, {"count", 3}, {"type", "VEC3"}});
+    const int pos = f.Accessor({{"bufferView", view},
+                                {"componentType", q.componentType},
+                                {"normalized", q.normalized},
+                                {"count", 3},
+                                {"type", "VEC3"}});
     const float s = q.normalized ? 1 : 1.0f / q.maxValue;
     f.AddMesh({{"attributes", {{"POSITION", pos}}}}, {{"scale", {s, s, s}}});
     f.doc["extensionsUsed"] = {"KHR_mesh_quantization"};
@@ -415,17 +420,29 @@ TEST_F(GltfFeatures, QuantizedNormalsTangentsAndTexCoords) {
   const float r = 1 / std::sqrt(2.0f);
   const std::vector<float> normals = {0, 0, 1, 0, r, r, r, 0, r};
   const int nrm = f.Accessor({{"bufferView", f.View(Quantize<int8_t>(normals, 127, 3, 4), 4)},
-                              {"componentType", kByte}, {"normalized", true}, {"count", 3}, {"type", "VEC3"}});
+                              {"componentType", kByte},
+                              {"normalized", true},
+                              {"count", 3},
+                              {"type", "VEC3"}});
   const std::vector<float> tangents = {1, 0, 0, -1, 1, 0, 0, -1, 0, 1, 0, 1};
   const int tan = f.Accessor({{"bufferView", f.View(Quantize<int16_t>(tangents, 32767, 4, 4))},
-                              {"componentType", kShort}, {"normalized", true}, {"count", 3}, {"type", "VEC4"}});
+                              {"componentType", kShort},
+                              {"normalized", true},
+                              {"count", 3},
+                              {"type", "VEC4"}});
   const std::vector<float> uvs = {0.1f, 0.2f, 0.9f, 0.3f, 0.5f, 1};
   const int uv0 = f.Accessor({{"bufferView", f.View(Quantize<uint16_t>(uvs, 65535, 2, 2))},
-                              {"componentType", kUnsignedShort}, {"normalized", true}, {"count", 3}, {"type", "VEC2"}});
+                              {"componentType", kUnsignedShort},
+                              {"normalized", true},
+                              {"count", 3},
+                              {"type", "VEC2"}});
   const int uv1 = f.Accessor({{"bufferView", f.View(Quantize<uint8_t>(uvs, 200, 2, 4), 4)},
-                              {"componentType", kUnsignedByte}, {"count", 3}, {"type", "VEC2"}});
-  f.AddMesh({{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}, {"TANGENT", tan}, {"TEXCOORD_0", uv0}, {"TEXCOORD_1", uv1}}},
-             {"material", 0}});
+                              {"componentType", kUnsignedByte},
+                              {"count", 3},
+                              {"type", "VEC2"}});
+  f.AddMesh(
+      {{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}, {"TANGENT", tan}, {"TEXCOORD_0", uv0}, {"TEXCOORD_1", uv1}}},
+       {"material", 0}});
   const json dequantize = {{"KHR_texture_transform", {{"scale", {1 / 200.0, 1 / 200.0}}}}};
   const json baseColorTexture = {{"index", 0}, {"texCoord", 1}, {"extensions", dequantize}};
   f.doc["materials"] = json::array({{{"pbrMetallicRoughness", {{"baseColorTexture", baseColorTexture}}}}});
@@ -467,30 +484,43 @@ TEST_F(GltfFeatures, AccessorWithoutBufferViewIsZerosAndSparseOverridesIt) {
   GltfFile f;
   const int sparseIdx = f.View(std::vector<uint16_t>{0, 1, 2, 0});  // 3 used, padded
   const int sparseVal = f.View(std::vector<float>{0, 0, -1, 2, 0, -1, 0, 2, -1});
-  const int pos0 = f.Accessor({{"componentType", kFloat}, {"count", 4}, {"type", "VEC3"},
-                               {"sparse", {{"count", 3},
-                                           {"indices", {{"bufferView", sparseIdx}, {"componentType", kUnsignedShort}}},
-                                           {"values", {{"bufferView", sparseVal}}}}}});
+  const int pos0 = f.Accessor({{"componentType", kFloat},
+                               {"count", 4},
+                               {"type", "VEC3"},
+                               {"sparse",
+                                {{"count", 3},
+                                 {"indices", {{"bufferView", sparseIdx}, {"componentType", kUnsignedShort}}},
+                                 {"values", {{"bufferView", sparseVal}}}}}});
   const int uv0 = f.Accessor({{"componentType", kFloat}, {"count", 4}, {"type", "VEC2"}});
-  const int idx0 = f.Accessor({{"bufferView", f.View(std::vector<uint16_t>{0, 1, 2, 0})}, {"componentType", kUnsignedShort},
-                               {"count", 3}, {"type", "SCALAR"}});
+  const int idx0 = f.Accessor({{"bufferView", f.View(std::vector<uint16_t>{0, 1, 2, 0})},
+                               {"componentType", kUnsignedShort},
+                               {"count", 3},
+                               {"type", "SCALAR"}});
   f.AddMesh({{"attributes", {{"POSITION", pos0}, {"TEXCOORD_0", uv0}}}, {"indices", idx0}});
 
   const int base = f.View(std::vector<float>{0, 0, 5, 9, 9, 9, 0, 1, 5, 7, 7, 7});
   const int oneIdx = f.View(std::vector<uint8_t>{1, 0, 0, 0});
   const int oneVal = f.View(std::vector<float>{1, 0, 5});
-  const int pos1 = f.Accessor({{"bufferView", base}, {"componentType", kFloat}, {"count", 4}, {"type", "VEC3"},
-                               {"sparse", {{"count", 1},
-                                           {"indices", {{"bufferView", oneIdx}, {"componentType", kUnsignedByte}}},
-                                           {"values", {{"bufferView", oneVal}}}}}});
+  const int pos1 = f.Accessor({{"bufferView", base},
+                               {"componentType", kFloat},
+                               {"count", 4},
+                               {"type", "VEC3"},
+                               {"sparse",
+                                {{"count", 1},
+                                 {"indices", {{"bufferView", oneIdx}, {"componentType", kUnsignedByte}}},
+                                 {"values", {{"bufferView", oneVal}}}}}});
   // Base indices (0, 1, 3); sparse element 2 := 2.
   const int idxBase = f.View(std::vector<uint32_t>{0, 1, 3});
   const int idxSparseIdx = f.View(std::vector<uint32_t>{2});
   const int idxSparseVal = f.View(std::vector<uint32_t>{2});
-  const int idx1 = f.Accessor({{"bufferView", idxBase}, {"componentType", 5125}, {"count", 3}, {"type", "SCALAR"},
-                               {"sparse", {{"count", 1},
-                                           {"indices", {{"bufferView", idxSparseIdx}, {"componentType", 5125}}},
-                                           {"values", {{"bufferView", idxSparseVal}}}}}});
+  const int idx1 = f.Accessor({{"bufferView", idxBase},
+                               {"componentType", 5125},
+                               {"count", 3},
+                               {"type", "SCALAR"},
+                               {"sparse",
+                                {{"count", 1},
+                                 {"indices", {{"bufferView", idxSparseIdx}, {"componentType", 5125}}},
+                                 {"values", {{"bufferView", idxSparseVal}}}}}});
   f.AddMesh({{"attributes", {{"POSITION", pos1}}}, {"indices", idx1}});
   f.Write(Path("sparse.gltf"));
   Scene scene;
@@ -513,10 +543,13 @@ TEST_F(GltfFeatures, BrokenSparseAccessorsAreErrors) {
     GltfFile f;
     const int idx = f.View(std::vector<uint16_t>{index, 0});
     const int val = f.View(std::vector<float>{0, 0, 0});
-    const int pos = f.Accessor({{"componentType", kFloat}, {"count", count}, {"type", "VEC3"},
-                                {"sparse", {{"count", sparseCount},
-                                            {"indices", {{"bufferView", idx}, {"componentType", kUnsignedShort}}},
-                                            {"values", {{"bufferView", val}}}}}});
+    const int pos = f.Accessor({{"componentType", kFloat},
+                                {"count", count},
+                                {"type", "VEC3"},
+                                {"sparse",
+                                 {{"count", sparseCount},
+                                  {"indices", {{"bufferView", idx}, {"componentType", kUnsignedShort}}},
+                                  {"values", {{"bufferView", val}}}}}});
     f.AddMesh({{"attributes", {{"POSITION", pos}}}});
     f.Write(Path(name));
     return Path(name);
@@ -535,7 +568,8 @@ TEST_F(GltfFeatures, PrimitiveWithoutPositionsIsSkippedWithAWarning) {
   Scene scene;
   const auto lines = StderrLines([&] { scene = LoadGltf(Path("no_position.gltf")); });
   ASSERT_EQ(lines.size(), 1u) << ::testing::PrintToString(lines);
-  EXPECT_NE(lines[0].find("mesh 'mesh1' primitive 0 has no POSITION attribute; skipped"), std::string::npos) << lines[0];
+  EXPECT_NE(lines[0].find("mesh 'mesh1' primitive 0 has no POSITION attribute; skipped"), std::string::npos)
+      << lines[0];
   EXPECT_EQ(scene.mesh.TriangleCount(), 1u);
 }
 

@@ -10,10 +10,10 @@
 #include <typeinfo>
 #include <vector>
 
+#include "../support/test_support.h"
 #include "penumbra/scene/loaders.h"
 #include "penumbra/scene/texture.h"
 #include "penumbra/util/error.h"
-#include "../support/test_support.h"
 
 namespace penumbra {
 namespace {
@@ -215,7 +215,7 @@ void ExpectHierarchy(const Scene& scene) {
   EXPECT_NEAR(t01.b, Srgb8ToLinear(30), 1e-6f);
   const Texel t11 = tex.Lookup({0.75f, 0.75f}, true);  // bottom-right: (255, 255, 255, 128)
   EXPECT_NEAR(t11.g, 1.0f, 1e-6f);
-  EXPECT_NEAR(t11.a, 128 / 255.0f, 1e-6f);  // alpha stays linear
+  EXPECT_NEAR(t11.a, 128 / 255.0f, 1e-6f);              // alpha stays linear
   const Texel raw = tex.Lookup({0.25f, 0.25f}, false);  // data textures are not decoded
   EXPECT_NEAR(raw.g, 128 / 255.0f, 1e-6f);
 }
@@ -231,7 +231,8 @@ TEST(GltfLoader, HierarchyGlbMatchesGltf) {
   ExpectHierarchy(glb);
   const Scene gltf = LoadGltf(DataPath("scenes/hierarchy.gltf"));
   ASSERT_EQ(glb.mesh.positions.size(), gltf.mesh.positions.size());
-  for (size_t i = 0; i < glb.mesh.positions.size(); ++i) EXPECT_TRUE(Near(glb.mesh.positions[i], gltf.mesh.positions[i]));
+  for (size_t i = 0; i < glb.mesh.positions.size(); ++i)
+    EXPECT_TRUE(Near(glb.mesh.positions[i], gltf.mesh.positions[i]));
   EXPECT_EQ(glb.mesh.indices, gltf.mesh.indices);
 }
 
@@ -425,8 +426,7 @@ TEST(JsonScene, ReplaceLights) {
 
 // 'load' must throw InputError whose message names 'file' and contains every hint.
 void ExpectInputError(const std::string& name, std::vector<std::string> hints,
-                      const std::function<Scene(const std::string&)>& load = LoadScene,
-                      const std::string& file = "") {
+                      const std::function<Scene(const std::string&)>& load = LoadScene, const std::string& file = "") {
   const std::string path = DataPath(name);
   const std::string named = file.empty() ? path : DataPath(file);
   try {
@@ -447,7 +447,9 @@ TEST(BrokenGltf, TruncatedJson) { ExpectInputError("broken/truncated.gltf", {"no
 TEST(BrokenGltf, TruncatedGlb) {
   ExpectInputError("broken/truncated.glb", {"not a valid GLB file", "truncated", "the header says"});
 }
-TEST(BrokenGltf, GlbChunkLongerThanFile) { ExpectInputError("broken/overlong_bin_chunk.glb", {"BIN chunk", "truncated"}); }
+TEST(BrokenGltf, GlbChunkLongerThanFile) {
+  ExpectInputError("broken/overlong_bin_chunk.glb", {"BIN chunk", "truncated"});
+}
 TEST(BrokenGltf, MissingBin) { ExpectInputError("broken/missing_bin.gltf", {"File not found", "does_not_exist.bin"}); }
 TEST(BrokenGltf, BufferShorterThanAccessor) {
   ExpectInputError("broken/short_buffer.gltf", {"POSITION", "past the end of its buffer"});
@@ -477,7 +479,9 @@ TEST(BrokenObj, QuadFaceIndexOutOfRange) {
   // tinyobjloader itself drops such a quad with only a warning; the loader must not.
   ExpectInputError("broken/bad_quad_face.obj", {"vertex index out of range", "4 vertices"});
 }
-TEST(BrokenObj, MissingMtlTexture) { ExpectInputError("broken/missing_texture.obj", {"no_such_texture.png", "missing"}); }
+TEST(BrokenObj, MissingMtlTexture) {
+  ExpectInputError("broken/missing_texture.obj", {"no_such_texture.png", "missing"});
+}
 TEST(BrokenObj, EmptyObj) { ExpectInputError("broken/empty.obj", {"no triangles"}); }
 // tinyobjloader reads "nan" and "inf" as 0 and wraps indices beyond int: each is an error
 // naming the file and line.

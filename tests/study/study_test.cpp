@@ -149,7 +149,8 @@ class StudyCli : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    root_ = fs::temp_directory_path() / ("penumbra_study_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    root_ =
+        fs::temp_directory_path() / ("penumbra_study_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
     fs::remove_all(root_);
     fs::create_directories(root_ / "work");
   }
@@ -170,7 +171,8 @@ class StudyCli : public ::testing::Test {
   }
   std::vector<std::string> WorkFiles() const {
     std::vector<std::string> names;
-    for (const auto& e : fs::recursive_directory_iterator(root_ / "work")) names.push_back(e.path().filename().string());
+    for (const auto& e : fs::recursive_directory_iterator(root_ / "work"))
+      names.push_back(e.path().filename().string());
     return names;
   }
   fs::path root_;
@@ -248,12 +250,14 @@ TEST_F(StudyCli, TinyCornellReportEndToEnd) {
   ASSERT_FALSE(chromium.empty()) << "Chromium is not installed: run scripts/install-deps.sh (it installs Debian's "
                                     "chromium, which this test needs to open the report)";
   const fs::path shot = root_ / "screenshot.png";
-  const std::string cmd = "cd " + Quote(root_.string()) + " && HOME=" + Quote(root_.string()) + " timeout 120 " +
-                          chromium + " --headless --no-sandbox --disable-gpu --hide-scrollbars --enable-logging=stderr --v=0 --screenshot=" +
-                          Quote(shot.string()) + " --window-size=1200,2000 " + Quote("file://" + (dir / "report.html").string()) +
-                          " >" + Quote((root_ / "chromium.log").string()) + " 2>&1";
+  const std::string cmd =
+      "cd " + Quote(root_.string()) + " && HOME=" + Quote(root_.string()) + " timeout 120 " + chromium +
+      " --headless --no-sandbox --disable-gpu --hide-scrollbars --enable-logging=stderr --v=0 --screenshot=" +
+      Quote(shot.string()) + " --window-size=1200,2000 " + Quote("file://" + (dir / "report.html").string()) + " >" +
+      Quote((root_ / "chromium.log").string()) + " 2>&1";
   const int raw = std::system(cmd.c_str());
-  ASSERT_TRUE(raw != -1 && WIFEXITED(raw) && WEXITSTATUS(raw) == 0) << "chromium failed: " << ReadAll(root_ / "chromium.log");
+  ASSERT_TRUE(raw != -1 && WIFEXITED(raw) && WEXITSTATUS(raw) == 0)
+      << "chromium failed: " << ReadAll(root_ / "chromium.log");
   ASSERT_TRUE(fs::exists(shot)) << ReadAll(root_ / "chromium.log");
   // The page's console stays empty (Chromium logs every console message as "CONSOLE").
   const std::string log = ReadAll(root_ / "chromium.log");
@@ -342,7 +346,8 @@ TEST_F(StudyCli, TakesAReferenceFile) {
   ASSERT_EQ(Run(second, &err), 0) << err;
   EXPECT_NE(ReadAll(root_ / "work/b/report.html").find("the file " + ref), std::string::npos);
   // The study copies the reference it was given.
-  const Image a = ReadExr((root_ / "work/a/reference.exr").string()), b = ReadExr((root_ / "work/b/reference.exr").string());
+  const Image a = ReadExr((root_ / "work/a/reference.exr").string()),
+              b = ReadExr((root_ / "work/b/reference.exr").string());
   ASSERT_EQ(a.Width(), b.Width());
   for (size_t i = 0; i < a.PixelCount() * 3; ++i) ASSERT_EQ(a.Data()[i], b.Data()[i]);
 }
@@ -386,7 +391,8 @@ TEST(LightSweep, FirstLightsLightAndEmitAloneAndAddUp) {
   double sumAll = 0, sumParts = 0, sumOne = 0;
   for (int y = 0; y < 16; ++y)
     for (int x = 0; x < 24; ++x)
-      for (int c = 0; c < 3; ++c) sumAll += all.At(x, y, c), sumParts += one.At(x, y, c) + two.At(x, y, c), sumOne += one.At(x, y, c);
+      for (int c = 0; c < 3; ++c)
+        sumAll += all.At(x, y, c), sumParts += one.At(x, y, c) + two.At(x, y, c), sumOne += one.At(x, y, c);
   EXPECT_NEAR(sumParts / sumAll, 1.0, 0.02);
   EXPECT_LT(sumOne, 0.95 * sumAll) << "the second light must be gone from the first-light scene";
 }
@@ -417,8 +423,8 @@ TEST_F(StudyCli, LightSweepWritesItsTableAndPlot) {
     EXPECT_TRUE(std::isfinite(std::stod(f[5])) && std::stod(f[5]) > 0) << line;
   }
   // Per count: the ratio (k rays), each budget and each Monte Carlo count.
-  for (const char* row : {"1 ratio 1", "2 ratio 2", "1 ratio-budget 2", "2 ratio-budget 4", "1 monte-carlo 1",
-                          "2 monte-carlo 4"})
+  for (const char* row :
+       {"1 ratio 1", "2 ratio 2", "1 ratio-budget 2", "2 ratio-budget 4", "1 monte-carlo 1", "2 monte-carlo 4"})
     EXPECT_EQ(rows[row], 1) << row;
   EXPECT_EQ(rows.size(), 2u * (1 + 2 + 2));
   EXPECT_TRUE(fs::is_regular_file(dir / "lights.svg"));

@@ -60,7 +60,8 @@ class CliFixture : public ::testing::Test {
     for (const std::string& line : r.errLines) {
       if (line.rfind("penumbra: error:", 0) != 0) continue;
       ++errorLines;
-      for (const std::string& hint : hints) EXPECT_NE(line.find(hint), std::string::npos) << "no '" << hint << "' in: " << line;
+      for (const std::string& hint : hints)
+        EXPECT_NE(line.find(hint), std::string::npos) << "no '" << hint << "' in: " << line;
     }
     EXPECT_EQ(errorLines, 1) << "stderr: " << r.err;
     EXPECT_TRUE(WorkFiles().empty()) << "the CLI left files behind: " << ::testing::PrintToString(WorkFiles());

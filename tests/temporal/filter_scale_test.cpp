@@ -45,9 +45,9 @@ TEST(FilterScale, FollowsTheScheduleThenTheStandardError) {
   EXPECT_EQ(FilterScale(1, INFINITY), 1.0f);
   EXPECT_NEAR(FilterScale(4, 0), std::pow(4.0f, -0.25f), 1e-6f);  // early: the schedule, whatever the error
   EXPECT_NEAR(FilterScale(ScheduledFrames, 1), 0.5f, 1e-6f);
-  EXPECT_NEAR(FilterScale(ScheduledFrames, 0), 0.5f, 1e-6f);       // continuous at the switch
-  EXPECT_NEAR(FilterScale(1024, 1), 0.5f, 1e-6f);                  // still noisy: keeps its filter
-  EXPECT_NEAR(FilterScale(1024, 0), 2 / 32.0f, 1e-6f);             // converged: 2/sqrt(n)
+  EXPECT_NEAR(FilterScale(ScheduledFrames, 0), 0.5f, 1e-6f);  // continuous at the switch
+  EXPECT_NEAR(FilterScale(1024, 1), 0.5f, 1e-6f);             // still noisy: keeps its filter
+  EXPECT_NEAR(FilterScale(1024, 0), 2 / 32.0f, 1e-6f);        // converged: 2/sqrt(n)
   EXPECT_NEAR(FilterScale(1024, ConvergedRatioError / 2), 0.25f, 1e-6f);
   for (float n = 1; n < 5000; n *= 1.3f)
     for (float se : {0.0f, 0.01f, 0.1f, 1.0f}) {

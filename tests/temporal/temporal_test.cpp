@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "../render/render_helpers.h"
+#include "../support/test_support.h"
 #include "penumbra/accel/embree_scene.h"
 #include "penumbra/image/metrics.h"
 #include "penumbra/render/analytic.h"
@@ -16,11 +18,9 @@
 #include "penumbra/scene/loaders.h"
 #include "penumbra/scene/mesh_builder.h"
 #include "penumbra/temporal/camera_path.h"
-#include "penumbra/temporal/jitter.h"
 #include "penumbra/temporal/filter_scale.h"
+#include "penumbra/temporal/jitter.h"
 #include "penumbra/temporal/temporal_renderer.h"
-#include "../render/render_helpers.h"
-#include "../support/test_support.h"
 
 namespace penumbra {
 namespace {
@@ -38,7 +38,8 @@ Scene FloorScene(bool occluder, bool glossy = true) {
   scene.materials.push_back(floor);
   scene.materials.push_back(test::LambertMaterial({0.8f, 0.05f, 0.05f}, "red"));
   test::AddQuad(scene, {{-3, 0, -3}, {-3, 0, 3}, {3, 0, 3}, {3, 0, -3}}, 0, "floor");
-  if (occluder) test::AddQuad(scene, {{-0.4f, 0, 0.5f}, {0.4f, 0, 0.5f}, {0.4f, 1.2f, 0.5f}, {-0.4f, 1.2f, 0.5f}}, 1, "wall");
+  if (occluder)
+    test::AddQuad(scene, {{-0.4f, 0, 0.5f}, {0.4f, 0, 0.5f}, {0.4f, 1.2f, 0.5f}, {-0.4f, 1.2f, 0.5f}}, 1, "wall");
   scene.lights.emplace_back(std::vector<Vec3f>{{-0.6f, 2, -0.6f}, {0.6f, 2, -0.6f}, {0.6f, 2, 0.6f}, {-0.6f, 2, 0.6f}},
                             Vec3f(4), false, "light");
   scene.cameras.push_back(LookAt({0, 2.2f, 4}, {0, 0.2f, 0}, {0, 1, 0}, 0.9f));
@@ -328,11 +329,13 @@ TEST(Temporal, DenoiserPassesConvergedPixelsThrough) {
   const std::vector<float> history(size_t(w) * h, FilterScale(converged, 0.0f));
   DenoisedShadows filtered, passed;
   denoiser.Denoise(r.gbuffer.Guides(), b.unshadowed, b.shadowedEstimate, b.unshadowedEstimate, 1, filtered);
-  denoiser.Denoise(r.gbuffer.Guides(), b.unshadowed, b.shadowedEstimate, b.unshadowedEstimate, 1, passed, {}, history.data());
+  denoiser.Denoise(r.gbuffer.Guides(), b.unshadowed, b.shadowedEstimate, b.unshadowedEstimate, 1, passed, {},
+                   history.data());
   size_t changed = 0;
   for (size_t k = 0; k < passed.composite.PixelCount() * 3; ++k) {
     if (!r.gbuffer.valid[k / 3] || b.unshadowedEstimate.Data()[k] < 1e-4f) continue;
-    const float raw = b.unshadowed.Data()[k] * RatioChannel(b.shadowedEstimate.Data()[k], b.unshadowedEstimate.Data()[k], b.unshadowed.Data()[k]);
+    const float raw = b.unshadowed.Data()[k] * RatioChannel(b.shadowedEstimate.Data()[k],
+                                                            b.unshadowedEstimate.Data()[k], b.unshadowed.Data()[k]);
     EXPECT_NEAR(passed.composite.Data()[k], raw, 1e-5f * raw + 1e-7f) << k;
     changed += std::abs(filtered.composite.Data()[k] - raw) > 1e-3f * raw;
   }
@@ -370,7 +373,8 @@ TEST(Temporal, JitterIsLowDiscrepancy) {
         const uint32_t cx = a ? p.x >> (32 - a) : 0, cy = m > a ? p.y >> (32 - (m - a)) : 0;
         ++count[size_t(cy) * size_t(cellsX) + cx];
       }
-      for (size_t c = 0; c < count.size(); ++c) ASSERT_EQ(count[c], 1) << "m " << m << ", grid " << cellsX << " x " << cellsY;
+      for (size_t c = 0; c < count.size(); ++c)
+        ASSERT_EQ(count[c], 1) << "m " << m << ", grid " << cellsX << " x " << cellsY;
     }
   const Point2u origin = JitterNetPoint(0);
   for (uint32_t f = 0; f < (1u << 16); ++f) {

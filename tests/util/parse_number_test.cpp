@@ -19,9 +19,9 @@ TEST(ParseNumber, IntegersAreWholeAndInRange) {
   EXPECT_EQ(ParseInteger<uint64_t>("18446744073709551615"), std::numeric_limits<uint64_t>::max());
   for (const char* bad : {"", "+", "-", "++1", " 1", "1 ", "1.0", "1e3", "0x10", "2^64", "4294967312x16"})
     EXPECT_FALSE(ParseInteger<int>(bad)) << bad;
-  EXPECT_FALSE(ParseInteger<int>("2147483648"));             // would wrap
-  EXPECT_FALSE(ParseInteger<int>("4294967312"));             // would wrap to 16 in 32 bits
-  EXPECT_FALSE(ParseInteger<uint64_t>("-1"));                // would wrap to 2^64 - 1
+  EXPECT_FALSE(ParseInteger<int>("2147483648"));                 // would wrap
+  EXPECT_FALSE(ParseInteger<int>("4294967312"));                 // would wrap to 16 in 32 bits
+  EXPECT_FALSE(ParseInteger<uint64_t>("-1"));                    // would wrap to 2^64 - 1
   EXPECT_FALSE(ParseInteger<uint64_t>("18446744073709551616"));  // 2^64
 }
 

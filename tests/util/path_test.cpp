@@ -22,7 +22,7 @@ TEST(LowercaseExtension, LowersTheLastExtension) {
 TEST(LowercaseExtension, EmptyWhereThereIsNone) {
   EXPECT_EQ(LowercaseExtension(""), "");
   EXPECT_EQ(LowercaseExtension("README"), "");
-  EXPECT_EQ(LowercaseExtension(".hidden"), "");   // a dot file's name, not an extension
+  EXPECT_EQ(LowercaseExtension(".hidden"), "");     // a dot file's name, not an extension
   EXPECT_EQ(LowercaseExtension("dir.d/file"), "");  // the folder's dot does not count
   EXPECT_EQ(LowercaseExtension("file."), ".");
 }

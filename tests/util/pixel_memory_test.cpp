@@ -4,12 +4,12 @@
 
 #include <atomic>
 #include <cstdint>
-#include <thread>
-#include <vector>
 #include <fstream>
 #include <numeric>
 #include <sstream>
 #include <string>
+#include <thread>
+#include <vector>
 
 namespace penumbra {
 namespace {

@@ -27,7 +27,8 @@ TEST(LightEdit, IdentityChangesNothing) {
   ASSERT_FALSE(loaded.lights.empty());
   const Scene edited = ApplyLightEdits(loaded, IdentityEdits(loaded));
   ASSERT_EQ(edited.mesh.positions.size(), loaded.mesh.positions.size());
-  for (size_t k = 0; k < loaded.mesh.positions.size(); ++k) ExpectNear(edited.mesh.positions[k], loaded.mesh.positions[k], 0);
+  for (size_t k = 0; k < loaded.mesh.positions.size(); ++k)
+    ExpectNear(edited.mesh.positions[k], loaded.mesh.positions[k], 0);
   for (size_t l = 0; l < loaded.lights.size(); ++l) {
     ExpectNear(edited.lights[l].Radiance(), loaded.lights[l].Radiance(), 0);
     EXPECT_TRUE(IsIdentity(IdentityEdit(loaded.lights[l]), loaded.lights[l]));
@@ -45,7 +46,8 @@ TEST(LightEdit, RadianceIsColourTimesIntensity) {
   const Scene edited = ApplyLightEdits(loaded, edits);
   ExpectNear(edited.lights[0].Radiance(), {8, 4, 2}, 0);
   // Colour alone keeps the geometry.
-  for (size_t k = 0; k < loaded.mesh.positions.size(); ++k) ExpectNear(edited.mesh.positions[k], loaded.mesh.positions[k], 0);
+  for (size_t k = 0; k < loaded.mesh.positions.size(); ++k)
+    ExpectNear(edited.mesh.positions[k], loaded.mesh.positions[k], 0);
 }
 
 TEST(LightEdit, MoveAndTurnMoveTheLightAndItsTrianglesOnly) {
@@ -60,7 +62,8 @@ TEST(LightEdit, MoveAndTurnMoveTheLightAndItsTrianglesOnly) {
   ExpectNear(after.Centroid(), before.Centroid() + edits[0].translation, 1e-4f);
   EXPECT_NEAR(after.Area(), before.Area() * 0.25f, 1e-4f * before.Area());
   // The normal turned by the pitch and yaw (a rotation keeps angles between vertices).
-  ExpectNear(after.Normal(), EditedPoint(LightEdit{Vec3f{0}, 30, 20, 1, Vec3f{1}, 1}, Vec3f{0}, before.Normal()), 1e-4f);
+  ExpectNear(after.Normal(), EditedPoint(LightEdit{Vec3f{0}, 30, 20, 1, Vec3f{1}, 1}, Vec3f{0}, before.Normal()),
+             1e-4f);
   // The light's triangles lie in the moved light's plane; every other triangle is where it was.
   const TriangleMesh &m0 = loaded.mesh, &m1 = edited.mesh;
   int lightTriangles = 0;
@@ -126,7 +129,8 @@ namespace {
 TEST(LightEdit, PickFindsTheNearestEditedLight) {
   Scene scene;
   scene.lights.emplace_back(std::vector<Vec3f>{{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}}, Vec3f(1), false, "far");
-  scene.lights.emplace_back(std::vector<Vec3f>{{-1, -1, 2}, {1, -1, 2}, {1, 1, 2}, {-1, 1, 2}}, Vec3f(1), false, "near");
+  scene.lights.emplace_back(std::vector<Vec3f>{{-1, -1, 2}, {1, -1, 2}, {1, 1, 2}, {-1, 1, 2}}, Vec3f(1), false,
+                            "near");
   std::vector<LightEdit> edits = IdentityEdits(scene);
   const Vec3f eye{0, 0, 5}, down{0, 0, -1};
   EXPECT_EQ(PickLight(scene, edits, eye, down), 1);

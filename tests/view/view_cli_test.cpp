@@ -48,8 +48,9 @@ class ViewCliTest : public test::CliFixture {
   // with Mesa's software GL.
   CliResult RunHeadless(const std::vector<std::string>& args, int display) const {
     std::string cmd = "cd " + test::ShellQuote(work().string()) + " && exec timeout -k 10 300 xvfb-run -a -n " +
-                      std::to_string(display) + " -s '-screen 0 1024x768x24 -nolisten tcp' env LIBGL_ALWAYS_SOFTWARE=1 " +
-                      kNoLeakCheck + test::ShellQuote(PENUMBRA_CLI);
+                      std::to_string(display) +
+                      " -s '-screen 0 1024x768x24 -nolisten tcp' env LIBGL_ALWAYS_SOFTWARE=1 " + kNoLeakCheck +
+                      test::ShellQuote(PENUMBRA_CLI);
     for (const std::string& a : args) (cmd += ' ') += test::ShellQuote(a);
     cmd += " >" + test::ShellQuote((root_ / "logs" / "out").string()) + " 2>" +
            test::ShellQuote((root_ / "logs" / "err").string());
@@ -85,10 +86,11 @@ double ChangedFraction(const Image& a, const Image& b, float tolerance = 0.02f) 
 TEST_F(ViewCliTest, ScreenshotIsTheCliRenderAndTheUiIsDrawn) {
   if (!HaveXvfb()) GTEST_SKIP() << "xvfb-run is not installed (scripts/install-deps.sh installs xvfb)";
   const CliResult view = RunHeadless({"view", kScene, "--resolution", "160x120", "--frames", "8", "--screenshot",
-                                      "view.png", "--ui-screenshot", "window.png", "--quiet"}, 171);
+                                      "view.png", "--ui-screenshot", "window.png", "--quiet"},
+                                     171);
   ASSERT_EQ(view.status, 0) << view.err;
-  const CliResult render = Run({"render", kScene, "--method", "ratio", "--frames", "8", "--resolution", "160x120",
-                                "-o", "render.png", "--quiet"});
+  const CliResult render = Run({"render", kScene, "--method", "ratio", "--frames", "8", "--resolution", "160x120", "-o",
+                                "render.png", "--quiet"});
   ASSERT_EQ(render.status, 0) << render.err;
   const Image shot = Png("view.png"), window = Png("window.png"), cli = Png("render.png");
   ASSERT_EQ(shot.Width(), 160);
@@ -103,7 +105,8 @@ TEST_F(ViewCliTest, ScreenshotIsTheCliRenderAndTheUiIsDrawn) {
 TEST_F(ViewCliTest, MovingTheLightMovesItsShadow) {
   if (!HaveXvfb()) GTEST_SKIP() << "xvfb-run is not installed (scripts/install-deps.sh installs xvfb)";
   // The denoised ratio S/U: 1 wherever nothing occludes the light, wherever the light is.
-  const std::vector<std::string> common = {"view", kScene, "-r", "128x96", "--frames", "4", "--aov", "ratio-denoised", "-q"};
+  const std::vector<std::string> common = {"view",  kScene,           "-r", "128x96", "--frames", "4",
+                                           "--aov", "ratio-denoised", "-q"};
   std::vector<std::string> still = common, moved = common;
   still.insert(still.end(), {"--screenshot", "still.png"});
   const std::string script = Write("move.json", R"({"events": [{"frame": 0, "light": 0, "move": [0.1, -0.1, 0]}]})");
@@ -130,15 +133,17 @@ TEST_F(ViewCliTest, MovingTheLightMovesItsShadow) {
   ASSERT_GT(shadowed, a.PixelCount() / 50);
   ASSERT_GT(lit, a.PixelCount() / 10);
   EXPECT_GT(double(shadowChanged) / shadowed, 0.2);  // the shadow moved (measured 0.28)
-  EXPECT_GT(double(litStill) / lit, 0.7);           // and most lit surfaces stay lit
+  EXPECT_GT(double(litStill) / lit, 0.7);            // and most lit surfaces stay lit
 }
 
 TEST_F(ViewCliTest, OrbitScriptEndsAtTheSavedCamera) {
   if (!HaveXvfb()) GTEST_SKIP() << "xvfb-run is not installed (scripts/install-deps.sh installs xvfb)";
-  const std::string script = Write("orbit.json", R"({"events": [{"frame": 0, "orbit": [25, 10]}, {"frame": 0, "dolly": 1}]})");
+  const std::string script =
+      Write("orbit.json", R"({"events": [{"frame": 0, "orbit": [25, 10]}, {"frame": 0, "dolly": 1}]})");
   const fs::path camera = root_ / "camera.json";
-  const CliResult view = RunHeadless({"view", kScene, "-r", "96x72", "--frames", "6", "--script", script, "--screenshot",
-                                      "orbit.png", "--save-camera", camera.string(), "-q"}, 178);
+  const CliResult view = RunHeadless({"view", kScene, "-r", "96x72", "--frames", "6", "--script", script,
+                                      "--screenshot", "orbit.png", "--save-camera", camera.string(), "-q"},
+                                     178);
   ASSERT_EQ(view.status, 0) << view.err;
   const CliResult render = Run({"render", kScene, "-m", "ratio", "--frames", "6", "-r", "96x72", "--camera-path",
                                 camera.string(), "--history-limit", "65536", "-o", "f_%d.png", "-q"});
@@ -146,7 +151,8 @@ TEST_F(ViewCliTest, OrbitScriptEndsAtTheSavedCamera) {
   const Image shot = Png("orbit.png"), cli = Png("f_5.png");
   EXPECT_LE(RelMse(shot, cli), 1e-3);
   // And it is another view than the scene camera's.
-  const CliResult still = Run({"render", kScene, "-m", "ratio", "--frames", "6", "-r", "96x72", "-o", "still.png", "-q"});
+  const CliResult still =
+      Run({"render", kScene, "-m", "ratio", "--frames", "6", "-r", "96x72", "-o", "still.png", "-q"});
   ASSERT_EQ(still.status, 0);
   EXPECT_GT(ChangedFraction(shot, Png("still.png")), 0.1);
 }

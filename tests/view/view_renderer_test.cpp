@@ -65,7 +65,8 @@ TEST(ViewRenderer, LightEditRestartsAndMovesTheShadows) {
   EXPECT_EQ(after.accumulated, 1);
   EXPECT_EQ(after.index, 3u);
   double change = 0;
-  for (size_t k = 0; k < after.colour.PixelCount() * 3; ++k) change += std::abs(after.colour.Data()[k] - before.colour.Data()[k]);
+  for (size_t k = 0; k < after.colour.PixelCount() * 3; ++k)
+    change += std::abs(after.colour.Data()[k] - before.colour.Data()[k]);
   EXPECT_GT(change / (after.colour.PixelCount() * 3), 1e-3);
   ASSERT_FALSE(viewer.EditedScene().lights.empty());
   EXPECT_NE(viewer.EditedScene().lights[0].Centroid().x, scene.lights[0].Centroid().x);
@@ -142,7 +143,7 @@ TEST(FrameMailbox, FramesAreReused) {
   auto first = box.Spare();
   ViewFrame* address = first.get();
   box.Post(std::move(first));
-  box.Post(box.Spare());           // replaces the first, never taken: it becomes the spare
+  box.Post(box.Spare());  // replaces the first, never taken: it becomes the spare
   EXPECT_EQ(box.Spare().get(), address);
   auto shown = box.Take();
   ViewFrame* shownAddress = shown.get();

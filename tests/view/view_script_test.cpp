@@ -71,9 +71,11 @@ TEST(ViewScript, MalformedScriptsNameTheFileAndEvent) {
   };
   EXPECT_NE(message("{").find("bad.json: the script is not valid JSON"), std::string::npos);
   EXPECT_NE(message(R"({"events": 3})").find("bad.json"), std::string::npos);
-  EXPECT_NE(message(R"({"events": [{"frame": 0, "spin": 1}]})").find("event 0: unknown field 'spin'"), std::string::npos);
+  EXPECT_NE(message(R"({"events": [{"frame": 0, "spin": 1}]})").find("event 0: unknown field 'spin'"),
+            std::string::npos);
   EXPECT_NE(message(R"({"events": [{"orbit": [1, 2]}]})").find("has no 'frame'"), std::string::npos);
-  EXPECT_NE(message(R"({"events": [{"frame": 0}, {"frame": 1, "light": 99}]})").find("event 1: 'light'"), std::string::npos);
+  EXPECT_NE(message(R"({"events": [{"frame": 0}, {"frame": 1, "light": 99}]})").find("event 1: 'light'"),
+            std::string::npos);
   EXPECT_NE(message(R"({"events": [{"frame": 0, "move": [1, 0, 0]}]})").find("needs 'light'"), std::string::npos);
   EXPECT_NE(message(R"({"events": [{"frame": -1}]})").find("'frame'"), std::string::npos);
   EXPECT_NE(message(R"({"events": [{"frame": 0, "key": "X"}]})").find("'key'"), std::string::npos);

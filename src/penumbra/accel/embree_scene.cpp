@@ -24,7 +24,9 @@ void ErrorCallback(void*, RTCError code, const char* message) {
 EmbreeDevice::EmbreeDevice() {
   // No "threads=" here: it would cap all of TBB in the process (docs/design.md section 4).
   device_ = rtcNewDevice(nullptr);
-  if (!device_) throw std::runtime_error("Embree: cannot create a device (error " + std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
+  if (!device_)
+    throw std::runtime_error("Embree: cannot create a device (error " +
+                             std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
   rtcSetDeviceErrorFunction(device_, ErrorCallback, nullptr);
 }
 

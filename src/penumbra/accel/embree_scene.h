@@ -70,5 +70,4 @@ class EmbreeScene {
   double buildMs_ = 0;
 };
 
-
 }  // namespace penumbra

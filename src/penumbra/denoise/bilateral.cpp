@@ -41,9 +41,9 @@ struct GuideRow {
 
 // Where a tile's working planes are, and how big.
 struct TileLayout {
-  int width, height;                    // image
-  int x0, y0, x1, y1;                   // the tile
-  int gx0, gy0, gx1, gy1;               // the region: the tile and its border of R, inside the image
+  int width, height;       // image
+  int x0, y0, x1, y1;      // the tile
+  int gx0, gy0, gx1, gy1;  // the region: the tile and its border of R, inside the image
   int regionWidth() const { return gx1 - gx0; }
   int regionHeight() const { return gy1 - gy0; }
   int tileWidth() const { return x1 - x0; }
@@ -154,8 +154,7 @@ GuideRow GuidesAt(const Scratch& s, const TileLayout& l, int y, int x) {
 // Gather the region's guides and inputs (planar), and the footprint of its centres. Row
 // by row, in loops simple enough to vectorise; a pixel whose surface data is not finite
 // counts as background.
-[[gnu::always_inline]] inline void Gather(const FilterSources& src, const TileLayout& l, int planes,
-                                          const Scratch& s) {
+[[gnu::always_inline]] inline void Gather(const FilterSources& src, const TileLayout& l, int planes, const Scratch& s) {
   const DenoiseGuides& g = src.guides;
   const size_t regionPlane = l.regionPlane();
   const int n = l.regionWidth();
@@ -404,12 +403,13 @@ PENUMBRA_DENOISE_CLONES void FilterTile6(const FilterSources& src, const TileLay
 }  // namespace
 
 void TileFilter::Filter(const FilterSources& src, const Tile& tile, FilterStageTimes* times) {
-  if (!src.guides.position || !src.guides.geometricNormal || !src.guides.depth || !src.unshadowed || !src.shadowed || !src.valid || !src.sigma)
+  if (!src.guides.position || !src.guides.geometricNormal || !src.guides.depth || !src.unshadowed || !src.shadowed ||
+      !src.valid || !src.sigma)
     throw std::invalid_argument("TileFilter: missing input");
   if (src.radius < 1 || src.radius > MaxDenoiseRadius) throw std::invalid_argument("TileFilter: radius out of range");
   const int width = src.guides.width, height = src.guides.height, R = src.radius;
-  if (tile.x1 - tile.x0 > MaxTile || tile.y1 - tile.y0 > MaxTile || tile.x0 < 0 || tile.y0 < 0 ||
-      tile.x1 > width || tile.y1 > height || tile.x0 >= tile.x1 || tile.y0 >= tile.y1)
+  if (tile.x1 - tile.x0 > MaxTile || tile.y1 - tile.y0 > MaxTile || tile.x0 < 0 || tile.y0 < 0 || tile.x1 > width ||
+      tile.y1 > height || tile.x0 >= tile.x1 || tile.y0 >= tile.y1)
     throw std::invalid_argument("TileFilter: tile outside the image or larger than MaxTile");
   const TileLayout l{width,
                      height,
@@ -440,8 +440,8 @@ void TileFilter::Filter(const FilterSources& src, const Tile& tile, FilterStageT
   horizontal_.resize(6 * columns + size_t(MaxDenoiseRadius) * (MaxDenoiseRadius + 1) * Chunk);
   result_.resize(6 * size_t(MaxTile) * MaxTile);
   resultPlane_ = size_t(l.tileWidth()) * l.tileHeight();
-  const Scratch s{guides_.data(), signal_.data(), footprint_.data(), horizontal_.data(), result_.data(),
-                  horizontal_.data() + 6 * columns};
+  const Scratch s{guides_.data(),     signal_.data(), footprint_.data(),
+                  horizontal_.data(), result_.data(), horizontal_.data() + 6 * columns};
   const FlushToZeroScope ftz;
   if (planes == 6) FilterTile6(src, l, s, times);
   else FilterTile3(src, l, s, times);

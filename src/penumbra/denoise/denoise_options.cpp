@@ -69,7 +69,8 @@ DenoiseOptions DenoiseOptionsFromJson(const nlohmann::json& object, const std::s
     else if (key == "analytic_weight") readFloat(key, o.analyticWeight);
     else
       fail("unknown key '" + key +
-           "' (radius, noise_scale, accumulated_noise_scale, noise_radius, lines, depth_weight, normal_weight, plane_weight, "
+           "' (radius, noise_scale, accumulated_noise_scale, noise_radius, lines, depth_weight, normal_weight, "
+           "plane_weight, "
            "analytic_weight)");
   }
   try {

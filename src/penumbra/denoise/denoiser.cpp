@@ -11,9 +11,9 @@
 #include <stdexcept>
 
 #include "penumbra/denoise/fast_math.h"
+#include "penumbra/util/flush_to_zero.h"
 #include "penumbra/util/parallel.h"
 #include "penumbra/util/timer.h"
-#include "penumbra/util/flush_to_zero.h"
 
 namespace penumbra {
 
@@ -102,8 +102,7 @@ struct CompositeRow {
     for (int k = 0; k < 3; ++k) {
       float* __restrict out = c == 0 ? s[k] : u[k];
       const float* __restrict den = row.den[3 * c + k];
-      if (den && row.allValid)
-        std::copy_n(den, n, out);
+      if (den && row.allValid) std::copy_n(den, n, out);
       else if (den)
         for (int x = 0; x < n; ++x) out[x] = SelectBits(LaneMask(valid[x] != 0), den[x], raw[3 * x + k]);
       else
@@ -128,7 +127,7 @@ struct CompositeRow {
       for (int x = 0; x < n; ++x) composite[3 * x + k] = analytic[3 * x + k] * rk[x];
     }
   }
-  const auto interleave = [n](float (*planes)[MaxRow], float* __restrict out) {
+  const auto interleave = [n](float(*planes)[MaxRow], float* __restrict out) {
     for (int k = 0; k < 3; ++k)
       for (int x = 0; x < n; ++x) out[3 * x + k] = planes[k][x];
   };
@@ -141,18 +140,17 @@ PENUMBRA_COMPOSITE_CLONES void Composite(const CompositeRow& row, bool withEstim
   CompositeBody(row, withEstimate);
 }
 
-
 }  // namespace
 
 std::vector<PassTiming> DenoiseTimings::Passes(const std::string& prefix) const {
-  return {{prefix + "prepare", prepare}, {prefix + "noise", noise},       {prefix + "box", box},
+  return {{prefix + "prepare", prepare},  {prefix + "noise", noise},      {prefix + "box", box},
           {prefix + "filter_h", filterH}, {prefix + "filter_v", filterV}, {prefix + "composite", composite}};
 }
 
 ShadowDenoiser::ShadowDenoiser(const DenoiseOptions& options) : options_(options) { options_.Validate(); }
 
-void ShadowDenoiser::Denoise(const DenoiseGuides& g, const Image& unshadowed, const Image& shadowed, const Image& estimate,
-                             uint64_t seed, DenoisedShadows& out, const DenoiseOutputs& wanted,
+void ShadowDenoiser::Denoise(const DenoiseGuides& g, const Image& unshadowed, const Image& shadowed,
+                             const Image& estimate, uint64_t seed, DenoisedShadows& out, const DenoiseOutputs& wanted,
                              const float* filterScale) {
   Run(g, unshadowed, shadowed, estimate, seed, true, out, wanted, filterScale);
 }
@@ -201,8 +199,8 @@ void ShadowDenoiser::Prepare(const DenoiseGuides& g, const Image& unshadowed, co
   sigma_.resize(n);
   ParallelRows(height, [&](int y) {
     const size_t row = size_t(y) * width;
-    PrepareRow(width, g.valid + row, shadowed.Data() + 3 * row, estimate.Data() + 3 * row,
-               unshadowed.Data() + 3 * row, valid_.data() + row, ratio_.Row(y));
+    PrepareRow(width, g.valid + row, shadowed.Data() + 3 * row, estimate.Data() + 3 * row, unshadowed.Data() + 3 * row,
+               valid_.data() + row, ratio_.Row(y));
   });
 }
 

@@ -75,16 +75,18 @@ class ShadowDenoiser {
   //
   // filterScale (optional, one value per pixel in [0, 1]): multiplies each pixel's σ, so
   // that a caller whose inputs have converged (the temporal renderer's accumulated
-  // histories, temporal/filter_scale.h) can step the filter back: σ = saturate(s·noise)·R·scale (s: DenoiseOptions::accumulatedNoiseScale;
-  // without filterScale, σ = saturate(s·noise)·R with s = DenoiseOptions::noiseScale).
-  void Denoise(const DenoiseGuides& g, const Image& unshadowed, const Image& shadowed, const Image& estimate, uint64_t seed,
-               DenoisedShadows& out, const DenoiseOutputs& wanted = {}, const float* filterScale = nullptr);
+  // histories, temporal/filter_scale.h) can step the filter back: σ = saturate(s·noise)·R·scale (s:
+  // DenoiseOptions::accumulatedNoiseScale; without filterScale, σ = saturate(s·noise)·R with s =
+  // DenoiseOptions::noiseScale).
+  void Denoise(const DenoiseGuides& g, const Image& unshadowed, const Image& shadowed, const Image& estimate,
+               uint64_t seed, DenoisedShadows& out, const DenoiseOutputs& wanted = {},
+               const float* filterScale = nullptr);
 
   // "Go fully stochastic + denoise" (the talk's second straw man): the very weights of
   // Denoise (noise still from S_N/U_N) applied to S_N alone; composite = denoise(S_N).
-  void DenoiseShadowedOnly(const DenoiseGuides& g, const Image& unshadowed, const Image& shadowed, const Image& estimate,
-                           uint64_t seed, DenoisedShadows& out, const DenoiseOutputs& wanted = {},
-                           const float* filterScale = nullptr);
+  void DenoiseShadowedOnly(const DenoiseGuides& g, const Image& unshadowed, const Image& shadowed,
+                           const Image& estimate, uint64_t seed, DenoisedShadows& out,
+                           const DenoiseOutputs& wanted = {}, const float* filterScale = nullptr);
 
  private:
   void Run(const DenoiseGuides& g, const Image& unshadowed, const Image& shadowed, const Image& estimate, uint64_t seed,
@@ -98,8 +100,8 @@ class ShadowDenoiser {
   void BoxBlurAndSigma(int width, int height, const float* filterScale, const DenoiseOutputs& wanted,
                        DenoisedShadows& out);
   // filter_h, filter_v, composite, tile by tile: the cross-bilateral filter and U · S_den/U_den.
-  void FilterAndComposite(const DenoiseGuides& g, const Image& unshadowed, const Image& shadowed,
-                          const Image& estimate, bool withEstimate, const DenoiseOutputs& wanted, DenoisedShadows& out);
+  void FilterAndComposite(const DenoiseGuides& g, const Image& unshadowed, const Image& shadowed, const Image& estimate,
+                          bool withEstimate, const DenoiseOutputs& wanted, DenoisedShadows& out);
 
   // One per thread: the tile filter's scratch and the thread's time in each stage.
   struct TileWorker {

@@ -28,8 +28,8 @@ inline float SelectBits(uint32_t mask, float a, float b) {
 // polynomial after reducing to |y| <= ln(2)/2) — plenty for filter weights; exactly 0 for
 // x < -87 (and for x = -inf), so never a denormal.
 inline float FastExp(float x) {
-  const float z = x * 1.44269504f;         // log2(e^x)
-  const float shifted = z + 12582912.0f;   // 1.5·2^23: rounds z to the nearest integer n
+  const float z = x * 1.44269504f;        // log2(e^x)
+  const float shifted = z + 12582912.0f;  // 1.5·2^23: rounds z to the nearest integer n
   const float n = shifted - 12582912.0f;
   const float y = (z - n) * 0.693147181f;  // e^y = 2^(z - n), |y| <= ln(2)/2
   // Estrin's scheme: shorter dependency chains than Horner's.

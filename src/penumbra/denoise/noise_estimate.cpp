@@ -285,8 +285,7 @@ void NoiseEstimator::LineTable::Build(int R, int L) {
     }
 }
 
-float NoiseEstimator::EstimateAt(const PaddedPlane& ratio, int x, int y, int halfLength, int lineCount,
-                                 uint64_t seed) {
+float NoiseEstimator::EstimateAt(const PaddedPlane& ratio, int x, int y, int halfLength, int lineCount, uint64_t seed) {
   lines_.Build(halfLength, lineCount);
   const int step = AngleStep(SeedKey(seed), ratio.Width(), x, y);
   float best = 0;

@@ -82,12 +82,13 @@ ComparisonReport CompareImages(const Image& candidate, const Image& reference, c
   return r;
 }
 
-std::string ComparisonTable(const ComparisonReport& r, const std::string& candidatePath, const std::string& referencePath,
-                            const std::optional<ThresholdTest>& threshold) {
+std::string ComparisonTable(const ComparisonReport& r, const std::string& candidatePath,
+                            const std::string& referencePath, const std::optional<ThresholdTest>& threshold) {
   const size_t total = size_t(r.width) * r.height;
   std::string out = "candidate  " + candidatePath + "\nreference  " + referencePath + "\n";
   out += "pixels     " + std::to_string(r.width) + "x" + std::to_string(r.height);
-  if (r.pixels != total) out += ", " + std::to_string(r.pixels) + " compared (" + std::to_string(total - r.pixels) + " masked out)";
+  if (r.pixels != total)
+    out += ", " + std::to_string(r.pixels) + " compared (" + std::to_string(total - r.pixels) + " masked out)";
   out += "\n\n";
   char line[256];
   auto row = [&](const char* name, double a, double b, double c, const std::string& overall) {
@@ -109,10 +110,12 @@ std::string ComparisonTable(const ComparisonReport& r, const std::string& candid
   metric("relMSE (eps 0.01)", r.errors.relMse);
   metric("MRAE (eps 0.01)", r.errors.mrae);
   metric("SSIM (sRGB, 11x11)", r.ssim);
-  const std::string flipLabel = std::string(FlipName(r.flipVariant)) + " (" + Format("%.4g", r.pixelsPerDegree) + " ppd)";
+  const std::string flipLabel =
+      std::string(FlipName(r.flipVariant)) + " (" + Format("%.4g", r.pixelsPerDegree) + " ppd)";
   std::snprintf(line, sizeof line, "%-20s %12s %12s %12s %12.6g\n", flipLabel.c_str(), "", "", "", r.flip.mean);
   out += line;
-  std::snprintf(line, sizeof line, "  FLIP pooling       mean %.4f, weighted median %.4f, weighted quartiles %.4f / %.4f, max %.4f\n",
+  std::snprintf(line, sizeof line,
+                "  FLIP pooling       mean %.4f, weighted median %.4f, weighted quartiles %.4f / %.4f, max %.4f\n",
                 r.flip.mean, r.flip.weightedMedian, r.flip.weightedQuartile1, r.flip.weightedQuartile3, r.flip.max);
   out += line;
   if (r.flipVariant == FlipVariant::Hdr) {
@@ -121,15 +124,16 @@ std::string ComparisonTable(const ComparisonReport& r, const std::string& candid
     out += line;
   }
   if (threshold) {
-    std::snprintf(line, sizeof line, "\nthreshold  %s = %.6g %s %.6g: %s\n", MetricName(threshold->metric), threshold->value,
-                  threshold->metric == Metric::Ssim ? ">=" : "<=", threshold->threshold, threshold->pass ? "pass" : "FAIL");
+    std::snprintf(line, sizeof line, "\nthreshold  %s = %.6g %s %.6g: %s\n", MetricName(threshold->metric),
+                  threshold->value, threshold->metric == Metric::Ssim ? ">=" : "<=", threshold->threshold,
+                  threshold->pass ? "pass" : "FAIL");
     out += line;
   }
   return out;
 }
 
-std::string ComparisonJson(const ComparisonReport& r, const std::string& candidatePath, const std::string& referencePath,
-                           const std::optional<ThresholdTest>& threshold) {
+std::string ComparisonJson(const ComparisonReport& r, const std::string& candidatePath,
+                           const std::string& referencePath, const std::optional<ThresholdTest>& threshold) {
   nlohmann::json j;
   j["candidate"] = candidatePath;
   j["reference"] = referencePath;
@@ -168,7 +172,8 @@ std::string ComparisonJson(const ComparisonReport& r, const std::string& candida
 Metric ParseMetric(const std::string& name) {
   for (Metric m : {Metric::Rmse, Metric::Mse, Metric::RelMse, Metric::Mrae, Metric::Ssim, Metric::Flip})
     if (name == MetricName(m)) return m;
-  throw std::invalid_argument("--metric: unknown metric '" + name + "' (expected rmse, mse, relmse, mrae, ssim or flip)");
+  throw std::invalid_argument("--metric: unknown metric '" + name +
+                              "' (expected rmse, mse, relmse, mrae, ssim or flip)");
 }
 
 const char* MetricName(Metric metric) {

@@ -48,7 +48,8 @@ void FilterSeparably(int width, int height, int inputs, const std::vector<RowSta
     padX = std::max(padX, Radius(s.kernel));
   }
   for (const ColumnStage& s : columnStages) {
-    if (s.rowStage < 0 || s.rowStage >= int(rowStages.size())) throw std::invalid_argument("column stage reads a missing row stage");
+    if (s.rowStage < 0 || s.rowStage >= int(rowStages.size()))
+      throw std::invalid_argument("column stage reads a missing row stage");
     haloY = std::max(haloY, Radius(s.kernel));
   }
   const bool renormalize = border == Border::Renormalize;
@@ -63,7 +64,8 @@ void FilterSeparably(int width, int height, int inputs, const std::vector<RowSta
   tbb::parallel_for(tbb::blocked_range<int>(0, bands, 1), [&](const tbb::blocked_range<int>& range) {
     // Scratch: padded input rows, the band's row-stage outputs, one row of column outputs.
     thread_local std::vector<float> scratch;
-    const size_t inputFloats = size_t(inputs) * paddedWidth, rowFloats = size_t(rowStages.size()) * bandCapacity * width;
+    const size_t inputFloats = size_t(inputs) * paddedWidth,
+                 rowFloats = size_t(rowStages.size()) * bandCapacity * width;
     scratch.resize(inputFloats + rowFloats + columnStages.size() * size_t(width));
     float* const inputBase = scratch.data();
     float* const rowBase = inputBase + inputFloats;

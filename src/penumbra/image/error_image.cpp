@@ -14,12 +14,23 @@ namespace {
 
 // Entries 0, 16, 32, ..., 240 and 255 of matplotlib's 256-entry magma table.
 constexpr std::array<Vec3f, 17> MagmaSamples = {{
-    {0.001462f, 0.000466f, 0.013866f}, {0.039608f, 0.031090f, 0.133515f}, {0.113094f, 0.065492f, 0.276784f},
-    {0.211718f, 0.061992f, 0.418647f}, {0.316654f, 0.071690f, 0.485380f}, {0.414709f, 0.110431f, 0.504662f},
-    {0.512831f, 0.148179f, 0.507648f}, {0.613617f, 0.181811f, 0.498536f}, {0.716387f, 0.214982f, 0.475290f},
-    {0.816914f, 0.255895f, 0.436461f}, {0.904281f, 0.319610f, 0.388137f}, {0.960949f, 0.418323f, 0.359630f},
-    {0.986700f, 0.535582f, 0.382210f}, {0.996096f, 0.653659f, 0.446213f}, {0.996898f, 0.769591f, 0.534892f},
-    {0.992440f, 0.884330f, 0.640099f}, {0.987053f, 0.991438f, 0.749504f},
+    {0.001462f, 0.000466f, 0.013866f},
+    {0.039608f, 0.031090f, 0.133515f},
+    {0.113094f, 0.065492f, 0.276784f},
+    {0.211718f, 0.061992f, 0.418647f},
+    {0.316654f, 0.071690f, 0.485380f},
+    {0.414709f, 0.110431f, 0.504662f},
+    {0.512831f, 0.148179f, 0.507648f},
+    {0.613617f, 0.181811f, 0.498536f},
+    {0.716387f, 0.214982f, 0.475290f},
+    {0.816914f, 0.255895f, 0.436461f},
+    {0.904281f, 0.319610f, 0.388137f},
+    {0.960949f, 0.418323f, 0.359630f},
+    {0.986700f, 0.535582f, 0.382210f},
+    {0.996096f, 0.653659f, 0.446213f},
+    {0.996898f, 0.769591f, 0.534892f},
+    {0.992440f, 0.884330f, 0.640099f},
+    {0.987053f, 0.991438f, 0.749504f},
 }};
 
 // A 3x5 pixel font: five rows of three bits, most significant bit on the left.
@@ -106,7 +117,8 @@ Image ErrorImage(const Image& map, const std::string& caption, const PixelMask& 
   DrawText(out, margin, captionY, caption, s, ink);
   const int barX0 = margin, barX1 = std::max(w - margin, barX0 + 1);
   for (int x = barX0; x < barX1; ++x)
-    FillRect(out, x, barY, x + 1, barY + 6 * s, LinearFromDisplay(Magma(float(x - barX0) / std::max(barX1 - barX0 - 1, 1))));
+    FillRect(out, x, barY, x + 1, barY + 6 * s,
+             LinearFromDisplay(Magma(float(x - barX0) / std::max(barX1 - barX0 - 1, 1))));
   const struct {
     float t;
     const char* label;

@@ -16,10 +16,12 @@ Image Plane(const Image& like) { return Image(like.Width(), like.Height(), 1); }
 // ------------------------------------------------------------------------------ colour spaces
 
 // Linear Rec. 709 / sRGB primaries with D65 white (IEC 61966-2-1) to CIE XYZ, and back.
-constexpr float XyzFromRgb[3][3] = {
-    {0.4123908f, 0.3575843f, 0.1804808f}, {0.2126390f, 0.7151687f, 0.0721923f}, {0.0193308f, 0.1191948f, 0.9505322f}};
-constexpr float RgbFromXyz[3][3] = {
-    {3.2409699f, -1.5373832f, -0.4986108f}, {-0.9692436f, 1.8759675f, 0.0415551f}, {0.0556301f, -0.2039770f, 1.0569715f}};
+constexpr float XyzFromRgb[3][3] = {{0.4123908f, 0.3575843f, 0.1804808f},
+                                    {0.2126390f, 0.7151687f, 0.0721923f},
+                                    {0.0193308f, 0.1191948f, 0.9505322f}};
+constexpr float RgbFromXyz[3][3] = {{3.2409699f, -1.5373832f, -0.4986108f},
+                                    {-0.9692436f, 1.8759675f, 0.0415551f},
+                                    {0.0556301f, -0.2039770f, 1.0569715f}};
 
 constexpr Vec3f Multiply(const float m[3][3], Vec3f v) {
   return {m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z, m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
@@ -79,7 +81,8 @@ CsfKernels MakeCsfKernels(float ppd) {
   struct Gaussian {
     float a, b;
   };
-  constexpr Gaussian achromatic{1, 0.0047f}, redGreen{1, 0.0053f}, blueYellow1{34.1f, 0.04f}, blueYellow2{13.5f, 0.025f};
+  constexpr Gaussian achromatic{1, 0.0047f}, redGreen{1, 0.0053f}, blueYellow1{34.1f, 0.04f},
+      blueYellow2{13.5f, 0.025f};
   constexpr float bMax = 0.04f;
   const int radius = int(std::ceil(3 * std::sqrt(bMax / (2 * Pi * Pi)) * ppd));
   auto sampled = [&](Gaussian g, bool sqrtAmplitude) {
@@ -169,17 +172,28 @@ void MakeFilterBank(const FlipKernels& k, std::vector<RowStage>& rows, std::vect
   const FeatureKernels& f = k.features;
   for (int image = 0; image < 2; ++image) {
     const int in = InputsPerImage * image, row = RowStagesPerImage * image;
-    rows.insert(rows.end(), {{in + 0, k.csf.y}, {in + 1, k.csf.cx}, {in + 2, k.csf.cz1}, {in + 2, k.csf.cz2},
-                             {in + 3, f.gaussian}, {in + 3, f.first}, {in + 3, f.second}});
-    columns.insert(columns.end(), {{row + 0, k.csf.y}, {row + 1, k.csf.cx}, {row + 2, k.csf.cz1}, {row + 3, k.csf.cz2},
-                                   {row + 5, f.gaussian}, {row + 4, f.first}, {row + 6, f.gaussian}, {row + 4, f.second}});
+    rows.insert(rows.end(), {{in + 0, k.csf.y},
+                             {in + 1, k.csf.cx},
+                             {in + 2, k.csf.cz1},
+                             {in + 2, k.csf.cz2},
+                             {in + 3, f.gaussian},
+                             {in + 3, f.first},
+                             {in + 3, f.second}});
+    columns.insert(columns.end(), {{row + 0, k.csf.y},
+                                   {row + 1, k.csf.cx},
+                                   {row + 2, k.csf.cz1},
+                                   {row + 3, k.csf.cz2},
+                                   {row + 5, f.gaussian},
+                                   {row + 4, f.first},
+                                   {row + 6, f.gaussian},
+                                   {row + 4, f.second}});
   }
 }
 
 // LDR-FLIP of ToneMap(scale * test) against ToneMap(scale * reference) into 'map', or
 // (maxInto) its per-pixel maximum with what 'map' holds. Clamp with scale 1 is LDR-FLIP.
-void ComputeFlip(const Image& test, const Image& reference, const FlipKernels& kernels, float scale, ToneMapper toneMapper,
-                 Image& map, bool maxInto) {
+void ComputeFlip(const Image& test, const Image& reference, const FlipKernels& kernels, float scale,
+                 ToneMapper toneMapper, Image& map, bool maxInto) {
   const int w = test.Width();
   std::vector<RowStage> rows;
   std::vector<ColumnStage> columns;
@@ -320,7 +334,8 @@ HdrFlipResult HdrFlip(const Image& test, const Image& reference, const HdrFlipOp
 }
 
 FlipStatistics PoolFlip(const Image& map, const PixelMask& mask) {
-  if (!mask.empty() && mask.size() != map.PixelCount()) throw std::invalid_argument("mask size differs from image size");
+  if (!mask.empty() && mask.size() != map.PixelCount())
+    throw std::invalid_argument("mask size differs from image size");
   std::vector<float> values;
   values.reserve(map.PixelCount());
   for (size_t i = 0; i < map.PixelCount(); ++i)

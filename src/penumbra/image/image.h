@@ -12,8 +12,8 @@ namespace penumbra {
 class Image {
  public:
   Image() = default;
-  Image(int width, int height, int channels = 3) : width_(width), height_(height), channels_(channels),
-        data_(size_t(width) * height * channels, 0.0f) {}
+  Image(int width, int height, int channels = 3)
+      : width_(width), height_(height), channels_(channels), data_(size_t(width) * height * channels, 0.0f) {}
 
   int Width() const { return width_; }
   int Height() const { return height_; }

@@ -37,7 +37,6 @@ void UseExrThreads() {
   std::call_once(once, [] { Imf::setGlobalThreadCount(int(std::max(1u, std::thread::hardware_concurrency()))); });
 }
 
-
 // Images beyond this are refused rather than allocated (as big as the largest render).
 constexpr uint64_t MaxImagePixels = uint64_t(16384) * 16384;
 
@@ -85,7 +84,7 @@ struct ExrCompressionLimits {
 ExrCompressionLimits CompressionLimits(Imf::Compression compression) {
   switch (compression) {
     case Imf::NO_COMPRESSION: return {1, 1};
-    case Imf::RLE_COMPRESSION: return {1, 64};    // a run of at most 127 bytes in 2
+    case Imf::RLE_COMPRESSION: return {1, 64};     // a run of at most 127 bytes in 2
     case Imf::ZIPS_COMPRESSION: return {1, 1032};  // deflate
     case Imf::ZIP_COMPRESSION: return {16, 1032};
     // Huffman coding: a run of at most 256 16-bit values in at least 10 bits, about 410:1
@@ -93,7 +92,8 @@ ExrCompressionLimits CompressionLimits(Imf::Compression compression) {
     case Imf::PIZ_COMPRESSION: return {32, 1032};
     case Imf::PXR24_COMPRESSION: return {16, 1376};  // float samples cut to 3 bytes, then deflate
     case Imf::B44_COMPRESSION:
-    case Imf::B44A_COMPRESSION: return {32, 11};  // a flat 4x4 block of halves (32 bytes) in 3
+    case Imf::B44A_COMPRESSION:
+      return {32, 11};  // a flat 4x4 block of halves (32 bytes) in 3
     // DWA: lossy DCT (an 8x8 block of 128 bytes becomes a DC value and an end-of-block code,
     // 4 bytes) or, for other channels, RLE (64:1), either then deflated: at most 64 x 1032.
     case Imf::DWAA_COMPRESSION: return {32, 66048};
@@ -129,7 +129,8 @@ void CheckExrHeader(const std::string& path, const Imf::Header& header, uint64_t
     return "declares " + std::to_string(w) + "x" + std::to_string(h) + " pixels" + what + ", more than its " +
            std::to_string(fileBytes) + " bytes can hold";
   };
-  if (RawSampleBytes(header, uint64_t(w), uint64_t(h)) > fileBytes * limits.maxRatio) throw InputError(path, declares(""));
+  if (RawSampleBytes(header, uint64_t(w), uint64_t(h)) > fileBytes * limits.maxRatio)
+    throw InputError(path, declares(""));
   uint64_t chunks = (uint64_t(h) + limits.linesPerChunk - 1) / limits.linesPerChunk;
   if (header.hasTileDescription()) {
     const Imf::TileDescription& tiles = header.tileDescription();
@@ -368,7 +369,8 @@ Image ReadPng(const std::string& path) {
   if (!png || !info || setjmp(png_jmpbuf(png))) {
     png_destroy_read_struct(&png, &info, nullptr);
     std::fclose(fp);
-    throw InputError(path, "cannot read PNG: " + (state.message.empty() ? std::string("out of memory") : state.message));
+    throw InputError(path,
+                     "cannot read PNG: " + (state.message.empty() ? std::string("out of memory") : state.message));
   }
   png_init_io(png, fp);
   png_set_sig_bytes(png, 8);
@@ -427,8 +429,8 @@ Image ReadPng(const std::string& path) {
     for (int x = 0; x < w; ++x)
       for (int c = 0; c < 3; ++c) {
         const size_t i = size_t(x) * 3 + c;
-        img.At(x, y, c) = bitDepth == 16 ? SrgbToLinear((rows[y][2 * i] << 8 | rows[y][2 * i + 1]) / 65535.0f)
-                                         : table[rows[y][i]];
+        img.At(x, y, c) =
+            bitDepth == 16 ? SrgbToLinear((rows[y][2 * i] << 8 | rows[y][2 * i + 1]) / 65535.0f) : table[rows[y][i]];
       }
   return img;
 }

@@ -9,8 +9,9 @@ namespace {
 
 void CheckSizes(const Image& a, const Image& b, const PixelMask& mask) {
   if (a.Width() != b.Width() || a.Height() != b.Height())
-    throw std::invalid_argument("images differ in size: " + std::to_string(a.Width()) + "x" + std::to_string(a.Height()) +
-                                " vs " + std::to_string(b.Width()) + "x" + std::to_string(b.Height()));
+    throw std::invalid_argument("images differ in size: " + std::to_string(a.Width()) + "x" +
+                                std::to_string(a.Height()) + " vs " + std::to_string(b.Width()) + "x" +
+                                std::to_string(b.Height()));
   if (!mask.empty() && mask.size() != a.PixelCount()) throw std::invalid_argument("mask size differs from image size");
 }
 
@@ -94,7 +95,8 @@ PixelErrors ComputePixelErrors(const Image& test, const Image& reference, const 
     e.relMse.channel[c] = relSquared[c] / n;
     e.mrae.channel[c] = relAbsolute[c] / n;
   }
-  for (ChannelMetric* m : {&e.mse, &e.relMse, &e.mrae}) m->overall = (m->channel[0] + m->channel[1] + m->channel[2]) / 3;
+  for (ChannelMetric* m : {&e.mse, &e.relMse, &e.mrae})
+    m->overall = (m->channel[0] + m->channel[1] + m->channel[2]) / 3;
   e.rmse.overall = std::sqrt(e.mse.overall);
   return e;
 }

@@ -91,7 +91,8 @@ Image SsimMap(const Image& a, const Image& b, float dynamicRange, const SsimOpti
 SsimResult Ssim(const Image& test, const Image& reference, const PixelMask& mask, const SsimOptions& options) {
   if (test.Width() != reference.Width() || test.Height() != reference.Height())
     throw std::invalid_argument("images differ in size");
-  if (!mask.empty() && mask.size() != test.PixelCount()) throw std::invalid_argument("mask size differs from image size");
+  if (!mask.empty() && mask.size() != test.PixelCount())
+    throw std::invalid_argument("mask size differs from image size");
   const int w = test.Width(), h = test.Height();
   const size_t n = test.PixelCount();
   // What a display shows: each channel clamped to [0, 1] and sRGB-encoded.

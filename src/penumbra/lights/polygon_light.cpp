@@ -135,7 +135,9 @@ std::optional<LightSample> PolygonLight::Sample(Vec3f p, Vec2f u, float omega) c
     pdf = 1 / omega;
   } else {
     float ux = u.x;
-    auto solidAngle = [&](size_t i) { return SphericalTriangleArea(p, vertices_[0], vertices_[i + 1], vertices_[i + 2]); };
+    auto solidAngle = [&](size_t i) {
+      return SphericalTriangleArea(p, vertices_[0], vertices_[i + 1], vertices_[i + 2]);
+    };
     const size_t i = pickTriangle(solidAngle, omega, ux);
     const auto s = SampleSphericalTriangle(p, vertices_[0], vertices_[i + 1], vertices_[i + 2], {ux, u.y});
     if (!s) return std::nullopt;

@@ -192,24 +192,18 @@ double LtcPolygonFitError::operator()(const Ltc& ltc, double* cosineWeight) cons
 
 const char* LtcObjectiveName(LtcObjective objective) {
   switch (objective) {
-    case LtcObjective::Paper:
-      return "paper";
-    case LtcObjective::Polygons:
-      return "polygons";
-    case LtcObjective::PolygonsLtcOnly:
-      return "polygons-ltc";
+    case LtcObjective::Paper: return "paper";
+    case LtcObjective::Polygons: return "polygons";
+    case LtcObjective::PolygonsLtcOnly: return "polygons-ltc";
   }
   return "?";
 }
 
 const char* LtcFrameName(LtcFrame frame) {
   switch (frame) {
-    case LtcFrame::Fitted:
-      return "fitted";
-    case LtcFrame::Average:
-      return "average";
-    case LtcFrame::Normal:
-      return "normal";
+    case LtcFrame::Fitted: return "fitted";
+    case LtcFrame::Average: return "average";
+    case LtcFrame::Normal: return "normal";
   }
   return "?";
 }
@@ -446,12 +440,13 @@ std::string LtcTableSource(const std::vector<LtcFitResult>& ggx, const std::vect
   out += "//   " + command + "\n";
   out += "// (ltc-fit is built in the build folder, beside penumbra.) The result does not depend on the\n";
   out += "// thread count.\n";
-  std::snprintf(line, sizeof line,
-                "// Options in full: --size %d --fit-samples %d --albedo-samples %d --max-evaluations %d "
-                "--restarts %d --tolerance %g --parameter-tolerance %g --frame %s --objective %s --polygon-samples %d\n",
-                options.size, options.fitSamples, options.albedoSamples, options.maxEvaluations, options.restarts,
-                options.tolerance, options.parameterTolerance, LtcFrameName(options.frame),
-                LtcObjectiveName(options.objective), options.polygonSamples);
+  std::snprintf(
+      line, sizeof line,
+      "// Options in full: --size %d --fit-samples %d --albedo-samples %d --max-evaluations %d "
+      "--restarts %d --tolerance %g --parameter-tolerance %g --frame %s --objective %s --polygon-samples %d\n",
+      options.size, options.fitSamples, options.albedoSamples, options.maxEvaluations, options.restarts,
+      options.tolerance, options.parameterTolerance, LtcFrameName(options.frame), LtcObjectiveName(options.objective),
+      options.polygonSamples);
   out += line;
   out += "//\n";
   out += "// penumbra's GGX.cos lobe (F = 1) fitted with LTCs as in Heitz et al. 2016; the parameterisation\n";
@@ -465,8 +460,8 @@ std::string LtcTableSource(const std::vector<LtcFitResult>& ggx, const std::vect
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) {
       const LtcTableRecord r = ToTableRecord(ggx[size_t(i) * n + j]);
-      const float fields[] = {r.inv11, r.inv13,     r.inv31, r.inv33, r.magnitude,   r.fresnel,
-                              r.m11,   r.m22, r.m13, r.phi,   r.cosineWeight};
+      const float fields[] = {r.inv11, r.inv13, r.inv31, r.inv33, r.magnitude,   r.fresnel,
+                              r.m11,   r.m22,   r.m13,   r.phi,   r.cosineWeight};
       out += "    {";
       for (size_t k = 0; k < std::size(fields); ++k) {
         if (k > 0) out += ", ";

@@ -149,7 +149,7 @@ struct LtcFitResult {
   LtcParameters params;
   double magnitude = 0, fresnel = 0;
   double cosineWeight = 0;  // w of LtcPolygonFitError (0 for the paper's objective)
-  double error = 0;  // the objective at the result
+  double error = 0;         // the objective at the result
   int evaluations = 0;
 };
 

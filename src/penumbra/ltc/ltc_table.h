@@ -69,9 +69,9 @@ struct LtcTableRecord {
 
 // What the renderer needs at one shading point.
 struct LtcLookup {
-  Ltc ltc;              // the lobe's shape, in the local frame LtcShadingFrame(n, wo)
-  float magnitude = 1;  // A
-  float fresnel = 0;    // B
+  Ltc ltc;                 // the lobe's shape, in the local frame LtcShadingFrame(n, wo)
+  float magnitude = 1;     // A
+  float fresnel = 0;       // B
   float cosineWeight = 0;  // w
   // The normalised specular integral of a light (docs/ltc.md): the lobe is modelled
   // as A [(1 - w) D / H + w D_cos], D the LTC horizon-clipped, H its mass above the horizon

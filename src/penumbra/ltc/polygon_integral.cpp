@@ -63,8 +63,8 @@ float EdgeSum(const Vec3f* vertices, int count) {
 
 float SignedClampedCosineIntegral(const Vec3f* vertices, int count, EdgeForm form) {
   if (count < 3) return 0;
-  const float sum = form == EdgeForm::Exact ? EdgeSum<EdgeForm::Exact>(vertices, count)
-                                            : EdgeSum<EdgeForm::Fast>(vertices, count);
+  const float sum =
+      form == EdgeForm::Exact ? EdgeSum<EdgeForm::Exact>(vertices, count) : EdgeSum<EdgeForm::Fast>(vertices, count);
   return -sum * Inv2Pi;
 }
 

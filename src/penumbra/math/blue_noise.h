@@ -35,9 +35,9 @@
 namespace penumbra {
 
 struct VoidAndClusterOptions {
-  int size = 128;                 // S: the array is S x S; a power of two in [4, 256]
-  double sigma = 1.5;             // width of the Gaussian energy filter, in pixels
-  double initialDensity = 0.1;    // fraction of ones in the random initial pattern
+  int size = 128;               // S: the array is S x S; a power of two in [4, 256]
+  double sigma = 1.5;           // width of the Gaussian energy filter, in pixels
+  double initialDensity = 0.1;  // fraction of ones in the random initial pattern
   uint64_t seed = 1;
 };
 

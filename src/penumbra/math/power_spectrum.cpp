@@ -30,7 +30,8 @@ void Dft(std::complex<double>* v, int n, int stride, const std::vector<std::comp
     for (int half = 1; half < n; half *= 2)
       for (int start = 0; start < n; start += 2 * half)
         for (int k = 0; k < half; ++k) {
-          const std::complex<double> a = scratch[start + k], b = scratch[start + k + half] * twiddles[k * (n / (2 * half))];
+          const std::complex<double> a = scratch[start + k],
+                                     b = scratch[start + k + half] * twiddles[k * (n / (2 * half))];
           scratch[start + k] = a + b;
           scratch[start + k + half] = a - b;
         }

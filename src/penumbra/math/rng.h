@@ -18,7 +18,8 @@ constexpr uint64_t MixBits(uint64_t v) {
   return v;
 }
 constexpr uint64_t HashKey(uint64_t a, uint64_t b, uint64_t c) {
-  return MixBits(a * 0x9e3779b97f4a7c15ull ^ MixBits(b + 0x632be59bd9b4e019ull) ^ MixBits(c * 0xd1b54a32d192ed03ull + 1));
+  return MixBits(a * 0x9e3779b97f4a7c15ull ^ MixBits(b + 0x632be59bd9b4e019ull) ^
+                 MixBits(c * 0xd1b54a32d192ed03ull + 1));
 }
 
 // PCG32 (O'Neill 2014), XSH-RR output.

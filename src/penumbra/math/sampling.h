@@ -30,8 +30,8 @@ float SphericalTriangleArea(Vec3f p, Vec3f a, Vec3f b, Vec3f c);
 // Point on triangle (a, b, c) uniformly distributed in solid angle as seen from p
 // (Arvo 1995, "Stratified sampling of spherical triangles"). pdf = 1 / solid angle.
 struct SphericalSample {
-  Vec3f point;     // on the shape
-  float pdf = 0;   // with respect to solid angle at p
+  Vec3f point;    // on the shape
+  float pdf = 0;  // with respect to solid angle at p
 };
 std::optional<SphericalSample> SampleSphericalTriangle(Vec3f p, Vec3f a, Vec3f b, Vec3f c, Vec2f u);
 

@@ -36,7 +36,8 @@ SamplerKind ParseSamplerKind(std::string_view name) {
   if (name == "blue-noise") return SamplerKind::BlueNoise;
   if (name == "sobol") return SamplerKind::Sobol;
   if (name == "white") return SamplerKind::White;
-  throw std::invalid_argument("unknown sampler '" + std::string(name) + "' (expected one of " + SamplerKindNames() + ")");
+  throw std::invalid_argument("unknown sampler '" + std::string(name) + "' (expected one of " + SamplerKindNames() +
+                              ")");
 }
 
 const char* SamplerKindName(SamplerKind kind) {
@@ -50,7 +51,8 @@ const char* SamplerKindName(SamplerKind kind) {
 
 std::string SamplerKindNames() { return "blue-noise, sobol, white"; }
 
-ScreenSampler::ScreenSampler(SamplerKind kind, uint64_t seed) : ScreenSampler(kind, seed, BlueNoiseTexture::Builtin()) {}
+ScreenSampler::ScreenSampler(SamplerKind kind, uint64_t seed)
+    : ScreenSampler(kind, seed, BlueNoiseTexture::Builtin()) {}
 
 ScreenSampler::ScreenSampler(SamplerKind kind, uint64_t seed, const BlueNoiseTexture& texture)
     : kind_(kind), seed_(seed), texture_(&texture) {
@@ -63,8 +65,7 @@ Vec2f ScreenSampler::Get2D(int x, int y, uint32_t stream, uint32_t sample, uint3
       const uint64_t bits = WhiteBits(seed_, x, y, stream, sample, dimension);
       return {BitsToUnitFloat(uint32_t(bits)), BitsToUnitFloat(uint32_t(bits >> 32))};
     }
-    case SamplerKind::Sobol:
-      return PixelSampler::Sample2D(HashKey(seed_, PixelKey(x, y), stream), sample, dimension);
+    case SamplerKind::Sobol: return PixelSampler::Sample2D(HashKey(seed_, PixelKey(x, y), stream), sample, dimension);
     case SamplerKind::BlueNoise: break;
   }
   // One Owen-scrambled point for all pixels, XORed with the pixel's blue-noise shift.

@@ -13,11 +13,11 @@
 #include "penumbra/render/gbuffer.h"
 #include "penumbra/render/lighting.h"
 #include "penumbra/render/methods.h"
+#include "penumbra/util/flush_to_zero.h"
 #include "penumbra/util/parallel.h"
+#include "penumbra/util/progress.h"
 #include "penumbra/util/simd_isa.h"
 #include "penumbra/util/timer.h"
-#include "penumbra/util/progress.h"
-#include "penumbra/util/flush_to_zero.h"
 
 namespace penumbra {
 
@@ -34,12 +34,15 @@ double Median(std::vector<double> v) {
 template <class Rays, class Cast>
 double TimeTiles(const std::vector<Rays>& tiles, Cast cast) {
   const auto t0 = Clock::now();
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, tiles.size(), 1), [&](const tbb::blocked_range<size_t>& range) {
-    const FlushToZeroScope ftz;
-    thread_local std::vector<uint8_t> occluded;
-    thread_local std::vector<RayHit> hits;
-    for (size_t t = range.begin(); t != range.end(); ++t) cast(tiles[t], occluded, hits);
-  }, tbb::simple_partitioner());
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, tiles.size(), 1),
+      [&](const tbb::blocked_range<size_t>& range) {
+        const FlushToZeroScope ftz;
+        thread_local std::vector<uint8_t> occluded;
+        thread_local std::vector<RayHit> hits;
+        for (size_t t = range.begin(); t != range.end(); ++t) cast(tiles[t], occluded, hits);
+      },
+      tbb::simple_partitioner());
   return MillisecondsSince(t0);
 }
 
@@ -137,19 +140,21 @@ std::vector<BenchRow> RunFrameBench(const Scene& scene, const EmbreeScene& accel
       // The same rays, bare.
       std::vector<double> rawCamera, rawPackets, rawStreams;
       for (int r = 0; r < options.repeats; ++r) {
-        rawCamera.push_back(TimeTiles(cameraRays, [&](const std::vector<RayPacket16>& packets, auto&,
-                                                        std::vector<RayHit>& hits) {
-          hits.resize(packets.size() * RayPacket16::Lanes);
-          accel.IntersectCamera(packets, hits);
-        }));
-        rawPackets.push_back(TimeTiles(shadowRays, [&](const std::vector<Ray>& rays, std::vector<uint8_t>& occluded, auto&) {
-          occluded.resize(rays.size());
-          accel.Occluded(rays, occluded);
-        }));
-        rawStreams.push_back(TimeTiles(shadowRays, [&](const std::vector<Ray>& rays, std::vector<uint8_t>& occluded, auto&) {
-          occluded.resize(rays.size());
-          accel.OccludedStream(rays, occluded);
-        }));
+        rawCamera.push_back(
+            TimeTiles(cameraRays, [&](const std::vector<RayPacket16>& packets, auto&, std::vector<RayHit>& hits) {
+              hits.resize(packets.size() * RayPacket16::Lanes);
+              accel.IntersectCamera(packets, hits);
+            }));
+        rawPackets.push_back(
+            TimeTiles(shadowRays, [&](const std::vector<Ray>& rays, std::vector<uint8_t>& occluded, auto&) {
+              occluded.resize(rays.size());
+              accel.Occluded(rays, occluded);
+            }));
+        rawStreams.push_back(
+            TimeTiles(shadowRays, [&](const std::vector<Ray>& rays, std::vector<uint8_t>& occluded, auto&) {
+              occluded.resize(rays.size());
+              accel.OccludedStream(rays, occluded);
+            }));
         progress.Advance(1);
       }
       row.rawCameraMs = Median(rawCamera);
@@ -173,23 +178,26 @@ std::string BenchTable(const std::vector<BenchRow>& rows) {
   std::string out;
   char line[512];
   std::snprintf(line, sizeof line, "%-10s %6s %6s %9s %9s %9s %9s %9s %9s %9s %9s | %9s %9s %9s %7s\n", "resolution",
-                "lights", "budget", "gbuffer", "analytic", "sampling", "shadow", "composite", "denoise", "edges", "total", "raw cam",
-                "raw shad", "(stream)", "x raw");
+                "lights", "budget", "gbuffer", "analytic", "sampling", "shadow", "composite", "denoise", "edges",
+                "total", "raw cam", "raw shad", "(stream)", "x raw");
   out += line;
   for (const BenchRow& r : rows) {
     char resolution[32];
     std::snprintf(resolution, sizeof resolution, "%dx%d", r.width, r.height);
     const std::string budget = r.rayBudget > 0 ? std::to_string(r.rayBudget) : "-";
-    std::snprintf(line, sizeof line, "%-10s %6d %6s %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f | %9.1f %9.1f %9.1f %7.2f\n",
+    std::snprintf(line, sizeof line,
+                  "%-10s %6d %6s %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f | %9.1f %9.1f %9.1f %7.2f\n",
                   resolution, r.lights, budget.c_str(), r.PassMs("gbuffer"), r.PassMs("analytic"), r.PassMs("sampling"),
-                  r.PassMs("shadow_rays"), r.PassMs("composite"), r.DenoiseMs(), r.PassMs("edge_aa"), r.totalMs, r.rawCameraMs,
-                  r.rawShadowPacketMs, r.rawShadowStreamMs, r.EmbreeRawMs() > 0 ? r.totalMs / r.EmbreeRawMs() : 0.0);
+                  r.PassMs("shadow_rays"), r.PassMs("composite"), r.DenoiseMs(), r.PassMs("edge_aa"), r.totalMs,
+                  r.rawCameraMs, r.rawShadowPacketMs, r.rawShadowStreamMs,
+                  r.EmbreeRawMs() > 0 ? r.totalMs / r.EmbreeRawMs() : 0.0);
     out += line;
   }
-  out += "milliseconds, medians over frames; denoise = the sum of the denoise_* passes (JSON has each);\n"
-         "edges = the edge anti-aliasing pass (its sub-pixel rays are not in raw cam);\n"
-         "budget = --ray-budget's rays per pixel over all lights (-: --spp rays per light);\n"
-         "x raw = total / (raw camera + raw shadow packets): the same rays cast bare\n";
+  out +=
+      "milliseconds, medians over frames; denoise = the sum of the denoise_* passes (JSON has each);\n"
+      "edges = the edge anti-aliasing pass (its sub-pixel rays are not in raw cam);\n"
+      "budget = --ray-budget's rays per pixel over all lights (-: --spp rays per light);\n"
+      "x raw = total / (raw camera + raw shadow packets): the same rays cast bare\n";
   return out;
 }
 

@@ -5,9 +5,9 @@
 //
 // For each resolution, light count (the scene's first k lights) and ray budget, after warm-up frames,
 // 'repeats' frames of the (denoised) ratio estimator are rendered into reused buffers (no
-// allocation per frame) and each pass's median is kept. Then the frame's own rays are cast again with nothing else to do: the
-// G-buffer's camera rays (coherent 16-packets), and every shadow ray the lighting pass traced,
-// tile by tile in its order, in 16-packets (what the pass uses) and through rtcOccluded1M.
+// allocation per frame) and each pass's median is kept. Then the frame's own rays are cast again with nothing else to
+// do: the G-buffer's camera rays (coherent 16-packets), and every shadow ray the lighting pass traced, tile by tile in
+// its order, in 16-packets (what the pass uses) and through rtcOccluded1M.
 
 #include <cstdint>
 #include <string>
@@ -15,13 +15,13 @@
 #include <vector>
 
 #include "penumbra/accel/embree_fwd.h"
+#include "penumbra/denoise/denoise_options.h"
 #include "penumbra/math/ray.h"
 #include "penumbra/math/screen_sampler.h"
-#include "penumbra/denoise/denoise_options.h"
 #include "penumbra/render/frame.h"
 #include "penumbra/render/lighting.h"
-#include "penumbra/util/render_stats.h"
 #include "penumbra/scene/scene.h"
+#include "penumbra/util/render_stats.h"
 
 namespace penumbra {
 
@@ -34,7 +34,7 @@ struct BenchOptions {
   uint64_t seed = 0;
   SamplerKind sampler = SamplerKind::BlueNoise;
   ShadowSampling shadowSampling = ShadowSampling::Paper;
-  bool denoise = true;  // the ratio's shadow denoiser
+  bool denoise = true;                           // the ratio's shadow denoiser
   int edgeSamples = FrameOptions{}.edgeSamples;  // sub-pixel rays per edge pixel (0: off)
   // Rows per light count: LightingOptions::rayBudget (0: spp rays per light, the paper's).
   std::vector<int> rayBudgets{0};
@@ -48,9 +48,9 @@ struct BenchRow {
   std::vector<PassTiming> passes;  // median milliseconds per pass, in frame order
   double totalMs = 0;              // sum of the pass medians
   uint64_t cameraRays = 0, shadowRays = 0;
-  double rawCameraMs = 0;          // the camera rays cast bare (median)
-  double rawShadowPacketMs = 0;    // the shadow rays cast bare, 16-packets (median)
-  double rawShadowStreamMs = 0;    // the same through rtcOccluded1M (median)
+  double rawCameraMs = 0;        // the camera rays cast bare (median)
+  double rawShadowPacketMs = 0;  // the shadow rays cast bare, 16-packets (median)
+  double rawShadowStreamMs = 0;  // the same through rtcOccluded1M (median)
   double EmbreeRawMs() const { return rawCameraMs + rawShadowPacketMs; }
   double PassMs(const std::string& name) const;
   double DenoiseMs() const;  // the denoiser's passes together

@@ -10,9 +10,9 @@
 #include "penumbra/ltc/ltc_table.h"
 #include "penumbra/ltc/polygon_integral.h"
 #include "penumbra/render/analytic_simd.h"
+#include "penumbra/util/flush_to_zero.h"
 #include "penumbra/util/parallel.h"
 #include "penumbra/util/timer.h"
-#include "penumbra/util/flush_to_zero.h"
 
 namespace penumbra {
 
@@ -156,8 +156,7 @@ Image RenderAnalytic(const Scene& scene, const GBuffer& g, RenderStats& stats, S
     for (size_t k = 0; k < n; ++k)
       image.SetRgb(int(w.pixel[k] % uint32_t(g.width)), int(w.pixel[k] / uint32_t(g.width)), w.sum[k]);
   });
-  stats.passes.push_back(
-      {"analytic", MillisecondsSince(start)});
+  stats.passes.push_back({"analytic", MillisecondsSince(start)});
   return image;
 }
 

@@ -23,8 +23,8 @@
 #include "penumbra/ltc/ltc.h"
 #include "penumbra/ltc/ltc_table.h"
 #include "penumbra/render/gbuffer.h"
-#include "penumbra/util/render_stats.h"
 #include "penumbra/render/surface.h"
+#include "penumbra/util/render_stats.h"
 #include "penumbra/util/simd_isa.h"
 
 namespace penumbra {
@@ -33,9 +33,9 @@ namespace penumbra {
 // I_D, I_S in [0, 1] are the probabilities that a diffuse or specular lobe sample hits
 // the light (the U_D, U_S of docs/design.md section 1, "Shadow rays"); E_D, E_S the lobes' albedos.
 struct AnalyticLightTerms {
-  Vec3f unshadowed;               // U_l
-  float diffuseIntegral = 0;      // I_D = U_D
-  float specularIntegral = 0;     // I_S = U_S
+  Vec3f unshadowed;                     // U_l
+  float diffuseIntegral = 0;            // I_D = U_D
+  float specularIntegral = 0;           // I_S = U_S
   Vec3f diffuseAlbedo, specularAlbedo;  // E_D, E_S (RGB)
 };
 
@@ -78,7 +78,7 @@ class AnalyticShader {
 
  private:
   Vec3f position_, emitted_;
-  Frame ltcFrame_;  // (T1, T2, N) with wo in the T1-N plane
+  Frame ltcFrame_;            // (T1, T2, N) with wo in the T1-N plane
   Vec3f geometricNormalLtc_;  // the geometric normal in that frame
   Ltc specularLtc_;
   LtcLookup specularModel_;  // the LTC's scale and the cosine lobe's share

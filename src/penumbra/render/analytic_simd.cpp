@@ -36,7 +36,9 @@ struct Slots {
   size_t n;
 };
 
-V Dot3(V ax, V ay, V az, V bx, V by, V bz) { return hn::Add(hn::Add(hn::Mul(ax, bx), hn::Mul(ay, by)), hn::Mul(az, bz)); }
+V Dot3(V ax, V ay, V az, V bx, V by, V bz) {
+  return hn::Add(hn::Add(hn::Mul(ax, bx), hn::Mul(ay, by)), hn::Mul(az, bz));
+}
 
 // Slots not emitted by a lane take the lane's previous emitted vertex, cyclically.
 void FillUnemitted(D d, Slots s) {
@@ -103,10 +105,13 @@ V EmittedCount(D d, Slots s) {
 V EdgeIntegralFast(D d, V ax, V ay, V az, V bx, V by, V bz) {
   const V x = Dot3(ax, ay, az, bx, by, bz);
   const V y = hn::Abs(x);
-  const V num = hn::Add(hn::Set(d, 0.8543985f), hn::Mul(hn::Add(hn::Set(d, 0.4965155f), hn::Mul(hn::Set(d, 0.0145206f), y)), y));
+  const V num =
+      hn::Add(hn::Set(d, 0.8543985f), hn::Mul(hn::Add(hn::Set(d, 0.4965155f), hn::Mul(hn::Set(d, 0.0145206f), y)), y));
   const V den = hn::Add(hn::Set(d, 3.4175940f), hn::Mul(hn::Add(hn::Set(d, 4.1616724f), y), y));
   const V v = hn::Div(num, den);
-  const V far = hn::Sub(hn::Div(hn::Set(d, 0.5f), hn::Sqrt(hn::Max(hn::Sub(hn::Set(d, 1.0f), hn::Mul(x, x)), hn::Set(d, 1e-7f)))), v);
+  const V far =
+      hn::Sub(hn::Div(hn::Set(d, 0.5f), hn::Sqrt(hn::Max(hn::Sub(hn::Set(d, 1.0f), hn::Mul(x, x)), hn::Set(d, 1e-7f)))),
+              v);
   const V thetaOverSin = hn::IfThenElse(hn::Gt(x, hn::Zero(d)), v, far);
   const V crossZ = hn::Sub(hn::Mul(ax, by), hn::Mul(ay, bx));
   return hn::Mul(crossZ, hn::Mul(thetaOverSin, hn::Set(d, TwoPi)));
@@ -217,8 +222,8 @@ void ShadeBatch(D d, const AnalyticPoints& pts, const LightGeometry& light, size
     }
     const Slots cosine{x3, y3, z3, r3, local.n};
     V x4[4 * MaxIn], y4[4 * MaxIn], z4[4 * MaxIn], r4[4 * MaxIn];
-    const Slots aboveHorizon = ClipSlots(d, cosine, load(AnalyticPoints::Hor31), zero, load(AnalyticPoints::Hor33),
-                                         Slots{x4, y4, z4, r4, 0});
+    const Slots aboveHorizon =
+        ClipSlots(d, cosine, load(AnalyticPoints::Hor31), zero, load(AnalyticPoints::Hor33), Slots{x4, y4, z4, r4, 0});
     const auto enough = hn::Ge(EmittedCount(d, aboveHorizon), hn::Set(d, 3.0f));
     // Clip to the support of the clamped cosine, z >= 0, and integrate its edges.
     V x5[8 * MaxIn], y5[8 * MaxIn], z5[8 * MaxIn], r5[8 * MaxIn];
@@ -235,15 +240,16 @@ void ShadeBatch(D d, const AnalyticPoints& pts, const LightGeometry& light, size
   const AnalyticPoints::Field specularAlbedo[3] = {AnalyticPoints::SpecularR, AnalyticPoints::SpecularG,
                                                    AnalyticPoints::SpecularB};
   // The specular lobe's model, (1 - w) I_S / H + w I_D, in the scalar code's order.
-  const V modelled = hn::Add(hn::Mul(load(AnalyticPoints::LtcScale), specular), hn::Mul(load(AnalyticPoints::CosineWeight), diffuse));
+  const V modelled =
+      hn::Add(hn::Mul(load(AnalyticPoints::LtcScale), specular), hn::Mul(load(AnalyticPoints::CosineWeight), diffuse));
   // E_S(P) (AnalyticShader::SpecularAlbedoTowards) where a lane shades a lobe whose Fresnel
   // varies (F0 != F90), else E_S.
   V towards[3] = {load(specularAlbedo[0]), load(specularAlbedo[1]), load(specularAlbedo[2])};
   const AnalyticPoints::Field f0Field[3] = {AnalyticPoints::F0R, AnalyticPoints::F0G, AnalyticPoints::F0B};
   const AnalyticPoints::Field f90Field[3] = {AnalyticPoints::F90R, AnalyticPoints::F90G, AnalyticPoints::F90B};
-  const auto constantFresnel = hn::And(hn::And(hn::Eq(load(f0Field[0]), load(f90Field[0])),
-                                               hn::Eq(load(f0Field[1]), load(f90Field[1]))),
-                                       hn::Eq(load(f0Field[2]), load(f90Field[2])));
+  const auto constantFresnel =
+      hn::And(hn::And(hn::Eq(load(f0Field[0]), load(f90Field[0])), hn::Eq(load(f0Field[1]), load(f90Field[1]))),
+              hn::Eq(load(f0Field[2]), load(f90Field[2])));
   const auto followLight = hn::AndNot(constantFresnel, shadeSpecular);
   if (!hn::AllFalse(d, followLight)) {
     V sx = zero, sy = zero, sz = zero;
@@ -281,7 +287,6 @@ void ShadeBatch(D d, const AnalyticPoints& pts, const LightGeometry& light, size
   }
 }
 
-
 // One batch of SetupAnalyticSimd: AnalyticShader's constructor, operation for operation.
 void SetupBatch(D d, const SurfacePoints& in, size_t i, AnalyticPoints& out) {
   using DI = hn::RebindToSigned<D>;
@@ -298,7 +303,8 @@ void SetupBatch(D d, const SurfacePoints& in, size_t i, AnalyticPoints& out) {
   const V nx = load(SurfacePoints::Nsx), ny = load(SurfacePoints::Nsy), nz = load(SurfacePoints::Nsz);
   const V wox = load(SurfacePoints::Wox), woy = load(SurfacePoints::Woy), woz = load(SurfacePoints::Woz);
   const V nDotWo = Dot3(nx, ny, nz, wox, woy, woz);
-  V tx = hn::Sub(wox, hn::Mul(nx, nDotWo)), ty = hn::Sub(woy, hn::Mul(ny, nDotWo)), tz = hn::Sub(woz, hn::Mul(nz, nDotWo));
+  V tx = hn::Sub(wox, hn::Mul(nx, nDotWo)), ty = hn::Sub(woy, hn::Mul(ny, nDotWo)),
+    tz = hn::Sub(woz, hn::Mul(nz, nDotWo));
   const auto normalIncidence = hn::Lt(Dot3(tx, ty, tz, tx, ty, tz), hn::Set(d, 1e-12f));
   const V nDotT = Dot3(nx, ny, nz, tx, ty, tz);
   tx = hn::Sub(tx, hn::Mul(nx, nDotT));
@@ -408,7 +414,8 @@ void SetupBatch(D d, const SurfacePoints& in, size_t i, AnalyticPoints& out) {
   }
   store(AnalyticPoints::Magnitude, hn::IfThenElseZero(hasSpecular, magnitude));
   const auto positive = hn::And(hasSpecular, hn::Gt(magnitude, zero));
-  store(AnalyticPoints::LobeFresnel, hn::IfThenElseZero(positive, hn::Div(fresnel, hn::IfThenElse(positive, magnitude, one))));
+  store(AnalyticPoints::LobeFresnel,
+        hn::IfThenElseZero(positive, hn::Div(fresnel, hn::IfThenElse(positive, magnitude, one))));
 }
 
 }  // namespace
@@ -425,10 +432,8 @@ void ShadeAnalytic(const AnalyticPoints& points, const LightGeometry& light, Ana
   const size_t lanes = hn::Lanes(d);
   const size_t padded = PaddedSimdCount(points.count);
   for (size_t i = 0; i < padded; i += lanes) {
-    if (light.count <= 4)
-      ShadeBatch<4>(d, points, light, i, out);
-    else
-      ShadeBatch<MaxPolygonVertices>(d, points, light, i, out);
+    if (light.count <= 4) ShadeBatch<4>(d, points, light, i, out);
+    else ShadeBatch<MaxPolygonVertices>(d, points, light, i, out);
   }
 }
 

@@ -8,7 +8,8 @@
 
 namespace penumbra {
 
-CameraRays::CameraRays(const Camera& camera, int width, int height) : origin_(camera.position), forward_(camera.forward) {
+CameraRays::CameraRays(const Camera& camera, int width, int height)
+    : origin_(camera.position), forward_(camera.forward) {
   const float tanHalf = std::tan(camera.yfov / 2);
   const float aspect = float(width) / float(height);
   right_ = camera.right * (tanHalf * aspect);

@@ -12,14 +12,14 @@
 #include "penumbra/math/sampler.h"
 #include "penumbra/render/analytic_simd.h"
 #include "penumbra/render/camera.h"
-#include "penumbra/util/timer.h"
 #include "penumbra/util/flush_to_zero.h"
+#include "penumbra/util/timer.h"
 
 namespace penumbra {
 namespace {
 
-constexpr float MatchNormalCos = 0.9f;   // ~25 degrees
-constexpr float EdgeContrast = 0.05f;    // relative luminance difference worth resolving
+constexpr float MatchNormalCos = 0.9f;  // ~25 degrees
+constexpr float EdgeContrast = 0.05f;   // relative luminance difference worth resolving
 
 // The covered pixels of a 3x3 neighbourhood, with their shading factors
 //   F_q = (I_q - emitted_q) / U_q   (per channel; 1 where U_q = 0 or without U).
@@ -84,7 +84,8 @@ void AntialiasEdges(const Scene& scene, const EmbreeScene& accel, const GBuffer&
                     const EdgeAntialiasOptions& options, Image& image, RenderStats& stats) {
   const auto start = Clock::now();
   const int samples = options.samples;
-  const std::vector<uint32_t> edges = samples > 0 ? FindEdgePixels(g, &image, EdgeContrast, options.isa) : std::vector<uint32_t>{};
+  const std::vector<uint32_t> edges =
+      samples > 0 ? FindEdgePixels(g, &image, EdgeContrast, options.isa) : std::vector<uint32_t>{};
   const CameraRays cameraRays(g.camera, g.width, g.height);
   const std::vector<LightGeometry> geometry =
       options.isa == SimdIsa::Scalar ? std::vector<LightGeometry>{} : SceneLightGeometry(scene);

@@ -22,12 +22,12 @@
 #include <vector>
 
 #include "penumbra/accel/embree_fwd.h"
-#include "penumbra/math/ray.h"
 #include "penumbra/image/image.h"
+#include "penumbra/math/ray.h"
 #include "penumbra/render/edge_pixels.h"
 #include "penumbra/render/gbuffer.h"
-#include "penumbra/util/render_stats.h"
 #include "penumbra/scene/scene.h"
+#include "penumbra/util/render_stats.h"
 #include "penumbra/util/simd_isa.h"
 
 namespace penumbra {

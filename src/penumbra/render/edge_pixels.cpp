@@ -25,8 +25,8 @@ struct EdgePlanes {
   const uint8_t* valid;
   const uint32_t* object;
   const uint32_t* material;
-  const float* normal;    // shading normals, xyz interleaved
-  const float* ng;        // geometric normals
+  const float* normal;  // shading normals, xyz interleaved
+  const float* ng;      // geometric normals
   const float* position;
   const float* depth;
 };

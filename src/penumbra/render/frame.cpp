@@ -34,8 +34,7 @@ FrameRenderer::FrameRenderer(const FrameOptions& options) : options_(options), d
 }
 
 const Image& FrameRenderer::Lit() const {
-  return options_.method == Method::Ratio && options_.lightRatio == LightRatio::PerLight ? light_
-                                                                                           : denoised_.composite;
+  return options_.method == Method::Ratio && options_.lightRatio == LightRatio::PerLight ? light_ : denoised_.composite;
 }
 
 bool FrameRenderer::Denoised() const {
@@ -61,7 +60,8 @@ const Image& FrameRenderer::Render(const Scene& scene, const EmbreeScene& accel,
     if (options_.method == Method::Ratio)
       denoiser_.Denoise(g.Guides(), b.unshadowed, b.shadowedEstimate, b.unshadowedEstimate, seed, denoised_, wanted);
     else
-      denoiser_.DenoiseShadowedOnly(g.Guides(), b.unshadowed, b.shadowedEstimate, b.unshadowedEstimate, seed, denoised_, wanted);
+      denoiser_.DenoiseShadowedOnly(g.Guides(), b.unshadowed, b.shadowedEstimate, b.unshadowedEstimate, seed, denoised_,
+                                    wanted);
     for (const PassTiming& p : denoised_.timings.Passes("denoise_")) stats.AddPass(p.name, p.milliseconds);
   };
 

@@ -16,9 +16,9 @@
 #include <vector>
 
 #include "penumbra/accel/embree_fwd.h"
-#include "penumbra/math/ray.h"
 #include "penumbra/denoise/denoiser.h"
 #include "penumbra/image/image.h"
+#include "penumbra/math/ray.h"
 #include "penumbra/render/gbuffer.h"
 #include "penumbra/render/lighting.h"
 #include "penumbra/render/methods.h"
@@ -29,11 +29,11 @@ namespace penumbra {
 struct FrameOptions {
   Method method = Method::Ratio;  // a lighting-pass method (not reference or analytic)
   LightRatio lightRatio = LightRatio::Summed;
-  bool denoise = true;            // ratio: denoised (the default) or raw; stochastic: "+ denoise"
+  bool denoise = true;  // ratio: denoised (the default) or raw; stochastic: "+ denoise"
   LightingOptions lighting;
   DenoiseOptions denoiser;
-  bool aovs = false;              // keep the denoiser's AOVs too
-  int edgeSamples = 8;            // sub-pixel rays per geometric-edge pixel (edge_antialias.h); 0: off
+  bool aovs = false;    // keep the denoiser's AOVs too
+  int edgeSamples = 8;  // sub-pixel rays per geometric-edge pixel (edge_antialias.h); 0: off
 };
 
 class FrameRenderer {

@@ -8,10 +8,10 @@
 #include "penumbra/accel/embree_scene.h"
 #include "penumbra/render/camera.h"
 #include "penumbra/render/gbuffer_simd.h"
+#include "penumbra/util/flush_to_zero.h"
 #include "penumbra/util/parallel.h"
 #include "penumbra/util/prefetch.h"
 #include "penumbra/util/timer.h"
-#include "penumbra/util/flush_to_zero.h"
 
 namespace penumbra {
 

@@ -1,31 +1,31 @@
 #pragma once
 // The G-buffer pass: one primary ray per pixel, through the pixel centre or a given
-// sub-pixel position (the temporal renderer's jitter), and what it sees, stored per pixel (structure of arrays). Later passes (analytic shading, shadow
-// rays, the denoiser) all read from it, so that every method shades the same points.
+// sub-pixel position (the temporal renderer's jitter), and what it sees, stored per pixel (structure of arrays). Later
+// passes (analytic shading, shadow rays, the denoiser) all read from it, so that every method shades the same points.
 
 #include <cstdint>
 #include <vector>
 
 #include "penumbra/accel/embree_fwd.h"
 #include "penumbra/denoise/denoise_guides.h"
-#include "penumbra/math/ray.h"
 #include "penumbra/image/image.h"
+#include "penumbra/math/ray.h"
 #include "penumbra/render/camera.h"
-#include "penumbra/util/render_stats.h"
 #include "penumbra/render/surface.h"
 #include "penumbra/util/parallel.h"
 #include "penumbra/util/pixel_memory.h"
+#include "penumbra/util/render_stats.h"
 #include "penumbra/util/simd_isa.h"
 
 namespace penumbra {
 
 struct GBuffer {
   int width = 0, height = 0;
-  Camera camera;                    // what the rays were cast from
-  Vec2f subpixel{0.5f, 0.5f};       // and where in every pixel
+  Camera camera;               // what the rays were cast from
+  Vec2f subpixel{0.5f, 0.5f};  // and where in every pixel
   PixelVector<uint8_t> valid;  // 1 where the ray hit a surface
   PixelVector<Vec3f> position, geometricNormal, shadingNormal, wo;
-  PixelVector<float> depth;    // distance along the ray, +inf on a miss
+  PixelVector<float> depth;  // distance along the ray, +inf on a miss
   PixelVector<BsdfParams> bsdf;
   PixelVector<Vec3f> emitted, albedo;
   PixelVector<uint32_t> object, material;

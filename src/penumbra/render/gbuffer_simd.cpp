@@ -142,8 +142,7 @@ size_t ResolveRow(const GBufferSimdScene& scene, const GBufferRow& row, size_t c
       object = hn::IfThenElse(hitI, hitObject, object);
       // Emitters and textured materials: the scalar path.
       const VI plain = hn::GatherIndex(di, plainMaterial, hitMaterial);
-      const auto needsScalar =
-          hn::And(hitI, hn::Or(hn::Gt(light, hn::Set(di, -1)), hn::Eq(plain, hn::Zero(di))));
+      const auto needsScalar = hn::And(hitI, hn::Or(hn::Gt(light, hn::Set(di, -1)), hn::Eq(plain, hn::Zero(di))));
       uint8_t bits[8] = {};
       hn::StoreMaskBits(di, needsScalar, bits);
       scalar |= (uint32_t(bits[0]) | uint32_t(bits[1]) << 8) << done;

@@ -6,8 +6,8 @@
 
 #include "penumbra/math/constants.h"
 
-#include "penumbra/render/lighting.h"
 #include <stdexcept>
+#include "penumbra/render/lighting.h"
 
 namespace penumbra {
 
@@ -230,15 +230,15 @@ void BuildTileLightList(const Scene& scene, std::span<const LightGeometry> geome
         out.rankKey[j] = std::max(out.rankKey[j], u);
         analyticSum[j] += u;
         const SurfacePoint& sp = out.representativePoints[i];
-        estimateSum[j] += PointLightEstimate(light.Centroid(), light.Normal(), light.TwoSided(), scale, sp.position, sp.ng);
+        estimateSum[j] +=
+            PointLightEstimate(light.Centroid(), light.Normal(), light.TwoSided(), scale, sp.position, sp.ng);
       }
     }
     // Order candidates by key, descending; ties by light index, so the list is deterministic.
     out.order.resize(m);
     for (size_t j = 0; j < m; ++j) out.order[j] = int(j);
-    std::sort(out.order.begin(), out.order.end(), [&](int a, int b) {
-      return out.rankKey[a] != out.rankKey[b] ? out.rankKey[a] > out.rankKey[b] : a < b;
-    });
+    std::sort(out.order.begin(), out.order.end(),
+              [&](int a, int b) { return out.rankKey[a] != out.rankKey[b] ? out.rankKey[a] > out.rankKey[b] : a < b; });
     std::vector<int>& ranked = out.ranked;
     ranked.resize(m);
     for (size_t j = 0; j < m; ++j) ranked[j] = out.candidates[out.order[j]];

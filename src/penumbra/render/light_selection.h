@@ -121,9 +121,9 @@ inline constexpr int DefaultExactLights = 32;
 struct TileLightList {
   std::vector<int> candidates;  // ranked, exact ones first
   int exactCount = 0;
-  std::vector<int> slot;                            // per scene light: its index in candidates, or -1
-  std::vector<float> floorWeight;                     // per candidate
-  std::vector<float> tailFloorCumulative;             // per candidate after the exact ones
+  std::vector<int> slot;                   // per scene light: its index in candidates, or -1
+  std::vector<float> floorWeight;          // per candidate
+  std::vector<float> tailFloorCumulative;  // per candidate after the exact ones
   float tailFloorTotal = 0, floorShare = AnalyticSelectionFloor;
   const Scene* scene = nullptr;
   UnshadowedTerms exact;  // unshadowed[k * exactCount + j] for candidate j; diffuse[k] over them

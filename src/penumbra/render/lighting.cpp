@@ -11,17 +11,17 @@
 #include <stdexcept>
 
 #include "penumbra/accel/embree_scene.h"
+#include "penumbra/math/ratio.h"
 #include "penumbra/math/rng.h"
 #include "penumbra/render/analytic.h"
 #include "penumbra/render/analytic_simd.h"
-#include "penumbra/math/ratio.h"
 #include "penumbra/render/sampling_simd.h"
 #include "penumbra/render/shadow_ray_mis.h"
-#include "penumbra/util/parallel.h"
-#include "penumbra/util/timer.h"
-#include "penumbra/util/progress.h"
 #include "penumbra/util/flush_to_zero.h"
+#include "penumbra/util/parallel.h"
+#include "penumbra/util/progress.h"
 #include "penumbra/util/stream_store.h"
+#include "penumbra/util/timer.h"
 
 namespace penumbra {
 
@@ -41,7 +41,6 @@ using Planes = std::array<std::vector<float>, 3>;
 void AssignPlanes(Planes& planes, size_t n) {
   for (auto& plane : planes) plane.assign(n, 0.0f);
 }
-
 
 // Per-thread state for one tile, reused from tile to tile: no allocation once grown.
 struct TileWork {
@@ -93,24 +92,22 @@ struct TileWork {
   // the pixels' cumulative luminance over those lights, and one batch's choices grouped by light.
   std::vector<uint32_t> budgetLights;
   std::vector<float> budgetDiffuse, budgetSpecular;  // I_D, I_S
-  std::vector<float> budgetCdf;    // [light * n + k], built light by light
-  std::vector<float> pixelCdf;     // the same, [k * lights + light]: one pixel's contiguous
-  std::vector<float> luminance;  // Y(U_l) of the light being shaded, per pixel
+  std::vector<float> budgetCdf;                      // [light * n + k], built light by light
+  std::vector<float> pixelCdf;                       // the same, [k * lights + light]: one pixel's contiguous
+  std::vector<float> luminance;                      // Y(U_l) of the light being shaded, per pixel
   std::vector<uint32_t> choiceLight, choiceCount, choiceStart, choiceNext, choicePixel, choiceSample;
   std::vector<float> choiceProbability;
   std::vector<float> choiceNumbers[3];  // per choice: the strategy's number and the 2-D sample
   std::vector<uint32_t> groupedPixel, groupedSample;
   std::vector<float> groupedProbability, groupedNumbers[3];
   std::vector<float> tileNumbers[4];  // one sample index's numbers at every pixel of the tile
-  SamplingPoints chosenPoints;  // the chosen pixels' rows of samplingPoints
-  ShadowRayEnds rayEnds;        // the shadow rays of one sample at every pixel
+  SamplingPoints chosenPoints;        // the chosen pixels' rows of samplingPoints
+  ShadowRayEnds rayEnds;              // the shadow rays of one sample at every pixel
   std::vector<float> chosenDiffuseIntegral, chosenSpecularIntegral;
   // Counters and per-phase thread time.
   uint64_t shadowRays = 0, tileLights = 0, culledTileLights = 0;
   double analyticMs = 0, samplingMs = 0, traceMs = 0, compositeMs = 0;
 };
-
-
 
 // The scalar reference's sampler for pixel k and one light: ShadowRayMis and, for the conditioned
 // variant (clipped: the light as AnalyticShader clipped it), the lobe samplers it points to.
@@ -130,9 +127,9 @@ struct ScalarMis {
         lobes.diffuse = &diffuseLobe.emplace(Ltc(), clipped->vertices, clipped->count, light.TwoSided(),
                                              shader.GeometricNormalLtc(), t.diffuseIntegral, ConditionedTries);
       if (shader.HasSpecular() && Luminance(shader.SpecularAlbedo()) > 0 && t.specularIntegral > 0)
-        lobes.specular = &specularLobe.emplace(shader.SpecularLtc(), clipped->vertices, clipped->count,
-                                               light.TwoSided(), shader.GeometricNormalLtc(), t.specularIntegral,
-                                               ConditionedTries);
+        lobes.specular =
+            &specularLobe.emplace(shader.SpecularLtc(), clipped->vertices, clipped->count, light.TwoSided(),
+                                  shader.GeometricNormalLtc(), t.specularIntegral, ConditionedTries);
     }
     mis.emplace(w.surface[k], w.bsdf[k], w.woLocal[k], light, view, t, clipped ? &lobes : nullptr);
   }
@@ -178,10 +175,8 @@ void ShadeTile(SimdIsa isa, const PolygonLight& light, const LightGeometry* geom
     t.diffuseAlbedo = w.simdPoints.DiffuseAlbedo(k);
     t.specularAlbedo = w.simdPoints.SpecularAlbedo(k);
     if (conditioned) {
-      if (w.lit[k] > 0)
-        w.shader[k].ClipLight(light, w.clipped[k]);
-      else
-        w.clipped[k].count = 0;
+      if (w.lit[k] > 0) w.shader[k].ClipLight(light, w.clipped[k]);
+      else w.clipped[k].count = 0;
     }
   }
 }
@@ -199,7 +194,6 @@ void TraceRays(const EmbreeScene& accel, const LightingOptions& options, const T
     log.insert(log.end(), rays.begin(), rays.end());
   }
 }
-
 
 // The pass-wide inputs of a tile's sampling.
 struct PassInputs {
@@ -369,7 +363,8 @@ void ShadeBudgetLights(const PassInputs& in, const std::vector<uint32_t>& lights
     // The light's row of I_D, I_S and of the cumulative luminance over the tile's lit lights.
     const size_t row = w.budgetCdf.size();
     w.budgetLights.push_back(l);
-    w.budgetDiffuse.insert(w.budgetDiffuse.end(), terms.diffuseIntegral.begin(), terms.diffuseIntegral.begin() + ptrdiff_t(n));
+    w.budgetDiffuse.insert(w.budgetDiffuse.end(), terms.diffuseIntegral.begin(),
+                           terms.diffuseIntegral.begin() + ptrdiff_t(n));
     w.budgetSpecular.insert(w.budgetSpecular.end(), terms.specularIntegral.begin(),
                             terms.specularIntegral.begin() + ptrdiff_t(n));
     w.budgetCdf.resize(row + n);
@@ -526,7 +521,8 @@ void SampleBudgetBatch(const PassInputs& in, int first, int last, TileWork& w) {
         w.weightSum[k] += 1;
         const float uStrategy = w.groupedNumbers[0][c];
         const Vec2f u{w.groupedNumbers[1][c], w.groupedNumbers[2][c]};
-        const auto sample = scalar.mis->Sample(uStrategy, u, HashKey(options.seed, w.pixel[k], (uint64_t(l) << 32) | index));
+        const auto sample =
+            scalar.mis->Sample(uStrategy, u, HashKey(options.seed, w.pixel[k], (uint64_t(l) << 32) | index));
         if (sample && sample->hitsLight)
           addSample(k, w.groupedProbability[c], sample->value, sample->pdf, sample->wi, sample->distance);
       }
@@ -852,8 +848,8 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
   const auto start = Clock::now();
   const int width = g.width, height = g.height;
   // Every pixel is written once, by its tile: no clearing.
-  Image* const images[OutputCount] = {&out.unshadowed,        &out.unshadowedEstimate, &out.shadowedEstimate,
-                                      &out.perLightRatio,     &out.averageVisibility,  &out.hardShadow,
+  Image* const images[OutputCount] = {&out.unshadowed,    &out.unshadowedEstimate, &out.shadowedEstimate,
+                                      &out.perLightRatio, &out.averageVisibility,  &out.hardShadow,
                                       &out.probabilities};
   if (options.rayBudget > 0 && (options.spp != 1 || options.hardShadows))
     throw std::invalid_argument("the ray budget takes spp 1 and no hard shadows");
@@ -864,8 +860,7 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
     written[o] = o <= SN || (options.allOutputs && (options.rayBudget == 0 || o == Probabilities));
   for (int o = 0; o < OutputCount; ++o) {
     Image& image = *images[o];
-    if (!written[o])
-      image = Image();
+    if (!written[o]) image = Image();
     else if (image.Width() != width || image.Height() != height || image.Channels() != 3)
       image = Image(width, height, 3);
   }
@@ -883,7 +878,7 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
   const bool conditioned = options.shadowSampling == ShadowSampling::Conditioned;
   const int spp = std::max(options.spp, 1);
   tbb::enumerable_thread_specific<TileWork> workers;
-  std::vector<LightGeometry> geometry;  // per scene light, for the SIMD kernels
+  std::vector<LightGeometry> geometry;        // per scene light, for the SIMD kernels
   std::vector<SamplingLight> samplingLights;  // per scene light, for the SIMD sampling
   if (options.isa != SimdIsa::Scalar)
     for (const PolygonLight& light : scene.lights) geometry.emplace_back(light);
@@ -893,15 +888,23 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
   bool scalarPoints = options.isa == SimdIsa::Scalar || conditioned;
   for (const uint32_t l : lights) scalarPoints = scalarPoints || !SimdSamplingSupports(scene.lights[l]);
   ProgressBar progress("lighting", uint64_t(TileCount(width, height, TileSize)), options.progressBar);
-  const PassInputs inputs{scene,        accel,         g,   options,           sampler, geometry, samplingLights,
-                          conditioned,  scalarPoints,  spp, written[PerLightRatio]};
+  const PassInputs inputs{scene,
+                          accel,
+                          g,
+                          options,
+                          sampler,
+                          geometry,
+                          samplingLights,
+                          conditioned,
+                          scalarPoints,
+                          spp,
+                          written[PerLightRatio]};
 
   ParallelForTiles(width, height, TileSize, [&](const Tile& tile) {
     const FlushToZeroScope ftz;
     TileWork& w = workers.local();
     SetUpTile(inputs, tile, w);
-    if (options.rayBudget > 0)
-      SampleTileWithBudget(inputs, lights, tile, w);
+    if (options.rayBudget > 0) SampleTileWithBudget(inputs, lights, tile, w);
     else
       for (const uint32_t l : lights) SampleTileLight(inputs, l, tile, w);
     WriteTile(inputs, tile, images, written, w);

@@ -16,12 +16,12 @@
 #include <vector>
 
 #include "penumbra/accel/embree_fwd.h"
-#include "penumbra/math/ray.h"
 #include "penumbra/image/image.h"
+#include "penumbra/math/ray.h"
 #include "penumbra/math/screen_sampler.h"
 #include "penumbra/render/gbuffer.h"
-#include "penumbra/util/render_stats.h"
 #include "penumbra/scene/scene.h"
+#include "penumbra/util/render_stats.h"
 #include "penumbra/util/simd_isa.h"
 
 namespace penumbra {
@@ -50,7 +50,7 @@ struct LightingOptions {
   // LightingBuffers are left empty (0 x 0), which saves their memory traffic.
   bool allOutputs = true;
   SimdIsa isa = DefaultSimdIsa();  // U by the SIMD kernels on this ISA, or by the scalar reference
-  std::vector<uint32_t> lights;  // the lights to render; empty: all of them
+  std::vector<uint32_t> lights;    // the lights to render; empty: all of them
   bool progressBar = false;
   // For `penumbra bench`: when set, receives every shadow ray the pass traced, per tile
   // (indexed by Tile::index, in tracing order), so that they can be cast again bare.
@@ -74,8 +74,8 @@ struct LightingBuffers {
 LightingBuffers RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer& gbuffer,
                                const LightingOptions& options, RenderStats& stats);
 // The same into existing buffers, reusing their memory when the size is unchanged.
-void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer& gbuffer, const LightingOptions& options,
-                    LightingBuffers& out, RenderStats& stats);
+void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer& gbuffer,
+                    const LightingOptions& options, LightingBuffers& out, RenderStats& stats);
 
 // The tile size of the lighting pass (and of LightingOptions::rayLog).
 inline constexpr int LightingTileSize = 16;

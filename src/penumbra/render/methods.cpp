@@ -47,9 +47,10 @@ void CheckRayBudget(Method method, LightRatio lightRatio, int rayBudget) {
   if (rayBudget < 0) throw std::invalid_argument("the ray budget must be 0 (off) or at least 1 ray per pixel");
   const bool summedRatio = method == Method::Ratio && lightRatio == LightRatio::Summed;
   if (!summedRatio && method != Method::Stochastic)
-    throw std::invalid_argument("a ray budget shares its rays among the lights: it serves the summed ratio and the "
-                                "stochastic estimate, not method '" + MethodName(method) +
-                                (method == Method::Ratio ? "' with the per-light ratio" : "'"));
+    throw std::invalid_argument(
+        "a ray budget shares its rays among the lights: it serves the summed ratio and the "
+        "stochastic estimate, not method '" +
+        MethodName(method) + (method == Method::Ratio ? "' with the per-light ratio" : "'"));
 }
 
 Image ShadowRatio(const LightingBuffers& b) {
@@ -84,7 +85,8 @@ Image ComposeMethod(Method method, LightRatio lightRatio, const LightingBuffers&
     float* out = image.Data() + i * 3;
     for (int c = 0; c < 3; ++c) {
       const size_t k = i * 3 + c;
-      const float light = direct ? direct->Data()[k] : unshadowed[k] * RatioChannel(shadowed[k], estimate[k], unshadowed[k]);
+      const float light =
+          direct ? direct->Data()[k] : unshadowed[k] * RatioChannel(shadowed[k], estimate[k], unshadowed[k]);
       out[c] = light + e[c];
     }
   }

@@ -10,14 +10,14 @@
 
 #include "penumbra/accel/embree_scene.h"
 #include "penumbra/math/sampler.h"
-#include "penumbra/render/camera.h"
 #include "penumbra/render/analytic_simd.h"
+#include "penumbra/render/camera.h"
 #include "penumbra/render/light_selection.h"
 #include "penumbra/render/surface.h"
+#include "penumbra/util/flush_to_zero.h"
 #include "penumbra/util/parallel.h"
 #include "penumbra/util/progress.h"
 #include "penumbra/util/timer.h"
-#include "penumbra/util/flush_to_zero.h"
 
 namespace penumbra {
 
@@ -78,10 +78,10 @@ struct TileWork {
   std::vector<uint32_t> surfacePixel;  // pixel index of each surface
   TileLightList lights;                // of the surfaces (analytic selection)
   UnshadowedScratch unshadowedScratch;
-  LightPmf pmf;                        // power selection
-  std::vector<float> powerProbability;  // [point * lights + light], power selection with shadows
-  std::vector<float> analyticTotal, floorTotal;       // per point, analytic selection with shadows
-  std::vector<float> tailCumulative, pointFloor;       // TilePointPmf's scratch
+  LightPmf pmf;                                   // power selection
+  std::vector<float> powerProbability;            // [point * lights + light], power selection with shadows
+  std::vector<float> analyticTotal, floorTotal;   // per point, analytic selection with shadows
+  std::vector<float> tailCumulative, pointFloor;  // TilePointPmf's scratch
   std::vector<Ray> bsdfRays;
   std::vector<RayHit> bsdfHits;
   std::vector<BsdfRaySample> bsdfSamples;
@@ -149,8 +149,8 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
     }
     const bool analytic = options.lightSelection == LightSelection::Analytic;
     if (analytic)
-      BuildTileLightList(scene, geometry, options.isa, w.surfaces, options.exactLights, options.analyticFloor,
-                         w.lights, w.unshadowedScratch);
+      BuildTileLightList(scene, geometry, options.isa, w.surfaces, options.exactLights, options.analyticFloor, w.lights,
+                         w.unshadowedScratch);
     // With shadows and more than a few lights, a BSDF direction is traced to its closest hit, and
     // the light it hits (if any) is the only one it can see; its weight needs that light's
     // probability at the point after the trace, so the power pmf keeps every point's
@@ -158,7 +158,8 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
     const size_t tileLights = analytic ? w.lights.candidates.size() : lightCount;
     const bool closestHit = options.shadows && tileLights > ClosestHitLights;
     if (!analytic && closestHit) w.powerProbability.assign(w.surfaces.size() * lightCount, 0.0f);
-    if (analytic && closestHit) w.analyticTotal.assign(w.surfaces.size(), 0.0f), w.floorTotal.assign(w.surfaces.size(), 0.0f);
+    if (analytic && closestHit)
+      w.analyticTotal.assign(w.surfaces.size(), 0.0f), w.floorTotal.assign(w.surfaces.size(), 0.0f);
     w.bsdfRays.clear();
     w.bsdfSamples.clear();
 
@@ -279,7 +280,7 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
         // the polygon differ by rounding at an edge, the direction counts for neither.
         if (!(MaxComponent(le) > 0) || !target.Intersect(sp.position, wi)) continue;
         const float p = analytic ? w.lights.Probability(b.point, sp.position, sp.ng, w.analyticTotal[b.point],
-                                                       w.floorTotal[b.point], l)
+                                                        w.floorTotal[b.point], l)
                                  : w.powerProbability[b.point * lightCount + l];
         const float pdfLight = p > 0 ? p * target.PDF(sp.position, wi) : 0.0f;
         const float weight = MisWeight(options.heuristic, b.pdf, pdfLight);

@@ -16,11 +16,11 @@
 #include <functional>
 
 #include "penumbra/accel/embree_fwd.h"
-#include "penumbra/math/ray.h"
 #include "penumbra/image/image.h"
+#include "penumbra/math/ray.h"
 #include "penumbra/render/light_selection.h"
-#include "penumbra/util/render_stats.h"
 #include "penumbra/scene/scene.h"
+#include "penumbra/util/render_stats.h"
 
 namespace penumbra {
 

@@ -40,7 +40,9 @@ V Length(V3 a) { return hn::Sqrt(Dot(a, a)); }
 // As Vec3f's Normalize: a * (1 / |a|).
 V3 Normalize(D d, V3 a) { return Scale3(a, hn::Div(hn::Set(d, 1.0f), Length(a))); }
 M SelectMask(M m, M a, M b) { return hn::Or(hn::And(m, a), hn::AndNot(m, b)); }
-V3 Select3(M m, V3 a, V3 b) { return {hn::IfThenElse(m, a.x, b.x), hn::IfThenElse(m, a.y, b.y), hn::IfThenElse(m, a.z, b.z)}; }
+V3 Select3(M m, V3 a, V3 b) {
+  return {hn::IfThenElse(m, a.x, b.x), hn::IfThenElse(m, a.y, b.y), hn::IfThenElse(m, a.z, b.z)};
+}
 V3 Set3(D d, const float* v) { return {hn::Set(d, v[0]), hn::Set(d, v[1]), hn::Set(d, v[2])}; }
 V Clamp(V v, V lo, V hi) { return hn::Min(hn::Max(v, lo), hi); }
 V SafeSqrt(D d, V v) { return hn::Sqrt(hn::Max(v, hn::Zero(d))); }
@@ -77,7 +79,8 @@ void SinCosQuarterTurns(D d, V t, V& s, V& c) {
   const auto quadrant = hn::And(hn::ConvertTo(di, q), hn::Set(di, 3));
   const auto odd = hn::RebindMask(d, hn::Eq(hn::And(quadrant, hn::Set(di, 1)), hn::Set(di, 1)));
   const auto negateSin = hn::RebindMask(d, hn::Gt(quadrant, hn::Set(di, 1)));
-  const auto negateCos = hn::RebindMask(d, hn::Eq(hn::And(hn::Add(quadrant, hn::Set(di, 1)), hn::Set(di, 2)), hn::Set(di, 2)));
+  const auto negateCos =
+      hn::RebindMask(d, hn::Eq(hn::And(hn::Add(quadrant, hn::Set(di, 1)), hn::Set(di, 2)), hn::Set(di, 2)));
   const V s0 = hn::IfThenElse(odd, cf, sf), c0 = hn::IfThenElse(odd, sf, cf);
   s = hn::IfThenElse(negateSin, hn::Neg(s0), s0);
   c = hn::IfThenElse(negateCos, hn::Neg(c0), c0);
@@ -373,7 +376,8 @@ void SampleBatch(const SamplingPoints& points, const SamplingLight& light, const
   // The strategy (ShadowRayMis::Draw): a lobe when uStrategy < P_brdf, the diffuse one when
   // uStrategy < P_brdf P_diff (without a division), else the light.
   const auto lobe = hn::Lt(uStrategy, lobeP);
-  const auto diffuse = hn::Or(hn::Ge(pDiff, one), hn::And(hn::Gt(pDiff, zero), hn::Lt(uStrategy, hn::Mul(lobeP, pDiff))));
+  const auto diffuse =
+      hn::Or(hn::Ge(pDiff, one), hn::And(hn::Gt(pDiff, zero), hn::Lt(uStrategy, hn::Mul(lobeP, pDiff))));
   const auto specularLanes = hn::AndNot(diffuse, lobe);
 
   // The lobe sample, in the shading frame, then in the world.
@@ -416,9 +420,11 @@ void SampleBatch(const SamplingPoints& points, const SamplingLight& light, const
   V tHit = zero;
   if (!hn::AllFalse(d, lobe)) tHit = IntersectRectangle(d, light, p, wi, lobeHits);
   const V cosLightHit = hn::Abs(Dot(n, wi));
-  const V lobeLightPdf = hn::IfThenElse(
-      byArea, hn::IfThenElseZero(hn::Gt(cosLightHit, zero), hn::Div(hn::Mul(tHit, tHit), hn::Mul(hn::Set(d, light.area), cosLightHit))),
-      hn::Div(one, solidAngle));
+  const V lobeLightPdf =
+      hn::IfThenElse(byArea,
+                     hn::IfThenElseZero(hn::Gt(cosLightHit, zero),
+                                        hn::Div(hn::Mul(tHit, tHit), hn::Mul(hn::Set(d, light.area), cosLightHit))),
+                     hn::Div(one, solidAngle));
   const auto lobeLightPdfOn = hn::And(lobeHits, hn::And(hn::Gt(lightW, zero), hn::Gt(solidAngle, zero)));
   const V lightPdf = hn::IfThenElse(lobe, hn::IfThenElseZero(lobeLightPdfOn, lobeLightPdf), lightSamplePdf);
   const auto hitsLight = SelectMask(lobe, lobeHits, lightValid);
@@ -429,8 +435,8 @@ void SampleBatch(const SamplingPoints& points, const SamplingLight& light, const
   const HalfVector hv = Half(d, m.wo, wl);
   const V cosinePdf = hn::IfThenElseZero(hn::Gt(wl.z, zero), hn::Mul(wl.z, hn::Set(d, InvPi)));
   V lobePdf = hn::IfThenElseZero(hn::Gt(pDiff, zero), hn::Mul(pDiff, cosinePdf));
-  lobePdf = hn::Add(lobePdf, hn::IfThenElseZero(hn::Lt(pDiff, one),
-                                                hn::Mul(hn::Sub(one, pDiff), SpecularPdf(d, m, hv))));
+  lobePdf =
+      hn::Add(lobePdf, hn::IfThenElseZero(hn::Lt(pDiff, one), hn::Mul(hn::Sub(one, pDiff), SpecularPdf(d, m, hv))));
   lobePdf = hn::IfThenElseZero(hn::Gt(wl.z, zero), lobePdf);
   const V pdf = hn::Add(hn::Mul(lightW, lightPdf), hn::IfThenElseZero(hn::Gt(lobeP, zero), hn::Mul(lobeP, lobePdf)));
   const auto drawn = SelectMask(lobe, lobeValid, lightValid);
@@ -442,8 +448,8 @@ void SampleBatch(const SamplingPoints& points, const SamplingLight& light, const
   for (int c = 0; c < 3; ++c) emitted[c] = hn::IfThenElseZero(front, hn::Set(d, light.radiance[c]));
   const V maxEmitted = hn::Max(emitted[0], hn::Max(emitted[1], emitted[2]));
   const V3 ng{load(SamplingPoints::Ngx), load(SamplingPoints::Ngy), load(SamplingPoints::Ngz)};
-  const auto reaches = hn::And(hn::And(hitsLight, hn::Gt(wl.z, zero)),
-                               hn::And(hn::Gt(Dot(wi, ng), zero), hn::Gt(maxEmitted, zero)));
+  const auto reaches =
+      hn::And(hn::And(hitsLight, hn::Gt(wl.z, zero)), hn::And(hn::Gt(Dot(wi, ng), zero), hn::Gt(maxEmitted, zero)));
   const auto hit = hn::And(hn::And(drawn, pdfOk), reaches);
 
   // Bsdf::Eval: diffuse / pi + F D G2 / (4 wo.z wi.z).
@@ -456,7 +462,9 @@ void SampleBatch(const SamplingPoints& points, const SamplingLight& light, const
   const V weight = hn::Div(wl.z, pdf);
   V value[3];
   for (int c = 0; c < 3; ++c)
-    value[c] = hn::IfThenElseZero(hit, hn::Mul(hn::Mul(EvalChannel(d, m, c, diffuseOn, specularOn, specular, m5), emitted[c]), weight));
+    value[c] =
+        hn::IfThenElseZero(hit, hn::Mul(hn::Mul(EvalChannel(d, m, c, diffuseOn, specularOn, specular, m5), emitted[c]),
+                                        weight));
 
   hn::StoreU(hn::IfThenElseZero(hit, one), d, out.hit.data() + i);
   hn::StoreU(wi.x, d, out.wx.data() + i);
@@ -468,7 +476,6 @@ void SampleBatch(const SamplingPoints& points, const SamplingLight& light, const
   hn::StoreU(value[1], d, out.valueG.data() + i);
   hn::StoreU(value[2], d, out.valueB.data() + i);
 }
-
 
 // SamplingPoints::Set over one batch: the G-buffer's fields, the shading frame Frame::FromZ(ns),
 // wo in it, and P_diff from the lobes' albedos E_D, E_S of AnalyticPoints, in the scalar order.
@@ -538,7 +545,8 @@ void ShadowRayEndsOf(const SurfacePoints& points, const SamplingResults& samples
           intScale = hn::Set(d, 256.0f), shortened = hn::Set(d, 1 - ShadowRayShortening);
   auto offset = [&](V p, V n) {
     const auto ulps = hn::ConvertTo(di, hn::Mul(intScale, n));  // truncated, as int32_t(float)
-    const auto bits = hn::Add(hn::BitCast(di, p), hn::IfThenElse(hn::RebindMask(di, hn::Lt(p, zero)), hn::Neg(ulps), ulps));
+    const auto bits =
+        hn::Add(hn::BitCast(di, p), hn::IfThenElse(hn::RebindMask(di, hn::Lt(p, zero)), hn::Neg(ulps), ulps));
     return hn::IfThenElse(hn::Lt(hn::Abs(p), near), hn::Add(p, hn::Mul(floatScale, n)), hn::BitCast(d, bits));
   };
   for (size_t i = 0; i < padded; i += lanes) {
@@ -689,7 +697,6 @@ void SetupSamplingKernel(SimdIsa isa, const SamplingPoints& points, const Sampli
   HWY_STATIC_DISPATCH(SetupSampling)(points, light, diffuseIntegral, specularIntegral, out);
 }
 
-
 // The light samples of the lanes the float spherical rectangle cannot take (NeedsDouble), by the
 // scalar SphericalRectangle (double), as LightFromPoint.
 void SampleGrazingLanes(const SamplingPoints& points, const SamplingSetup& setup, const SamplingNumbers& numbers,
@@ -703,7 +710,6 @@ void SampleGrazingLanes(const SamplingPoints& points, const SamplingSetup& setup
   }
 }
 }  // namespace
-
 
 void SetSamplingPointsSimd(SimdIsa isa, const SurfacePoints& in, const AnalyticPoints& analytic, SamplingPoints& out) {
   out.Resize(in.count);

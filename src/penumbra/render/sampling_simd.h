@@ -34,11 +34,11 @@ namespace penumbra {
 
 // A rectangular light as the sampling kernel reads it (once per light and frame).
 struct SamplingLight {
-  float v[4][3] = {};              // vertices, counter-clockwise about the normal
-  float n[3] = {};                 // unit normal
-  float ex[3] = {}, ey[3] = {};    // unit edges v1 - v0, v3 - v0 (the spherical rectangle's x, y)
-  float ez[3] = {};                // ex x ey
-  float lengthX = 0, lengthY = 0;  // |v1 - v0|, |v3 - v0|
+  float v[4][3] = {};                    // vertices, counter-clockwise about the normal
+  float n[3] = {};                       // unit normal
+  float ex[3] = {}, ey[3] = {};          // unit edges v1 - v0, v3 - v0 (the spherical rectangle's x, y)
+  float ez[3] = {};                      // ex x ey
+  float lengthX = 0, lengthY = 0;        // |v1 - v0|, |v3 - v0|
   float area = 0, triangleArea[2] = {};  // the area-sampling fan (v0 v1 v2), (v0 v2 v3)
   float planeTolerance = 0;
   bool twoSided = false;

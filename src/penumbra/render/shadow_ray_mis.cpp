@@ -12,8 +12,8 @@ ShadowRayMis::ShadowRayMis(const SurfacePoint& surface, const Bsdf& bsdf, Vec3f 
   const float total = diffuseAlbedo + specularAlbedo;
   diffuseProbability_ = total > 0 ? Clamp(diffuseAlbedo / total, 0, 1) : 1;
   // lerp(U_S, U_D, P_diff); the LTC integrals are approximate, so keep it a probability.
-  lobeProbability_ = Clamp(terms.specularIntegral + diffuseProbability_ * (terms.diffuseIntegral - terms.specularIntegral),
-                           0, 1);
+  lobeProbability_ =
+      Clamp(terms.specularIntegral + diffuseProbability_ * (terms.diffuseIntegral - terms.specularIntegral), 0, 1);
   if (conditioned_) {
     // The paper's probabilities; a lobe without a sampler (nothing of it reaches the light)
     // gives its share to the other, and the light's own sampler keeps at least

@@ -38,11 +38,11 @@
 namespace penumbra {
 
 struct ShadowRaySample {
-  Vec3f wi;              // world, unit
-  float pdf = 0;         // q(wi), solid angle
+  Vec3f wi;                // world, unit
+  float pdf = 0;           // q(wi), solid angle
   bool hitsLight = false;  // the ray reaches the light's polygon, occluders ignored
-  float distance = 0;    // to the light, when it hits it
-  Vec3f value;           // f L cos / q when it hits (the U_N term), else 0
+  float distance = 0;      // to the light, when it hits it
+  Vec3f value;             // f L cos / q when it hits (the U_N term), else 0
 };
 
 // The lobe samplers of the conditioned variant, in the LTC frame of AnalyticShader.

@@ -71,8 +71,8 @@ bool DecodeComponent(const uint8_t* p, int componentType, bool normalized, float
 
 void GltfAccessors::Fail(const std::string& problem) const { throw InputError(file_, problem); }
 
-const uint8_t* GltfAccessors::ViewData(int viewIndex, size_t byteOffset, size_t count, size_t elementSize,
-                                    bool strided, size_t& stride, const std::string& what) const {
+const uint8_t* GltfAccessors::ViewData(int viewIndex, size_t byteOffset, size_t count, size_t elementSize, bool strided,
+                                       size_t& stride, const std::string& what) const {
   if (viewIndex < 0 || viewIndex >= int(model_.bufferViews.size())) Fail(what + ": no valid bufferView");
   const tinygltf::BufferView& view = model_.bufferViews[viewIndex];
   if (view.buffer < 0 || view.buffer >= int(model_.buffers.size())) Fail(what + ": bufferView has no valid buffer");
@@ -95,7 +95,7 @@ const uint8_t* GltfAccessors::ViewData(int viewIndex, size_t byteOffset, size_t 
 // defines them: from the bufferView, or zeros without one (sec. 3.6.2.1), then with the
 // sparse substitutions applied (sec. 3.6.2.3).
 std::vector<uint8_t> GltfAccessors::Elements(const tinygltf::Accessor& accessor, size_t elementSize,
-                                          const std::string& what) const {
+                                             const std::string& what) const {
   std::vector<uint8_t> out;
   if (accessor.bufferView >= 0) {
     size_t stride = 0;

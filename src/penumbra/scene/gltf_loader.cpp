@@ -93,9 +93,9 @@ class GltfReader {
   const tinygltf::Model& model_;
   GltfAccessors accessors_;
   std::string file_;
-  std::string warnings_;  // tinygltf's
+  std::string warnings_;                        // tinygltf's
   std::map<int, std::string> undecodedImages_;  // from ImageDecoder
-  std::vector<int> sceneTexture_;  // glTF texture index -> Scene::textures index, -1 = ignored
+  std::vector<int> sceneTexture_;               // glTF texture index -> Scene::textures index, -1 = ignored
   size_t droppedTriangles_ = 0;
 };
 
@@ -129,8 +129,8 @@ void GltfReader::ReadTextures(Scene& scene) {
     // tinygltf only warns when an image file cannot be read; say so rather than
     // "could not be decoded", which suggests a corrupt file. tinygltf takes a data: URI of a
     // type it does not know (image/webp, image/ktx2) for a file name: do not quote it whole.
-    if (image.image.empty() &&
-        warnings_.find("Failed to load external 'uri' for image[" + std::to_string(t.source) + "]") != std::string::npos) {
+    if (image.image.empty() && warnings_.find("Failed to load external 'uri' for image[" + std::to_string(t.source) +
+                                              "]") != std::string::npos) {
       ignore(image.uri.rfind("data:", 0) == 0
                  ? "image " + std::to_string(t.source) + " is a data: URI of a type penumbra cannot decode"
                  : "cannot read the file '" + image.uri + "' (missing?)");
@@ -182,7 +182,8 @@ void GltfReader::ReadTextures(Scene& scene) {
 //    v' = offset.y - sin r * scale.x * u + cos r * scale.y * v
 // (the sign the README's example needs: offset [0, 1], rotation pi/2, scale 0.5 maps the
 // unit square onto the image's lower-left quadrant). Its texCoord replaces the textureInfo's.
-UvTransform ReadTextureTransform(const tinygltf::Value& ext, int& texCoord, const std::function<void(const std::string&)>& fail) {
+UvTransform ReadTextureTransform(const tinygltf::Value& ext, int& texCoord,
+                                 const std::function<void(const std::string&)>& fail) {
   auto vec2 = [&](const char* key, Vec2f fallback) {
     if (!ext.Has(key)) return fallback;
     const tinygltf::Value& v = ext.Get(key);
@@ -242,7 +243,9 @@ void GltfReader::ReadMaterials(Scene& scene) const {
     if (src.emissiveFactor.size() == 3)
       m.emission = Vec3f(float(src.emissiveFactor[0]), float(src.emissiveFactor[1]), float(src.emissiveFactor[2]));
     m.doubleSided = src.doubleSided;
-    auto textureRef = [&](const auto& info) { return ReadTextureRef(info.index, info.texCoord, info.extensions, what); };
+    auto textureRef = [&](const auto& info) {
+      return ReadTextureRef(info.index, info.texCoord, info.extensions, what);
+    };
     m.baseColorTexture = textureRef(pbr.baseColorTexture);
     m.metallicRoughnessTexture = textureRef(pbr.metallicRoughnessTexture);
     m.normalTexture = textureRef(src.normalTexture);
@@ -255,12 +258,12 @@ void GltfReader::ReadMaterials(Scene& scene) const {
       m.specular = float(Number(it->second.Get("specularFactor"), 1.0));
       const tinygltf::Value& color = it->second.Get("specularColorFactor");
       if (color.IsArray() && color.ArrayLen() == 3)
-        m.specularColor = Vec3f(float(Number(color.Get(0), 1)), float(Number(color.Get(1), 1)),
-                                float(Number(color.Get(2), 1)));
+        m.specularColor =
+            Vec3f(float(Number(color.Get(0), 1)), float(Number(color.Get(1), 1)), float(Number(color.Get(2), 1)));
     }
-    const float values[] = {m.baseColor.x, m.baseColor.y, m.baseColor.z, m.metallic, m.roughness, m.specular,
-                            m.specularColor.x, m.specularColor.y, m.specularColor.z, m.emission.x, m.emission.y,
-                            m.emission.z};
+    const float values[] = {m.baseColor.x,     m.baseColor.y, m.baseColor.z,     m.metallic,
+                            m.roughness,       m.specular,    m.specularColor.x, m.specularColor.y,
+                            m.specularColor.z, m.emission.x,  m.emission.y,      m.emission.z};
     for (float v : values)
       if (!std::isfinite(v) || v < 0) Fail(what + ": factors must be finite and non-negative");
     if (m.metallic > 1 || m.roughness > 1) Fail(what + ": metallicFactor and roughnessFactor must be in [0, 1]");
@@ -279,7 +282,8 @@ void GltfReader::AddCamera(Scene& scene, const tinygltf::Node& node, const Trans
     return;
   }
   Camera c;
-  c.name = src.name.empty() ? (node.name.empty() ? "camera" + std::to_string(scene.cameras.size()) : node.name) : src.name;
+  c.name =
+      src.name.empty() ? (node.name.empty() ? "camera" + std::to_string(scene.cameras.size()) : node.name) : src.name;
   c.position = worldFromCamera.Point({0, 0, 0});
   c.forward = Normalize(worldFromCamera.Vector({0, 0, -1}));
   const Vec3f up = worldFromCamera.Vector({0, 1, 0});
@@ -288,7 +292,8 @@ void GltfReader::AddCamera(Scene& scene, const tinygltf::Node& node, const Trans
   c.yfov = float(src.perspective.yfov);
   if (!(c.yfov > 0 && c.yfov < 3.14159f)) Fail("camera '" + c.name + "': yfov must be in (0, pi)");
   if (src.perspective.aspectRatio > 0) c.aspect = float(src.perspective.aspectRatio);
-  if (!IsFinite(c.position) || !IsFinite(c.forward) || !IsFinite(c.right)) Fail("camera '" + c.name + "': degenerate transform");
+  if (!IsFinite(c.position) || !IsFinite(c.forward) || !IsFinite(c.right))
+    Fail("camera '" + c.name + "': degenerate transform");
   scene.cameras.push_back(c);
 }
 
@@ -327,8 +332,10 @@ void GltfReader::AddMesh(Scene& scene, const tinygltf::Node& node, const Transfo
     };
     data.positions = toVec3(accessors_.Floats(attribute("POSITION"), 3, what + " POSITION"));
     if (attribute("NORMAL") >= 0) data.normals = toVec3(accessors_.Floats(attribute("NORMAL"), 3, what + " NORMAL"));
-    if (attribute("TEXCOORD_0") >= 0) data.uv0 = toVec2(accessors_.Floats(attribute("TEXCOORD_0"), 2, what + " TEXCOORD_0"));
-    if (attribute("TEXCOORD_1") >= 0) data.uv1 = toVec2(accessors_.Floats(attribute("TEXCOORD_1"), 2, what + " TEXCOORD_1"));
+    if (attribute("TEXCOORD_0") >= 0)
+      data.uv0 = toVec2(accessors_.Floats(attribute("TEXCOORD_0"), 2, what + " TEXCOORD_0"));
+    if (attribute("TEXCOORD_1") >= 0)
+      data.uv1 = toVec2(accessors_.Floats(attribute("TEXCOORD_1"), 2, what + " TEXCOORD_1"));
     if (attribute("TANGENT") >= 0) {
       const std::vector<float> t = accessors_.Floats(attribute("TANGENT"), 4, what + " TANGENT");
       for (size_t i = 0; i + 3 < t.size(); i += 4) {
@@ -342,7 +349,8 @@ void GltfReader::AddMesh(Scene& scene, const tinygltf::Node& node, const Transfo
     // Indices, then strips and fans unrolled into triangle lists.
     std::vector<uint32_t> raw;
     if (prim.indices >= 0) raw = accessors_.Indices(prim.indices, data.positions.size(), what + " indices");
-    else for (uint32_t i = 0; i < data.positions.size(); ++i) raw.push_back(i);
+    else
+      for (uint32_t i = 0; i < data.positions.size(); ++i) raw.push_back(i);
     if (mode == TINYGLTF_MODE_TRIANGLES) {
       if (raw.size() % 3 != 0) Fail(what + ": triangle index count is not a multiple of 3");
       data.indices = std::move(raw);
@@ -361,7 +369,8 @@ void GltfReader::AddMesh(Scene& scene, const tinygltf::Node& node, const Transfo
 }
 
 void GltfReader::VisitNode(Scene& scene, int nodeIndex, const Transform& parent, std::vector<int>& path) {
-  if (nodeIndex < 0 || nodeIndex >= int(model_.nodes.size())) Fail("node index " + std::to_string(nodeIndex) + " out of range");
+  if (nodeIndex < 0 || nodeIndex >= int(model_.nodes.size()))
+    Fail("node index " + std::to_string(nodeIndex) + " out of range");
   for (int p : path)
     if (p == nodeIndex) Fail("node hierarchy has a cycle through node " + std::to_string(nodeIndex));
   const tinygltf::Node& node = model_.nodes[nodeIndex];
@@ -372,8 +381,10 @@ void GltfReader::VisitNode(Scene& scene, int nodeIndex, const Transform& parent,
     const double t[3] = {node.translation.size() == 3 ? node.translation[0] : 0,
                          node.translation.size() == 3 ? node.translation[1] : 0,
                          node.translation.size() == 3 ? node.translation[2] : 0};
-    const double r[4] = {node.rotation.size() == 4 ? node.rotation[0] : 0, node.rotation.size() == 4 ? node.rotation[1] : 0,
-                         node.rotation.size() == 4 ? node.rotation[2] : 0, node.rotation.size() == 4 ? node.rotation[3] : 1};
+    const double r[4] = {node.rotation.size() == 4 ? node.rotation[0] : 0,
+                         node.rotation.size() == 4 ? node.rotation[1] : 0,
+                         node.rotation.size() == 4 ? node.rotation[2] : 0,
+                         node.rotation.size() == 4 ? node.rotation[3] : 1};
     const double s[3] = {node.scale.size() == 3 ? node.scale[0] : 1, node.scale.size() == 3 ? node.scale[1] : 1,
                          node.scale.size() == 3 ? node.scale[2] : 1};
     local = Transform::FromTRS(t, r, s);
@@ -385,7 +396,8 @@ void GltfReader::VisitNode(Scene& scene, int nodeIndex, const Transform& parent,
     AddMesh(scene, node, world);
   }
   if (node.camera >= 0) {
-    if (node.camera >= int(model_.cameras.size())) Fail("node " + std::to_string(nodeIndex) + ": camera index out of range");
+    if (node.camera >= int(model_.cameras.size()))
+      Fail("node " + std::to_string(nodeIndex) + ": camera index out of range");
     AddCamera(scene, node, world);
   }
   path.push_back(nodeIndex);
@@ -498,7 +510,8 @@ struct ExternalBuffer {
 // space, %XX a byte).
 std::string DecodeUri(const std::string& uri) {
   auto hex = [](char c) {
-    return c >= '0' && c <= '9' ? c - '0' : (c >= 'a' && c <= 'f' ? c - 'a' + 10 : (c >= 'A' && c <= 'F' ? c - 'A' + 10 : 0));
+    return c >= '0' && c <= '9' ? c - '0'
+                                : (c >= 'a' && c <= 'f' ? c - 'a' + 10 : (c >= 'A' && c <= 'F' ? c - 'A' + 10 : 0));
   };
   std::string out;
   for (size_t i = 0; i < uri.size(); ++i) {
@@ -520,7 +533,8 @@ std::string_view GltfJson(const std::vector<unsigned char>& file, bool binary) {
   const char* text = reinterpret_cast<const char*>(file.data());
   if (!binary) return {text, file.size()};
   if (file.size() < 20) return {};
-  const uint64_t length = uint64_t(file[12]) | uint64_t(file[13]) << 8 | uint64_t(file[14]) << 16 | uint64_t(file[15]) << 24;
+  const uint64_t length =
+      uint64_t(file[12]) | uint64_t(file[13]) << 8 | uint64_t(file[14]) << 16 | uint64_t(file[15]) << 24;
   return {text + 20, size_t(std::min<uint64_t>(length, file.size() - 20))};
 }
 
@@ -532,7 +546,8 @@ std::vector<ExternalBuffer> ExternalBuffers(std::string_view jsonText, const std
   // Only the top-level "buffers" are kept, and of a data: URI only its scheme.
   const json::parser_callback_t keepBuffers = [](int depth, json::parse_event_t event, json& parsed) {
     if (event == json::parse_event_t::key && depth == 1) return parsed == "buffers";
-    if (event == json::parse_event_t::value && parsed.is_string() && parsed.get_ref<const std::string&>().rfind("data:", 0) == 0)
+    if (event == json::parse_event_t::value && parsed.is_string() &&
+        parsed.get_ref<const std::string&>().rfind("data:", 0) == 0)
       parsed = "data:";
     return true;
   };
@@ -606,7 +621,8 @@ struct GltfFiles {
     if (b.byteLength == 0) throw InputError(path, name + " declares a byteLength of 0 (glTF 2.0 requires at least 1)");
     if (b.byteLength > file.Size()) throw InputError(path, "is " + ByteCount(file.Size()) + ", shorter than " + what);
     if (b.byteLength > MaxInputFileBytes)
-      throw InputError(path, what + " is more than the " + ByteCount(MaxInputFileBytes) + " penumbra reads from one file");
+      throw InputError(path,
+                       what + " is more than the " + ByteCount(MaxInputFileBytes) + " penumbra reads from one file");
     return file.Read(b.byteLength);
   }
 };

@@ -20,13 +20,14 @@ Vec3f OrthogonalTo(Vec3f n) { return Frame::FromZ(n).x; }
 
 }  // namespace
 
-size_t AppendPrimitive(Scene& scene, const PrimitiveData& data, const Transform& worldFromObject,
-                       uint32_t material, uint32_t object, const std::string& file, const std::string& what) {
+size_t AppendPrimitive(Scene& scene, const PrimitiveData& data, const Transform& worldFromObject, uint32_t material,
+                       uint32_t object, const std::string& file, const std::string& what) {
   const size_t n = data.positions.size();
   if (data.indices.size() % 3 != 0) throw InputError(file, what + ": index count is not a multiple of 3");
   for (uint32_t i : data.indices)
-    if (i >= n) throw InputError(file, what + ": vertex index " + std::to_string(i) + " out of range (" +
-                                           std::to_string(n) + " vertices)");
+    if (i >= n)
+      throw InputError(file, what + ": vertex index " + std::to_string(i) + " out of range (" + std::to_string(n) +
+                                 " vertices)");
   for (const Vec3f& p : data.positions)
     if (!IsFinite(p)) throw InputError(file, what + ": vertex position is not finite (NaN or infinity)");
   const bool hasNormals = !data.normals.empty();

@@ -23,8 +23,8 @@
 #include "penumbra/scene/mesh_builder.h"
 #include "penumbra/util/error.h"
 #include "penumbra/util/input_file.h"
-#include "penumbra/util/parse_number.h"
 #include "penumbra/util/log.h"
+#include "penumbra/util/parse_number.h"
 
 namespace penumbra {
 
@@ -39,7 +39,9 @@ int LoadTextureFile(Scene& scene, std::map<std::string, int>& cache, const std::
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) throw InputError(objFile, "texture '" + path + "' is missing");
   const std::vector<unsigned char> file = ReadInputFile(path);
-  stbi_uc* pixels = file.size() > size_t(INT_MAX) ? nullptr : stbi_load_from_memory(file.data(), int(file.size()), &w, &h, &channels, 4);
+  stbi_uc* pixels = file.size() > size_t(INT_MAX)
+                        ? nullptr
+                        : stbi_load_from_memory(file.data(), int(file.size()), &w, &h, &channels, 4);
   if (!pixels) throw InputError(objFile, "texture '" + path + "' is missing or unreadable");
   std::vector<uint8_t> rgba(pixels, pixels + size_t(w) * h * 4);
   stbi_image_free(pixels);
@@ -93,21 +95,24 @@ void ForEachLine(const std::string& text, const std::string& file, Check check) 
 }
 
 void CheckObjNumbers(const std::string& text, const std::string& file) {
-  ForEachLine(text, file, [](const std::string& keyword, const std::vector<std::string>& tokens, const LineChecker& check) {
-    if (keyword == "v" || keyword == "vn" || keyword == "vt")
-      for (const std::string& t : tokens) check.Finite(t);
-    else if (keyword == "f" || keyword == "l" || keyword == "p")
-      for (const std::string& t : tokens) check.Corner(t);
-  });
+  ForEachLine(text, file,
+              [](const std::string& keyword, const std::vector<std::string>& tokens, const LineChecker& check) {
+                if (keyword == "v" || keyword == "vn" || keyword == "vt")
+                  for (const std::string& t : tokens) check.Finite(t);
+                else if (keyword == "f" || keyword == "l" || keyword == "p")
+                  for (const std::string& t : tokens) check.Corner(t);
+              });
 }
 
 void CheckMtlNumbers(const std::string& text, const std::string& file) {
-  static const std::set<std::string> numeric = {"Ka", "Kd", "Ks", "Ke", "Kt", "Tf", "Ns", "Ni", "d", "Tr",
-                                                "Pr", "Pm", "Ps", "Pc", "Pcr", "aniso", "anisor", "illum"};
-  ForEachLine(text, file, [](const std::string& keyword, const std::vector<std::string>& tokens, const LineChecker& check) {
-    if (!numeric.count(keyword) || (!tokens.empty() && tokens[0] == "spectral")) return;
-    for (size_t i = !tokens.empty() && tokens[0] == "xyz" ? 1 : 0; i < tokens.size(); ++i) check.Finite(tokens[i]);
-  });
+  static const std::set<std::string> numeric = {"Ka", "Kd", "Ks", "Ke", "Kt", "Tf",  "Ns",    "Ni",     "d",
+                                                "Tr", "Pr", "Pm", "Ps", "Pc", "Pcr", "aniso", "anisor", "illum"};
+  ForEachLine(text, file,
+              [](const std::string& keyword, const std::vector<std::string>& tokens, const LineChecker& check) {
+                if (!numeric.count(keyword) || (!tokens.empty() && tokens[0] == "spectral")) return;
+                for (size_t i = !tokens.empty() && tokens[0] == "xyz" ? 1 : 0; i < tokens.size(); ++i)
+                  check.Finite(tokens[i]);
+              });
 }
 
 // mtllib files, read through ReadInputText (no FIFO, folder or device; the size cap) and
@@ -195,10 +200,11 @@ Scene LoadObj(const std::string& path) {
       m.metallic = 0;
       m.specular = (src.specular[0] > 0 || src.specular[1] > 0 || src.specular[2] > 0) ? 1.0f : 0.0f;
     }
-    const float values[] = {m.baseColor.x, m.baseColor.y, m.baseColor.z, m.emission.x, m.emission.y, m.emission.z,
-                            m.roughness, m.metallic};
+    const float values[] = {m.baseColor.x, m.baseColor.y, m.baseColor.z, m.emission.x,
+                            m.emission.y,  m.emission.z,  m.roughness,   m.metallic};
     for (float v : values)
-      if (!std::isfinite(v) || v < 0) throw InputError(path, "material '" + m.name + "' has a negative or non-finite value");
+      if (!std::isfinite(v) || v < 0)
+        throw InputError(path, "material '" + m.name + "' has a negative or non-finite value");
     m.baseColorTexture.texture = LoadTextureFile(scene, textureCache, dir, src.diffuse_texname, path);
     m.emissiveTexture.texture = LoadTextureFile(scene, textureCache, dir, src.emissive_texname, path);
     m.normalTexture.texture = LoadTextureFile(scene, textureCache, dir, src.normal_texname, path);
@@ -243,9 +249,9 @@ Scene LoadObj(const std::string& path) {
         if (id.texcoord_index >= 0 && size_t(2 * id.texcoord_index + 1) >= attrib.texcoords.size())
           throw InputError(path, "shape '" + shape.name + "': texture coordinate index out of range");
         if (id.texcoord_index >= 0)
-          data.uv0.push_back({attrib.texcoords[2 * id.texcoord_index], 1 - attrib.texcoords[2 * id.texcoord_index + 1]});
-        else
-          data.uv0.push_back({0, 0});
+          data.uv0.push_back(
+              {attrib.texcoords[2 * id.texcoord_index], 1 - attrib.texcoords[2 * id.texcoord_index + 1]});
+        else data.uv0.push_back({0, 0});
         data.indices.push_back(uint32_t(data.indices.size()));
       }
     }

@@ -36,9 +36,9 @@ struct Material {
   std::string name = "default";
   Vec3f baseColor{1};
   float metallic = 1, roughness = 1;
-  float specular = 1;     // KHR_materials_specular specularFactor
-  Vec3f specularColor{1}; // KHR_materials_specular specularColorFactor
-  Vec3f emission{0};      // emissiveFactor x emissiveStrength, W sr^-1 m^-2
+  float specular = 1;      // KHR_materials_specular specularFactor
+  Vec3f specularColor{1};  // KHR_materials_specular specularColorFactor
+  Vec3f emission{0};       // emissiveFactor x emissiveStrength, W sr^-1 m^-2
   bool doubleSided = false;
   TextureRef baseColorTexture, metallicRoughnessTexture, normalTexture, emissiveTexture;
 };
@@ -47,8 +47,8 @@ struct Camera {
   std::string name = "camera";
   Vec3f position{0, 0, 0};
   Vec3f forward{0, 0, -1}, up{0, 1, 0}, right{1, 0, 0};  // orthonormal, right-handed
-  float yfov = 0.8f;                                      // radians
-  std::optional<float> aspect;                            // width / height, if the file gives one
+  float yfov = 0.8f;                                     // radians
+  std::optional<float> aspect;                           // width / height, if the file gives one
 };
 
 // All triangles of the scene in world space. Vertex attributes are per corner
@@ -58,8 +58,8 @@ struct TriangleMesh {
   std::vector<Vec3f> normals;    // per vertex, unit
   std::vector<Vec3f> tangents;   // per vertex, unit, orthogonal to the normal
   std::vector<float> bitangentSigns;
-  std::vector<Vec2f> uv0, uv1;   // per vertex
-  std::vector<uint32_t> indices; // 3 per triangle
+  std::vector<Vec2f> uv0, uv1;    // per vertex
+  std::vector<uint32_t> indices;  // 3 per triangle
   std::vector<uint32_t> triangleMaterial;
   std::vector<uint32_t> triangleObject;
   std::vector<int32_t> triangleLight;  // index into Scene::lights, or -1

@@ -9,8 +9,8 @@
 #include "penumbra/render/frame.h"
 #include "penumbra/render/gbuffer.h"
 #include "penumbra/render/reference.h"
-#include "penumbra/util/render_stats.h"
 #include "penumbra/study/median_time.h"
+#include "penumbra/util/render_stats.h"
 
 namespace penumbra {
 

@@ -19,8 +19,8 @@
 namespace penumbra {
 
 struct LightSweepOptions {
-  std::vector<int> lightCounts;               // each in [1, the scene's lights]
-  std::vector<int> rayBudgets = {8};          // shadow rays per pixel over all lights
+  std::vector<int> lightCounts;              // each in [1, the scene's lights]
+  std::vector<int> rayBudgets = {8};         // shadow rays per pixel over all lights
   std::vector<int> monteCarloSpp = {4, 16};  // the plain Monte Carlo points
   int referenceSpp = 1024;
   uint64_t seed = 0;
@@ -34,7 +34,6 @@ struct LightSweepRun {
   double milliseconds = 0;
   double relMse = 0, flipMean = 0;
 };
-
 
 // Runs the sweep; 'advance' is called with each render's share of the work (samples per pixel
 // rendered; may be empty).

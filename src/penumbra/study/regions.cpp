@@ -8,7 +8,6 @@ namespace penumbra {
 
 namespace {
 
-
 // The window of side 'size' with the largest sum of 'weight' (a summed-area table), that
 // overlaps 'avoid' (if given) by at most a quarter of its area.
 std::optional<CropRegion> BestWindow(const std::vector<double>& weight, int width, int height, int size,
@@ -16,7 +15,8 @@ std::optional<CropRegion> BestWindow(const std::vector<double>& weight, int widt
   std::vector<double> sat(size_t(width + 1) * (height + 1), 0.0);
   auto S = [&](int x, int y) -> double& { return sat[size_t(y) * (width + 1) + x]; };
   for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x) S(x + 1, y + 1) = weight[size_t(y) * width + x] + S(x, y + 1) + S(x + 1, y) - S(x, y);
+    for (int x = 0; x < width; ++x)
+      S(x + 1, y + 1) = weight[size_t(y) * width + x] + S(x, y + 1) + S(x + 1, y) - S(x, y);
   double best = 0;
   std::optional<CropRegion> region;
   for (int y = 0; y + size <= height; ++y)
@@ -46,7 +46,8 @@ std::vector<CropRegion> ChooseCropRegions(const Image& reference, const Image& u
   // The light level of the lit surfaces: the 90th percentile of U (emitters left out).
   std::vector<float> lit;
   for (size_t i = 0; i < n; ++i)
-    if (g.valid[i] && MaxComponent(g.emitted[i]) == 0) lit.push_back(Luminance(unshadowed.Rgb(int(i % width), int(i / width))));
+    if (g.valid[i] && MaxComponent(g.emitted[i]) == 0)
+      lit.push_back(Luminance(unshadowed.Rgb(int(i % width), int(i / width))));
   double litLevel = 0;
   if (!lit.empty()) {
     const size_t k = std::min(lit.size() - 1, size_t(0.9 * double(lit.size())));

@@ -21,9 +21,9 @@ int CropWindowSize(int width, int height);
 
 // Up to two windows: "penumbra", where the visibility v = reference / unshadowed (U, the
 // analytic image) is most often strictly between 0 and 1 (weight 4v(1 - v) min(1, U / U90)
-// on non-emitting pixels, U90 the 90th percentile of U; nothing where U < U90 / 20), and "highlight", the brightest reference window on glossy surfaces
-// (GGX alpha < 0.25; on any surface if none is glossy) that overlaps the first by at most
-// a quarter. Windows without any weight are left out.
+// on non-emitting pixels, U90 the 90th percentile of U; nothing where U < U90 / 20), and "highlight", the brightest
+// reference window on glossy surfaces (GGX alpha < 0.25; on any surface if none is glossy) that overlaps the first by
+// at most a quarter. Windows without any weight are left out.
 std::vector<CropRegion> ChooseCropRegions(const Image& reference, const Image& unshadowed, const GBuffer& gbuffer);
 
 // The window cut out of 'image' and enlarged 'scale' times, nearest neighbour.

@@ -69,9 +69,10 @@ std::string StudyReportHtml(const StudyReport& r) {
   h << "<h1>penumbra study: " << Escape(r.scene) << "</h1>\n";
   h << "<p>" << r.width << "&times;" << r.height << " pixels, camera '" << Escape(r.camera) << "', " << r.triangles
     << " triangles, " << r.lights << " area light" << (r.lights == 1 ? "" : "s") << ", " << r.threads
-    << " threads. Reference: " << Escape(r.referenceDescription)
-    << ". All images are shown with the same exposure (" << Number(r.exposure, 3) << " stops"
-    << (r.autoExposure ? ", chosen so that the reference's 99th-percentile brightness is white; --exposure sets it" : "")
+    << " threads. Reference: " << Escape(r.referenceDescription) << ". All images are shown with the same exposure ("
+    << Number(r.exposure, 3) << " stops"
+    << (r.autoExposure ? ", chosen so that the reference's 99th-percentile brightness is white; --exposure sets it"
+                       : "")
     << "). "
     << "Every time is the wall-clock time of one frame, G-buffer included; that of <b>ratio --frames K</b> is the sum "
        "of its K frames' passes.</p>\n";
@@ -82,25 +83,29 @@ std::string StudyReportHtml(const StudyReport& r) {
       h << "<p>By " << metric << ": not measurable (the Monte Carlo curve is flat or has too few points).</p>\n";
       return;
     }
-    h << "<p>By " << metric << ": the ratio estimator at " << r.shownSpp << " shadow ray" << (r.shownSpp == 1 ? "" : "s")
-      << " per light per pixel reaches " << metric << " " << Number(s.error) << " in " << Number(s.time, 3)
-      << " ms. Plain Monte Carlo needs about " << Number(s.monteCarloTime, 3) << " ms for the same error"
-      << (s.extrapolated ? " (extrapolated beyond its measured curve in log-log, so only an estimate)" : " (interpolated along its curve in log-log)")
+    h << "<p>By " << metric << ": the ratio estimator at " << r.shownSpp << " shadow ray"
+      << (r.shownSpp == 1 ? "" : "s") << " per light per pixel reaches " << metric << " " << Number(s.error) << " in "
+      << Number(s.time, 3) << " ms. Plain Monte Carlo needs about " << Number(s.monteCarloTime, 3)
+      << " ms for the same error"
+      << (s.extrapolated ? " (extrapolated beyond its measured curve in log-log, so only an estimate)"
+                         : " (interpolated along its curve in log-log)")
       << ": <strong>" << Number(s.factor, 3) << "&times; faster</strong>.</p>\n";
   };
   speedup(r.speedup, "relative MSE");
   speedup(r.speedupFlip, "mean FLIP");
   if (!r.framesSpeedups.empty()) {
     h << "<p>The ratio accumulated over K frames of the still camera (<b>ratio --frames K</b>, " << r.shownSpp
-      << " shadow ray" << (r.shownSpp == 1 ? "" : "s") << " per light per pixel and frame), each K at its own error "
+      << " shadow ray" << (r.shownSpp == 1 ? "" : "s")
+      << " per light per pixel and frame), each K at its own error "
          "and the time of all its frames (* = extrapolated beyond Monte Carlo's measured curve):</p>\n<table>\n"
          "<tr><th>K</th><th>time (ms)</th><th>relMSE</th><th>Monte Carlo (ms)</th><th>speed-up by relMSE</th>"
          "<th>FLIP</th><th>Monte Carlo (ms)</th><th>speed-up by FLIP</th></tr>\n";
     auto cells = [&](const Speedup& s) {
       h << "<td>" << Number(s.error) << "</td>";
       if (!s.valid) h << "<td>&ndash;</td><td>&ndash;</td>";
-      else h << "<td>" << Number(s.monteCarloTime, 3) << "</td><td><b>" << Number(s.factor, 3) << "&times;</b>"
-             << (s.extrapolated ? "*" : "") << "</td>";
+      else
+        h << "<td>" << Number(s.monteCarloTime, 3) << "</td><td><b>" << Number(s.factor, 3) << "&times;</b>"
+          << (s.extrapolated ? "*" : "") << "</td>";
     };
     for (const FramesSpeedup& f : r.framesSpeedups) {
       h << "<tr><td>" << f.frames << "</td><td>" << Number(f.relMse.time, 4) << "</td>";
@@ -111,7 +116,8 @@ std::string StudyReportHtml(const StudyReport& r) {
     h << "</table>\n";
   }
   h << "<p>The ratio estimator is consistent but not unbiased (the LTC fit and the denoiser), so its error stops "
-       "falling at some point while Monte Carlo's keeps falling: the speed-up holds at the error level named.</p>\n</div>\n";
+       "falling at some point while Monte Carlo's keeps falling: the speed-up holds at the error level "
+       "named.</p>\n</div>\n";
 
   h << "<h2>The methods</h2>\n" << MethodsHtml;
 
@@ -121,8 +127,7 @@ std::string StudyReportHtml(const StudyReport& r) {
        "sample count is in the table below and in <code>images/</code>; click an image for its full size.</p>\n";
   for (const GalleryEntry& e : r.gallery)
     h << "<figure><a href=\"" << e.image << "\"><img src=\"" << e.image << "\" alt=\"" << Escape(e.label)
-      << "\"></a><figcaption><b>" << Escape(e.label)
-      << "</b><br>" << Escape(e.caption) << "</figcaption></figure>\n";
+      << "\"></a><figcaption><b>" << Escape(e.label) << "</b><br>" << Escape(e.caption) << "</figcaption></figure>\n";
 
   // The crops.
   if (!r.regions.empty()) {
@@ -149,31 +154,35 @@ std::string StudyReportHtml(const StudyReport& r) {
   for (const GalleryEntry& e : r.gallery)
     if (!e.errorImage.empty())
       h << "<figure><a href=\"" << e.errorImage << "\"><img src=\"" << e.errorImage << "\" alt=\"error of "
-        << Escape(e.label) << "\"></a><figcaption>"
-        << Escape(e.label) << "</figcaption></figure>\n";
+        << Escape(e.label) << "\"></a><figcaption>" << Escape(e.label) << "</figcaption></figure>\n";
 
   // S/U.
   h << "<h2>The correct soft shadow S/U</h2>\n<p>What the ratio estimator multiplies the exact unshadowed shading U "
        "by: the fraction of the light that reaches each pixel, white = fully lit, black = fully shadowed. Left: "
        "denoised (used by <b>ratio</b>); right: raw S<sub>N</sub>/U<sub>N</sub> (used by <b>ratio --no-denoise</b>). "
        "Noise appears only where the shadow is partial.</p>\n";
-  h << "<figure><img src=\"" << r.shadowRatio << "\" alt=\"denoised S/U\"><figcaption>denoised S/U</figcaption></figure>\n";
-  h << "<figure><img src=\"" << r.shadowRatioRaw << "\" alt=\"raw S/U\"><figcaption>raw S<sub>N</sub>/U<sub>N</sub>"
+  h << "<figure><img src=\"" << r.shadowRatio
+    << "\" alt=\"denoised S/U\"><figcaption>denoised S/U</figcaption></figure>\n";
+  h << "<figure><img src=\"" << r.shadowRatioRaw
+    << "\" alt=\"raw S/U\"><figcaption>raw S<sub>N</sub>/U<sub>N</sub>"
        "</figcaption></figure>\n";
 
   // The table.
-  h << "<h2>Metrics</h2>\n<p>Against the reference, over all pixels. relMSE = mean of (a&minus;b)&sup2;/(b&sup2;+0.01); "
+  h << "<h2>Metrics</h2>\n<p>Against the reference, over all pixels. relMSE = mean of "
+       "(a&minus;b)&sup2;/(b&sup2;+0.01); "
        "MRAE = mean |a&minus;b|/(|b|+0.01); SSIM: 1 = identical; FLIP: 0 = identical. The same figures come from "
        "<code>penumbra compare images/NAME.exr reference.exr</code>. Also in <a href=\""
     << r.csv << "\">" << r.csv << "</a>.</p>\n";
-  h << "<table>\n<tr><th>method</th><th>spp</th><th>frames</th><th>time (ms)</th><th>relMSE</th><th>RMSE</th><th>MRAE</th>"
+  h << "<table>\n<tr><th>method</th><th>spp</th><th>frames</th><th>time "
+       "(ms)</th><th>relMSE</th><th>RMSE</th><th>MRAE</th>"
        "<th>SSIM</th><th>FLIP</th><th>image</th></tr>\n";
   for (const StudyRun& run : r.runs)
-    h << "<tr><td class=\"l\">" << Escape(run.label) << "</td><td>" << (run.spp > 0 ? std::to_string(run.spp) : "&ndash;")
-      << "</td><td>" << run.frames << "</td><td>" << Number(run.milliseconds, 4) << "</td><td>" << Number(run.relMse) << "</td><td>"
-      << Number(run.rmse) << "</td><td>" << Number(run.mrae) << "</td><td>" << Number(run.ssim) << "</td><td>"
-      << Number(run.flipMean) << "</td><td class=\"l\"><a href=\"" << run.image << "\">png</a> <a href=\"" << run.exr
-      << "\">exr</a> <a href=\"" << run.errorImage << "\">error</a></td></tr>\n";
+    h << "<tr><td class=\"l\">" << Escape(run.label) << "</td><td>"
+      << (run.spp > 0 ? std::to_string(run.spp) : "&ndash;") << "</td><td>" << run.frames << "</td><td>"
+      << Number(run.milliseconds, 4) << "</td><td>" << Number(run.relMse) << "</td><td>" << Number(run.rmse)
+      << "</td><td>" << Number(run.mrae) << "</td><td>" << Number(run.ssim) << "</td><td>" << Number(run.flipMean)
+      << "</td><td class=\"l\"><a href=\"" << run.image << "\">png</a> <a href=\"" << run.exr << "\">exr</a> <a href=\""
+      << run.errorImage << "\">error</a></td></tr>\n";
   h << "</table>\n";
 
   // The plot.
@@ -205,8 +214,11 @@ std::string StudyReportHtml(const StudyReport& r) {
   // The light-count sweep.
   if (!r.lightSweep.empty()) {
     h << "<h2>Light-count sweep</h2>\n<p>The scene lit by its first k lights (the others dark), each count against "
-         "its own box-filtered reference of " << r.lightSweepReferenceSpp << " samples per pixel: the ratio with one "
-         "shadow ray per light and pixel, with a fixed ray budget per pixel over all lights (<code>--ray-budget</code>), "
+         "its own box-filtered reference of "
+      << r.lightSweepReferenceSpp
+      << " samples per pixel: the ratio with one "
+         "shadow ray per light and pixel, with a fixed ray budget per pixel over all lights "
+         "(<code>--ray-budget</code>), "
          "and plain Monte Carlo. relMSE &times; time is the efficiency (lower is better; for an unbiased estimator it "
          "does not change with the sample count). Also in <a href=\""
       << r.lightSweepCsv << "\">" << r.lightSweepCsv << "</a>.</p>\n";

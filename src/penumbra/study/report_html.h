@@ -31,15 +31,15 @@ struct StudyReport {
   std::string referenceDescription;
   float exposure = 0;
   bool autoExposure = false;  // chosen from the reference (AutoExposure), not --exposure
-  int shownSpp = 0;                  // the sample count of the gallery's G-buffer methods
+  int shownSpp = 0;           // the sample count of the gallery's G-buffer methods
   std::vector<GalleryEntry> gallery;
   std::vector<CropRegion> regions;
   std::string shadowRatio, shadowRatioRaw;  // S/U of the ratio run: denoised and raw
   std::vector<StudyRun> runs;
-  std::string plot, plotFlip, csv;   // relative paths (plots: relMSE and FLIP against time)
-  Speedup speedup, speedupFlip;      // by relMSE and by mean FLIP
-  std::vector<FramesSpeedup> framesSpeedups;  // of ratio --frames K, for every K
-  std::vector<StudyStability> stability;      // the temporal-stability figure
+  std::string plot, plotFlip, csv;                 // relative paths (plots: relMSE and FLIP against time)
+  Speedup speedup, speedupFlip;                    // by relMSE and by mean FLIP
+  std::vector<FramesSpeedup> framesSpeedups;       // of ratio --frames K, for every K
+  std::vector<StudyStability> stability;           // the temporal-stability figure
   std::string stabilityDescription, stabilityCsv;  // its camera path, in words; its CSV
   std::vector<LightSweepRun> lightSweep;           // empty: no sweep
   std::string lightSweepPlot, lightSweepCsv;

@@ -24,17 +24,17 @@
 #include "penumbra/render/methods.h"
 #include "penumbra/render/reference.h"
 #include "penumbra/scene/loaders.h"
-#include "penumbra/study/regions.h"
 #include "penumbra/study/light_sweep.h"
 #include "penumbra/study/median_time.h"
+#include "penumbra/study/regions.h"
 #include "penumbra/study/report_html.h"
 #include "penumbra/study/svg_plot.h"
 #include "penumbra/study/temporal_study.h"
 #include "penumbra/util/error.h"
 #include "penumbra/util/log.h"
+#include "penumbra/util/output_file.h"
 #include "penumbra/util/path.h"
 #include "penumbra/util/progress.h"
-#include "penumbra/util/output_file.h"
 
 namespace penumbra {
 
@@ -109,7 +109,6 @@ float AutoExposure(const Image& reference, const std::vector<uint8_t>& emitter) 
 
 namespace {
 
-
 // A lighting-pass configuration of the study.
 struct StudyMethod {
   std::string key, label, color;  // color: of its line in the plots
@@ -172,7 +171,8 @@ fs::path CheckStudyOptions(const StudyOptions& o) {
   for (int k : o.frames)
     if (k < 1 || k > 4096) throw std::invalid_argument("--frames: every frame count must be from 1 to 4096");
   const fs::path out = o.output.empty() ? fs::path(fs::path(o.scene).stem().string() + "_study") : fs::path(o.output);
-  if (fs::exists(out) && !fs::is_directory(out)) throw InputError(out.string(), "exists and is not a folder (--output)");
+  if (fs::exists(out) && !fs::is_directory(out))
+    throw InputError(out.string(), "exists and is not a folder (--output)");
   if (!out.parent_path().empty() && !fs::is_directory(out.parent_path()))
     throw InputError(out.string(), "the folder above the --output folder does not exist");
   if (!o.referenceFile.empty()) {
@@ -287,7 +287,8 @@ struct Study {
     run.rmse = c.errors.rmse.overall, run.relMse = c.errors.relMse.overall, run.mrae = c.errors.mrae.overall;
     run.ssim = c.ssim.overall, run.flipMean = c.flip.mean;
     const std::string name = Name(key, spp, frames);
-    run.image = "images/" + name + ".png", run.exr = "images/" + name + ".exr", run.errorImage = "errors/" + name + ".png";
+    run.image = "images/" + name + ".png", run.exr = "images/" + name + ".exr",
+    run.errorImage = "errors/" + name + ".png";
     WritePng((out / run.image).string(), image, png);
     WriteExr((out / run.exr).string(), {{"", &image}});
     WritePng((out / run.errorImage).string(), ComparisonErrorImage(c, {}));
@@ -307,11 +308,11 @@ void PrepareReference(Study& s) {
     ref.pixelCenter = false;
     ref.progressBar = false;
     int done = 0;
-    s.reference = RenderReference(s.scene, s.accel, s.camera, s.width, s.height, ref, s.stats,
-                                  [&](int samples, const Image&) {
-                                    s.progress.Advance(uint64_t(samples - done));
-                                    done = samples;
-                                  });
+    s.reference =
+        RenderReference(s.scene, s.accel, s.camera, s.width, s.height, ref, s.stats, [&](int samples, const Image&) {
+          s.progress.Advance(uint64_t(samples - done));
+          done = samples;
+        });
     s.referenceDescription = "Monte Carlo (penumbra render --method reference), " + std::to_string(o.referenceSpp) +
                              " samples per pixel spread over the pixel (box-filtered)";
   } else {
@@ -505,12 +506,16 @@ std::vector<std::pair<GalleryEntry, std::string>> Gallery(const Study& s, const 
     if (!show) continue;
     std::ostringstream caption;
     caption << std::fixed << std::setprecision(1) << r.milliseconds << " ms";
-    if (r.spp > 0) caption << ", " << r.spp << (r.method == "monte-carlo" ? " spp" : " shadow rays per light per pixel");
+    if (r.spp > 0)
+      caption << ", " << r.spp << (r.method == "monte-carlo" ? " spp" : " shadow rays per light per pixel");
     if (r.method == "ratio-frames") caption << " per frame, " << r.frames << " frames accumulated (time summed)";
     if (&r == equalTime) caption << " (about the ratio's time)";
     caption << std::setprecision(4) << "; relMSE " << r.relMse << ", FLIP " << r.flipMean;
     gallery.push_back({{r.label + (r.spp > 0 && r.method == "monte-carlo" ? " " + std::to_string(r.spp) + " spp" : ""),
-                        caption.str(), r.image, r.errorImage, {}},
+                        caption.str(),
+                        r.image,
+                        r.errorImage,
+                        {}},
                        r.exr});
   }
   return gallery;
@@ -548,8 +553,9 @@ void WriteCsvs(const Study& s, const std::vector<StudyStability>& stability) {
   csv << "method,label,spp,frames,time_ms,rmse,relmse,mrae,ssim,flip_mean,image,exr,error_image\n";
   csv << std::setprecision(8);
   for (const StudyRun& r : s.runs)
-    csv << r.method << ',' << r.label << ',' << r.spp << ',' << r.frames << ',' << r.milliseconds << ',' << r.rmse << ',' << r.relMse << ','
-        << r.mrae << ',' << r.ssim << ',' << r.flipMean << ',' << r.image << ',' << r.exr << ',' << r.errorImage << '\n';
+    csv << r.method << ',' << r.label << ',' << r.spp << ',' << r.frames << ',' << r.milliseconds << ',' << r.rmse
+        << ',' << r.relMse << ',' << r.mrae << ',' << r.ssim << ',' << r.flipMean << ',' << r.image << ',' << r.exr
+        << ',' << r.errorImage << '\n';
   WriteTextFileAtomically((s.out / "results.csv").string(), csv.str());
   std::ostringstream stabilityCsv;
   stabilityCsv << "configuration,label,still_std,dolly_std,mean_luminance\n" << std::setprecision(8);
@@ -563,8 +569,8 @@ void WriteConvergencePlot(const Study& s, int threads, const std::string& file, 
                           double StudyRun::*metric) {
   LogLogPlot plot;
   plot.title = "Error against render time (log-log; lower left is better)";
-  plot.xLabel = "time per image, ms (G-buffer included; --frames K: K frames summed; " + std::to_string(threads) +
-                " threads)";
+  plot.xLabel =
+      "time per image, ms (G-buffer included; --frames K: K frames summed; " + std::to_string(threads) + " threads)";
   plot.yLabel = yLabel;
   for (const StudyMethod& m : LightingMethods()) {
     PlotSeries series{m.label, m.color, {}, false};
@@ -620,9 +626,9 @@ std::string StabilityDescription(int spp, float dollyStep) {
   std::ostringstream d;
   d << std::setprecision(3) << StabilityFrames << " frames of the still camera, and of a sideways dolly of it that "
     << "moves a surface at the median depth by " << StabilityPixels << " pixel per frame (" << dollyStep
-    << " scene units per frame); histories of at most " << StabilityHistory << " frames, "
-    << spp << " shadow ray" << (spp == 1 ? "" : "s") << " per light per pixel and frame; measured on frames "
-    << StabilitySkip << " to " << StabilityFrames - 1;
+    << " scene units per frame); histories of at most " << StabilityHistory << " frames, " << spp << " shadow ray"
+    << (spp == 1 ? "" : "s") << " per light per pixel and frame; measured on frames " << StabilitySkip << " to "
+    << StabilityFrames - 1;
   return d.str();
 }
 
@@ -698,8 +704,9 @@ int RunStudy(const StudyOptions& o) {
   Info("wrote " + (out / "report.html").string());
   if (report.speedup.valid) {
     std::ostringstream line;
-    line << std::setprecision(3) << "equal-error speed-up of ratio (" << shownSpp << " spp) over plain Monte Carlo: "
-         << report.speedup.factor << "x" << (report.speedup.extrapolated ? " (extrapolated)" : "");
+    line << std::setprecision(3) << "equal-error speed-up of ratio (" << shownSpp
+         << " spp) over plain Monte Carlo: " << report.speedup.factor << "x"
+         << (report.speedup.extrapolated ? " (extrapolated)" : "");
     Info(line.str());
   }
   return 0;

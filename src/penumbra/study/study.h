@@ -15,18 +15,18 @@ namespace penumbra {
 
 struct StudyOptions {
   std::string scene;
-  std::string output;                   // the report's folder; empty: SCENE-stem_study
-  std::vector<int> spp = {1, 2, 4, 8};  // shadow rays per light per pixel, G-buffer methods
+  std::string output;                                    // the report's folder; empty: SCENE-stem_study
+  std::vector<int> spp = {1, 2, 4, 8};                   // shadow rays per light per pixel, G-buffer methods
   std::vector<int> monteCarloSpp = {1, 4, 16, 64, 256};  // the plain Monte Carlo curve
   // Frame counts K of the temporally accumulated ratio (a still camera, the smallest spp per
   // frame); empty: none.
   std::vector<int> frames = {1, 2, 4, 8, 16, 32, 64};
-  std::string referenceFile;            // an EXR; empty: render the reference
-  int referenceSpp = 1024;              // when rendering it (box-filtered pixels)
+  std::string referenceFile;                      // an EXR; empty: render the reference
+  int referenceSpp = 1024;                        // when rendering it (box-filtered pixels)
   std::optional<std::pair<int, int>> resolution;  // else the scene's, else 512 wide
   int camera = -1;
   uint64_t seed = 0;
-  int threads = 0;                      // 0: all cores
+  int threads = 0;  // 0: all cores
   // PNG exposure in stops, the same for every image; unset: AutoExposure of the reference.
   std::optional<float> exposure;
   bool quiet = false;
@@ -50,7 +50,7 @@ struct StudyRun {
   int frames = 1;      // ratio-frames: the K frames accumulated (the time is theirs, summed)
   double milliseconds = 0;
   double rmse = 0, relMse = 0, mrae = 0, ssim = 0, flipMean = 0;
-  std::string image;   // relative paths in the output folder: PNG and EXR of the image,
+  std::string image;            // relative paths in the output folder: PNG and EXR of the image,
   std::string exr, errorImage;  // and its FLIP error map
 };
 

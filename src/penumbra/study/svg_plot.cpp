@@ -61,8 +61,12 @@ std::string LogLogPlotSvg(const LogLogPlot& plot) {
   // Lay out the plot area, leaving room for tick labels and the legend on the right.
   const double left = 78, right = 210, top = 40, bottom = 58;
   const double w = plot.width - left - right, h = plot.height - top - bottom;
-  auto px = [&](double x) { return left + w * (std::log10(x) - std::log10(xmin)) / (std::log10(xmax) - std::log10(xmin)); };
-  auto py = [&](double y) { return top + h * (1 - (std::log10(y) - std::log10(ymin)) / (std::log10(ymax) - std::log10(ymin))); };
+  auto px = [&](double x) {
+    return left + w * (std::log10(x) - std::log10(xmin)) / (std::log10(xmax) - std::log10(xmin));
+  };
+  auto py = [&](double y) {
+    return top + h * (1 - (std::log10(y) - std::log10(ymin)) / (std::log10(ymax) - std::log10(ymin)));
+  };
 
   std::ostringstream svg;
   svg.precision(6);

@@ -10,7 +10,7 @@ namespace penumbra {
 
 struct PlotSeries {
   std::string name;
-  std::string color;                            // CSS colour, e.g. "#1f77b4"
+  std::string color;                              // CSS colour, e.g. "#1f77b4"
   std::vector<std::pair<double, double>> points;  // (x, y), both > 0; others are dropped
   bool dashed = false;
 };

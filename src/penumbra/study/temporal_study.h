@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "penumbra/accel/embree_fwd.h"
-#include "penumbra/math/ray.h"
 #include "penumbra/image/image.h"
+#include "penumbra/math/ray.h"
 #include "penumbra/render/gbuffer.h"
 #include "penumbra/scene/scene.h"
 #include "penumbra/temporal/temporal_renderer.h"

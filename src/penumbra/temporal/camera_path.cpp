@@ -82,7 +82,8 @@ CameraPath CameraPath::Load(const std::string& file, float defaultYfov) {
       if (key.contains("yfov_degrees")) {
         if (!key["yfov_degrees"].is_number()) throw std::invalid_argument(where + ": 'yfov_degrees' must be a number");
         const double degrees = key["yfov_degrees"].get<double>();
-        if (!(degrees > 0 && degrees < 180)) throw std::invalid_argument(where + ": 'yfov_degrees' must be in (0, 180)");
+        if (!(degrees > 0 && degrees < 180))
+          throw std::invalid_argument(where + ": 'yfov_degrees' must be in (0, 180)");
         c.yfov = float(degrees * std::numbers::pi / 180);
       }
       try {

@@ -42,7 +42,8 @@ int Walk(const std::string& pattern, Literal&& literal, Number&& number) {
 bool IsFramePattern(const std::string& path) { return path.find('%') != std::string::npos; }
 
 void CheckFramePattern(const std::string& pattern) {
-  const int numbers = Walk(pattern, [](char) {}, [](int) {});
+  const int numbers = Walk(
+      pattern, [](char) {}, [](int) {});
   if (numbers != 1)
     throw std::invalid_argument("the output pattern '" + pattern + "' must hold exactly one frame number (%d or %0Nd)");
 }

@@ -9,8 +9,8 @@
 #include <stdexcept>
 
 #include "penumbra/accel/embree_scene.h"
-#include "penumbra/render/methods.h"
 #include "penumbra/math/ratio.h"
+#include "penumbra/render/methods.h"
 #include "penumbra/temporal/filter_scale.h"
 #include "penumbra/temporal/jitter.h"
 #include "penumbra/util/timer.h"
@@ -72,8 +72,9 @@ bool SameSurface(const GBuffer& current, size_t i, const GBuffer& previous, size
 void TemporalOptions::Validate() const {
   const Method m = frame.method;
   if (m != Method::Ratio && m != Method::Stochastic && m != Method::AverageVisibility && m != Method::HardShadow)
-    throw std::invalid_argument("method '" + MethodName(m) +
-                                "' has no temporal accumulation (ratio, stochastic, average-visibility, hard-shadow do)");
+    throw std::invalid_argument(
+        "method '" + MethodName(m) +
+        "' has no temporal accumulation (ratio, stochastic, average-visibility, hard-shadow do)");
   if (m == Method::Ratio && frame.lightRatio == LightRatio::PerLight)
     throw std::invalid_argument("the per-light ratio has no temporal accumulation: use the summed ratio");
   if (frame.lighting.spp < 1) throw std::invalid_argument("spp must be at least 1");
@@ -81,7 +82,8 @@ void TemporalOptions::Validate() const {
   if (historyLimit < 0) throw std::invalid_argument("the history limit must be 0 (unlimited) or at least 1 frame");
   if (!(planeTolerance > 0 && std::isfinite(planeTolerance)))
     throw std::invalid_argument("the plane tolerance must be positive");
-  if (!(normalTolerance >= -1 && normalTolerance < 1)) throw std::invalid_argument("the normal tolerance must be in [-1, 1)");
+  if (!(normalTolerance >= -1 && normalTolerance < 1))
+    throw std::invalid_argument("the normal tolerance must be in [-1, 1)");
   if (!(shadingTolerance >= 0 && std::isfinite(shadingTolerance)))
     throw std::invalid_argument("the shading tolerance must be non-negative");
 }
@@ -132,12 +134,13 @@ const Image& TemporalRenderer::Render(const Scene& scene, const EmbreeScene& acc
     p[0] = e.x, p[1] = e.y, p[2] = e.z;
   }
   if (frame_ == 0) {
-    for (Image* h : {&history_.unshadowed, &history_.emitted, &history_.shadowedEstimate,
-                     &history_.unshadowedEstimate, &history_.method, &history_.moments})
+    for (Image* h : {&history_.unshadowed, &history_.emitted, &history_.shadowedEstimate, &history_.unshadowedEstimate,
+                     &history_.method, &history_.moments})
       Resize(*h, width, height);
     length_.assign(size_t(width) * height, 0.0f);
   } else if (shadingChanged_ || !SameView(camera, camera_)) {
-    Reproject(gbuffer_[previous], CameraProjection(camera_, width, height), CameraRays(camera, width, height), subpixel);
+    Reproject(gbuffer_[previous], CameraProjection(camera_, width, height), CameraRays(camera, width, height),
+              subpixel);
   }
   Accumulate();
   stats.AddPass("temporal_accumulate", MillisecondsSince(start));
@@ -172,9 +175,10 @@ void TemporalRenderer::Reproject(const GBuffer& previous, const CameraProjection
       const size_t i = g.Index(x, y);
       // Where this pixel's centre was: its sample's motion, less its sub-pixel offset
       // (history pixel (u, v) holds the box around (u + 1/2, v + 1/2)).
-      const auto raster = g.valid[i] ? projection.Raster(g.position[i])
-                                     : projection.RasterOfDirection(rays.Generate(float(x) + subpixel.x,
-                                                                                  float(y) + subpixel.y).direction);
+      const auto raster =
+          g.valid[i]
+              ? projection.Raster(g.position[i])
+              : projection.RasterOfDirection(rays.Generate(float(x) + subpixel.x, float(y) + subpixel.y).direction);
       Vec3f sum[Count] = {};
       float weightSum = 0, length = std::numeric_limits<float>::infinity();
       if (raster) {
@@ -209,8 +213,7 @@ void TemporalRenderer::Reproject(const GBuffer& previous, const CameraProjection
         Vec3f value{0};
         if (accepted && Resolved[h] && currentOf[h])
           value = Clamp(sum[h], h == 0 ? u : Neighbourhood(*currentOf[h], x, y));
-        else if (accepted)
-          value = sum[h];
+        else if (accepted) value = sum[h];
         float* p = to[h]->Data() + i * 3;
         p[0] = value.x, p[1] = value.y, p[2] = value.z;
       }
@@ -274,8 +277,8 @@ void TemporalRenderer::Compose(uint64_t seed, RenderStats& stats) {
       denoiser_.Denoise(g.Guides(), h.unshadowed, h.shadowedEstimate, h.unshadowedEstimate, seed, denoised_, wanted,
                         filterScale_.data());
     else
-      denoiser_.DenoiseShadowedOnly(g.Guides(), h.unshadowed, h.shadowedEstimate, h.unshadowedEstimate, seed, denoised_, wanted,
-                                    filterScale_.data());
+      denoiser_.DenoiseShadowedOnly(g.Guides(), h.unshadowed, h.shadowedEstimate, h.unshadowedEstimate, seed, denoised_,
+                                    wanted, filterScale_.data());
     for (const PassTiming& p : denoised_.timings.Passes("denoise_")) stats.AddPass(p.name, p.milliseconds);
   }
   const auto start = Clock::now();

@@ -35,15 +35,15 @@
 #include <vector>
 
 #include "penumbra/accel/embree_fwd.h"
-#include "penumbra/math/ray.h"
 #include "penumbra/denoise/denoiser.h"
 #include "penumbra/image/image.h"
+#include "penumbra/math/ray.h"
 #include "penumbra/render/camera.h"
 #include "penumbra/render/frame.h"
 #include "penumbra/render/gbuffer.h"
 #include "penumbra/render/lighting.h"
-#include "penumbra/util/render_stats.h"
 #include "penumbra/temporal/reprojection.h"
+#include "penumbra/util/render_stats.h"
 
 namespace penumbra {
 
@@ -51,11 +51,11 @@ struct TemporalOptions {
   // The method (ratio, stochastic, average-visibility or hard-shadow; summed light ratio),
   // its lighting pass (spp = N per frame, seed, sampler, ...) and the denoiser.
   FrameOptions frame;
-  bool jitter = true;        // false: every frame through the pixel centres
-  int historyLimit = 0;      // the longest history in frames; 0: unlimited (a still converges)
-  float planeTolerance = 0.02f;   // tangent-plane distance, relative to depth
-  float normalTolerance = 0.9f;   // least cosine between geometric normals
-  float shadingTolerance = 0.25f; // relative slack of the U neighbourhood test
+  bool jitter = true;              // false: every frame through the pixel centres
+  int historyLimit = 0;            // the longest history in frames; 0: unlimited (a still converges)
+  float planeTolerance = 0.02f;    // tangent-plane distance, relative to depth
+  float normalTolerance = 0.9f;    // least cosine between geometric normals
+  float shadingTolerance = 0.25f;  // relative slack of the U neighbourhood test
   // Throws std::invalid_argument for impossible values or an unsupported method.
   void Validate() const;
 };

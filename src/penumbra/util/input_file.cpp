@@ -113,7 +113,8 @@ std::vector<unsigned char> InputFile::Read(uint64_t count) {
     const ssize_t n = ::read(fd_, data.data() + done, size_t(std::min<uint64_t>(count - done, uint64_t(1) << 30)));
     if (n < 0 && errno == EINTR) continue;
     if (n < 0) throw InputError(path_, std::string("cannot read: ") + std::strerror(errno));
-    if (n == 0) throw InputError(path_, "ended after " + ByteCount(done) + " of " + ByteCount(count) + " (changed while read?)");
+    if (n == 0)
+      throw InputError(path_, "ended after " + ByteCount(done) + " of " + ByteCount(count) + " (changed while read?)");
     done += uint64_t(n);
   }
   return data;

@@ -39,8 +39,9 @@ void CheckOutputPath(const std::string& path) {
       throw InputError(path, "is a device, FIFO or other special file: penumbra writes only regular files");
     for (const TrackedInput& input : TrackedInputs())
       if (input.id == FileId{st.st_dev, st.st_ino})
-        throw InputError(path, input.path == path ? std::string("is an input of this run: writing it would replace it")
-                                                  : "is the input '" + input.path + "' of this run: writing it would replace it");
+        throw InputError(path, input.path == path
+                                   ? std::string("is an input of this run: writing it would replace it")
+                                   : "is the input '" + input.path + "' of this run: writing it would replace it");
   } else if (errno != ENOENT) {
     throw InputError(path, std::string("cannot write: ") + std::strerror(errno));
   }
@@ -148,8 +149,7 @@ void CommitAll(const std::vector<OutputFile*>& files) {
         const std::string& done = files[i]->Path();
         if (!replaced[i].backup.empty() && ::rename(replaced[i].backup.c_str(), done.c_str()) == 0)
           replaced[i].backup.clear();
-        else if (!replaced[i].existed)
-          ::unlink(done.c_str());
+        else if (!replaced[i].existed) ::unlink(done.c_str());
       }
       removeBackups();
       throw;

@@ -21,13 +21,16 @@ template <typename F>
 void ParallelForTiles(int width, int height, int size, F&& body) {
   const int tilesX = (width + size - 1) / size;
   const int count = TileCount(width, height, size);
-  tbb::parallel_for(tbb::blocked_range<int>(0, count, 1), [&](const tbb::blocked_range<int>& range) {
-    for (int t = range.begin(); t != range.end(); ++t) {
-      const int tx = t % tilesX, ty = t / tilesX;
-      const Tile tile{t, tx * size, ty * size, std::min(width, (tx + 1) * size), std::min(height, (ty + 1) * size)};
-      body(tile);
-    }
-  }, tbb::simple_partitioner());
+  tbb::parallel_for(
+      tbb::blocked_range<int>(0, count, 1),
+      [&](const tbb::blocked_range<int>& range) {
+        for (int t = range.begin(); t != range.end(); ++t) {
+          const int tx = t % tilesX, ty = t / tilesX;
+          const Tile tile{t, tx * size, ty * size, std::min(width, (tx + 1) * size), std::min(height, (ty + 1) * size)};
+          body(tile);
+        }
+      },
+      tbb::simple_partitioner());
 }
 
 }  // namespace penumbra

@@ -27,7 +27,8 @@ void* MapHugePages(size_t size) {
   if (map == MAP_FAILED) throw std::bad_alloc();
   const uintptr_t begin = uintptr_t(map), aligned = RoundUp(begin, HugePageBytes);
   if (aligned > begin) munmap(map, aligned - begin);
-  if (const size_t tail = begin + mapped - (aligned + size); tail > 0) munmap(reinterpret_cast<void*>(aligned + size), tail);
+  if (const size_t tail = begin + mapped - (aligned + size); tail > 0)
+    munmap(reinterpret_cast<void*>(aligned + size), tail);
   void* block = reinterpret_cast<void*>(aligned);
   madvise(block, size, MADV_HUGEPAGE);  // advice only: failure leaves ordinary pages
   return block;

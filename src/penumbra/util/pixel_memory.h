@@ -36,7 +36,9 @@ struct PixelAllocator {
   }
   void deallocate(T* p, size_t n) noexcept { FreePixelMemory(p, n * sizeof(T)); }
   template <class U>
-  bool operator==(const PixelAllocator<U>&) const noexcept { return true; }
+  bool operator==(const PixelAllocator<U>&) const noexcept {
+    return true;
+  }
 };
 
 // A std::vector whose large buffers live on huge pages.

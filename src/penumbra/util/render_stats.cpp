@@ -46,7 +46,8 @@ std::string RenderStats::ToJson() const {
                {"total", cameraRays + shadowRays},
                {"per_second", seconds > 0 ? double(cameraRays + shadowRays) / seconds : 0.0},
                {"shadow_per_second_in_embree",
-                shadowTraceThreadMs > 0 ? double(shadowRays) / (shadowTraceThreadMs / 1000) * std::max(threads, 1) : 0.0}};
+                shadowTraceThreadMs > 0 ? double(shadowRays) / (shadowTraceThreadMs / 1000) * std::max(threads, 1)
+                                        : 0.0}};
   j["shadow_trace_thread_ms"] = shadowTraceThreadMs;
   if (tileLights > 0) j["tile_light_culling"] = {{"tile_lights", tileLights}, {"culled", culledTileLights}};
   return j.dump(2) + "\n";
@@ -58,8 +59,8 @@ std::string RenderStats::Summary() const {
   char buf[256];
   std::string samples = spp > 0 ? ", " + std::to_string(spp) + " spp" : "";
   if (frames > 1) samples += " x " + std::to_string(frames) + " frames";
-  std::snprintf(buf, sizeof buf, "%s %dx%d%s: %.3f s, %.1f M rays (%.1f M shadow), %.1f M rays/s", method.c_str(), width,
-                height, samples.c_str(), seconds, rays / 1e6, double(shadowRays) / 1e6,
+  std::snprintf(buf, sizeof buf, "%s %dx%d%s: %.3f s, %.1f M rays (%.1f M shadow), %.1f M rays/s", method.c_str(),
+                width, height, samples.c_str(), seconds, rays / 1e6, double(shadowRays) / 1e6,
                 seconds > 0 ? rays / seconds / 1e6 : 0);
   return buf;
 }

@@ -63,7 +63,7 @@ SimdIsa DefaultSimdIsa() {
     const auto isa = ParseSimdIsa(env);
     if (!isa) {
       Warn(std::string("PENUMBRA_ISA='") + env + "' is not one of avx512, avx2, sse4, scalar; using " +
-                 SimdIsaName(best));
+           SimdIsaName(best));
       return best;
     }
     if (!IsSimdIsaSupported(*isa)) {

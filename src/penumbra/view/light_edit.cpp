@@ -72,7 +72,8 @@ Scene ApplyLightEdits(const Scene& loaded, const std::vector<LightEdit>& edits) 
   for (size_t l = 0; l < edits.size(); ++l) {
     const LightEdit& edit = edits[l];
     const PolygonLight& light = loaded.lights[l];
-    if (!(edit.scale > 0) || !std::isfinite(edit.scale)) throw std::invalid_argument("a light's scale must be positive");
+    if (!(edit.scale > 0) || !std::isfinite(edit.scale))
+      throw std::invalid_argument("a light's scale must be positive");
     if (!(edit.intensity >= 0) || !std::isfinite(edit.intensity) || !IsFinite(edit.colour) ||
         std::min({edit.colour.x, edit.colour.y, edit.colour.z}) < 0)
       throw std::invalid_argument("a light's colour and intensity must be finite and not negative");

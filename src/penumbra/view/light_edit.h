@@ -16,11 +16,11 @@
 namespace penumbra {
 
 struct LightEdit {
-  Vec3f translation{0};     // world units
-  float yawDegrees = 0;     // about world +y through the centroid
-  float pitchDegrees = 0;   // about world +x through the centroid, before the yaw
-  float scale = 1;          // about the centroid (> 0)
-  Vec3f colour{1};          // radiance = colour x intensity (colour in [0, 1])
+  Vec3f translation{0};    // world units
+  float yawDegrees = 0;    // about world +y through the centroid
+  float pitchDegrees = 0;  // about world +x through the centroid, before the yaw
+  float scale = 1;         // about the centroid (> 0)
+  Vec3f colour{1};         // radiance = colour x intensity (colour in [0, 1])
   float intensity = 1;
 
   bool operator==(const LightEdit& other) const;  // field by field, exactly

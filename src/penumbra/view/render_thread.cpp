@@ -2,8 +2,8 @@
 
 #include <exception>
 
-#include "penumbra/view/view_renderer.h"
 #include "penumbra/util/timer.h"
+#include "penumbra/view/view_renderer.h"
 
 namespace penumbra {
 
@@ -68,8 +68,7 @@ void RenderThread::Run() {
         mailbox_.Recycle(std::move(frame));
         continue;
       }
-      frame->latencyMs =
-          MillisecondsSince(handedOver);
+      frame->latencyMs = MillisecondsSince(handedOver);
       mailbox_.Post(std::move(frame));
       ++posted;
       if (posted_) posted_();

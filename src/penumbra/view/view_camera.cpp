@@ -32,10 +32,7 @@ Vec3f Turn(Vec3f offset, float azimuth, float elevation) {
 }  // namespace
 
 ViewCamera::ViewCamera(const Camera& camera, float pivotDistance)
-    : exact_(camera),
-      eye_(camera.position),
-      target_(camera.position + camera.forward * pivotDistance),
-      up_(camera.up),
+    : exact_(camera), eye_(camera.position), target_(camera.position + camera.forward * pivotDistance), up_(camera.up),
       yfov_(camera.yfov) {}
 
 Camera ViewCamera::Get() const {

@@ -61,7 +61,8 @@ void ViewRenderer::Restart(const ViewState& state, ViewChange change) {
   }
   if (change == ViewChange::Rebuild || !temporal_ || !last_) {
     temporal_.reset();
-    if (IsTemporal(state.settings.method)) temporal_ = std::make_unique<TemporalRenderer>(ViewTemporalOptions(state.settings));
+    if (IsTemporal(state.settings.method))
+      temporal_ = std::make_unique<TemporalRenderer>(ViewTemporalOptions(state.settings));
   } else if (temporal_) {
     temporal_->Reset();
   }
@@ -151,8 +152,7 @@ bool ViewRenderer::Render(const ViewState& state, ViewFrame& frame, bool reshow)
   ToDisplay(shown, DisplayKindOf(showAov ? wanted : ViewAov::Colour), state.settings.exposure, frame.display);
   frame.linear = shown;
   frame.colour = image_;
-  frame.stats.AddPass("view_encode",
-                      MillisecondsSince(encodeStart));
+  frame.stats.AddPass("view_encode", MillisecondsSince(encodeStart));
   frame.accumulated = accumulated_;
   frame.rendered = render;
   frame.milliseconds = MillisecondsSince(start);

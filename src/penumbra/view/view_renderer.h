@@ -18,24 +18,24 @@
 #include "penumbra/accel/embree_scene.h"
 #include "penumbra/image/image.h"
 #include "penumbra/render/gbuffer.h"
-#include "penumbra/util/render_stats.h"
 #include "penumbra/temporal/temporal_renderer.h"
+#include "penumbra/util/render_stats.h"
 #include "penumbra/view/display_image.h"
 #include "penumbra/view/view_state.h"
 
 namespace penumbra {
 
 struct ViewFrame {
-  DisplayImage display;     // what the window shows
-  Image linear;             // the shown buffer, linear (`E` writes it)
-  Image colour;             // the method's image, linear (`P`, --screenshot: as displayed)
-  uint64_t index = 0;       // frames rendered by this renderer, 0-based
-  int accumulated = 0;      // frames in the current accumulation (1 after a restart)
-  bool rendered = false;    // false: only re-encoded (a display change)
+  DisplayImage display;        // what the window shows
+  Image linear;                // the shown buffer, linear (`E` writes it)
+  Image colour;                // the method's image, linear (`P`, --screenshot: as displayed)
+  uint64_t index = 0;          // frames rendered by this renderer, 0-based
+  int accumulated = 0;         // frames in the current accumulation (1 after a restart)
+  bool rendered = false;       // false: only re-encoded (a display change)
   bool lightsChanged = false;  // the first frame after a light edit
-  double latencyMs = 0;     // from the hand-over of its state (RenderThread) to its post
-  RenderStats stats;        // this frame's passes
-  double milliseconds = 0;  // wall time of the frame, encoding included
+  double latencyMs = 0;        // from the hand-over of its state (RenderThread) to its post
+  RenderStats stats;           // this frame's passes
+  double milliseconds = 0;     // wall time of the frame, encoding included
 };
 
 // The temporal options of a view's settings: those of `penumbra render --method M --frames K`

@@ -19,9 +19,10 @@ std::optional<ViewMethod> ParseViewMethod(const std::string& name) {
 }
 
 std::optional<ViewAov> ParseViewAov(const std::string& name) {
-  static const char* const names[ViewAovCount] = {"colour",        "u",        "ratio-raw", "ratio-denoised",
-                                                  "noise",         "filter-radius", "probabilities", "history",
-                                                  "albedo",        "normal",   "depth"};
+  static const char* const names[ViewAovCount] = {"colour",         "u",       "ratio-raw",
+                                                  "ratio-denoised", "noise",   "filter-radius",
+                                                  "probabilities",  "history", "albedo",
+                                                  "normal",         "depth"};
   for (int k = 0; k < ViewAovCount; ++k)
     if (name == names[k]) return ViewAov(k);
   return std::nullopt;
@@ -73,8 +74,10 @@ void ParseSettings(const json& set, ScriptEvent& e) {
   for (const auto& [key, value] : set.items()) {
     if (key == "method") {
       e.method = value.is_string() ? ParseViewMethod(value.get<std::string>()) : std::nullopt;
-      if (!e.method) throw std::invalid_argument("'method' must be ratio, stochastic, average-visibility, hard-shadow, "
-                                                 "analytic or reference");
+      if (!e.method)
+        throw std::invalid_argument(
+            "'method' must be ratio, stochastic, average-visibility, hard-shadow, "
+            "analytic or reference");
     } else if (key == "aov") {
       e.aov = value.is_string() ? ParseViewAov(value.get<std::string>()) : std::nullopt;
       if (!e.aov) throw std::invalid_argument("'aov' is not a known AOV (docs/viewer.md)");

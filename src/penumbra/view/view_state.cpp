@@ -61,8 +61,7 @@ ViewChange ClassifyChange(const ViewState& before, const ViewState& after) {
           ScaledSize(after.width, after.height, b.resolutionScale))
     return ViewChange::Rebuild;
   // What the accumulation depends on.
-  if (!(before.camera == after.camera) || LightsChanged(before, after))
-    return ViewChange::Restart;
+  if (!(before.camera == after.camera) || LightsChanged(before, after)) return ViewChange::Restart;
   if (a.aov != b.aov || a.exposure != b.exposure) return ViewChange::Display;
   return ViewChange::None;
 }
