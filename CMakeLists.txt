@@ -142,8 +142,11 @@ target_include_directories(penumbra_lib PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURC
                                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # The SIMD kernels repeat the scalar reference's float operations in its order; no fused
 # multiply-adds (AVX2, AVX-512) so that they round alike (tests/render/analytic_simd_test.cpp).
+# The denoiser's loops are compiled for AVX-512, AVX2 and the baseline (target_clones): the
+# same, so that every clone gives the same bits.
 set_source_files_properties(src/penumbra/render/analytic_simd.cpp src/penumbra/render/sampling_simd.cpp
   src/penumbra/render/edge_pixels.cpp src/penumbra/render/gbuffer_simd.cpp
+  src/penumbra/denoise/bilateral.cpp src/penumbra/denoise/noise_estimate.cpp src/penumbra/denoise/denoiser.cpp
   PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(penumbra_lib PUBLIC
   embree TBB::tbb OpenEXR::OpenEXR PNG::PNG TinyGLTF::TinyGLTF

@@ -379,12 +379,12 @@ template <int C>
   }
 }
 
-// One entry per plane count, compiled for AVX2 too where the compiler can dispatch at run
-// time: the same IEEE operations on 8 lanes instead of 4 (no FMA: -std=c++20 does not
-// contract a·b + c), so either clone gives the same bits.
+// One entry per plane count, compiled for AVX-512 and AVX2 too where the compiler can dispatch
+// at run time: the same IEEE operations on 16 or 8 lanes instead of 4 (no fused multiply-adds:
+// this file is compiled with -ffp-contract=off), so every clone gives the same bits.
 #if defined(__x86_64__) && defined(__has_attribute)
 #if __has_attribute(target_clones)
-#define PENUMBRA_DENOISE_CLONES __attribute__((target_clones("avx2", "default")))
+#define PENUMBRA_DENOISE_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #endif
 #endif
 #ifndef PENUMBRA_DENOISE_CLONES

@@ -26,10 +26,11 @@ using denoise_detail::SelectBits;
 // The fused filter and composite pass works on tiles this size, the largest the filter takes.
 constexpr int TileSize = TileFilter::MaxTile;
 
-// Compiled for AVX2 too where the compiler can dispatch at run time (the same bits).
+// Compiled for AVX-512 and AVX2 too where the compiler can dispatch at run time (the same bits:
+// no fused multiply-adds, -ffp-contract=off).
 #if defined(__x86_64__) && defined(__has_attribute)
 #if __has_attribute(target_clones)
-#define PENUMBRA_COMPOSITE_CLONES __attribute__((target_clones("avx2", "default")))
+#define PENUMBRA_COMPOSITE_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #endif
 #endif
 #ifndef PENUMBRA_COMPOSITE_CLONES

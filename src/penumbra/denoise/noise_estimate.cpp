@@ -193,11 +193,12 @@ static_assert(Block == 8);
   }
 }
 
-// Compiled for AVX2 too where the compiler can dispatch at run time: the same IEEE
-// operations on 8 lanes (no FMA under -std=c++20), so either clone gives the same bits.
+// Compiled for AVX-512 and AVX2 too where the compiler can dispatch at run time: the same IEEE
+// operations on wider vectors (no fused multiply-adds: -ffp-contract=off), so every clone
+// gives the same bits.
 #if defined(__x86_64__) && defined(__has_attribute)
 #if __has_attribute(target_clones)
-#define PENUMBRA_NOISE_CLONES __attribute__((target_clones("avx2", "default")))
+#define PENUMBRA_NOISE_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #endif
 #endif
 #ifndef PENUMBRA_NOISE_CLONES
