@@ -29,7 +29,7 @@ namespace {
 
 constexpr int TileSize = LightingTileSize;
 constexpr int ConditionedTries = 8;  // K of the conditioned lobe samplers
-constexpr int SampleBatch = 64;      // shadow rays per pixel traced at once (at most)
+constexpr int SampleBatch = 64;      // shadow rays per pixel traced at once, at most (the SIMD sampling: one)
 
 // The outputs, in LightingBuffers' order.
 enum Output { U, UN, SN, PerLightRatio, AverageVisibility, HardShadow, Probabilities, OutputCount };
