@@ -1,28 +1,21 @@
 #pragma once
 // Branch-free exp and log2 for the denoiser's inner loops: plain float arithmetic and bit
 // casts, so that the compiler vectorises them, and the same bits on every thread and in
-// vector and scalar code alike (no libm call, no FMA contraction under -std=c++20).
+// vector and scalar code alike (no libm call; no FMA: the denoiser's files are compiled with
+// -ffp-contract=off).
 
 #include <bit>
 #include <cstdint>
 
+#include "penumbra/math/lane_select.h"
+
 namespace penumbra::denoise_detail {
 
-// v where keep is true, else +0. Integer masking, not ?: — GCC 12 (with the default
-// -ftrapping-math) will not if-convert a ?: whose arms it has sunk float arithmetic into,
-// and then does not vectorise the loop.
-inline float KeepIf(bool keep, float v) {
-  return std::bit_cast<float>(std::bit_cast<uint32_t>(v) & (0u - uint32_t(keep)));
-}
-
-// All ones where keep, else 0: a lane mask for the bit selects below.
-inline uint32_t LaneMask(bool keep) { return 0u - uint32_t(keep); }
-// v where mask is all ones, else +0.
-inline float KeepBits(uint32_t mask, float v) { return std::bit_cast<float>(std::bit_cast<uint32_t>(v) & mask); }
-// a where mask is all ones, else b.
-inline float SelectBits(uint32_t mask, float a, float b) {
-  return std::bit_cast<float>((std::bit_cast<uint32_t>(a) & mask) | (std::bit_cast<uint32_t>(b) & ~mask));
-}
+// The bit selects (math/lane_select.h), under the names the denoiser's files use.
+using ::penumbra::KeepBits;
+using ::penumbra::KeepIf;
+using ::penumbra::LaneMask;
+using ::penumbra::SelectBits;
 
 // e^x for x <= 0, relative error below 6e-5 (measured over [-87, 0]: a degree-4
 // polynomial after reducing to |y| <= ln(2)/2) — plenty for filter weights; exactly 0 for

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "penumbra/accel/embree_scene.h"
+#include "penumbra/math/lane_select.h"
 #include "penumbra/math/ratio.h"
 #include "penumbra/math/rng.h"
 #include "penumbra/render/analytic.h"
@@ -137,6 +138,55 @@ struct ScalarMis {
   ScalarMis& operator=(const ScalarMis&) = delete;
 };
 
+// The per-pixel sums of the SIMD path, over a tile's n pixels, at the lit ones (lit[k] = 1): bit
+// selects, so that the loops vectorise (math/lane_select.h), and __restrict parameters, which
+// GCC honours where it ignores them on local pointers. Each is the scalar path's ?: exactly.
+
+// The probabilities AOV's weights: Y(U_l) and Y(U_l) P_brdf.
+void AddLobeWeights(size_t n, const float* __restrict lit, const float* __restrict ur, const float* __restrict ug,
+                    const float* __restrict ub, const float* __restrict lobe, float* __restrict lobeSum,
+                    float* __restrict weightSum) {
+  for (size_t k = 0; k < n; ++k) {
+    const uint32_t add = LaneMask(lit[k] > 0);
+    const float weight = Luminance(Vec3f{ur[k], ug[k], ub[k]});
+    lobeSum[k] = SelectBits(add, lobeSum[k] + weight * lobe[k], lobeSum[k]);
+    weightSum[k] = SelectBits(add, weightSum[k] + weight, weightSum[k]);
+  }
+}
+
+// One sample index: a ray is cast at the lit pixels and counts for U_N where it hits the light
+// (hit > 0); hitMask = 1 there, weight = 1 / pdf.
+void AddHits(size_t n, const float* __restrict lit, const float* __restrict hit, const float* __restrict pdf,
+             const float* __restrict vr, const float* __restrict vg, const float* __restrict vb,
+             uint32_t* __restrict raysCast, uint32_t* __restrict raysHit, float* __restrict hitMask,
+             float* __restrict weight, float* __restrict unR, float* __restrict unG, float* __restrict unB,
+             float* __restrict hitWeight) {
+  for (size_t k = 0; k < n; ++k) {
+    const bool cast = lit[k] > 0, hits = cast & (hit[k] > 0);
+    const uint32_t add = LaneMask(hits);
+    raysCast[k] += uint32_t(cast);
+    raysHit[k] += uint32_t(hits);
+    weight[k] = 1 / pdf[k];
+    hitMask[k] = KeepIf(hits, 1.0f);
+    unR[k] = SelectBits(add, unR[k] + vr[k], unR[k]);
+    unG[k] = SelectBits(add, unG[k] + vg[k], unG[k]);
+    unB[k] = SelectBits(add, unB[k] + vb[k], unB[k]);
+    hitWeight[k] = SelectBits(add, hitWeight[k] + weight[k], hitWeight[k]);
+  }
+}
+
+// One channel of a light's share: U_l, and U_N and S_N over spp.
+void AddShare(size_t n, const float* __restrict lit, const float* __restrict u, const float* __restrict un,
+              const float* __restrict sn, float inverseSpp, float* __restrict sumU, float* __restrict sumUN,
+              float* __restrict sumSN) {
+  for (size_t k = 0; k < n; ++k) {
+    const uint32_t add = LaneMask(lit[k] > 0);
+    sumU[k] = SelectBits(add, sumU[k] + u[k], sumU[k]);
+    sumUN[k] = SelectBits(add, sumUN[k] + un[k] * inverseSpp, sumUN[k]);
+    sumSN[k] = SelectBits(add, sumSN[k] + sn[k] * inverseSpp, sumSN[k]);
+  }
+}
+
 // lit[k] = 1 where U_l > 0 (in some channel), else 0.
 void MarkLitPixels(TileWork& w) {
   const size_t n = w.pixel.size();
@@ -223,21 +273,13 @@ void SampleLightSimd(const PassInputs& in, const SamplingLight& light, uint32_t 
     SetSamplingPointsSimd(isa, w.points, w.simdPoints, w.samplingPoints);
     w.samplingPointsSet = true;
   }
-  const float* __restrict lit = w.lit.data();
+  const float* lit = w.lit.data();
   if (first == 0) {
     SetupSamplingSimd(isa, w.samplingPoints, light, w.simdTerms.diffuseIntegral.data(),
                       w.simdTerms.specularIntegral.data(), w.samplingSetup);
-    const float* __restrict lobe = w.samplingSetup[SamplingSetup::LobeProbability];
-    const float* __restrict ur = w.simdTerms.unshadowed[0].data();
-    const float* __restrict ug = w.simdTerms.unshadowed[1].data();
-    const float* __restrict ub = w.simdTerms.unshadowed[2].data();
-    float* __restrict lobeSum = w.lobeProbabilitySum.data();
-    float* __restrict weightSum = w.weightSum.data();
-    for (size_t k = 0; k < n; ++k) {
-      const float weight = Luminance(Vec3f{ur[k], ug[k], ub[k]});
-      lobeSum[k] = lit[k] > 0 ? lobeSum[k] + weight * lobe[k] : lobeSum[k];
-      weightSum[k] = lit[k] > 0 ? weightSum[k] + weight : weightSum[k];
-    }
+    AddLobeWeights(n, lit, w.simdTerms.unshadowed[0].data(), w.simdTerms.unshadowed[1].data(),
+                   w.simdTerms.unshadowed[2].data(), w.samplingSetup[SamplingSetup::LobeProbability],
+                   w.lobeProbabilitySum.data(), w.weightSum.data());
   }
   w.samplingNumbers.Resize(PaddedSimdCount(n));
   SamplingNumbers& u = w.samplingNumbers;
@@ -247,18 +289,12 @@ void SampleLightSimd(const PassInputs& in, const SamplingLight& light, uint32_t 
   w.sampleWeight.resize(n);
   if (w.sampleRays.size() < n) w.sampleRays.resize(n);
   if (w.sampleOwner.size() < n) w.sampleOwner.resize(n);
-  float* __restrict unR = w.unshadowedEstimate[0].data();
-  float* __restrict unG = w.unshadowedEstimate[1].data();
-  float* __restrict unB = w.unshadowedEstimate[2].data();
-  float* __restrict snR = w.shadowedEstimate[0].data();
-  float* __restrict snG = w.shadowedEstimate[1].data();
-  float* __restrict snB = w.shadowedEstimate[2].data();
-  float* __restrict hitWeight = w.hitWeight.data();
-  float* __restrict visibleWeight = w.visibleWeight.data();
-  float* __restrict sampleHit = w.sampleHit.data();
-  float* __restrict sampleWeight = w.sampleWeight.data();
-  uint32_t* __restrict raysCast = w.raysCast.data();
-  uint32_t* __restrict raysHit = w.raysHit.data();
+  float* snR = w.shadowedEstimate[0].data();
+  float* snG = w.shadowedEstimate[1].data();
+  float* snB = w.shadowedEstimate[2].data();
+  float* visibleWeight = w.visibleWeight.data();
+  const float* sampleHit = w.sampleHit.data();
+  const float* sampleWeight = w.sampleWeight.data();
   for (int j = first; j < last; ++j) {
     const uint32_t index = in.options.firstSample + uint32_t(j);
     in.sampler.Get1D(w.pixelX.data(), w.pixelY.data(), n, l, index, 0, u.strategy.data());
@@ -266,23 +302,12 @@ void SampleLightSimd(const PassInputs& in, const SamplingLight& light, uint32_t 
     SampleShadowRaysSimd(isa, w.samplingPoints, light, w.samplingSetup, u, w.samplingResults);
     ShadowRayEndsSimd(isa, w.points, w.samplingResults, w.rayEnds);
     // U_N's sums: a ray is cast where U_l > 0 and counts where it hits the light.
-    const float* __restrict hit = r.hit.data();
-    const float* __restrict pdf = r.pdf.data();
-    const float* __restrict vr = r.valueR.data();
-    const float* __restrict vg = r.valueG.data();
-    const float* __restrict vb = r.valueB.data();
-    for (size_t k = 0; k < n; ++k) {
-      const bool cast = lit[k] > 0, hits = cast && hit[k] > 0;
-      raysCast[k] += cast ? 1u : 0u;
-      raysHit[k] += hits ? 1u : 0u;
-      const float weight = 1 / pdf[k];
-      sampleHit[k] = hits ? 1.0f : 0.0f;
-      sampleWeight[k] = weight;
-      unR[k] = hits ? unR[k] + vr[k] : unR[k];
-      unG[k] = hits ? unG[k] + vg[k] : unG[k];
-      unB[k] = hits ? unB[k] + vb[k] : unB[k];
-      hitWeight[k] = hits ? hitWeight[k] + weight : hitWeight[k];
-    }
+    const float* vr = r.valueR.data();
+    const float* vg = r.valueG.data();
+    const float* vb = r.valueB.data();
+    AddHits(n, lit, r.hit.data(), r.pdf.data(), vr, vg, vb, w.raysCast.data(), w.raysHit.data(), w.sampleHit.data(),
+            w.sampleWeight.data(), w.unshadowedEstimate[0].data(), w.unshadowedEstimate[1].data(),
+            w.unshadowedEstimate[2].data(), w.hitWeight.data());
     // The rays of the hits, in pixel order.
     size_t count = 0;
     for (size_t k = 0; k < n; ++k) {
@@ -694,21 +719,10 @@ void AddHardShadowRays(const PolygonLight& light, TileWork& w) {
 void AddLightShare(const PassInputs& in, TileWork& w) {
   const size_t n = w.pixel.size();
   const float inverseSpp = 1.0f / float(in.spp);
-  const float* __restrict lit = w.lit.data();
-  for (int c = 0; c < 3; ++c) {
-    const float* __restrict u = w.simdTerms.unshadowed[c].data();
-    const float* __restrict un = w.unshadowedEstimate[c].data();
-    const float* __restrict sn = w.shadowedEstimate[c].data();
-    float* __restrict sumU = w.sums[U][c].data();
-    float* __restrict sumUN = w.sums[UN][c].data();
-    float* __restrict sumSN = w.sums[SN][c].data();
-    for (size_t k = 0; k < n; ++k) {
-      const bool add = lit[k] > 0;
-      sumU[k] = add ? sumU[k] + u[k] : sumU[k];
-      sumUN[k] = add ? sumUN[k] + un[k] * inverseSpp : sumUN[k];
-      sumSN[k] = add ? sumSN[k] + sn[k] * inverseSpp : sumSN[k];
-    }
-  }
+  const float* lit = w.lit.data();
+  for (int c = 0; c < 3; ++c)
+    AddShare(n, lit, w.simdTerms.unshadowed[c].data(), w.unshadowedEstimate[c].data(), w.shadowedEstimate[c].data(),
+             inverseSpp, w.sums[U][c].data(), w.sums[UN][c].data(), w.sums[SN][c].data());
   if (!in.perLightOutputs) return;
   auto at = [](const auto& planes, size_t k) { return Vec3f{planes[0][k], planes[1][k], planes[2][k]}; };
   auto add = [](Planes& planes, size_t k, Vec3f v) {
