@@ -187,6 +187,25 @@ void AddShare(size_t n, const float* __restrict lit, const float* __restrict u, 
   }
 }
 
+// The rays of the hits (hitMask = 1), in pixel order, and their pixels; returns their count.
+// Every pixel's ray is written at the next free slot and kept where it hit: no branch.
+size_t CompactRays(size_t n, const float* __restrict hitMask, const ShadowRayEnds& ends, const SamplingResults& r,
+                   Ray* __restrict rays, uint32_t* __restrict owner) {
+  const float *ox = ends.ox.data(), *oy = ends.oy.data(), *oz = ends.oz.data(), *tfar = ends.tfar.data();
+  const float *wx = r.wx.data(), *wy = r.wy.data(), *wz = r.wz.data();
+  size_t count = 0;
+  for (size_t k = 0; k < n; ++k) {
+    Ray& ray = rays[count];
+    ray.origin = {ox[k], oy[k], oz[k]};
+    ray.tnear = 0;
+    ray.direction = {wx[k], wy[k], wz[k]};
+    ray.tfar = tfar[k];
+    owner[count] = uint32_t(k);
+    count += hitMask[k] > 0 ? 1 : 0;
+  }
+  return count;
+}
+
 // lit[k] = 1 where U_l > 0 (in some channel), else 0.
 void MarkLitPixels(TileWork& w) {
   const size_t n = w.pixel.size();
@@ -308,17 +327,7 @@ void SampleLightSimd(const PassInputs& in, const SamplingLight& light, uint32_t 
     AddHits(n, lit, r.hit.data(), r.pdf.data(), vr, vg, vb, w.raysCast.data(), w.raysHit.data(), w.sampleHit.data(),
             w.sampleWeight.data(), w.unshadowedEstimate[0].data(), w.unshadowedEstimate[1].data(),
             w.unshadowedEstimate[2].data(), w.hitWeight.data());
-    // The rays of the hits, in pixel order.
-    size_t count = 0;
-    for (size_t k = 0; k < n; ++k) {
-      if (!(sampleHit[k] > 0)) continue;
-      Ray& ray = w.sampleRays[count];
-      ray.origin = {ends.ox[k], ends.oy[k], ends.oz[k]};
-      ray.tnear = 0;
-      ray.direction = {r.wx[k], r.wy[k], r.wz[k]};
-      ray.tfar = ends.tfar[k];
-      w.sampleOwner[count++] = uint32_t(k);
-    }
+    const size_t count = CompactRays(n, sampleHit, ends, r, w.sampleRays.data(), w.sampleOwner.data());
     w.samplingMs += MillisecondsSince(t0);
     TraceRays(in.accel, in.options, tile, std::span<const Ray>(w.sampleRays.data(), count), w.occluded, w);
     // S_N's sums: the hits whose ray reached the light.
