@@ -69,7 +69,8 @@ struct TileWork {
   std::vector<float> lit;
   Planes unshadowedEstimate, shadowedEstimate;
   std::vector<float> hitWeight, visibleWeight, hardVisibility;
-  // Per pixel, for one sample index of the SIMD sampling: 1 where its ray was cast, and 1 / pdf.
+  // Per pixel, for one sample index of the SIMD sampling: 1 where the sample hit the light (its
+  // ray is traced), and 1 / pdf.
   std::vector<float> sampleHit, sampleWeight;
   std::vector<Ray> sampleRays;  // the hits' rays, in pixel order ([0, count) in use)
   std::vector<uint32_t> sampleOwner;
