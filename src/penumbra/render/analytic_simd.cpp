@@ -493,30 +493,23 @@ void AnalyticPoints::Set(size_t i, const AnalyticShader& s) {
 
 void AnalyticPoints::Pad() { PadFields(field, count); }
 
-void SurfacePoints::Gather(const GBuffer& g, std::span<const uint32_t> pixels) {
-  count = pixels.size();
-  for (auto& f : field) f.resize(PaddedSimdCount(count));
-  // Field by field: each loop reads one G-buffer plane and writes one array.
-  auto vectors = [&](const PixelVector<Vec3f>& plane, Field x) {
-    float* fx = field[x].data();
-    float* fy = field[x + 1].data();
-    float* fz = field[x + 2].data();
-    for (size_t k = 0; k < count; ++k) {
-      const Vec3f v = plane[pixels[k]];
-      fx[k] = v.x;
-      fy[k] = v.y;
-      fz[k] = v.z;
-    }
-  };
-  vectors(g.position, Px);
-  vectors(g.geometricNormal, Ngx);
-  vectors(g.shadingNormal, Nsx);
-  vectors(g.wo, Wox);
-  float* alpha = field[Alpha].data();
-  float* rgb[9];
-  for (int c = 0; c < 9; ++c) rgb[c] = field[DiffuseR + c].data();
-  for (size_t k = 0; k < count; ++k) {
-    const BsdfParams& b = g.bsdf[pixels[k]];
+namespace {
+
+// The planes' records of the n consecutive pixels from 'first' into fields x, y, z (and, for
+// the BSDF, into its ten fields): copies in loops that vectorise, since the pixels are
+// contiguous (__restrict parameters: GCC ignores it on local pointers).
+void DeinterleaveVectors(size_t n, const float* __restrict from, float* __restrict x, float* __restrict y,
+                         float* __restrict z) {
+  for (size_t k = 0; k < n; ++k) {
+    x[k] = from[3 * k];
+    y[k] = from[3 * k + 1];
+    z[k] = from[3 * k + 2];
+  }
+}
+
+void DeinterleaveBsdf(size_t n, const BsdfParams* __restrict from, float* __restrict alpha, float* const* rgb) {
+  for (size_t k = 0; k < n; ++k) {
+    const BsdfParams& b = from[k];
     alpha[k] = b.alpha;
     const Vec3f colours[3] = {b.diffuse, b.f0, b.f90};
     for (int c = 0; c < 3; ++c) {
@@ -524,6 +517,33 @@ void SurfacePoints::Gather(const GBuffer& g, std::span<const uint32_t> pixels) {
       rgb[3 * c + 1][k] = colours[c].y;
       rgb[3 * c + 2][k] = colours[c].z;
     }
+  }
+}
+
+}  // namespace
+
+void SurfacePoints::Gather(const GBuffer& g, std::span<const uint32_t> pixels) {
+  count = pixels.size();
+  for (auto& f : field) f.resize(PaddedSimdCount(count));
+  float* rgb[9];
+  for (int c = 0; c < 9; ++c) rgb[c] = field[DiffuseR + c].data();
+  // Run by run of consecutive pixels (a tile's rows, where every pixel is a surface).
+  for (size_t begin = 0; begin < count;) {
+    size_t end = begin + 1;
+    while (end < count && pixels[end] == pixels[end - 1] + 1) ++end;
+    const size_t n = end - begin, first = pixels[begin];
+    const auto vectors = [&](const PixelVector<Vec3f>& plane, Field x) {
+      DeinterleaveVectors(n, &plane[first].x, field[x].data() + begin, field[x + 1].data() + begin,
+                          field[x + 2].data() + begin);
+    };
+    vectors(g.position, Px);
+    vectors(g.geometricNormal, Ngx);
+    vectors(g.shadingNormal, Nsx);
+    vectors(g.wo, Wox);
+    float* at[9];
+    for (int c = 0; c < 9; ++c) at[c] = rgb[c] + begin;
+    DeinterleaveBsdf(n, &g.bsdf[first], field[Alpha].data() + begin, at);
+    begin = end;
   }
   PadFields(field, count);
 }
