@@ -72,7 +72,7 @@ set(PENUMBRA_SOURCES
   src/penumbra/image/metrics.cpp
   src/penumbra/image/srgb.cpp
   src/penumbra/image/ssim.cpp
-  src/penumbra/lights/polygon_light.cpp
+  src/penumbra/lights/area_light.cpp
   src/penumbra/ltc/ltc.cpp
   src/penumbra/ltc/ltc_fit.cpp
   src/penumbra/ltc/ltc_polygon_sampler.cpp
@@ -103,6 +103,7 @@ set(PENUMBRA_SOURCES
   src/penumbra/scene/gltf_accessors.cpp
   src/penumbra/scene/gltf_loader.cpp
   src/penumbra/scene/json_scene.cpp
+  src/penumbra/scene/light_surface.cpp
   src/penumbra/scene/mesh_builder.cpp
   src/penumbra/scene/obj_loader.cpp
   src/penumbra/scene/scene.cpp

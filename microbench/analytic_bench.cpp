@@ -50,7 +50,7 @@ struct AnalyticFixture {
 void BM_AnalyticPixelQuad(benchmark::State& state) {
   auto& f = AnalyticFixture::Get();
   const EdgeForm form = state.range(0) ? EdgeForm::Fast : EdgeForm::Exact;
-  const PolygonLight& light = f.scene.lights[0];
+  const AreaLight& light = f.scene.lights[0];
   Vec3f sum{0};
   for (auto _ : state) {
     for (const SurfacePoint& s : f.surfaces) sum += AnalyticShader(s, form).Shade(light).unshadowed;
@@ -90,7 +90,7 @@ void BM_AnalyticShadeIsa(benchmark::State& state) {
   const std::optional<SimdIsa> found = BenchmarkedIsa(state);
   if (!found) return;
   const SimdIsa isa = *found;
-  const PolygonLight& light = f.scene.lights[0];
+  const AreaLight& light = f.scene.lights[0];
   std::vector<AnalyticShader> shaders;
   for (const SurfacePoint& s : f.surfaces) shaders.emplace_back(s);
   AnalyticPoints points;
@@ -160,7 +160,7 @@ BENCHMARK(BM_PointSetupIsa)->Apply(EveryIsa);
 // and BSDF value (the paper's lobes), U given.
 void BM_ShadowRaySampling(benchmark::State& state) {
   auto& f = AnalyticFixture::Get();
-  const PolygonLight& light = f.scene.lights[0];
+  const AreaLight& light = f.scene.lights[0];
   std::vector<AnalyticLightTerms> terms;
   std::vector<Bsdf> bsdfs;
   std::vector<Vec3f> woLocal;
@@ -198,7 +198,7 @@ void BM_ShadowRaySamplingIsa(benchmark::State& state) {
   const std::optional<SimdIsa> found = BenchmarkedIsa(state);
   if (!found) return;
   const SimdIsa isa = *found;
-  const PolygonLight& light = f.scene.lights[0];
+  const AreaLight& light = f.scene.lights[0];
   const size_t n = f.surfaces.size(), padded = PaddedSimdCount(n);
   std::vector<AnalyticLightTerms> terms;
   std::vector<Bsdf> bsdfs;

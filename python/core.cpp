@@ -31,7 +31,7 @@
 #include "penumbra/image/comparison.h"
 #include "penumbra/image/image_io.h"
 #include "penumbra/image/metrics.h"
-#include "penumbra/lights/polygon_light.h"
+#include "penumbra/lights/area_light.h"
 #include "penumbra/render/analytic.h"
 #include "penumbra/render/camera.h"
 #include "penumbra/render/edge_antialias.h"
@@ -563,16 +563,20 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("triangle_count", [](const PyScene& s) { return s.Get().mesh.TriangleCount(); })
       .def_property_readonly(
           "light_count", [](const PyScene& s) { return s.Get().lights.size(); },
-          "polygonal area lights (emissive quads merged, other emissive triangles one each)")
+          "area lights (emissive quads merged, other emissive triangles one each; a JSON scene's disks and spheres)")
       .def_property_readonly(
           "lights",
           [](const PyScene& s) {
             py::list lights;
-            for (const PolygonLight& light : s.Get().lights) {
+            for (const AreaLight& light : s.Get().lights) {
               py::list vertices;
               for (Vec3f v : light.Vertices()) vertices.append(FromVec3(v));
               py::dict d;
               d["name"] = light.Name();
+              const LightShape shape = light.Shape();
+              d["type"] = shape == LightShape::Sphere ? "sphere" : shape == LightShape::Disk ? "disk" : "polygon";
+              d["center"] = FromVec3(light.Centroid());
+              d["radius"] = light.Radius();
               d["vertices"] = vertices;
               d["normal"] = FromVec3(light.Normal());
               d["radiance"] = FromVec3(light.Radiance());
@@ -582,7 +586,9 @@ PYBIND11_MODULE(_core, m) {
             }
             return lights;
           },
-          "the lights, described: [{name, vertices, normal, radiance (RGB, W sr^-1 m^-2), area, two_sided}]")
+          "the lights, described: [{name, type (polygon, disk, sphere), center, radius (disk, sphere; else 0), "
+          "vertices (a disk: its polygon of equal area; a sphere: none), normal, radiance (RGB, W sr^-1 m^-2), "
+          "area, two_sided}]")
       .def_property_readonly("material_count", [](const PyScene& s) { return s.Get().materials.size(); })
       .def_property_readonly(
           "cameras", [](const PyScene& s) { return s.Get().cameras; }, "the scene's cameras (copies)")

@@ -14,7 +14,7 @@
 
 #include "../math/chi2.h"
 #include "ltc_reference.h"
-#include "penumbra/lights/polygon_light.h"
+#include "penumbra/lights/area_light.h"
 #include "penumbra/ltc/ltc_table.h"
 #include "penumbra/ltc/polygon_integral.h"
 #include "penumbra/math/constants.h"
@@ -333,7 +333,7 @@ TEST(LtcPolygonSampler, DeterministicRetriesFailChi2) {
 TEST(LtcPolygonSampler, LightFallbackMixtureIsUnbiased) {
   const Case c = CaseNamed("cosine half below horizon");
   const Prepared p = Prepare(c);
-  const PolygonLight light(c.light, Vec3f(1), false);
+  const AreaLight light(c.light, Vec3f(1), false);
   const float solidAngle = light.SolidAngle(Vec3f{0});
   auto integrand = [&](Vec3f w) { return p.sampler.Contains(w) ? double(w.z) * w.z : 0.0; };
   const double truth = test::IntegrateAdaptive(integrand, p.domain, 21, 21, 1e-7);

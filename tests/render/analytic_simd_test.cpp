@@ -36,14 +36,14 @@ using test::UniformSphere;
 
 // A regular polygon of 'count' vertices about 'center', winding counter-clockwise about
 // 'normal' (so it emits along 'normal').
-PolygonLight RegularLight(Vec3f center, Vec3f normal, float radius, int count, bool twoSided, float rotation = 0) {
+AreaLight RegularLight(Vec3f center, Vec3f normal, float radius, int count, bool twoSided, float rotation = 0) {
   const Frame frame = Frame::FromZ(normal);
   std::vector<Vec3f> v;
   for (int i = 0; i < count; ++i) {
     const float t = rotation + TwoPi * float(i) / float(count);
     v.push_back(center + frame.x * (radius * std::cos(t)) + frame.y * (radius * std::sin(t)));
   }
-  return PolygonLight(v, Vec3f{3, 2, 1}, twoSided);
+  return AreaLight(v, Vec3f{3, 2, 1}, twoSided);
 }
 
 BsdfParams RandomMaterial(Rng& rng) {
@@ -65,7 +65,7 @@ SurfacePoint MakeSurface(Vec3f p, Vec3f ng, Vec3f wo, float bend, Rng& rng) {
 
 struct Case {
   const char* name;
-  std::vector<PolygonLight> lights;
+  std::vector<AreaLight> lights;
   std::vector<SurfacePoint> points;
 };
 
@@ -86,7 +86,7 @@ Case RandomCase() {
 
 // Points on the plane z = 0 (normal +z); 'light(rng)' the lights, 'wo' the views.
 template <typename Wo>
-Case PlaneCase(const char* name, std::vector<PolygonLight> lights, Wo wo, float bend = 0.3f) {
+Case PlaneCase(const char* name, std::vector<AreaLight> lights, Wo wo, float bend = 0.3f) {
   Case c{name, std::move(lights), {}};
   Rng rng(7);
   for (int i = 0; i < 517; ++i) {
@@ -151,7 +151,7 @@ TEST(AnalyticSimd, EveryIsaMatchesTheScalarShaderLaneByLane) {
     points.Pad();
     size_t differ[4] = {}, lit = 0;
     float worst[4] = {};
-    for (const PolygonLight& light : c.lights) {
+    for (const AreaLight& light : c.lights) {
       std::vector<AnalyticLightTerms> reference;
       for (const AnalyticShader& shader : shaders) reference.push_back(shader.Shade(light));
       const LightGeometry geometry(light);
@@ -246,7 +246,7 @@ TEST(AnalyticSimd, ALaneDoesNotDependOnItsNeighbours) {
   all.Pad();
   for (SimdIsa isa : SupportedSimdIsas()) {
     if (isa == SimdIsa::Scalar) continue;
-    for (const PolygonLight& light : c.lights) {
+    for (const AreaLight& light : c.lights) {
       const LightGeometry geometry(light);
       AnalyticTermsSoA batch, alone;
       ShadeAnalyticSimd(isa, all, geometry, batch);

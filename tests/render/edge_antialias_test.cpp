@@ -154,7 +154,7 @@ TEST(EdgeAntialias, RatioEdgesKeepTheirShadowsAndApproachTheBoxFilter) {
 // anti-aliased analytic image bit for bit.
 TEST(EdgeAntialias, UnshadowedRatioFrameIsTheAntialiasedAnalyticImage) {
   Scene scene = FloorAndPanel();
-  scene.lights[0] = PolygonLight(
+  scene.lights[0] = AreaLight(
       std::vector<Vec3f>{{-0.4f, 0.5f, -0.4f}, {0.4f, 0.5f, -0.4f}, {0.4f, 0.5f, 0.4f}, {-0.4f, 0.5f, 0.4f}}, Vec3f(6),
       false, "light");  // under the panel: nothing casts a shadow
   const Rendered analytic = AnalyticFrame(scene, 16), ratio = RatioFrame(scene, 16, 2);

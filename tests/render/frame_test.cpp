@@ -192,8 +192,8 @@ TEST(Frame, RatioFrameScalesWithTheLights) {
   const Image base = RenderFrame(scene, 48, 48, options);
   for (const float scale : {1e-6f, 1e6f}) {
     Scene scaled = scene;
-    for (PolygonLight& light : scaled.lights)
-      light = PolygonLight(light.Vertices(), light.Radiance() * scale, light.TwoSided(), light.Name());
+    for (AreaLight& light : scaled.lights)
+      light = AreaLight(light.Vertices(), light.Radiance() * scale, light.TwoSided(), light.Name());
     const Image image = RenderFrame(scaled, 48, 48, options);
     double worst = 0, shadowed = 0;
     for (size_t k = 0; k < base.PixelCount() * 3; ++k) {

@@ -39,7 +39,7 @@ std::vector<SurfacePoint> RandomSurfaces(const Scene& scene, int count, uint64_t
   return points;
 }
 
-bool CanContribute(const PolygonLight& light, const SurfacePoint& sp) {
+bool CanContribute(const AreaLight& light, const SurfacePoint& sp) {
   return MaxComponent(light.Radiance()) > 0 && LightCanReach(light, sp.position, sp.ng);
 }
 

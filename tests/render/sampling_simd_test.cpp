@@ -44,10 +44,10 @@ constexpr double DisagreeFraction = 2e-3;  // lanes whose outcome differs
 using test::UniformSphere;
 
 // A rectangle of half sizes (a, b) about 'center', emitting along 'normal'.
-PolygonLight Rectangle(Vec3f center, Vec3f normal, float a, float b, bool twoSided = false, float rotation = 0) {
+AreaLight Rectangle(Vec3f center, Vec3f normal, float a, float b, bool twoSided = false, float rotation = 0) {
   const Frame f = Frame::FromZ(Normalize(normal));
   const Vec3f x = f.x * std::cos(rotation) + f.y * std::sin(rotation), y = Cross(f.z, x);
-  return PolygonLight({center - x * a - y * b, center + x * a - y * b, center + x * a + y * b, center - x * a + y * b},
+  return AreaLight({center - x * a - y * b, center + x * a - y * b, center + x * a + y * b, center - x * a + y * b},
                       Vec3f{3, 2, 1}, twoSided);
 }
 
@@ -70,7 +70,7 @@ SurfacePoint MakeSurface(Vec3f p, Vec3f ng, Vec3f wo, float bend, Rng& rng, int 
 
 struct Case {
   std::string name;
-  std::vector<PolygonLight> lights;
+  std::vector<AreaLight> lights;
   std::vector<SurfacePoint> points;
 };
 
@@ -80,7 +80,7 @@ Vec3f UpperHemisphere(Rng& rng) {
 }
 
 template <typename Wo>
-Case PlaneCase(const char* name, std::vector<PolygonLight> lights, Wo wo, float extent = 1) {
+Case PlaneCase(const char* name, std::vector<AreaLight> lights, Wo wo, float extent = 1) {
   Case c{name, std::move(lights), {}};
   Rng rng(7);
   for (int i = 0; i < 701; ++i) {
@@ -180,7 +180,7 @@ TEST(SamplingSimd, EveryIsaMatchesTheScalarMixtureLaneByLane) {
     const size_t n = c.points.size(), padded = PaddedSimdCount(n);
     Worst worst;
     for (size_t l = 0; l < c.lights.size(); ++l) {
-      const PolygonLight& light = c.lights[l];
+      const AreaLight& light = c.lights[l];
       ASSERT_TRUE(light.IsRectangle());
       std::vector<AnalyticLightTerms> terms;
       std::vector<float> iD(padded), iS(padded);
@@ -325,7 +325,7 @@ TEST(SamplingSimd, ALaneDoesNotDependOnItsNeighbours) {
   const size_t n = c.points.size(), padded = PaddedSimdCount(n);
   for (SimdIsa isa : SupportedSimdIsas()) {
     if (isa == SimdIsa::Scalar) continue;
-    for (const PolygonLight& light : c.lights) {
+    for (const AreaLight& light : c.lights) {
       const SamplingLight geometry(light);
       std::vector<float> iD(padded), iS(padded);
       for (size_t i = 0; i < n; ++i) {

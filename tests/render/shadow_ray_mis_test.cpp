@@ -65,9 +65,9 @@ class ShadowRayMisTest : public testing::TestWithParam<int> {
     lightCase_ = &kLights[c % std::size(kLights)];
     // One-sided, facing the origin (winding chosen so that its normal points at it).
     std::vector<Vec3f> v = lightCase_->vertices;
-    PolygonLight probe(v, Vec3f(1), false);
+    AreaLight probe(v, Vec3f(1), false);
     if (!probe.Faces(Vec3f{0})) v = {v.rbegin(), v.rend()};
-    light_ = std::make_unique<PolygonLight>(v, Vec3f{2, 3, 4}, false);
+    light_ = std::make_unique<AreaLight>(v, Vec3f{2, 3, 4}, false);
     surface_ = MakeSurface(material_->params);
     bsdf_ = std::make_unique<Bsdf>(surface_.bsdf);
     woLocal_ = surface_.shading.ToLocal(surface_.wo);
@@ -97,7 +97,7 @@ class ShadowRayMisTest : public testing::TestWithParam<int> {
   ConditionedLobes lobes_;
   const MaterialCase* material_ = nullptr;
   const LightCase* lightCase_ = nullptr;
-  std::unique_ptr<PolygonLight> light_;
+  std::unique_ptr<AreaLight> light_;
   SurfacePoint surface_;
   std::unique_ptr<Bsdf> bsdf_;
   Vec3f woLocal_;

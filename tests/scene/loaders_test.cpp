@@ -180,7 +180,7 @@ void ExpectHierarchy(const Scene& scene) {
 
   // The emissive quad (two triangles) is one rectangular light facing along its winding.
   ASSERT_EQ(scene.lights.size(), 1u);
-  const PolygonLight& light = scene.lights[0];
+  const AreaLight& light = scene.lights[0];
   EXPECT_EQ(light.Vertices().size(), 4u);
   EXPECT_TRUE(light.IsRectangle());
   EXPECT_TRUE(Near(light.Normal(), {0, -1, 0}));
@@ -261,7 +261,7 @@ TEST(GltfLoader, ZeroAreaEmissiveTriangleIsDroppedWithAWarning) {
 }
 
 TEST(GltfLoader, TooSmallEmissiveTriangleStaysGeometryButIsNoLight) {
-  // Area 5e-14: a valid triangle, but too small for PolygonLight to accept as a light.
+  // Area 5e-14: a valid triangle, but too small for AreaLight to accept as a light.
   ::testing::internal::CaptureStderr();
   const Scene scene = LoadScene(DataPath("broken/sliver_emitter.gltf"));
   const std::string err = ::testing::internal::GetCapturedStderr();
@@ -321,7 +321,7 @@ TEST(ObjLoader, RoomObj) {
 
   // The Ke quad: one rectangular light, facing -Y like its counter-clockwise winding from below.
   ASSERT_EQ(scene.lights.size(), 1u);
-  const PolygonLight& light = scene.lights[0];
+  const AreaLight& light = scene.lights[0];
   EXPECT_EQ(light.Vertices().size(), 4u);
   EXPECT_TRUE(light.IsRectangle());
   EXPECT_TRUE(Near(light.Normal(), {0, -1, 0}));
@@ -361,7 +361,7 @@ TEST(JsonScene, OverridesAndAddedLights) {
   ASSERT_EQ(scene.lights.size(), 4u);
   EXPECT_TRUE(Near(scene.lights[0].Radiance(), {8, 4, 2}));
 
-  const PolygonLight& corner = scene.lights[1];  // corner form
+  const AreaLight& corner = scene.lights[1];  // corner form
   ASSERT_EQ(corner.Vertices().size(), 4u);
   EXPECT_TRUE(Near(corner.Vertices()[0], {-1, 5, -1}));
   EXPECT_TRUE(Near(corner.Vertices()[1], {1, 5, -1}));
@@ -373,7 +373,7 @@ TEST(JsonScene, OverridesAndAddedLights) {
   EXPECT_NEAR(corner.Area(), 4.0f, 1e-5f);
   EXPECT_FALSE(corner.TwoSided());
 
-  const PolygonLight& center = scene.lights[2];  // center form
+  const AreaLight& center = scene.lights[2];  // center form
   ASSERT_EQ(center.Vertices().size(), 4u);
   EXPECT_TRUE(Near(center.Vertices()[0], {3, 1.5f, -0.5f}));
   EXPECT_TRUE(Near(center.Centroid(), {3, 2, 0}));
@@ -382,7 +382,7 @@ TEST(JsonScene, OverridesAndAddedLights) {
   EXPECT_TRUE(center.TwoSided());
   EXPECT_EQ(center.Name(), "side");
 
-  const PolygonLight& pentagon = scene.lights[3];
+  const AreaLight& pentagon = scene.lights[3];
   EXPECT_EQ(pentagon.Vertices().size(), 5u);
   EXPECT_FALSE(pentagon.IsRectangle());
   EXPECT_TRUE(Near(pentagon.Normal(), {0, -1, 0}));  // counter-clockwise seen from below

@@ -373,7 +373,7 @@ TEST(LightSweep, FirstLightsLightAndEmitAloneAndAddUp) {
 
   // Light 1 alone: the full scene minus the first light's image (unshadowed, so that no light's
   // geometry occludes the other's differently: the references add exactly in expectation).
-  std::vector<PolygonLight> second = {scene.lights[1]};
+  std::vector<AreaLight> second = {scene.lights[1]};
   Scene onlySecond = scene;
   onlySecond.lights = second;
   for (int32_t& l : onlySecond.mesh.triangleLight) l = l == 1 ? 0 : -1;

@@ -431,8 +431,8 @@ TEST(Temporal, SequenceScalesWithTheLights) {
   const Image base = render(scene);
   for (const float scale : {1e-6f, 1e6f}) {
     Scene scaled = scene;
-    for (PolygonLight& light : scaled.lights)
-      light = PolygonLight(light.Vertices(), light.Radiance() * scale, light.TwoSided(), light.Name());
+    for (AreaLight& light : scaled.lights)
+      light = AreaLight(light.Vertices(), light.Radiance() * scale, light.TwoSided(), light.Name());
     Image expected = base;
     for (size_t k = 0; k < expected.PixelCount() * 3; ++k) expected.Data()[k] *= scale;
     EXPECT_LT(MaxRelativeDifference(render(scaled), expected, 1e-4f * scale), 1e-4) << scale;

@@ -58,7 +58,7 @@ TEST(LightEdit, MoveAndTurnMoveTheLightAndItsTrianglesOnly) {
   edits[0].pitchDegrees = 20;
   edits[0].scale = 0.5f;
   const Scene edited = ApplyLightEdits(loaded, edits);
-  const PolygonLight &before = loaded.lights[0], &after = edited.lights[0];
+  const AreaLight &before = loaded.lights[0], &after = edited.lights[0];
   ExpectNear(after.Centroid(), before.Centroid() + edits[0].translation, 1e-4f);
   EXPECT_NEAR(after.Area(), before.Area() * 0.25f, 1e-4f * before.Area());
   // The normal turned by the pitch and yaw (a rotation keeps angles between vertices).

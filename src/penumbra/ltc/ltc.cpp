@@ -4,7 +4,7 @@
 #include <array>
 #include <cmath>
 
-#include "penumbra/lights/polygon_light.h"
+#include "penumbra/lights/area_light.h"
 #include "penumbra/ltc/polygon_integral.h"
 #include "penumbra/math/constants.h"
 #include "penumbra/math/sampling.h"

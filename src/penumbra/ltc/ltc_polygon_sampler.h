@@ -32,7 +32,7 @@
 #include <cstdint>
 #include <optional>
 
-#include "penumbra/lights/polygon_light.h"
+#include "penumbra/lights/area_light.h"
 #include "penumbra/ltc/ltc.h"
 #include "penumbra/math/vec.h"
 

@@ -12,7 +12,7 @@
 // counter-clockwise seen from it; such a polygon integrates to a positive value here (the
 // edge sum above is then negative: we return its negation).
 
-#include "penumbra/lights/polygon_light.h"
+#include "penumbra/lights/area_light.h"
 #include "penumbra/math/vec.h"
 
 namespace penumbra {

@@ -52,21 +52,20 @@ Vec3f AnalyticShader::SpecularAlbedoTowards(const ClippedLight& clipped, float s
   return (f0_ + (f90_ - f0_) * fresnel) * specularModel_.magnitude;
 }
 
-void AnalyticShader::ClipLight(const PolygonLight& light, ClippedLight& clipped) const {
+void AnalyticShader::ClipLight(const AreaLight& light, ClippedLight& clipped) const {
   clipped.count = 0;
   if (!light.Faces(position_)) return;  // behind it, or on it
   // The light's vertices relative to the shading point, in the LTC frame, on the
   // geometric normal's side.
   Vec3f relative[MaxPolygonVertices];
-  const auto& vertices = light.Vertices();
-  int count = int(vertices.size());
-  for (int i = 0; i < count; ++i) relative[i] = ltcFrame_.ToLocal(vertices[i] - position_);
+  int count = light.PolygonSeenFrom(position_, relative);
+  for (int i = 0; i < count; ++i) relative[i] = ltcFrame_.ToLocal(relative[i] - position_);
   const Vec3f* local = ClipToHalfSpace(relative, count, geometricNormalLtc_, clipped.vertices);
   if (local != clipped.vertices) std::copy(local, local + count, clipped.vertices);
   clipped.count = count;
 }
 
-AnalyticLightTerms AnalyticShader::Shade(const PolygonLight& light, ClippedLight* clipped) const {
+AnalyticLightTerms AnalyticShader::Shade(const AreaLight& light, ClippedLight* clipped) const {
   AnalyticLightTerms t;
   t.diffuseAlbedo = diffuseAlbedo_;
   t.specularAlbedo = specularAlbedo_;
@@ -87,7 +86,7 @@ AnalyticLightTerms AnalyticShader::Shade(const PolygonLight& light, ClippedLight
 
 Vec3f AnalyticShader::ShadeAll(const Scene& scene) const {
   Vec3f sum = emitted_;
-  for (const PolygonLight& light : scene.lights) sum += Shade(light).unshadowed;
+  for (const AreaLight& light : scene.lights) sum += Shade(light).unshadowed;
   return sum;
 }
 
@@ -112,7 +111,7 @@ void ShadePoints(const Scene& scene, std::span<const LightGeometry> geometry, Si
 
 std::vector<LightGeometry> SceneLightGeometry(const Scene& scene) {
   std::vector<LightGeometry> geometry;
-  for (const PolygonLight& light : scene.lights) geometry.emplace_back(light);
+  for (const AreaLight& light : scene.lights) geometry.emplace_back(light);
   return geometry;
 }
 

@@ -52,9 +52,9 @@ class AnalyticShader {
   explicit AnalyticShader(const SurfacePoint& surface, EdgeForm edgeForm = EdgeForm::Fast);
   // 'clipped', if given, receives the polygon the integrals were taken over. This is the
   // readable reference; ShadeAnalyticSimd (analytic_simd.h) computes the same over many points.
-  AnalyticLightTerms Shade(const PolygonLight& light, ClippedLight* clipped = nullptr) const;
+  AnalyticLightTerms Shade(const AreaLight& light, ClippedLight* clipped = nullptr) const;
   // Only the polygon Shade() integrates (count 0 when the point does not face the light).
-  void ClipLight(const PolygonLight& light, ClippedLight& clipped) const;
+  void ClipLight(const AreaLight& light, ClippedLight& clipped) const;
   // U summed over all lights, plus what the surface emits towards the viewer.
   Vec3f ShadeAll(const Scene& scene) const;
   Vec3f Position() const { return position_; }

@@ -141,6 +141,30 @@ V OneOrTwoSided(V signedIntegral, bool twoSided) {
   return twoSided ? hn::Abs(signedIntegral) : hn::Max(signedIntegral, hn::Zero(D()));
 }
 
+// A sphere's polygon relative to each lane's point (AreaLight::PolygonSeenFrom): the regular
+// polygon around the axis towards the centre (of length 'distance'), at tan(beta) = k tan(alpha).
+void SpherePolygon(D d, V ax, V ay, V az, V distance, float radius, V* x, V* y, V* z) {
+  const V one = hn::Set(d, 1.0f);
+  const V inverseDistance = hn::Div(one, distance);
+  const V wx = hn::Mul(ax, inverseDistance), wy = hn::Mul(ay, inverseDistance), wz = hn::Mul(az, inverseDistance);
+  const V sinAlpha = hn::Min(hn::Mul(hn::Set(d, radius), inverseDistance), one);
+  const V sin2 = hn::Mul(sinAlpha, sinAlpha);
+  const V cosAlpha = hn::Sqrt(hn::Max(hn::Mul(hn::Sub(one, sinAlpha), hn::Add(one, sinAlpha)), hn::Zero(d)));
+  const V k = hn::Add(hn::Set(d, EqualAreaScale), hn::Mul(hn::Set(d, 6.7e-5f), sin2));
+  const V inverse = hn::Div(one, hn::Sqrt(hn::Add(hn::Mul(cosAlpha, cosAlpha), hn::Mul(hn::Mul(k, k), sin2))));
+  const V along = hn::Mul(hn::Mul(cosAlpha, inverse), distance);
+  const V across = hn::Mul(hn::Mul(hn::Mul(k, sinAlpha), inverse), distance);
+  V fxx, fxy, fxz, fyx, fyy, fyz;
+  FrameFromZ(d, wx, wy, wz, fxx, fxy, fxz, fyx, fyy, fyz);
+  const RegularPolygonAngles& angles = DiskPolygonAngles();
+  for (int i = 0; i < DiskPolygonVertices; ++i) {
+    const V c = hn::Set(d, angles.cos[i]), s = hn::Set(d, angles.sin[i]);
+    x[i] = hn::Add(hn::Mul(wx, along), hn::Mul(hn::Add(hn::Mul(fxx, c), hn::Mul(fyx, s)), across));
+    y[i] = hn::Add(hn::Mul(wy, along), hn::Mul(hn::Add(hn::Mul(fxy, c), hn::Mul(fyy, s)), across));
+    z[i] = hn::Add(hn::Mul(wz, along), hn::Mul(hn::Add(hn::Mul(fxz, c), hn::Mul(fyz, s)), across));
+  }
+}
+
 // One batch of lanes starting at point i; MaxIn bounds the light's vertex count.
 template <size_t MaxIn>
 void ShadeBatch(D d, const AnalyticPoints& pts, const LightGeometry& light, size_t i, AnalyticTermsSoA& out) {
@@ -148,12 +172,22 @@ void ShadeBatch(D d, const AnalyticPoints& pts, const LightGeometry& light, size
   const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
   const V px = load(AnalyticPoints::Px), py = load(AnalyticPoints::Py), pz = load(AnalyticPoints::Pz);
 
-  // PolygonLight::Faces: in front of the light's plane by more than its tolerance.
-  const V nx = hn::Set(d, light.nx), ny = hn::Set(d, light.ny), nz = hn::Set(d, light.nz);
-  const V plane = Dot3(nx, ny, nz, hn::Sub(px, hn::Set(d, light.vx[0])), hn::Sub(py, hn::Set(d, light.vy[0])),
-                       hn::Sub(pz, hn::Set(d, light.vz[0])));
+  // AreaLight::Faces: in front of the light's plane by more than its tolerance (a sphere: outside it).
   const V tolerance = hn::Set(d, light.planeTolerance);
-  const auto faces = light.twoSided ? hn::Gt(hn::Abs(plane), tolerance) : hn::Gt(plane, tolerance);
+  auto faces = hn::Gt(zero, zero);
+  V toCx = zero, toCy = zero, toCz = zero, toCentre = one;
+  if (light.sphere) {
+    toCx = hn::Sub(hn::Set(d, light.cx), px);
+    toCy = hn::Sub(hn::Set(d, light.cy), py);
+    toCz = hn::Sub(hn::Set(d, light.cz), pz);
+    toCentre = hn::Sqrt(Dot3(toCx, toCy, toCz, toCx, toCy, toCz));
+    faces = hn::Gt(toCentre, hn::Add(hn::Set(d, light.radius), tolerance));
+  } else {
+    const V nx = hn::Set(d, light.nx), ny = hn::Set(d, light.ny), nz = hn::Set(d, light.nz);
+    const V plane = Dot3(nx, ny, nz, hn::Sub(px, hn::Set(d, light.vx[0])), hn::Sub(py, hn::Set(d, light.vy[0])),
+                         hn::Sub(pz, hn::Set(d, light.vz[0])));
+    faces = light.twoSided ? hn::Gt(hn::Abs(plane), tolerance) : hn::Gt(plane, tolerance);
+  }
   if (hn::AllFalse(d, faces)) {
     hn::StoreU(zero, d, out.diffuseIntegral.data() + i);
     hn::StoreU(zero, d, out.specularIntegral.data() + i);
@@ -167,9 +201,20 @@ void ShadeBatch(D d, const AnalyticPoints& pts, const LightGeometry& light, size
     const V t1x = load(AnalyticPoints::T1x), t1y = load(AnalyticPoints::T1y), t1z = load(AnalyticPoints::T1z);
     const V t2x = load(AnalyticPoints::T2x), t2y = load(AnalyticPoints::T2y), t2z = load(AnalyticPoints::T2z);
     const V ax = load(AnalyticPoints::Nx), ay = load(AnalyticPoints::Ny), az = load(AnalyticPoints::Nz);
+    V rx[MaxIn], ry[MaxIn], rz[MaxIn];
+    bool sphere = false;
+    if constexpr (MaxIn >= DiskPolygonVertices) {
+      sphere = light.sphere;
+      if (sphere) SpherePolygon(d, toCx, toCy, toCz, toCentre, light.radius, rx, ry, rz);
+    }
+    if (!sphere)
+      for (int k = 0; k < light.count; ++k) {
+        rx[k] = hn::Sub(hn::Set(d, light.vx[k]), px);
+        ry[k] = hn::Sub(hn::Set(d, light.vy[k]), py);
+        rz[k] = hn::Sub(hn::Set(d, light.vz[k]), pz);
+      }
     for (int k = 0; k < light.count; ++k) {
-      const V dx = hn::Sub(hn::Set(d, light.vx[k]), px), dy = hn::Sub(hn::Set(d, light.vy[k]), py),
-              dz = hn::Sub(hn::Set(d, light.vz[k]), pz);
+      const V dx = rx[k], dy = ry[k], dz = rz[k];
       x0[k] = Dot3(t1x, t1y, t1z, dx, dy, dz);
       y0[k] = Dot3(t2x, t2y, t2z, dx, dy, dz);
       z0[k] = Dot3(ax, ay, az, dx, dy, dz);
@@ -444,13 +489,21 @@ HWY_AFTER_NAMESPACE();
 #if HWY_ONCE
 namespace penumbra {
 
-LightGeometry::LightGeometry(const PolygonLight& light) {
+LightGeometry::LightGeometry(const AreaLight& light) {
   const auto& v = light.Vertices();
   count = int(v.size());
   for (int i = 0; i < count; ++i) {
     vx[i] = v[i].x;
     vy[i] = v[i].y;
     vz[i] = v[i].z;
+  }
+  if (light.Shape() == LightShape::Sphere) {
+    sphere = true;
+    count = DiskPolygonVertices;
+    cx = light.Centroid().x;
+    cy = light.Centroid().y;
+    cz = light.Centroid().z;
+    radius = light.Radius();
   }
   nx = light.Normal().x;
   ny = light.Normal().y;

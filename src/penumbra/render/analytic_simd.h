@@ -23,7 +23,7 @@
 #include <span>
 #include <vector>
 
-#include "penumbra/lights/polygon_light.h"
+#include "penumbra/lights/area_light.h"
 #include "penumbra/render/analytic.h"
 #include "penumbra/render/gbuffer.h"
 #include "penumbra/util/simd_isa.h"
@@ -48,11 +48,14 @@ struct LightGeometry {
   int count = 0;  // vertices
   float vx[MaxPolygonVertices] = {}, vy[MaxPolygonVertices] = {}, vz[MaxPolygonVertices] = {};
   float nx = 0, ny = 0, nz = 0;  // the unit normal
-  float planeTolerance = 0;      // of PolygonLight::Faces
+  float planeTolerance = 0;      // of AreaLight::Faces
   bool twoSided = false;
+  // A sphere: no fixed vertices; each point integrates its own polygon (AreaLight::PolygonSeenFrom).
+  bool sphere = false;
+  float cx = 0, cy = 0, cz = 0, radius = 0;
   float radiance[3] = {};
 
-  explicit LightGeometry(const PolygonLight& light);
+  explicit LightGeometry(const AreaLight& light);
   LightGeometry() = default;
 };
 

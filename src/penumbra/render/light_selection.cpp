@@ -36,7 +36,7 @@ void LightPmf::Build(const Scene& scene, Vec3f p, Vec3f ng) {
   // Luminance x solid angle, tiny but non-zero where that rounds to 0.
   float total = 0;
   for (size_t i = 0; i < n; ++i) {
-    const PolygonLight& light = scene.lights[i];
+    const AreaLight& light = scene.lights[i];
     if (!(MaxComponent(light.Radiance()) > 0) || !LightCanReach(light, p, ng)) continue;
     solidAngle_[i] = light.SolidAngle(p);
     float w = Luminance(light.Radiance()) * solidAngle_[i];
@@ -95,7 +95,7 @@ void ComputeUnshadowedTerms(const Scene& scene, std::span<const LightGeometry> g
     scratch.points.Pad();
   }
   for (size_t j = 0; j < m; ++j) {
-    const PolygonLight& light = scene.lights[lights[j]];
+    const AreaLight& light = scene.lights[lights[j]];
     // Cull the lights that reach none of the points (a few dot products against the kernel's
     // hundreds of operations per point).
     bool reaches = false;
@@ -122,8 +122,9 @@ void ComputeUnshadowedTerms(const Scene& scene, std::span<const LightGeometry> g
 namespace {
 
 // Whether some point of the box [lo, hi] lies in front of the light's plane (either side for a
-// two-sided light): the box's extreme corner along the normal.
-bool LightCanReachBox(const PolygonLight& light, Vec3f lo, Vec3f hi) {
+// two-sided light): the box's extreme corner along the normal. A sphere lights all around it.
+bool LightCanReachBox(const AreaLight& light, Vec3f lo, Vec3f hi) {
+  if (light.Shape() == LightShape::Sphere) return true;
   const Vec3f n = light.Normal(), v = light.Vertices()[0];
   const Vec3f front{n.x > 0 ? hi.x : lo.x, n.y > 0 ? hi.y : lo.y, n.z > 0 ? hi.z : lo.z};
   const Vec3f back{n.x > 0 ? lo.x : hi.x, n.y > 0 ? lo.y : hi.y, n.z > 0 ? lo.z : hi.z};
@@ -132,23 +133,27 @@ bool LightCanReachBox(const PolygonLight& light, Vec3f lo, Vec3f hi) {
 }
 
 // The analytic pmf's floor weight: luminance x the point-light solid angle of the centroid,
-// min(2 pi, A |cos| / d^2), tiny but non-zero where that rounds to 0.
-float CentroidFloorWeight(const PolygonLight& light, Vec3f p) {
+// min(2 pi, A |cos| / d^2) (a sphere: pi r^2 / d^2), tiny but non-zero where that rounds to 0.
+float CentroidFloorWeight(const AreaLight& light, Vec3f p) {
   const Vec3f toPoint = p - light.Centroid();
   const float d2 = LengthSquared(toPoint);
-  const float omega =
-      d2 > 0 ? std::min(TwoPi, light.Area() * std::abs(Dot(light.Normal(), toPoint)) / (d2 * std::sqrt(d2))) : TwoPi;
+  const float projected = light.Shape() == LightShape::Sphere
+                              ? light.FacingArea() * std::sqrt(d2)
+                              : light.FacingArea() * std::abs(Dot(light.Normal(), toPoint));
+  const float omega = d2 > 0 ? std::min(TwoPi, projected / (d2 * std::sqrt(d2))) : TwoPi;
   const float w = Luminance(light.Radiance()) * omega;
   return w > 0 && std::isfinite(w) ? w : 1e-12f;
 }
 
 // The uncalibrated point-light estimate Y(L) A cos(theta_l) cos(theta_p) / d^2 of a light's
-// centroid c (normal n) at p.
+// centroid c (normal n; a sphere's is zero: cos(theta_l) = 1, A its cross-section) at p.
 float PointLightEstimate(Vec3f c, Vec3f n, bool twoSided, float scale, Vec3f p, Vec3f ng) {
   const Vec3f d = c - p;
   const float d2 = LengthSquared(d);
   if (!(d2 > 0)) return 0;
-  const float cosLight = twoSided ? std::abs(Dot(n, d)) : std::max(-Dot(n, d), 0.0f);
+  const float cosLight = LengthSquared(n) == 0 ? std::sqrt(d2)
+                         : twoSided            ? std::abs(Dot(n, d))
+                                               : std::max(-Dot(n, d), 0.0f);
   const float cosPoint = std::max(Dot(ng, d), 0.0f);
   return scale * cosLight * cosPoint / (d2 * d2);
 }
@@ -159,7 +164,7 @@ float TileLightList::TailWeight(size_t j, Vec3f p, Vec3f ng) const {
 }
 
 float TileLightList::ExactFloor(size_t j, Vec3f p, Vec3f ng) const {
-  const PolygonLight& light = scene->lights[candidates[j]];
+  const AreaLight& light = scene->lights[candidates[j]];
   if (!LightCanReach(light, p, ng)) return 0.0f;
   return floorWeight[j];
 }
@@ -202,7 +207,7 @@ void BuildTileLightList(const Scene& scene, std::span<const LightGeometry> geome
   }
   mean = mean * (1 / float(n));
   for (size_t l = 0; l < lightCount; ++l) {
-    const PolygonLight& light = scene.lights[l];
+    const AreaLight& light = scene.lights[l];
     if (MaxComponent(light.Radiance()) > 0 && LightCanReachBox(light, lo, hi)) out.candidates.push_back(int(l));
   }
   const size_t m = out.candidates.size();
@@ -223,8 +228,8 @@ void BuildTileLightList(const Scene& scene, std::span<const LightGeometry> geome
     analyticSum.assign(m, 0.0f);
     estimateSum.assign(m, 0.0f);
     for (size_t j = 0; j < m; ++j) {
-      const PolygonLight& light = scene.lights[out.candidates[j]];
-      const float scale = Luminance(light.Radiance()) * light.Area();
+      const AreaLight& light = scene.lights[out.candidates[j]];
+      const float scale = Luminance(light.Radiance()) * light.FacingArea();
       for (size_t i = 0; i < r; ++i) {
         const float u = UnshadowedWeight(out.representativeTerms.unshadowed[i * m + j]);
         out.rankKey[j] = std::max(out.rankKey[j], u);
@@ -244,12 +249,12 @@ void BuildTileLightList(const Scene& scene, std::span<const LightGeometry> geome
     for (size_t j = 0; j < m; ++j) ranked[j] = out.candidates[out.order[j]];
     for (size_t j = size_t(out.exactCount); j < m; ++j) {
       const int o = out.order[j];
-      const PolygonLight& light = scene.lights[ranked[j]];
+      const AreaLight& light = scene.lights[ranked[j]];
       const float c = estimateSum[o] > 0 ? analyticSum[o] / estimateSum[o] : 0.0f;
       out.tailCentroid.push_back(light.Centroid());
       out.tailNormal.push_back(light.Normal());
       out.tailTwoSided.push_back(light.TwoSided());
-      const float scale = c * Luminance(light.Radiance()) * light.Area();
+      const float scale = c * Luminance(light.Radiance()) * light.FacingArea();
       out.tailScale.push_back(std::isfinite(scale) ? scale : 0.0f);
     }
     out.candidates.swap(ranked);

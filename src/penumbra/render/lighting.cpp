@@ -119,7 +119,7 @@ struct ScalarMis {
   ConditionedLobes lobes;
   std::optional<ShadowRayMis> mis;
 
-  ScalarMis(const TileWork& w, size_t k, const PolygonLight& light, const AnalyticLightTerms& t,
+  ScalarMis(const TileWork& w, size_t k, const AreaLight& light, const AnalyticLightTerms& t,
             const ClippedLight* clipped)
       : view(light, w.surface[k].position) {
     if (clipped) {
@@ -222,7 +222,7 @@ void MarkLitPixels(TileWork& w) {
 // the scalar reference when isa is Scalar; U_l in w.simdTerms.unshadowed either way, and lit.
 // The conditioned lobes also need the clipped light. w.terms is filled only when allTerms (the
 // scalar sampling's ShadowRayMis reads them; the SIMD sampling reads w.simdTerms).
-void ShadeTile(SimdIsa isa, const PolygonLight& light, const LightGeometry* geometry, bool conditioned, bool allTerms,
+void ShadeTile(SimdIsa isa, const AreaLight& light, const LightGeometry* geometry, bool conditioned, bool allTerms,
                TileWork& w) {
   const size_t n = w.pixel.size();
   if (isa == SimdIsa::Scalar) {
@@ -364,7 +364,7 @@ void ShadeBudgetLights(const PassInputs& in, const std::vector<uint32_t>& lights
   w.budgetCdf.clear();
   w.luminance.resize(n);
   for (const uint32_t l : lights) {
-    const PolygonLight& light = in.scene.lights[l];
+    const AreaLight& light = in.scene.lights[l];
     ++w.tileLights;
     bool reaches = !in.options.tileCulling;
     for (size_t k = 0; k < n && !reaches; ++k)
@@ -491,7 +491,7 @@ void SampleBudgetBatch(const PassInputs& in, int first, int last, TileWork& w) {
     const size_t begin = start[t], end = start[t + 1], m = end - begin;
     if (m == 0) continue;
     const uint32_t l = w.budgetLights[t];
-    const PolygonLight& polygon = in.scene.lights[l];
+    const AreaLight& polygon = in.scene.lights[l];
     for (size_t c = begin; c < end; ++c) ++w.raysCast[w.groupedPixel[c]];
     if (!in.samplingLights.empty() && SimdSamplingSupports(polygon)) {
       // The chosen pixels' rows, their integrals and numbers, through the SIMD kernels.
@@ -679,7 +679,7 @@ void SampleTileWithBudget(const PassInputs& in, const std::vector<uint32_t>& lig
 // Samples first..last-1 of light l at every pixel with U_l > 0, by the scalar reference
 // (ShadowRayMis): lights the SIMD kernel does not handle, the conditioned variant, the scalar ISA.
 void SampleBatchScalar(const PassInputs& in, uint32_t l, int first, int last, TileWork& w) {
-  const PolygonLight& light = in.scene.lights[l];
+  const AreaLight& light = in.scene.lights[l];
   const LightingOptions& options = in.options;
   for (size_t k = 0; k < w.pixel.size(); ++k) {
     const AnalyticLightTerms& t = w.terms[k];
@@ -710,12 +710,12 @@ void SampleBatchScalar(const PassInputs& in, uint32_t l, int first, int last, Ti
   }
 }
 
-// One ray per pixel towards light l's centroid (the hard-shadow method).
-void AddHardShadowRays(const PolygonLight& light, TileWork& w) {
+// One ray per pixel towards light l's centroid, a sphere's nearest point (the hard-shadow method).
+void AddHardShadowRays(const AreaLight& light, TileWork& w) {
   for (size_t k = 0; k < w.pixel.size(); ++k) {
     if (!(w.lit[k] > 0)) continue;
     const Vec3f position = w.points.Position(k), ng = w.points.GeometricNormal(k);
-    const Vec3f d = light.Centroid() - position;
+    const Vec3f d = light.PointSeenFrom(position) - position;
     const float distance = Length(d);
     if (distance > 0 && Dot(d, ng) > 0) {
       w.hardRays.push_back(ShadowRay(position, ng, d / distance, distance));
@@ -754,7 +754,7 @@ void AddLightShare(const PassInputs& in, TileWork& w) {
 // samples, keyed by index, in any batching), their visibility, and the light's share of every
 // method's image.
 void SampleTileLight(const PassInputs& in, uint32_t l, const Tile& tile, TileWork& w) {
-  const PolygonLight& light = in.scene.lights[l];
+  const AreaLight& light = in.scene.lights[l];
   const LightingOptions& options = in.options;
   const size_t n = w.pixel.size();
   ++w.tileLights;
@@ -853,12 +853,7 @@ ShadowSampling ParseShadowSampling(const std::string& name) {
   throw std::invalid_argument("unknown shadow sampling '" + name + "' (paper or conditioned)");
 }
 
-bool LightCanReach(const PolygonLight& light, Vec3f p, Vec3f ng) {
-  if (!light.Faces(p)) return false;
-  for (const Vec3f& v : light.Vertices())
-    if (Dot(v - p, ng) > 0) return true;
-  return false;
-}
+bool LightCanReach(const AreaLight& light, Vec3f p, Vec3f ng) { return light.Faces(p) && light.ReachesAbove(p, ng); }
 
 LightingBuffers RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer& g,
                                const LightingOptions& options, RenderStats& stats) {
@@ -905,9 +900,9 @@ void RenderLighting(const Scene& scene, const EmbreeScene& accel, const GBuffer&
   std::vector<LightGeometry> geometry;        // per scene light, for the SIMD kernels
   std::vector<SamplingLight> samplingLights;  // per scene light, for the SIMD sampling
   if (options.isa != SimdIsa::Scalar)
-    for (const PolygonLight& light : scene.lights) geometry.emplace_back(light);
+    for (const AreaLight& light : scene.lights) geometry.emplace_back(light);
   if (options.isa != SimdIsa::Scalar && !conditioned)
-    for (const PolygonLight& light : scene.lights) samplingLights.emplace_back(light);
+    for (const AreaLight& light : scene.lights) samplingLights.emplace_back(light);
   // The scalar per-point state is built only where something needs it.
   bool scalarPoints = options.isa == SimdIsa::Scalar || conditioned;
   for (const uint32_t l : lights) scalarPoints = scalarPoints || !SimdSamplingSupports(scene.lights[l]);

@@ -82,6 +82,6 @@ inline constexpr int LightingTileSize = 16;
 
 // Whether a light can send anything to a surface point: the point faces the light and some
 // vertex lies above its geometric horizon (the test of tile light culling).
-bool LightCanReach(const PolygonLight& light, Vec3f position, Vec3f geometricNormal);
+bool LightCanReach(const AreaLight& light, Vec3f position, Vec3f geometricNormal);
 
 }  // namespace penumbra

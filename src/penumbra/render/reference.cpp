@@ -213,7 +213,7 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
         const auto c = pmf.Sample(uLight);
         chosen = c->light, chosenProbability = c->probability;
       }
-      const PolygonLight& light = scene.lights[chosen];
+      const AreaLight& light = scene.lights[chosen];
       const float solidAngle = analytic ? light.SolidAngle(sp.position) : pmf.SolidAngle(chosen);
       if (const auto ls = light.Sample(sp.position, uLightSample, solidAngle); ls && MaxComponent(ls->radiance) > 0) {
         const Vec3f wiLocal = sp.shading.ToLocal(ls->wi);
@@ -233,7 +233,7 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
       if (!(Dot(wi, sp.ng) > 0)) continue;
       // The direction meets light l's polygon: its MIS-weighted value, with its own shadow ray.
       const auto meet = [&](int l) {
-        const PolygonLight& target = scene.lights[l];
+        const AreaLight& target = scene.lights[l];
         const auto t = target.Intersect(sp.position, wi);
         if (!t) return;
         const Vec3f le = target.EmittedTowards(wi);
@@ -273,7 +273,7 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
         if (l < 0) continue;
         const BsdfRaySample& b = w.bsdfSamples[i];
         const SurfacePoint& sp = w.surfaces[b.point];
-        const PolygonLight& target = scene.lights[l];
+        const AreaLight& target = scene.lights[l];
         const Vec3f wi = w.bsdfRays[i].direction;
         const Vec3f le = target.EmittedTowards(wi);
         // The light's own polygon must agree (its pdf is 0 off it): where Embree's triangles and

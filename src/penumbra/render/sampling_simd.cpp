@@ -141,7 +141,7 @@ void Setup(const SamplingPoints& points, const SamplingLight& light, const float
   const V iD = hn::LoadU(d, diffuseIntegral + i), iS = hn::LoadU(d, specularIntegral + i);
   V lobe = Clamp(hn::Add(iS, hn::Mul(pDiff, hn::Sub(iD, iS))), zero, one);
 
-  // PolygonLight::Faces.
+  // AreaLight::Faces.
   const V3 v0 = Set3(d, light.v[0]), n = Set3(d, light.n);
   const V side = Dot(n, Sub3(p, v0));
   const V tolerance = hn::Set(d, light.planeTolerance);
@@ -228,7 +228,7 @@ V3 SampleSphericalRectangle(D d, const SamplingLight& light, V3 p, const Samplin
   return Add3(Add3(Add3(p, Scale3(Set3(d, light.ex), xu)), Scale3(Set3(d, light.ey), yc)), Scale3(ez, z0));
 }
 
-// PolygonLight's area sampling of a rectangle: a fan triangle by area (u.x reused), then
+// AreaLight's area sampling of a rectangle: a fan triangle by area (u.x reused), then
 // uniform in it.
 V3 SampleByArea(D d, const SamplingLight& light, V ux, V uy) {
   const V w0 = hn::Set(d, light.triangleArea[0]), w1 = hn::Set(d, light.triangleArea[1]);
@@ -332,7 +332,7 @@ V EvalChannel(D d, const Material& m, int c, M diffuseOn, M specularOn, V specul
   return hn::Add(diffuse, hn::IfThenElseZero(specularOn, hn::Mul(fresnel, specular)));
 }
 
-// PolygonLight::Intersect for a rectangle: the distance along (p, wi), where it hits.
+// AreaLight::Intersect for a rectangle: the distance along (p, wi), where it hits.
 V IntersectRectangle(D d, const SamplingLight& light, V3 p, V3 wi, M& hit) {
   const V zero = hn::Zero(d);
   const V3 n = Set3(d, light.n);
@@ -389,7 +389,7 @@ void SampleBatch(const SamplingPoints& points, const SamplingLight& light, const
   const auto lobeValid = hn::Gt(wiLobe.z, zero);
   const V3 lobeWorld = Normalize(d, Add3(Add3(Scale3(sx, wiLobe.x), Scale3(sy, wiLobe.y)), Scale3(sz, wiLobe.z)));
 
-  // The light sample (PolygonLight::SampleTowards): the point, its direction and distance.
+  // The light sample (AreaLight::SampleTowards): the point, its direction and distance.
   const auto lightLanes = hn::Not(lobe);
   V3 point = p;
   if (!hn::AllFalse(d, hn::And(byArea, lightLanes))) point = SampleByArea(d, light, ux, uy);
@@ -578,7 +578,7 @@ HWY_AFTER_NAMESPACE();
 #if HWY_ONCE
 namespace penumbra {
 
-SamplingLight::SamplingLight(const PolygonLight& light) {
+SamplingLight::SamplingLight(const AreaLight& light) {
   const auto& vs = light.Vertices();
   for (int k = 0; k < 4 && k < int(vs.size()); ++k)
     for (int c = 0; c < 3; ++c) v[k][c] = vs[size_t(k)][c];

@@ -24,7 +24,7 @@
 #include <optional>
 #include <vector>
 
-#include "penumbra/lights/polygon_light.h"
+#include "penumbra/lights/area_light.h"
 #include "penumbra/math/sampling.h"
 #include "penumbra/render/analytic_simd.h"
 #include "penumbra/render/surface.h"
@@ -44,12 +44,12 @@ struct SamplingLight {
   bool twoSided = false;
   float radiance[3] = {};
 
-  explicit SamplingLight(const PolygonLight& light);
+  explicit SamplingLight(const AreaLight& light);
   SamplingLight() = default;
 };
 
 // Whether the SIMD sampling kernel handles this light (rectangles; the others stay scalar).
-inline bool SimdSamplingSupports(const PolygonLight& light) { return light.IsRectangle(); }
+inline bool SimdSamplingSupports(const AreaLight& light) { return light.IsRectangle(); }
 
 // The light-independent per-point inputs, SoA, padded like AnalyticPoints.
 struct SamplingPoints {

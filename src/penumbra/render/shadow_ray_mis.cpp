@@ -4,7 +4,7 @@
 
 namespace penumbra {
 
-ShadowRayMis::ShadowRayMis(const SurfacePoint& surface, const Bsdf& bsdf, Vec3f woLocal, const PolygonLight& light,
+ShadowRayMis::ShadowRayMis(const SurfacePoint& surface, const Bsdf& bsdf, Vec3f woLocal, const AreaLight& light,
                            const LightFromPoint& view, const AnalyticLightTerms& terms,
                            const ConditionedLobes* conditioned)
     : surface_(surface), bsdf_(bsdf), woLocal_(woLocal), light_(light), view_(view), conditioned_(conditioned) {

@@ -30,7 +30,7 @@
 #include <optional>
 
 #include "penumbra/bsdf/bsdf.h"
-#include "penumbra/lights/polygon_light.h"
+#include "penumbra/lights/area_light.h"
 #include "penumbra/ltc/ltc_polygon_sampler.h"
 #include "penumbra/render/analytic.h"
 #include "penumbra/render/surface.h"
@@ -57,7 +57,7 @@ class ShadowRayMis {
  public:
   // 'view' = the light seen from surface.position; 'terms' from AnalyticShader::Shade;
   // 'conditioned' selects the conditioned variant (else the paper's BSDF lobes).
-  ShadowRayMis(const SurfacePoint& surface, const Bsdf& bsdf, Vec3f woLocal, const PolygonLight& light,
+  ShadowRayMis(const SurfacePoint& surface, const Bsdf& bsdf, Vec3f woLocal, const AreaLight& light,
                const LightFromPoint& view, const AnalyticLightTerms& terms,
                const ConditionedLobes* conditioned = nullptr);
 
@@ -86,7 +86,7 @@ class ShadowRayMis {
   const SurfacePoint& surface_;
   const Bsdf& bsdf_;
   Vec3f woLocal_;
-  const PolygonLight& light_;
+  const AreaLight& light_;
   const LightFromPoint& view_;
   const ConditionedLobes* conditioned_;
   float lobeProbability_ = 0, diffuseProbability_ = 0;

@@ -6,7 +6,9 @@
 //   "replace_lights": false,
 //   "lights": [
 //     {"type": "quad", "center": [0, 2, 0], "edge_u": [0.5, 0, 0], "edge_v": [0, 0, 0.5], "radiance": [10, 10, 10]},
-//     {"type": "polygon", "vertices": [[0, 2, 0], [1, 2, 0], [0, 2, 1]], "radiance": [5, 5, 5], "two_sided": true}
+//     {"type": "polygon", "vertices": [[0, 2, 0], [1, 2, 0], [0, 2, 1]], "radiance": [5, 5, 5], "two_sided": true},
+//     {"type": "disk", "center": [1, 2, 0], "normal": [0, -1, 0], "radius": 0.3, "radiance": [8, 8, 8]},
+//     {"type": "sphere", "center": [-1, 1, 0], "radius": 0.2, "radiance": [20, 20, 20]}
 //   ]
 // }
 
@@ -15,7 +17,9 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 
+#include "penumbra/scene/light_surface.h"
 #include "penumbra/scene/loaders.h"
 #include "penumbra/scene/mesh_builder.h"
 #include "penumbra/util/error.h"
@@ -36,6 +40,7 @@ class JsonSceneReader {
  private:
   [[noreturn]] void Fail(const std::string& problem) const { throw InputError(file_, problem); }
   Vec3f ReadVec3(const json& j, const std::string& what) const;
+  float ReadPositive(const json& j, const std::string& what) const;
   void CheckKeys(const json& object, const std::vector<std::string>& allowed, const std::string& what) const;
   void AddLight(Scene& scene, const json& j, size_t index) const;
   std::string file_;
@@ -52,6 +57,13 @@ Vec3f JsonSceneReader::ReadVec3(const json& j, const std::string& what) const {
   return v;
 }
 
+float JsonSceneReader::ReadPositive(const json& j, const std::string& what) const {
+  if (!j.is_number()) Fail(what + " must be a number");
+  const double v = j.get<double>();
+  if (!std::isfinite(v) || !(v > 0) || v > 1e30) Fail(what + " must be a positive, finite number");
+  return float(v);
+}
+
 void JsonSceneReader::CheckKeys(const json& object, const std::vector<std::string>& allowed,
                                 const std::string& what) const {
   if (!object.is_object()) Fail(what + " must be an object");
@@ -61,9 +73,19 @@ void JsonSceneReader::CheckKeys(const json& object, const std::vector<std::strin
 
 void JsonSceneReader::AddLight(Scene& scene, const json& j, size_t index) const {
   const std::string what = "lights[" + std::to_string(index) + "]";
-  CheckKeys(j, {"type", "name", "corner", "center", "edge_u", "edge_v", "vertices", "radiance", "two_sided"}, what);
-  if (!j.contains("type") || !j["type"].is_string()) Fail(what + ": needs a \"type\" (quad or polygon)");
+  if (!j.is_object()) Fail(what + " must be an object");
+  if (!j.contains("type") || !j["type"].is_string()) Fail(what + ": needs a \"type\" (quad, polygon, disk or sphere)");
   const std::string type = j["type"];
+  if (type == "quad")
+    CheckKeys(j, {"type", "name", "corner", "center", "edge_u", "edge_v", "radiance", "two_sided"}, what);
+  else if (type == "polygon") CheckKeys(j, {"type", "name", "vertices", "radiance", "two_sided"}, what);
+  else if (type == "disk") CheckKeys(j, {"type", "name", "center", "normal", "radius", "radiance", "two_sided"}, what);
+  else if (type == "sphere") CheckKeys(j, {"type", "name", "center", "radius", "radiance"}, what);
+  else Fail(what + ": unknown light type '" + type + "' (quad, polygon, disk or sphere)");
+  auto need = [&](const char* key) -> const json& {
+    if (!j.contains(key)) Fail(what + ": a " + type + " light needs \"" + key + "\"");
+    return j[key];
+  };
   std::vector<Vec3f> vertices;
   if (type == "quad") {
     if (!j.contains("edge_u") || !j.contains("edge_v")) Fail(what + ": a quad needs edge_u and edge_v");
@@ -78,11 +100,8 @@ void JsonSceneReader::AddLight(Scene& scene, const json& j, size_t index) const 
     if (!j.contains("vertices") || !j["vertices"].is_array()) Fail(what + ": a polygon needs a vertices array");
     for (size_t i = 0; i < j["vertices"].size(); ++i)
       vertices.push_back(ReadVec3(j["vertices"][i], what + ".vertices[" + std::to_string(i) + "]"));
-  } else {
-    Fail(what + ": unknown light type '" + type + "' (quad or polygon)");
   }
-  if (!j.contains("radiance")) Fail(what + ": needs a radiance");
-  const Vec3f radiance = ReadVec3(j["radiance"], what + ".radiance");
+  const Vec3f radiance = ReadVec3(need("radiance"), what + ".radiance");
   bool twoSided = false;
   if (j.contains("two_sided")) {
     if (!j["two_sided"].is_boolean()) Fail(what + ".two_sided must be true or false");
@@ -93,8 +112,15 @@ void JsonSceneReader::AddLight(Scene& scene, const json& j, size_t index) const 
     if (!j["name"].is_string()) Fail(what + ".name must be a string");
     name = j["name"];
   }
+  std::optional<AreaLight> light;
   try {
-    PolygonLight probe(vertices, radiance, twoSided, name);
+    if (type == "disk")
+      light = AreaLight::Disk(ReadVec3(need("center"), what + ".center"), ReadVec3(need("normal"), what + ".normal"),
+                              ReadPositive(need("radius"), what + ".radius"), radiance, twoSided, name);
+    else if (type == "sphere")
+      light = AreaLight::Sphere(ReadVec3(need("center"), what + ".center"),
+                                ReadPositive(need("radius"), what + ".radius"), radiance, name);
+    else light = AreaLight(vertices, radiance, twoSided, name);
   } catch (const std::invalid_argument& e) {
     Fail(what + ": " + e.what());
   }
@@ -108,15 +134,13 @@ void JsonSceneReader::AddLight(Scene& scene, const json& j, size_t index) const 
   m.emission = radiance;
   m.doubleSided = twoSided;
   scene.materials.push_back(m);
-  PrimitiveData data;
-  data.positions = vertices;
-  for (uint32_t i = 1; i + 1 < vertices.size(); ++i) data.indices.insert(data.indices.end(), {0, i, i + 1});
+  const PrimitiveData data = LightSurface(*light);
   const uint32_t object = uint32_t(scene.objectNames.size());
   scene.objectNames.push_back(name);
   const size_t firstTriangle = scene.mesh.TriangleCount();
   AppendPrimitive(scene, data, Transform{}, uint32_t(scene.materials.size() - 1), object, file_, what);
   const int lightIndex = int(scene.lights.size());
-  scene.lights.emplace_back(vertices, radiance, twoSided, name);
+  scene.lights.push_back(std::move(*light));
   for (size_t t = firstTriangle; t < scene.mesh.TriangleCount(); ++t) scene.mesh.triangleLight[t] = lightIndex;
 }
 

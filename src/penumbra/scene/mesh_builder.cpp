@@ -216,7 +216,7 @@ void BuildEmissiveLights(Scene& scene, const std::string& file) {
       // Quad a, d, b, c (counter-clockwise like both triangles) if it is planar and convex.
       std::vector<Vec3f> quad = {mesh.positions[a], mesh.positions[d], mesh.positions[b], mesh.positions[c]};
       try {
-        PolygonLight probe(quad, rt, material.doubleSided);
+        AreaLight probe(quad, rt, material.doubleSided);
         const Vec3f nt = Normalize(Cross(mesh.positions[b] - mesh.positions[a], mesh.positions[c] - mesh.positions[a]));
         if (Dot(probe.Normal(), nt) < 0.99999f) continue;
       } catch (const std::invalid_argument&) {
@@ -232,7 +232,7 @@ void BuildEmissiveLights(Scene& scene, const std::string& file) {
       scene.lights.emplace_back(polygon, radiance[t], material.doubleSided, name);
     } catch (const std::invalid_argument& e) {
       // A triangle AppendPrimitive kept (non-zero area) can still be too thin for
-      // PolygonLight (area below 1e-12 of its extent squared). Such a sliver emits nothing
+      // AreaLight (area below 1e-12 of its extent squared). Such a sliver emits nothing
       // measurable: keep it as plain geometry and warn once, rather than fail the load.
       if (rejected++ == 0) firstRejection = "material '" + material.name + "': " + e.what();
       continue;

@@ -27,7 +27,7 @@ size_t AppendPrimitive(Scene& scene, const PrimitiveData& data, const Transform&
 
 // Makes every emissive triangle an area light (merging coplanar pairs that form a convex
 // quad into one quad light) and records the light of each triangle in the mesh. A triangle
-// too thin to be a PolygonLight stays plain geometry (triangleLight -1), with one warning.
+// too thin to be an AreaLight stays plain geometry (triangleLight -1), with one warning.
 void BuildEmissiveLights(Scene& scene, const std::string& file);
 
 }  // namespace penumbra

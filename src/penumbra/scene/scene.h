@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "penumbra/lights/polygon_light.h"
+#include "penumbra/lights/area_light.h"
 #include "penumbra/math/vec.h"
 #include "penumbra/scene/texture.h"
 
@@ -75,7 +75,7 @@ struct Scene {
   std::vector<Texture> textures;
   std::vector<std::string> objectNames;
   std::vector<Camera> cameras;
-  std::vector<PolygonLight> lights;
+  std::vector<AreaLight> lights;
   std::optional<std::pair<int, int>> resolution;  // from a JSON scene file
 
   Vec3f boundsMin{0}, boundsMax{0};

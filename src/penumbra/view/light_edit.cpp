@@ -14,7 +14,7 @@ bool LightEdit::operator==(const LightEdit& o) const {
          scale == o.scale && same(colour, o.colour) && intensity == o.intensity;
 }
 
-LightEdit IdentityEdit(const PolygonLight& light) {
+LightEdit IdentityEdit(const AreaLight& light) {
   LightEdit edit;
   const Vec3f radiance = light.Radiance();
   const float peak = std::max({radiance.x, radiance.y, radiance.z});
@@ -25,11 +25,11 @@ LightEdit IdentityEdit(const PolygonLight& light) {
 
 std::vector<LightEdit> IdentityEdits(const Scene& scene) {
   std::vector<LightEdit> edits;
-  for (const PolygonLight& light : scene.lights) edits.push_back(IdentityEdit(light));
+  for (const AreaLight& light : scene.lights) edits.push_back(IdentityEdit(light));
   return edits;
 }
 
-bool IsIdentity(const LightEdit& edit, const PolygonLight& light) { return edit == IdentityEdit(light); }
+bool IsIdentity(const LightEdit& edit, const AreaLight& light) { return edit == IdentityEdit(light); }
 
 Vec3f EditedPoint(const LightEdit& edit, Vec3f centroid, Vec3f p) {
   Vec3f v = (p - centroid) * edit.scale;
@@ -55,6 +55,22 @@ Vec3f EditedDirection(const LightEdit& edit, Vec3f d) {
   return EditedPoint(turn, Vec3f{0}, d);
 }
 
+// The light moved, turned and scaled about its centroid, with the given radiance and sides.
+AreaLight EditedLight(const AreaLight& light, const LightEdit& edit, Vec3f radiance, bool twoSided) {
+  const Vec3f c = light.Centroid();
+  switch (light.Shape()) {
+    case LightShape::Sphere:
+      return AreaLight::Sphere(EditedPoint(edit, c, c), light.Radius() * edit.scale, radiance, light.Name());
+    case LightShape::Disk:
+      return AreaLight::Disk(EditedPoint(edit, c, c), EditedDirection(edit, light.Normal()),
+                             light.Radius() * edit.scale, radiance, twoSided, light.Name());
+    case LightShape::Polygon: break;
+  }
+  std::vector<Vec3f> vertices;
+  for (Vec3f v : light.Vertices()) vertices.push_back(EditedPoint(edit, c, v));
+  return AreaLight(vertices, radiance, twoSided, light.Name());
+}
+
 }  // namespace
 
 Scene ApplyLightEdits(const Scene& loaded, const std::vector<LightEdit>& edits) {
@@ -71,7 +87,7 @@ Scene ApplyLightEdits(const Scene& loaded, const std::vector<LightEdit>& edits) 
     }
   for (size_t l = 0; l < edits.size(); ++l) {
     const LightEdit& edit = edits[l];
-    const PolygonLight& light = loaded.lights[l];
+    const AreaLight& light = loaded.lights[l];
     if (!(edit.scale > 0) || !std::isfinite(edit.scale))
       throw std::invalid_argument("a light's scale must be positive");
     if (!(edit.intensity >= 0) || !std::isfinite(edit.intensity) || !IsFinite(edit.colour) ||
@@ -79,9 +95,7 @@ Scene ApplyLightEdits(const Scene& loaded, const std::vector<LightEdit>& edits) 
       throw std::invalid_argument("a light's colour and intensity must be finite and not negative");
     if (IsIdentity(edit, light)) continue;
     const Vec3f c = light.Centroid();
-    std::vector<Vec3f> vertices;
-    for (Vec3f v : light.Vertices()) vertices.push_back(EditedPoint(edit, c, v));
-    scene.lights[l] = PolygonLight(vertices, edit.colour * edit.intensity, light.TwoSided(), light.Name());
+    scene.lights[l] = EditedLight(light, edit, edit.colour * edit.intensity, light.TwoSided());
     if (!MovesGeometry(edit)) continue;
     // Move the light's triangles, copying any vertex another triangle shares.
     std::vector<int> moved(mesh.VertexCount(), -1);
@@ -121,11 +135,9 @@ int PickLight(const Scene& loaded, const std::vector<LightEdit>& edits, Vec3f or
   int picked = -1;
   float nearest = INFINITY;
   for (size_t l = 0; l < loaded.lights.size() && l < edits.size(); ++l) {
-    const PolygonLight& light = loaded.lights[l];
-    std::vector<Vec3f> vertices;
-    for (Vec3f v : light.Vertices()) vertices.push_back(EditedPoint(edits[l], light.Centroid(), v));
+    const AreaLight& light = loaded.lights[l];
     try {
-      const PolygonLight edited(vertices, Vec3f{1}, true);
+      const AreaLight edited = EditedLight(light, edits[l], Vec3f{1}, true);
       const std::optional<float> t = edited.Intersect(origin, direction);
       if (t && *t < nearest) {
         nearest = *t;

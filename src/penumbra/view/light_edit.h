@@ -4,7 +4,7 @@
 // relative to the light as loaded, so that edits never accumulate rounding, and applying
 // the identity edit gives the loaded scene back exactly.
 //
-// The light is both a PolygonLight (what the lighting pass samples and integrates, and the
+// The light is both an AreaLight (what the lighting pass samples and integrates, and the
 // emission camera rays see) and the mesh triangles it was made from (what blocks shadow
 // rays and what camera rays hit), so an edit moves both; the caller rebuilds the Embree
 // scene from the result.
@@ -28,11 +28,11 @@ struct LightEdit {
 
 // The edit that leaves 'light' as it is: its radiance split into a colour whose largest
 // channel is 1 and that channel's value.
-LightEdit IdentityEdit(const PolygonLight& light);
+LightEdit IdentityEdit(const AreaLight& light);
 // IdentityEdit of every light of the scene.
 std::vector<LightEdit> IdentityEdits(const Scene& scene);
 // Whether 'edit' changes 'light' (IdentityEdit compared field by field).
-bool IsIdentity(const LightEdit& edit, const PolygonLight& light);
+bool IsIdentity(const LightEdit& edit, const AreaLight& light);
 
 // Where a point of the light at 'p' goes under 'edit' (centroid c):
 //   c + translation + R_y(yaw) R_x(pitch) (scale (p - c)).

@@ -1,4 +1,4 @@
-// Tests of PolygonLight (penumbra/lights/polygon_light.h): validation of its polygon, ray
+// Tests of AreaLight (penumbra/lights/area_light.h): validation of its polygon, ray
 // intersection, solid angle, and sampling: points on the light, pdf consistency, the pdf's
 // normalisation over the sphere, and chi-square tests of Sample() against PDF().
 #include <gtest/gtest.h>
@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "../math/chi2.h"
-#include "penumbra/lights/polygon_light.h"
+#include "penumbra/lights/area_light.h"
 #include "penumbra/math/constants.h"
 #include "penumbra/math/rng.h"
 #include "penumbra/math/sampling.h"
@@ -55,7 +55,7 @@ double NumericalSolidAngle(Vec3f p, const std::vector<Vec3f>& v) {
 
 // Whether x lies on the polygon: in its plane and inside every edge, to a tolerance relative to
 // the light's size, plus the float resolution of its coordinates.
-bool OnPolygon(const PolygonLight& light, Vec3f x, float relTol) {
+bool OnPolygon(const AreaLight& light, Vec3f x, float relTol) {
   const std::vector<Vec3f>& v = light.Vertices();
   float coordinates = 0;
   for (const Vec3f& q : v) coordinates = std::max({coordinates, std::abs(q.x), std::abs(q.y), std::abs(q.z)});
@@ -70,9 +70,9 @@ bool OnPolygon(const PolygonLight& light, Vec3f x, float relTol) {
 
 // ---- Validation ----
 
-TEST(PolygonLight, RejectsInvalidPolygons) {
+TEST(AreaLight, RejectsInvalidPolygons) {
   auto make = [](std::vector<Vec3f> v, Vec3f radiance = kRadiance) {
-    PolygonLight light(std::move(v), radiance, false);
+    AreaLight light(std::move(v), radiance, false);
   };
   const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
   EXPECT_THROW(make({{0, 0, 0}, {1, 0, 0}}), std::invalid_argument);                                // too few
@@ -97,26 +97,26 @@ TEST(PolygonLight, RejectsInvalidPolygons) {
   EXPECT_NO_THROW(make(TinyFar()));
 }
 
-TEST(PolygonLight, Geometry) {
-  const PolygonLight rect(Rectangle(), kRadiance, false);
+TEST(AreaLight, Geometry) {
+  const AreaLight rect(Rectangle(), kRadiance, false);
   EXPECT_TRUE(rect.IsRectangle());
   EXPECT_NEAR(rect.Area(), 2, 1e-6);
   EXPECT_NEAR(rect.Normal().z, -1, 1e-6);  // clockwise seen from +z
   EXPECT_NEAR(Length(rect.Centroid() - Vec3f{0, 0, 1}), 0, 1e-6);
-  const PolygonLight quad(Quad(), kRadiance, false);
+  const AreaLight quad(Quad(), kRadiance, false);
   EXPECT_FALSE(quad.IsRectangle());
   // A rotated, tilted rectangle is still a rectangle.
   const Vec3f c{1, 2, 3}, u{0.6f, 0.8f, 0}, w{-0.48f, 0.36f, 0.8f};
-  const PolygonLight tilted({c, c + u * 2, c + u * 2 + w, c + w}, kRadiance, true);
+  const AreaLight tilted({c, c + u * 2, c + u * 2 + w, c + w}, kRadiance, true);
   EXPECT_TRUE(tilted.IsRectangle());
   EXPECT_NEAR(tilted.Area(), 2, 1e-5);
   EXPECT_NEAR(Dot(tilted.Normal(), Normalize(Cross(u, w))), 1, 1e-5);
-  const PolygonLight pentagon(Pentagon(), kRadiance, false);
+  const AreaLight pentagon(Pentagon(), kRadiance, false);
   EXPECT_NEAR(pentagon.Area(), 2.5 * 0.81 * std::sin(2 * 3.14159265 / 5), 1e-5);
 }
 
-TEST(PolygonLight, FacesOnlyFromTheFront) {
-  const PolygonLight one(Rectangle(), kRadiance, false), two(Rectangle(), kRadiance, true);
+TEST(AreaLight, FacesOnlyFromTheFront) {
+  const AreaLight one(Rectangle(), kRadiance, false), two(Rectangle(), kRadiance, true);
   EXPECT_TRUE(one.Faces({0.3f, 0.2f, 0}));   // below: in front (normal -z)
   EXPECT_FALSE(one.Faces({0.3f, 0.2f, 2}));  // above: behind
   EXPECT_FALSE(one.Faces({5, 0, 1}));        // in the plane
@@ -129,8 +129,8 @@ TEST(PolygonLight, FacesOnlyFromTheFront) {
   EXPECT_EQ(two.EmittedTowards({0, 0, -1}).z, kRadiance.z);
 }
 
-TEST(PolygonLight, Intersect) {
-  const PolygonLight rect(Rectangle(), kRadiance, false);
+TEST(AreaLight, Intersect) {
+  const AreaLight rect(Rectangle(), kRadiance, false);
   const Vec3f p{0.2f, 0.1f, 0};
   // Straight up, and obliquely, through the inside.
   auto t = rect.Intersect(p, {0, 0, 1});
@@ -150,7 +150,7 @@ TEST(PolygonLight, Intersect) {
   ASSERT_TRUE(t);
   EXPECT_NEAR(*t, 2, 1e-6);
   // Just inside and just outside an edge of the pentagon.
-  const PolygonLight pentagon(Pentagon(), kRadiance, false);
+  const AreaLight pentagon(Pentagon(), kRadiance, false);
   const std::vector<Vec3f>& v = pentagon.Vertices();
   const Vec3f mid = (v[1] + v[2]) * 0.5f, inward = Normalize(pentagon.Centroid() - mid);
   EXPECT_TRUE(pentagon.Intersect(p, Normalize(mid + inward * 1e-3f - p)));
@@ -159,10 +159,10 @@ TEST(PolygonLight, Intersect) {
 
 // ---- Solid angle ----
 
-TEST(PolygonLight, SolidAngleClosedForm) {
+TEST(AreaLight, SolidAngleClosedForm) {
   // A 2a x 2a square seen on its axis from distance d: 4 asin(a^2 / (a^2 + d^2)).
   const float a = 0.5f, d = 0.8f;
-  const PolygonLight square({{-a, -a, d}, {-a, a, d}, {a, a, d}, {a, -a, d}}, kRadiance, false);
+  const AreaLight square({{-a, -a, d}, {-a, a, d}, {a, a, d}, {a, -a, d}}, kRadiance, false);
   EXPECT_NEAR(square.SolidAngle({0, 0, 0}), 4 * std::asin(a * a / (a * a + d * d)), 1e-6);
   // Zero from within its plane.
   EXPECT_EQ(square.SolidAngle({3, 0, d}), 0);
@@ -190,18 +190,18 @@ const LightCase kLightCases[] = {
     {"TinyFarGrazing", TinyFar, {0, 3, 9.5f}, false, 2e-4},
 };
 
-class PolygonLightTest : public testing::TestWithParam<LightCase> {};
+class AreaLightTest : public testing::TestWithParam<LightCase> {};
 
-TEST_P(PolygonLightTest, SolidAngleMatchesNumericalIntegration) {
+TEST_P(AreaLightTest, SolidAngleMatchesNumericalIntegration) {
   const LightCase& c = GetParam();
-  const PolygonLight light(c.vertices(), kRadiance, c.twoSided);
+  const AreaLight light(c.vertices(), kRadiance, c.twoSided);
   const double numerical = NumericalSolidAngle(c.p, light.Vertices());
   EXPECT_NEAR(light.SolidAngle(c.p), numerical, 1e-4 * numerical) << c.name;
 }
 
-TEST_P(PolygonLightTest, SamplesLieOnTheLightWithConsistentPdf) {
+TEST_P(AreaLightTest, SamplesLieOnTheLightWithConsistentPdf) {
   const LightCase& c = GetParam();
-  const PolygonLight light(c.vertices(), kRadiance, c.twoSided);
+  const AreaLight light(c.vertices(), kRadiance, c.twoSided);
   Rng rng(81);
   int produced = 0, pdfMismatches = 0;
   constexpr int n = 20000;
@@ -223,9 +223,9 @@ TEST_P(PolygonLightTest, SamplesLieOnTheLightWithConsistentPdf) {
   EXPECT_LE(pdfMismatches, std::max(2.0, 2 * c.zeroFraction * n)) << c.name;
 }
 
-TEST_P(PolygonLightTest, PdfIntegratesToOne) {
+TEST_P(AreaLightTest, PdfIntegratesToOne) {
   const LightCase& c = GetParam();
-  const PolygonLight light(c.vertices(), kRadiance, c.twoSided);
+  const AreaLight light(c.vertices(), kRadiance, c.twoSided);
   const double integral = test::IntegrateAdaptive([&](Vec3f w) { return double(light.PDF(c.p, w)); },
                                                   test::PolygonDomain(c.p, light.Vertices()), 21, 21);
   EXPECT_NEAR(integral, 1, 1e-3) << c.name;
@@ -234,9 +234,9 @@ TEST_P(PolygonLightTest, PdfIntegratesToOne) {
 // Chi-square tests of this file, for the Sidak correction.
 constexpr int kLightChi2Tests = int(sizeof(kLightCases) / sizeof(kLightCases[0]));
 
-TEST_P(PolygonLightTest, Chi2SampleMatchesPdf) {
+TEST_P(AreaLightTest, Chi2SampleMatchesPdf) {
   const LightCase& c = GetParam();
-  const PolygonLight light(c.vertices(), kRadiance, c.twoSided);
+  const AreaLight light(c.vertices(), kRadiance, c.twoSided);
   Chi2Options opt;
   opt.numTests = kLightChi2Tests;
   opt.zeroFraction = c.zeroFraction;
@@ -251,10 +251,10 @@ TEST_P(PolygonLightTest, Chi2SampleMatchesPdf) {
 }
 
 // LightFromPoint (the set-up shared by a shading point's samples) draws the same distribution:
-// chi-square against its own pdf, which matches PolygonLight's up to the solid angle's precision.
-TEST_P(PolygonLightTest, LightFromPointMatchesItsPdf) {
+// chi-square against its own pdf, which matches AreaLight's up to the solid angle's precision.
+TEST_P(AreaLightTest, LightFromPointMatchesItsPdf) {
   const LightCase& c = GetParam();
-  const PolygonLight light(c.vertices(), kRadiance, c.twoSided);
+  const AreaLight light(c.vertices(), kRadiance, c.twoSided);
   const LightFromPoint view(light, c.p);
   EXPECT_NEAR(view.SolidAngle(), light.SolidAngle(c.p), 1e-4 * light.SolidAngle(c.p) + 1e-9) << c.name;
   // The sample's pdf is PDF()'s (up to boundary points that round to a miss, as above).
@@ -281,13 +281,13 @@ TEST_P(PolygonLightTest, LightFromPointMatchesItsPdf) {
   EXPECT_TRUE(r.passed) << c.name << ": " << r.message;
 }
 
-INSTANTIATE_TEST_SUITE_P(Lights, PolygonLightTest, testing::ValuesIn(kLightCases),
+INSTANTIATE_TEST_SUITE_P(Lights, AreaLightTest, testing::ValuesIn(kLightCases),
                          [](const testing::TestParamInfo<LightCase>& info) { return std::string(info.param.name); });
 
 // ---- Sidedness ----
 
-TEST(PolygonLight, OneSidedLightsSendNothingBackwards) {
-  const PolygonLight one(Rectangle(), kRadiance, false), two(Rectangle(), kRadiance, true);
+TEST(AreaLight, OneSidedLightsSendNothingBackwards) {
+  const AreaLight one(Rectangle(), kRadiance, false), two(Rectangle(), kRadiance, true);
   const Vec3f behind{0.2f, -0.1f, 1.8f};
   Rng rng(91);
   for (int i = 0; i < 1000; ++i) {
@@ -304,9 +304,9 @@ TEST(PolygonLight, OneSidedLightsSendNothingBackwards) {
   EXPECT_FALSE(two.Sample({3, 0, 1}, {0.5f, 0.5f}));
 }
 
-TEST(PolygonLight, CollinearVerticesAreHarmless) {
+TEST(AreaLight, CollinearVerticesAreHarmless) {
   // A square with an extra vertex in the middle of its first edge: a fan triangle of zero area.
-  const PolygonLight light({{-1, -1, 1}, {-1, 0, 1}, {-1, 1, 1}, {1, 1, 1}, {1, -1, 1}}, kRadiance, false);
+  const AreaLight light({{-1, -1, 1}, {-1, 0, 1}, {-1, 1, 1}, {1, 1, 1}, {1, -1, 1}}, kRadiance, false);
   const Vec3f p{0.3f, 0.2f, 0};
   EXPECT_NEAR(light.SolidAngle(p), NumericalSolidAngle(p, light.Vertices()), 1e-4);
   Rng rng(101);

@@ -1,0 +1,151 @@
+#pragma once
+// An area light of uniform radiance, of one of three shapes (docs/lights.md):
+//
+// - a planar, convex polygon. It emits from its front side (the side its counter-clockwise
+//   winding faces) unless it is two-sided. Sampled by solid angle: spherical rectangles
+//   (Urena et al. 2013) when the polygon is a rectangle, otherwise spherical triangles
+//   (Arvo 1995) over a triangle fan, chosen in proportion to their solid angles. Lights too
+//   small or far to be seen with float precision (solid angle below SmallSolidAngle) are
+//   sampled by area instead.
+// - a disk (one- or two-sided, like a polygon), sampled uniformly by area (the concentric
+//   map), the density converted to solid angle.
+// - a sphere, emitting outwards from its whole surface, sampled uniformly in the solid
+//   angle of the cap it subtends (pbrt-v4's sphere sampling).
+//
+// The analytic integrals (LTC, Lambert) are taken over a polygon: PolygonSeenFrom gives the
+// polygon itself, a disk's regular DiskPolygonVertices-gon of equal area, or a sphere's
+// silhouette as the same regular polygon facing the point, sized so that its clamped-cosine
+// integral is the cap's. Their integrals differ from the round shapes' by about 1e-4
+// relative (tests/lights/round_light_test.cpp).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "penumbra/math/constants.h"
+#include "penumbra/math/sampling.h"
+#include "penumbra/math/vec.h"
+
+namespace penumbra {
+
+inline constexpr int MaxPolygonVertices = 16;
+// The regular polygon a disk or sphere light is integrated over (PolygonSeenFrom).
+inline constexpr int DiskPolygonVertices = 16;
+// Its circumradius over the radius of the circle of equal area, sqrt(2 pi / (N sin(2 pi / N))).
+inline constexpr float EqualAreaScale = 1.01300168f;
+// cos and sin of its vertices' angles, -2 pi i / DiskPolygonVertices (clockwise).
+struct RegularPolygonAngles {
+  float cos[DiskPolygonVertices], sin[DiskPolygonVertices];
+};
+const RegularPolygonAngles& DiskPolygonAngles();
+// A sphere's polygon lies at tan(beta) = k tan(alpha) from the axis, alpha the silhouette's
+// angle: k such that its clamped-cosine integral is the cap's, sin^2(alpha) cos(theta) (fitted
+// to the polygon's form factor in closed form: within 2e-6 for every alpha,
+// tests/lights/round_light_test.cpp).
+inline float SpherePolygonScale(float sin2Alpha) { return EqualAreaScale + 6.7e-5f * sin2Alpha; }
+// Below this solid angle, float spherical sampling loses accuracy (its area is a
+// difference of angles near pi); area sampling is then nearly as good and exact.
+inline constexpr float SmallSolidAngle = 1e-3f;
+
+struct LightSample {
+  Vec3f point;     // on the light
+  Vec3f wi;        // unit direction from the shading point to 'point'
+  float distance;  // from the shading point to 'point'
+  Vec3f radiance;  // emitted towards the shading point (0 from behind a one-sided light)
+  float pdf;       // solid angle at the shading point
+};
+
+enum class LightShape { Polygon, Disk, Sphere };
+
+class AreaLight {
+ public:
+  // A polygon. Validates: 3 to MaxPolygonVertices finite, planar, convex vertices, non-zero
+  // area, finite non-negative radiance. Throws std::invalid_argument with the reason.
+  AreaLight(std::vector<Vec3f> vertices, Vec3f radiance, bool twoSided, std::string name = "light");
+  // A disk facing 'normal' (any length but zero), and a sphere. Validate: finite numbers, a
+  // positive radius, a normal of non-zero length; throw std::invalid_argument otherwise.
+  static AreaLight Disk(Vec3f center, Vec3f normal, float radius, Vec3f radiance, bool twoSided,
+                        std::string name = "light");
+  static AreaLight Sphere(Vec3f center, float radius, Vec3f radiance, std::string name = "light");
+
+  LightShape Shape() const { return shape_; }
+  // A polygon's vertices; a disk's regular polygon of equal area; empty for a sphere.
+  const std::vector<Vec3f>& Vertices() const { return vertices_; }
+  // The polygon the analytic integrals take seen from p (at most MaxPolygonVertices vertices,
+  // counter-clockwise about the normal that faces p for a sphere); returns the count.
+  int PolygonSeenFrom(Vec3f p, Vec3f* out) const;
+  // A polygon's or disk's unit normal (zero for a sphere).
+  Vec3f Normal() const { return normal_; }
+  float Radius() const { return radius_; }  // a disk's or sphere's (0 for a polygon)
+  Vec3f Radiance() const { return radiance_; }
+  bool TwoSided() const { return twoSided_; }
+  float Area() const { return area_; }  // of the emitting surface (a sphere: 4 pi r^2)
+  bool IsRectangle() const { return rectangle_; }
+  const std::string& Name() const { return name_; }
+  Vec3f Centroid() const { return centroid_; }  // a disk's or sphere's centre
+  // The distance from the plane (a sphere: from its surface) below which Faces() is false.
+  float PlaneTolerance() const { return planeTolerance_; }
+
+  // Whether the light can send light to p at all: p in front of its plane (either side
+  // for two-sided lights), by more than a rounding tolerance, so that points on the light
+  // itself never see it (a planar emitter cannot light itself); for a sphere, p outside it.
+  bool Faces(Vec3f p) const;
+  // Whether some point of the light lies strictly above the plane through p with normal n.
+  bool ReachesAbove(Vec3f p, Vec3f n) const;
+  // The area that a point light's estimate scales by cos(theta_l): a planar light's area, a
+  // sphere's cross-section pi r^2 (which it shows from every side).
+  float FacingArea() const { return shape_ == LightShape::Sphere ? Pi * radius_ * radius_ : area_; }
+  // A point of the light that p sees when nothing is in the way: a planar light's centroid,
+  // the point of a sphere nearest to p (a hard shadow's target).
+  Vec3f PointSeenFrom(Vec3f p) const;
+  // Solid angle the polygon subtends at p.
+  float SolidAngle(Vec3f p) const;
+  // A direction towards the light, uniform in solid angle where possible.
+  std::optional<LightSample> Sample(Vec3f p, Vec2f u) const { return Sample(p, u, SolidAngle(p)); }
+  // The same, given solidAngle = SolidAngle(p) (computed once per shading point).
+  std::optional<LightSample> Sample(Vec3f p, Vec2f u, float solidAngle) const;
+  // Pdf (solid angle at p) with which Sample() returns the direction wi; 0 if wi misses.
+  float PDF(Vec3f p, Vec3f wi) const { return PDF(p, wi, SolidAngle(p)); }
+  float PDF(Vec3f p, Vec3f wi, float solidAngle) const;
+  // Distance along the ray (p, wi) to the polygon, if it hits it.
+  std::optional<float> Intersect(Vec3f p, Vec3f wi) const;
+  // Radiance the light sends along -wi, towards p.
+  Vec3f EmittedTowards(Vec3f wi) const;
+
+ private:
+  friend class LightFromPoint;
+  AreaLight() = default;
+  bool UseAreaSampling(float solidAngle) const;
+  std::optional<LightSample> SampleSphere(Vec3f p, Vec2f u) const;
+  float SpherePDF(Vec3f p, Vec3f wi) const;
+  // A sphere's cap seen from p: 1 - cos of its half angle, and the unit axis towards the centre.
+  float SphereCapOneMinusCos(Vec3f p, Vec3f* axis = nullptr) const;
+  // The sample towards 'point' on the light (pdf < 0: convert the area density 1/area).
+  std::optional<LightSample> SampleTowards(Vec3f p, Vec3f point, float pdf) const;
+  std::vector<Vec3f> vertices_;
+  LightShape shape_ = LightShape::Polygon;
+  Vec3f normal_, radiance_, centroid_;
+  float area_ = 0, planeTolerance_ = 0, radius_ = 0;
+  bool twoSided_ = false, rectangle_ = false;
+  std::string name_;
+};
+
+// A light seen from one shading point, set up once for any number of samples and pdf
+// queries: the solid angle, and for rectangles the spherical rectangle (Urena et al. 2013),
+// whose construction is most of the cost of a sample. Same distribution as
+// AreaLight::Sample, with the rectangle's solid angle computed in double.
+class LightFromPoint {
+ public:
+  LightFromPoint(const AreaLight& light, Vec3f p);
+  float SolidAngle() const { return solidAngle_; }
+  std::optional<LightSample> Sample(Vec2f u) const;
+  float PDF(Vec3f wi) const;
+
+ private:
+  const AreaLight& light_;
+  Vec3f p_;
+  float solidAngle_ = 0;
+  std::optional<SphericalRectangle> rectangle_;
+};
+
+}  // namespace penumbra
