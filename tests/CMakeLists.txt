@@ -17,6 +17,7 @@ set(PENUMBRA_TEST_SOURCES
   library/cmake_lists_test.cpp
   library/folder_order_test.cpp
   lights/area_light_test.cpp
+  lights/round_light_test.cpp
   ltc/ltc_accuracy_test.cpp
   ltc/ltc_fit_test.cpp
   ltc/ltc_polygon_sampler_test.cpp

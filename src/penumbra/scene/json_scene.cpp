@@ -126,22 +126,7 @@ void JsonSceneReader::AddLight(Scene& scene, const json& j, size_t index) const 
   }
 
   // The light is also geometry: the camera sees it and it blocks other lights.
-  Material m;
-  m.name = name;
-  m.baseColor = Vec3f(0);
-  m.metallic = 0;
-  m.specular = 0;
-  m.emission = radiance;
-  m.doubleSided = twoSided;
-  scene.materials.push_back(m);
-  const PrimitiveData data = LightSurface(*light);
-  const uint32_t object = uint32_t(scene.objectNames.size());
-  scene.objectNames.push_back(name);
-  const size_t firstTriangle = scene.mesh.TriangleCount();
-  AppendPrimitive(scene, data, Transform{}, uint32_t(scene.materials.size() - 1), object, file_, what);
-  const int lightIndex = int(scene.lights.size());
-  scene.lights.push_back(std::move(*light));
-  for (size_t t = firstTriangle; t < scene.mesh.TriangleCount(); ++t) scene.mesh.triangleLight[t] = lightIndex;
+  AddExplicitLight(scene, std::move(*light), file_);
 }
 
 Scene JsonSceneReader::Read() {

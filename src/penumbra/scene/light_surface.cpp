@@ -57,6 +57,25 @@ PrimitiveData SphereSurface(const AreaLight& light) {
 
 }  // namespace
 
+void AddExplicitLight(Scene& scene, AreaLight light, const std::string& file) {
+  Material m;
+  m.name = light.Name();
+  m.baseColor = Vec3f(0);
+  m.metallic = 0;
+  m.specular = 0;
+  m.emission = light.Radiance();
+  m.doubleSided = light.TwoSided();
+  scene.materials.push_back(m);
+  const uint32_t object = uint32_t(scene.objectNames.size());
+  scene.objectNames.push_back(light.Name());
+  const size_t firstTriangle = scene.mesh.TriangleCount();
+  AppendPrimitive(scene, LightSurface(light), Transform{}, uint32_t(scene.materials.size() - 1), object, file,
+                  light.Name());
+  const int lightIndex = int(scene.lights.size());
+  scene.lights.push_back(std::move(light));
+  for (size_t t = firstTriangle; t < scene.mesh.TriangleCount(); ++t) scene.mesh.triangleLight[t] = lightIndex;
+}
+
 PrimitiveData LightSurface(const AreaLight& light) {
   switch (light.Shape()) {
     case LightShape::Disk: return DiskSurface(light);

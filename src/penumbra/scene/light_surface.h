@@ -17,4 +17,9 @@ inline constexpr int SphereSurfaceSegments = 128;
 // Counter-clockwise about the emitting side (a sphere's outside), with the shape's normals.
 PrimitiveData LightSurface(const AreaLight& light);
 
+// Appends the light to the scene with its surface as an object of its own name and a black
+// material that emits its radiance (single-sided unless the light is two-sided). 'file' names
+// the scene file in errors.
+void AddExplicitLight(Scene& scene, AreaLight light, const std::string& file);
+
 }  // namespace penumbra
