@@ -104,7 +104,7 @@ double PolygonFormFactor(const AreaLight& light, Vec3f p, Vec3f n) {
   Vec3f v[MaxPolygonVertices];
   const int count = light.PolygonSeenFrom(p, v);
   const Frame frame = Frame::FromZ(n);
-  for (int i = 0; i < count; ++i) v[i] = frame.ToLocal(v[i] - p);
+  for (int i = 0; i < count; ++i) v[i] = frame.ToLocal(v[i]);
   return ClampedCosineIntegral(v, count, light.TwoSided(), EdgeForm::Exact);
 }
 

@@ -1,7 +1,8 @@
 // The SIMD kernels of AnalyticShader::Shade (ShadeAnalyticSimd) against the scalar reference,
 // lane by lane, on every instruction set this build has kernels for and this CPU runs: random
 // shading points and lights, and adversarial ones (grazing views, lights crossing the horizon,
-// tiny and huge lights, points behind or on the light, bent shading normals, 3 to 16 vertices).
+// tiny and huge lights, points behind or on the light, bent shading normals, 3 to 16 vertices,
+// disks and spheres).
 //
 // Stated tolerance (analytic_simd.h): the integrals I_D, I_S within 1e-6 absolute + 1e-5
 // relative of the scalar ones, U_l correspondingly. The kernels repeat the scalar float
@@ -134,6 +135,15 @@ std::vector<Case> Cases() {
                 {RegularLight({0, 0, 1}, {0, 0, 1}, 1, 4, false), RegularLight({0, 0, 1}, {0, 0, 1}, 1, 4, true),
                  RegularLight({0, 0, 0}, {0, 0, 1}, 5, 4, true), RegularLight({0, 0, 0}, {0, 0, -1}, 5, 7, false)},
                 UpperHemisphere));
+  // Disks and spheres: overhead, crossing the horizon, tiny and far, and points inside a sphere.
+  cases.push_back(PlaneCase("round",
+                            {AreaLight::Disk({0.3f, 0, 1.5f}, {0.2f, 0, -1}, 0.6f, {3, 2, 1}, false),
+                             AreaLight::Disk({0, -1.5f, 0.1f}, {0, 1, 0.2f}, 0.5f, {1, 2, 3}, true),
+                             AreaLight::Sphere({0.5f, 0.2f, 1.2f}, 0.4f, {3, 2, 1}),
+                             AreaLight::Sphere({-2, 0, 0.1f}, 0.6f, {1, 1, 1}),
+                             AreaLight::Sphere({0, 0, 0}, 0.3f, {1, 1, 1}),
+                             AreaLight::Sphere({0.5f, 0, 50}, 0.05f, {1, 2, 3})},
+                            UpperHemisphere));
   return cases;
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "../support/test_support.h"
+#include "penumbra/scene/light_surface.h"
 #include "penumbra/scene/loaders.h"
 #include "penumbra/scene/texture.h"
 #include "penumbra/util/error.h"
@@ -408,6 +409,42 @@ TEST(JsonScene, OverridesAndAddedLights) {
   EXPECT_EQ(perLight[3], 3);
 }
 
+TEST(JsonScene, DiskAndSphereLights) {
+  const Scene scene = LoadScene(DataPath("scenes/round_lights.json"));
+  ExpectConsistentMesh(scene);
+  ASSERT_EQ(scene.lights.size(), 3u);
+  const AreaLight& spot = scene.lights[0];
+  EXPECT_EQ(spot.Shape(), LightShape::Disk);
+  EXPECT_EQ(spot.Name(), "spot");
+  EXPECT_TRUE(Near(spot.Centroid(), {0, 2, 0}));
+  EXPECT_TRUE(Near(spot.Normal(), {0, -1, 0}));
+  EXPECT_NEAR(spot.Radius(), 0.5f, 1e-7f);
+  EXPECT_TRUE(Near(spot.Radiance(), {4, 3, 2}));
+  EXPECT_FALSE(spot.TwoSided());
+  EXPECT_TRUE(scene.lights[1].TwoSided());
+  const AreaLight& sphere = scene.lights[2];
+  EXPECT_EQ(sphere.Shape(), LightShape::Sphere);
+  EXPECT_NEAR(sphere.Radius(), 0.3f, 1e-7f);
+  // Their surfaces: inscribed in the shape (on its plane or sphere, within its radius), facing
+  // the emitting side, with the light's emissive material.
+  size_t perLight[3] = {0, 0, 0};
+  for (size_t t = 0; t < scene.mesh.TriangleCount(); ++t) {
+    const int32_t l = scene.mesh.triangleLight[t];
+    ASSERT_GE(l, 0);
+    ++perLight[l];
+    const AreaLight& light = scene.lights[l];
+    EXPECT_TRUE(Near(scene.materials[scene.mesh.triangleMaterial[t]].emission, light.Radiance()));
+    const uint32_t* idx = &scene.mesh.indices[3 * t];
+    const Vec3f p0 = scene.mesh.positions[idx[0]], p1 = scene.mesh.positions[idx[1]], p2 = scene.mesh.positions[idx[2]];
+    const Vec3f facing = Cross(p1 - p0, p2 - p0), middle = (p0 + p1 + p2) / 3;
+    for (const Vec3f p : {p0, p1, p2}) EXPECT_LE(Length(p - light.Centroid()), light.Radius() * (1 + 1e-6f));
+    if (light.Shape() == LightShape::Sphere) EXPECT_GT(Dot(facing, middle - light.Centroid()), 0) << t;
+    else EXPECT_GT(Dot(facing, light.Normal()), 0) << t;
+  }
+  EXPECT_EQ(perLight[0], size_t(DiskSurfaceSegments));
+  EXPECT_EQ(perLight[2], size_t(SphereSurfaceSegments * (SphereSurfaceSegments - 2)));
+}
+
 TEST(JsonScene, ReplaceLights) {
   const Scene scene = LoadScene(DataPath("scenes/replace_lights.json"));
   ExpectConsistentMesh(scene);
@@ -504,6 +541,15 @@ TEST(BrokenJson, NotJson) { ExpectInputError("broken/not_json.json", {"not valid
 TEST(BrokenJson, UnknownKey) { ExpectInputError("broken/unknown_key.json", {"unknown key 'lihgts'"}); }
 TEST(BrokenJson, NegativeRadiance) {
   ExpectInputError("broken/negative_radiance.json", {"lights[0]", "radiance must be finite and non-negative"});
+}
+TEST(BrokenJson, RoundLights) {
+  ExpectInputError("broken/sphere_zero_radius.json", {"lights[0].radius", "positive"});
+  ExpectInputError("broken/sphere_no_radius.json", {"lights[0]", "needs \"radius\""});
+  ExpectInputError("broken/sphere_two_sided.json", {"lights[0]", "unknown key 'two_sided'"});
+  ExpectInputError("broken/disk_zero_normal.json", {"lights[0]", "normal must be finite and non-zero"});
+  ExpectInputError("broken/disk_negative_radius.json", {"lights[0].radius", "positive"});
+  ExpectInputError("broken/disk_huge_center.json", {"lights[0].center", "not finite"});
+  ExpectInputError("broken/unknown_light_type.json", {"lights[0]", "unknown light type 'tube'"});
 }
 TEST(BrokenJson, NonPlanarPolygon) { ExpectInputError("broken/nonplanar_polygon.json", {"lights[0]", "not planar"}); }
 TEST(BrokenJson, NonConvexPolygon) { ExpectInputError("broken/nonconvex_polygon.json", {"lights[0]", "not convex"}); }

@@ -142,7 +142,7 @@ AreaLight AreaLight::Sphere(Vec3f center, float radius, Vec3f radiance, std::str
 
 int AreaLight::PolygonSeenFrom(Vec3f p, Vec3f* out) const {
   if (shape_ != LightShape::Sphere) {
-    std::copy(vertices_.begin(), vertices_.end(), out);
+    for (size_t i = 0; i < vertices_.size(); ++i) out[i] = vertices_[i] - p;
     return int(vertices_.size());
   }
   if (!Faces(p)) return 0;
@@ -152,7 +152,7 @@ int AreaLight::PolygonSeenFrom(Vec3f p, Vec3f* out) const {
   const float sinAlpha = std::min(radius_ / distance, 1.0f);
   const float cosAlpha = SafeSqrt((1 - sinAlpha) * (1 + sinAlpha));
   RegularPolygonAround(d / distance, cosAlpha, sinAlpha, SpherePolygonScale(sinAlpha * sinAlpha), out);
-  for (int i = 0; i < DiskPolygonVertices; ++i) out[i] = p + out[i] * distance;
+  for (int i = 0; i < DiskPolygonVertices; ++i) out[i] = out[i] * distance;
   return DiskPolygonVertices;
 }
 

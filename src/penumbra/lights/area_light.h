@@ -71,8 +71,9 @@ class AreaLight {
   LightShape Shape() const { return shape_; }
   // A polygon's vertices; a disk's regular polygon of equal area; empty for a sphere.
   const std::vector<Vec3f>& Vertices() const { return vertices_; }
-  // The polygon the analytic integrals take seen from p (at most MaxPolygonVertices vertices,
-  // counter-clockwise about the normal that faces p for a sphere); returns the count.
+  // The polygon the analytic integrals take seen from p, its vertices relative to p (at most
+  // MaxPolygonVertices, counter-clockwise about the normal that faces p for a sphere); returns
+  // the count (0 for a sphere p does not face).
   int PolygonSeenFrom(Vec3f p, Vec3f* out) const;
   // A polygon's or disk's unit normal (zero for a sphere).
   Vec3f Normal() const { return normal_; }

@@ -59,7 +59,7 @@ void AnalyticShader::ClipLight(const AreaLight& light, ClippedLight& clipped) co
   // geometric normal's side.
   Vec3f relative[MaxPolygonVertices];
   int count = light.PolygonSeenFrom(position_, relative);
-  for (int i = 0; i < count; ++i) relative[i] = ltcFrame_.ToLocal(relative[i] - position_);
+  for (int i = 0; i < count; ++i) relative[i] = ltcFrame_.ToLocal(relative[i]);
   const Vec3f* local = ClipToHalfSpace(relative, count, geometricNormalLtc_, clipped.vertices);
   if (local != clipped.vertices) std::copy(local, local + count, clipped.vertices);
   clipped.count = count;

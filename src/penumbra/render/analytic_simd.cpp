@@ -141,27 +141,27 @@ V OneOrTwoSided(V signedIntegral, bool twoSided) {
   return twoSided ? hn::Abs(signedIntegral) : hn::Max(signedIntegral, hn::Zero(D()));
 }
 
-// A sphere's polygon relative to each lane's point (AreaLight::PolygonSeenFrom): the regular
-// polygon around the axis towards the centre (of length 'distance'), at tan(beta) = k tan(alpha).
+// A sphere's polygon relative to each lane's point (AreaLight::PolygonSeenFrom, in its order of
+// float operations): the regular polygon around the axis a towards the centre ('distance' its
+// length), at tan(beta) = k tan(alpha).
 void SpherePolygon(D d, V ax, V ay, V az, V distance, float radius, V* x, V* y, V* z) {
   const V one = hn::Set(d, 1.0f);
   const V inverseDistance = hn::Div(one, distance);
   const V wx = hn::Mul(ax, inverseDistance), wy = hn::Mul(ay, inverseDistance), wz = hn::Mul(az, inverseDistance);
-  const V sinAlpha = hn::Min(hn::Mul(hn::Set(d, radius), inverseDistance), one);
-  const V sin2 = hn::Mul(sinAlpha, sinAlpha);
+  const V sinAlpha = hn::Min(hn::Div(hn::Set(d, radius), distance), one);
   const V cosAlpha = hn::Sqrt(hn::Max(hn::Mul(hn::Sub(one, sinAlpha), hn::Add(one, sinAlpha)), hn::Zero(d)));
-  const V k = hn::Add(hn::Set(d, EqualAreaScale), hn::Mul(hn::Set(d, 6.7e-5f), sin2));
-  const V inverse = hn::Div(one, hn::Sqrt(hn::Add(hn::Mul(cosAlpha, cosAlpha), hn::Mul(hn::Mul(k, k), sin2))));
-  const V along = hn::Mul(hn::Mul(cosAlpha, inverse), distance);
-  const V across = hn::Mul(hn::Mul(hn::Mul(k, sinAlpha), inverse), distance);
+  const V k = hn::Add(hn::Set(d, EqualAreaScale), hn::Mul(hn::Set(d, 6.7e-5f), hn::Mul(sinAlpha, sinAlpha)));
+  const V inverse =
+      hn::Div(one, hn::Sqrt(hn::Add(hn::Mul(cosAlpha, cosAlpha), hn::Mul(hn::Mul(hn::Mul(k, k), sinAlpha), sinAlpha))));
+  const V along = hn::Mul(cosAlpha, inverse), across = hn::Mul(hn::Mul(k, sinAlpha), inverse);
   V fxx, fxy, fxz, fyx, fyy, fyz;
   FrameFromZ(d, wx, wy, wz, fxx, fxy, fxz, fyx, fyy, fyz);
   const RegularPolygonAngles& angles = DiskPolygonAngles();
   for (int i = 0; i < DiskPolygonVertices; ++i) {
     const V c = hn::Set(d, angles.cos[i]), s = hn::Set(d, angles.sin[i]);
-    x[i] = hn::Add(hn::Mul(wx, along), hn::Mul(hn::Add(hn::Mul(fxx, c), hn::Mul(fyx, s)), across));
-    y[i] = hn::Add(hn::Mul(wy, along), hn::Mul(hn::Add(hn::Mul(fxy, c), hn::Mul(fyy, s)), across));
-    z[i] = hn::Add(hn::Mul(wz, along), hn::Mul(hn::Add(hn::Mul(fxz, c), hn::Mul(fyz, s)), across));
+    x[i] = hn::Mul(hn::Add(hn::Mul(wx, along), hn::Mul(hn::Add(hn::Mul(fxx, c), hn::Mul(fyx, s)), across)), distance);
+    y[i] = hn::Mul(hn::Add(hn::Mul(wy, along), hn::Mul(hn::Add(hn::Mul(fxy, c), hn::Mul(fyy, s)), across)), distance);
+    z[i] = hn::Mul(hn::Add(hn::Mul(wz, along), hn::Mul(hn::Add(hn::Mul(fxz, c), hn::Mul(fyz, s)), across)), distance);
   }
 }
 
