@@ -39,6 +39,7 @@ set(PENUMBRA_TEST_SOURCES
   render/lighting_test.cpp
   render/ray_budget_test.cpp
   render/reference_test.cpp
+  render/round_lights_test.cpp
   render/sampling_simd_test.cpp
   render/shadow_ray_mis_test.cpp
   render/validation_test.cpp

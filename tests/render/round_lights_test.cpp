@@ -1,0 +1,150 @@
+// Disk and sphere lights through the whole pipeline: closed forms of a Lambert floor under each
+// (both the analytic method and the reference renderer), the analytic U against the reference
+// without shadows on Lambert and GGX floors, and the ratio estimator against the shadowed
+// reference with an occluder.
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+
+#include "penumbra/accel/embree_scene.h"
+#include "penumbra/image/metrics.h"
+#include "penumbra/render/camera.h"
+#include "penumbra/render/frame.h"
+#include "penumbra/render/methods.h"
+#include "penumbra/scene/light_surface.h"
+#include "render_helpers.h"
+
+namespace penumbra {
+namespace {
+
+enum class Shape { Disk, Sphere };
+const char* Name(Shape s) { return s == Shape::Disk ? "disk" : "sphere"; }
+
+// The disk faces down from 1.2 m (radius 0.35), the sphere floats at 1 m (radius 0.25): both
+// above the floating square of GlossyFloorScene(true) (y = 0.6), which shadows the floor.
+void AddLight(Scene& scene, Shape shape) {
+  if (shape == Shape::Disk)
+    AddExplicitLight(scene, AreaLight::Disk({0.1f, 1.2f, 0}, {0.2f, -1, 0}, 0.35f, Vec3f{5, 4.5f, 4}, false, "disk"),
+                     "test");
+  else AddExplicitLight(scene, AreaLight::Sphere({0.1f, 1.0f, 0}, 0.25f, Vec3f{8, 7, 6}, "sphere"), "test");
+  scene.ComputeBounds();
+}
+
+// GlossyFloorScene with its floor made Lambert (roughness < 0) or a white GGX conductor.
+Scene FloorScene(Shape shape, float roughness, bool occluder) {
+  Scene scene = test::GlossyFloorScene(occluder);
+  Material& floor = scene.materials[0];
+  if (roughness < 0) {
+    floor = test::LambertMaterial(Vec3f(0.8f), "floor");
+  } else {
+    floor.baseColor = Vec3f(1);
+    floor.metallic = 1;
+    floor.roughness = roughness;
+  }
+  AddLight(scene, shape);
+  return scene;
+}
+
+// A white Lambert floor seen straight down through the centre pixel, the light's centre h above
+// it: L r^2 / h^2 under a sphere, L R^2 / (R^2 + h^2) under a disk facing down.
+TEST(RoundLights, LambertFloorMatchesTheClosedForms) {
+  for (const Shape shape : {Shape::Disk, Shape::Sphere}) {
+    Scene scene;
+    scene.materials.push_back(test::LambertMaterial(Vec3f(1), "floor"));
+    test::AddQuad(scene, {{-3, 0, -3}, {-3, 0, 3}, {3, 0, 3}, {3, 0, -3}}, 0, "floor");
+    const float h = 1.5f, r = 0.4f, radiance = 2;
+    if (shape == Shape::Disk)
+      AddExplicitLight(scene, AreaLight::Disk({0, h, 0}, {0, -1, 0}, r, Vec3f(radiance), false, "disk"), "test");
+    else AddExplicitLight(scene, AreaLight::Sphere({0, h, 0}, r, Vec3f(radiance), "sphere"), "test");
+    Camera camera;
+    camera.position = {0, 0.5f, 0};
+    camera.forward = {0, -1, 0};
+    camera.right = {1, 0, 0};
+    camera.up = Cross(camera.right, camera.forward);
+    camera.yfov = 0.2f;
+    scene.cameras.push_back(camera);
+    scene.ComputeBounds();
+    const double exact = shape == Shape::Disk ? radiance * r * r / (r * r + h * h) : radiance * r * r / (h * h);
+    const Image analytic = test::RenderAnalyticImage(scene, 5, 5);
+    ReferenceOptions options;
+    options.spp = 4096;
+    options.pixelCenter = true;
+    const Image reference = test::RenderReferenceImage(scene, 5, 5, options);
+    const double a = analytic.At(2, 2, 1), m = reference.At(2, 2, 1);
+    std::printf(
+        "[ figures  ] Lambert floor under a %s: closed form %.6f, analytic %.6f (%+.2g), reference %.6f (%+.2g)\n",
+        Name(shape), exact, a, a / exact - 1, m, m / exact - 1);
+    EXPECT_NEAR(a / exact, 1, 1e-3) << Name(shape);
+    EXPECT_NEAR(m / exact, 1, 5e-3) << Name(shape);
+  }
+}
+
+struct Comparison {
+  double meanRatio, relMse;
+};
+
+Comparison Compare(const Image& candidate, const Image& reference) {
+  return {MaskedMean(candidate, {}).y / MaskedMean(reference, {}).y, RelativeMse(candidate, reference, {})};
+}
+
+// The bounds: analytic within 1 % of Monte Carlo on Lambert, 2 % on GGX at roughness 0.4
+// (and the quads' whole-image goal of 0.5 %, docs/ltc.md, where the LTC allows it).
+TEST(RoundLights, AnalyticMatchesTheUnshadowedReference) {
+  const int w = 96, h = 64;
+  for (const Shape shape : {Shape::Disk, Shape::Sphere})
+    for (const float roughness : {-1.0f, 0.25f, 0.4f, 0.6f}) {
+      const Scene scene = FloorScene(shape, roughness, false);
+      const Image analytic = test::RenderAnalyticImage(scene, w, h);
+      ReferenceOptions options;
+      options.spp = 512;
+      options.pixelCenter = true;
+      options.shadows = false;
+      const Comparison c = Compare(analytic, test::RenderReferenceImage(scene, w, h, options));
+      std::printf("[ figures  ] %s over %s floor %.2f: analytic / reference mean %.4f, relMSE %.2g\n", Name(shape),
+                  roughness < 0 ? "a Lambert" : "a GGX", roughness, c.meanRatio, c.relMse);
+      EXPECT_NEAR(c.meanRatio, 1, roughness < 0 ? 0.003 : 0.02) << Name(shape) << " " << roughness;
+      EXPECT_LT(c.relMse, roughness < 0 ? 2e-4 : 2e-3) << Name(shape) << " " << roughness;
+    }
+}
+
+// What a user gets (--method ratio: denoised, edges antialiased) against what a camera sees
+// (the shadowed reference, box-filtered), with the floating square's soft shadow: at 4 spp within
+// 2 % in the mean and relMSE <= 5e-3 (the check), and the error falls with the rays.
+Image RenderRatioFrame(const Scene& scene, int w, int h, int spp) {
+  EmbreeDevice device;
+  const EmbreeScene accel(device, scene);
+  RenderStats stats;
+  const GBuffer g = RenderGBuffer(scene, accel, SelectCamera(scene, -1), w, h, stats);
+  FrameOptions options;
+  options.lighting.spp = spp;
+  FrameRenderer renderer(options);
+  return renderer.Render(scene, accel, g, stats);
+}
+
+TEST(RoundLights, RatioConvergesToTheShadowedReference) {
+  const int w = 64, h = 48;
+  for (const Shape shape : {Shape::Disk, Shape::Sphere})
+    for (const float roughness : {-1.0f, 0.4f}) {
+      const Scene scene = FloorScene(shape, roughness, true);
+      ReferenceOptions options;
+      options.spp = 2048;
+      const Image truth = test::RenderReferenceImage(scene, w, h, options);
+      double previous = 1e30;
+      for (const int spp : {1, 4, 16}) {
+        const Comparison c = Compare(RenderRatioFrame(scene, w, h, spp), truth);
+        std::printf("[ figures  ] %s over %s floor, ratio at %2d spp: mean %.4f, relMSE %.2g\n", Name(shape),
+                    roughness < 0 ? "a Lambert" : "a GGX 0.4", spp, c.meanRatio, c.relMse);
+        if (spp == 4) {
+          EXPECT_NEAR(c.meanRatio, 1, 0.02) << Name(shape) << " " << roughness;
+          EXPECT_LT(c.relMse, 5e-3) << Name(shape) << " " << roughness;
+        }
+        EXPECT_LT(c.relMse, previous) << Name(shape) << " " << roughness << " at " << spp << " spp";
+        previous = c.relMse;
+      }
+    }
+}
+
+}  // namespace
+}  // namespace penumbra
