@@ -563,7 +563,8 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("triangle_count", [](const PyScene& s) { return s.Get().mesh.TriangleCount(); })
       .def_property_readonly(
           "light_count", [](const PyScene& s) { return s.Get().lights.size(); },
-          "area lights (emissive quads merged, other emissive triangles one each; a JSON scene's disks and spheres)")
+          "area lights (emissive quads merged, other emissive triangles one each; a JSON scene's disks, spheres and "
+          "tubes)")
       .def_property_readonly(
           "lights",
           [](const PyScene& s) {
@@ -574,7 +575,15 @@ PYBIND11_MODULE(_core, m) {
               py::dict d;
               d["name"] = light.Name();
               const LightShape shape = light.Shape();
-              d["type"] = shape == LightShape::Sphere ? "sphere" : shape == LightShape::Disk ? "disk" : "polygon";
+              d["type"] = shape == LightShape::Sphere ? "sphere"
+                          : shape == LightShape::Disk ? "disk"
+                          : shape == LightShape::Tube ? "tube"
+                                                      : "polygon";
+              if (shape == LightShape::Tube) {
+                py::list ends;
+                for (int i = 0; i < 2; ++i) ends.append(FromVec3(light.End(i)));
+                d["ends"] = ends;
+              }
               d["center"] = FromVec3(light.Centroid());
               d["radius"] = light.Radius();
               d["vertices"] = vertices;
@@ -586,9 +595,9 @@ PYBIND11_MODULE(_core, m) {
             }
             return lights;
           },
-          "the lights, described: [{name, type (polygon, disk, sphere), center, radius (disk, sphere; else 0), "
-          "vertices (a disk: its polygon of equal area; a sphere: none), normal, radiance (RGB, W sr^-1 m^-2), "
-          "area, two_sided}]")
+          "the lights, described: [{name, type (polygon, disk, sphere, tube), center, radius (disk, sphere, tube; "
+          "else 0), ends (a tube's p0, p1), vertices (a disk: its polygon of equal area; a sphere or tube: none), "
+          "normal (zero for a sphere or tube), radiance (RGB, W sr^-1 m^-2), area, two_sided}]")
       .def_property_readonly("material_count", [](const PyScene& s) { return s.Get().materials.size(); })
       .def_property_readonly(
           "cameras", [](const PyScene& s) { return s.Get().cameras; }, "the scene's cameras (copies)")

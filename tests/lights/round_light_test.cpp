@@ -1,4 +1,4 @@
-// Disk and sphere lights (lights/area_light.h): validation, closed forms, the polygons the
+// Disk, sphere and tube lights (lights/area_light.h): validation, closed forms, the polygons the
 // analytic integrals take against the round shapes' exact integrals, and their samplers
 // (samples on the shape, pdf consistency, pdf integrals, chi-square).
 
@@ -25,6 +25,8 @@ using test::Chi2Test;
 
 const Vec3f kRadiance{2, 3, 4};
 
+bool Near(Vec3f a, Vec3f b) { return Length(a - b) < 1e-5f; }
+
 // ---- Validation ----
 
 TEST(RoundLight, RejectsInvalidShapes) {
@@ -42,6 +44,11 @@ TEST(RoundLight, RejectsInvalidShapes) {
   EXPECT_THROW(AreaLight::Disk(c, n, 1, {nan, 1, 1}, false), std::invalid_argument);
   EXPECT_THROW(AreaLight::Sphere(c, 1e30f, kRadiance), std::invalid_argument);  // its area overflows
   EXPECT_NO_THROW(AreaLight::Disk(c, {0, -7, 0}, 1e-3f, Vec3f{0}, true));
+  EXPECT_THROW(AreaLight::Tube(c, c, 0.1f, kRadiance), std::invalid_argument);  // no length
+  EXPECT_THROW(AreaLight::Tube(c, {0, nan, 0}, 0.1f, kRadiance), std::invalid_argument);
+  EXPECT_THROW(AreaLight::Tube(c, {1, 1, 0}, 0, kRadiance), std::invalid_argument);
+  EXPECT_THROW(AreaLight::Tube(c, {1, 1, 0}, 0.1f, {-1, 0, 0}), std::invalid_argument);
+  EXPECT_NO_THROW(AreaLight::Tube(c, {1, 1, 0}, 0.1f, kRadiance));
 }
 
 // ---- Geometry ----
@@ -94,6 +101,28 @@ TEST(RoundLight, SphereGeometry) {
   const AreaLight far = AreaLight::Sphere({0, 1000, 0}, 0.01f, kRadiance);
   EXPECT_NEAR(far.SolidAngle({0, 0, 0}), Pi * 1e-10, 1e-3 * Pi * 1e-10);
   EXPECT_NEAR(Length(sphere.PointSeenFrom(p) - Vec3f{1, 1.5f, -1}), 0, 1e-6);
+}
+
+TEST(RoundLight, TubeGeometry) {
+  const AreaLight tube = AreaLight::Tube({-1, 1, 0}, {1, 1, 0}, 0.2f, kRadiance);
+  EXPECT_EQ(tube.Shape(), LightShape::Tube);
+  EXPECT_FALSE(tube.Planar());
+  EXPECT_NEAR(tube.Area(), 2 * Pi * 0.2 * 2 + 4 * Pi * 0.04, 1e-5);
+  EXPECT_TRUE(Near(tube.Centroid(), {0, 1, 0}));
+  EXPECT_TRUE(tube.Faces({0, 0, 0}));
+  EXPECT_FALSE(tube.Faces({0.5f, 1.1f, 0}));   // inside the side
+  EXPECT_FALSE(tube.Faces({1.15f, 1, 0.1f}));  // inside an end
+  EXPECT_TRUE(tube.Faces({1.25f, 1, 0}));
+  const Vec3f p{0.5f, 0, 0};
+  EXPECT_NEAR(*tube.Intersect(p, {0, 1, 0}), 0.8f, 1e-6);                             // the side
+  EXPECT_NEAR(*tube.Intersect({3, 1, 0}, {-1, 0, 0}), 1.8f, 1e-6);                    // an end, head on
+  EXPECT_NEAR(*tube.Intersect({1.1f, 0, 0}, {0, 1, 0}), 1 - std::sqrt(0.03f), 1e-6);  // an end's side
+  EXPECT_FALSE(tube.Intersect({1.25f, 0, 0}, {0, 1, 0}).has_value());
+  EXPECT_FALSE(tube.Intersect(p, {0, -1, 0}).has_value());
+  EXPECT_TRUE(Near(tube.PointSeenFrom({0.5f, 0, 0}), {0.5f, 0.8f, 0}));
+  EXPECT_TRUE(Near(tube.PointSeenFrom({3, 1, 0}), {1.2f, 1, 0}));
+  EXPECT_TRUE(tube.ReachesAbove({0, 0, 0}, {0, 1, 0}));
+  EXPECT_FALSE(tube.ReachesAbove({0, 1.3f, 0}, {0, 1, 0}));
 }
 
 // ---- The polygons of the analytic integrals ----
@@ -167,6 +196,38 @@ TEST(RoundLight, DiskPolygonHasTheDisksFormFactor) {
   std::printf("[ figures  ] disk polygon vs disk form factor: largest relative error %.2g\n", worst);
 }
 
+// The tube's silhouette polygon against the capsule itself (the clamped cosine over the
+// directions that meet it, by adaptive quadrature): side-on, oblique, end-on, near, far.
+TEST(RoundLight, TubeSilhouetteHasTheCapsulesFormFactor) {
+  const AreaLight tube = AreaLight::Tube({-0.8f, 1, 0}, {0.8f, 1, 0.3f}, 0.15f, kRadiance);
+  double worst = 0;
+  struct View {
+    Vec3f p, n;
+  };
+  const View views[] = {{{0, 0, 0}, {0, 1, 0}},
+                        {{0.3f, 0.5f, -0.2f}, {0, 1, 0}},
+                        {{2.5f, 1.2f, 0.8f}, {-1, 0, 0}},
+                        {{0, 4, 0}, {0, -1, 0}},
+                        {{-1.5f, 0.7f, 1}, Normalize(Vec3f{0.6f, 0.3f, -0.5f})},
+                        {{0, 0.78f, 0}, {0, 1, 0}},
+                        {{0.2f, 1.3f, 0.5f}, Normalize(Vec3f{0, 0, -1})}};
+  for (const View& v : views) {
+    const Vec3f towards = Normalize(tube.Centroid() - v.p);
+    const double exact = test::IntegrateAdaptive(
+                             [&](Vec3f w) {
+                               w = Normalize(w);
+                               return tube.Intersect(v.p, w) ? std::max(0.0, double(Dot(w, v.n))) : 0.0;
+                             },
+                             test::SphereDomain::Cap(towards, 2.5), 61, 61, 1e-7) /
+                         3.14159265358979;
+    const double e = PolygonFormFactor(tube, v.p, v.n) / exact - 1;
+    worst = std::max(worst, std::abs(e));
+    std::printf("[ figures  ] tube from (%.2f %.2f %.2f): %+.2g\n", v.p.x, v.p.y, v.p.z, e);
+    EXPECT_NEAR(e, 0, 3e-3) << "p " << v.p.x << " " << v.p.y << " " << v.p.z;
+  }
+  std::printf("[ figures  ] tube silhouette vs capsule form factor: largest relative error %.2g\n", worst);
+}
+
 // ---- Samplers ----
 
 struct RoundCase {
@@ -182,6 +243,7 @@ AreaLight TinyDisk() { return AreaLight::Disk({0, 10, 0}, {0, -1, 0}, 0.005f, kR
 AreaLight SphereNear() { return AreaLight::Sphere({0, 1, 0}, 0.8f, kRadiance); }
 AreaLight SphereFar() { return AreaLight::Sphere({0.5f, 3, 0.2f}, 0.3f, kRadiance); }
 AreaLight TinySphere() { return AreaLight::Sphere({0, 10, 0}, 0.005f, kRadiance); }
+AreaLight Tube() { return AreaLight::Tube({-0.6f, 1, 0}, {0.6f, 1.2f, 0.2f}, 0.1f, kRadiance); }
 
 const RoundCase kRoundCases[] = {
     {"DiskBelow", DiskBelow, {0, 0, 0}, 0.6},
@@ -204,13 +266,21 @@ TEST_P(RoundLightTest, SamplesLieOnTheLightWithConsistentPdf) {
   const RoundCase& c = GetParam();
   const AreaLight light = c.light();
   Rng rng(91);
-  int mismatches = 0;
+  int mismatches = 0, rejected = 0;
   constexpr int n = 20000;
   for (int i = 0; i < n; ++i) {
     const auto s = light.Sample(c.p, {rng.Uniform(), rng.Uniform()});
-    ASSERT_TRUE(s.has_value()) << c.name;
+    if (!s) {
+      ++rejected;
+      continue;
+    }
     const float size = light.Radius();
-    if (light.Shape() == LightShape::Sphere) {
+    if (light.Shape() == LightShape::Tube) {
+      const Vec3f a = light.End(0), axis = light.End(1) - a;
+      const Vec3f nearest = a + axis * Clamp(Dot(s->point - a, axis) / LengthSquared(axis), 0, 1);
+      ASSERT_NEAR(Length(s->point - nearest), size, 1e-4f * size) << c.name;
+      ASSERT_LT(Dot(s->point - nearest, s->wi), 0) << c.name;  // the near side
+    } else if (light.Shape() == LightShape::Sphere) {
       ASSERT_NEAR(Length(s->point - light.Centroid()), size, 1e-4f * size + 1e-6f * Length(light.Centroid())) << c.name;
       // The near side: the sample faces p.
       ASSERT_LE(Dot(s->point - light.Centroid(), s->wi), 1e-3f * size) << c.name;
@@ -228,6 +298,7 @@ TEST_P(RoundLightTest, SamplesLieOnTheLightWithConsistentPdf) {
     ASSERT_NEAR(view.PDF(s->wi), pdf, 1e-6f * pdf) << c.name;
   }
   EXPECT_LE(mismatches, 2) << c.name;
+  EXPECT_EQ(rejected, 0) << c.name;
 }
 
 TEST_P(RoundLightTest, PdfIntegratesToOne) {
@@ -258,6 +329,66 @@ TEST_P(RoundLightTest, Chi2SampleMatchesPdf) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Lights, RoundLightTest, testing::ValuesIn(kRoundCases),
+                         [](const testing::TestParamInfo<RoundCase>& info) { return std::string(info.param.name); });
+
+// A tube is sampled by area over the whole capsule; a sample on the far half (facing away) is
+// no sample. So PDF() integrates to the near half's share of the area, the accepted fraction.
+// Near the silhouette the solid-angle pdf d^2 / (A cos) diverges (integrably): the adaptive
+// quadrature of the chi-square cells cannot resolve it, so the tube's samples are checked by
+// their weights instead: 1 / pdf of each sample against 1 / PDF() of its direction, summed
+// (what an estimate uses; at grazing samples float rounding of the point moves the hit).
+const RoundCase kTubeCases[] = {
+    {"SideOn", Tube, {0, 0, 0}, 0.8},
+    {"EndOn", Tube, {2.4f, 1.6f, 0.6f}, 0.3},
+    {"Near", Tube, {0.1f, 0.85f, 0.05f}, 1.5},
+};
+
+class TubeSamplerTest : public testing::TestWithParam<RoundCase> {};
+
+TEST_P(TubeSamplerTest, SampleWeightsMatchThePdf) {
+  const RoundCase& c = GetParam();
+  const AreaLight light = c.light();
+  Rng rng(93);
+  double weights = 0, difference = 0;
+  int accepted = 0;
+  constexpr int n = 100000;
+  for (int i = 0; i < n; ++i) {
+    const auto s = light.Sample(c.p, {rng.Uniform(), rng.Uniform()});
+    if (!s) continue;
+    ++accepted;
+    const Vec3f a = light.End(0), axis = light.End(1) - a;
+    const Vec3f nearest = a + axis * Clamp(Dot(s->point - a, axis) / LengthSquared(axis), 0, 1);
+    ASSERT_NEAR(Length(s->point - nearest), light.Radius(), 1e-4f * light.Radius()) << c.name;
+    ASSERT_LT(Dot(s->point - nearest, s->wi), 0) << c.name;  // the near side
+    ASSERT_NEAR(Length(s->wi * s->distance + c.p - s->point), 0, 1e-5f * s->distance) << c.name;
+    // (A direction that grazes the silhouette can round to a miss: its whole weight differs.)
+    const float pdf = light.PDF(c.p, s->wi);
+    weights += 1 / double(s->pdf);
+    difference += pdf > 0 ? std::abs(1 / double(s->pdf) - 1 / double(pdf)) : 1 / double(s->pdf);
+  }
+  EXPECT_LT(difference / weights, 1e-3) << c.name;
+  // E[1 / pdf] over all draws is the solid angle the tube subtends; against its silhouette's.
+  const double omega = weights / n, silhouette = light.SolidAngle(c.p);
+  std::printf("[ figures  ] tube %s: %.1f %% of samples on the near side, solid angle %.5f (silhouette %.5f)\n", c.name,
+              100.0 * accepted / n, omega, silhouette);
+  EXPECT_NEAR(omega / silhouette, 1, 0.02) << c.name;
+}
+
+TEST_P(TubeSamplerTest, PdfIntegratesToTheAcceptedFraction) {
+  const RoundCase& c = GetParam();
+  const AreaLight light = c.light();
+  Rng rng(94);
+  int accepted = 0;
+  constexpr int n = 200000;
+  for (int i = 0; i < n; ++i) accepted += light.Sample(c.p, {rng.Uniform(), rng.Uniform()}).has_value();
+  const double integral =
+      test::IntegrateStratified([&](Vec3f w) { return double(light.PDF(c.p, Normalize(w))); }, DomainOf(c), 1000);
+  // (Jittered quadrature of a pdf that diverges at the silhouette: its spread is a few per cent
+  // end-on, where the side is seen at grazing; seen from other places, well under 1 %.)
+  EXPECT_NEAR(integral, double(accepted) / n, 0.05 * double(accepted) / n) << c.name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Lights, TubeSamplerTest, testing::ValuesIn(kTubeCases),
                          [](const testing::TestParamInfo<RoundCase>& info) { return std::string(info.param.name); });
 
 }  // namespace

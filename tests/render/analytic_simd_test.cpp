@@ -135,15 +135,19 @@ std::vector<Case> Cases() {
                 {RegularLight({0, 0, 1}, {0, 0, 1}, 1, 4, false), RegularLight({0, 0, 1}, {0, 0, 1}, 1, 4, true),
                  RegularLight({0, 0, 0}, {0, 0, 1}, 5, 4, true), RegularLight({0, 0, 0}, {0, 0, -1}, 5, 7, false)},
                 UpperHemisphere));
-  // Disks and spheres: overhead, crossing the horizon, tiny and far, and points inside a sphere.
-  cases.push_back(PlaneCase("round",
-                            {AreaLight::Disk({0.3f, 0, 1.5f}, {0.2f, 0, -1}, 0.6f, {3, 2, 1}, false),
-                             AreaLight::Disk({0, -1.5f, 0.1f}, {0, 1, 0.2f}, 0.5f, {1, 2, 3}, true),
-                             AreaLight::Sphere({0.5f, 0.2f, 1.2f}, 0.4f, {3, 2, 1}),
-                             AreaLight::Sphere({-2, 0, 0.1f}, 0.6f, {1, 1, 1}),
-                             AreaLight::Sphere({0, 0, 0}, 0.3f, {1, 1, 1}),
-                             AreaLight::Sphere({0.5f, 0, 50}, 0.05f, {1, 2, 3})},
-                            UpperHemisphere));
+  // Disks, spheres and tubes: overhead, crossing the horizon, tiny and far, standing up, and
+  // points inside a sphere or tube.
+  cases.push_back(
+      PlaneCase("round",
+                {AreaLight::Disk({0.3f, 0, 1.5f}, {0.2f, 0, -1}, 0.6f, {3, 2, 1}, false),
+                 AreaLight::Disk({0, -1.5f, 0.1f}, {0, 1, 0.2f}, 0.5f, {1, 2, 3}, true),
+                 AreaLight::Sphere({0.5f, 0.2f, 1.2f}, 0.4f, {3, 2, 1}),
+                 AreaLight::Sphere({-2, 0, 0.1f}, 0.6f, {1, 1, 1}), AreaLight::Sphere({0, 0, 0}, 0.3f, {1, 1, 1}),
+                 AreaLight::Sphere({0.5f, 0, 50}, 0.05f, {1, 2, 3}),
+                 AreaLight::Tube({-1, 0.3f, 0.8f}, {1, -0.2f, 1.1f}, 0.15f, {2, 2, 1}),
+                 AreaLight::Tube({-0.5f, 0, 0.2f}, {-0.5f, 0, 1.5f}, 0.1f, {1, 1, 2}),
+                 AreaLight::Tube({-3, -3, 0}, {3, 3, 0}, 0.4f, {1, 1, 1})},
+                UpperHemisphere));
   return cases;
 }
 

@@ -409,10 +409,10 @@ TEST(JsonScene, OverridesAndAddedLights) {
   EXPECT_EQ(perLight[3], 3);
 }
 
-TEST(JsonScene, DiskAndSphereLights) {
+TEST(JsonScene, DiskSphereAndTubeLights) {
   const Scene scene = LoadScene(DataPath("scenes/round_lights.json"));
   ExpectConsistentMesh(scene);
-  ASSERT_EQ(scene.lights.size(), 3u);
+  ASSERT_EQ(scene.lights.size(), 4u);
   const AreaLight& spot = scene.lights[0];
   EXPECT_EQ(spot.Shape(), LightShape::Disk);
   EXPECT_EQ(spot.Name(), "spot");
@@ -427,7 +427,12 @@ TEST(JsonScene, DiskAndSphereLights) {
   EXPECT_NEAR(sphere.Radius(), 0.3f, 1e-7f);
   // Their surfaces: inscribed in the shape (on its plane or sphere, within its radius), facing
   // the emitting side, with the light's emissive material.
-  size_t perLight[3] = {0, 0, 0};
+  const AreaLight& strip = scene.lights[3];
+  EXPECT_EQ(strip.Shape(), LightShape::Tube);
+  EXPECT_TRUE(Near(strip.End(0), {-1, 2, -1}));
+  EXPECT_TRUE(Near(strip.End(1), {1, 2, -1}));
+  EXPECT_NEAR(strip.Radius(), 0.05f, 1e-7f);
+  size_t perLight[4] = {0, 0, 0, 0};
   for (size_t t = 0; t < scene.mesh.TriangleCount(); ++t) {
     const int32_t l = scene.mesh.triangleLight[t];
     ASSERT_GE(l, 0);
@@ -437,12 +442,18 @@ TEST(JsonScene, DiskAndSphereLights) {
     const uint32_t* idx = &scene.mesh.indices[3 * t];
     const Vec3f p0 = scene.mesh.positions[idx[0]], p1 = scene.mesh.positions[idx[1]], p2 = scene.mesh.positions[idx[2]];
     const Vec3f facing = Cross(p1 - p0, p2 - p0), middle = (p0 + p1 + p2) / 3;
-    for (const Vec3f p : {p0, p1, p2}) EXPECT_LE(Length(p - light.Centroid()), light.Radius() * (1 + 1e-6f));
-    if (light.Shape() == LightShape::Sphere) EXPECT_GT(Dot(facing, middle - light.Centroid()), 0) << t;
+    auto centre = [&](Vec3f x) {  // the nearest point of a tube's segment, else the centre
+      if (light.Shape() != LightShape::Tube) return light.Centroid();
+      const Vec3f a = light.End(0), axis = light.End(1) - a;
+      return a + axis * Clamp(Dot(x - a, axis) / LengthSquared(axis), 0, 1);
+    };
+    for (const Vec3f p : {p0, p1, p2}) EXPECT_LE(Length(p - centre(p)), light.Radius() * (1 + 1e-5f));
+    if (!light.Planar()) EXPECT_GT(Dot(facing, middle - centre(middle)), 0) << t;
     else EXPECT_GT(Dot(facing, light.Normal()), 0) << t;
   }
   EXPECT_EQ(perLight[0], size_t(DiskSurfaceSegments));
   EXPECT_EQ(perLight[2], size_t(SphereSurfaceSegments * (SphereSurfaceSegments - 2)));
+  EXPECT_EQ(perLight[3], size_t(SphereSurfaceSegments * SphereSurfaceSegments));  // and the side
 }
 
 TEST(JsonScene, ReplaceLights) {
@@ -549,7 +560,8 @@ TEST(BrokenJson, RoundLights) {
   ExpectInputError("broken/disk_zero_normal.json", {"lights[0]", "normal must be finite and non-zero"});
   ExpectInputError("broken/disk_negative_radius.json", {"lights[0].radius", "positive"});
   ExpectInputError("broken/disk_huge_center.json", {"lights[0].center", "not finite"});
-  ExpectInputError("broken/unknown_light_type.json", {"lights[0]", "unknown light type 'tube'"});
+  ExpectInputError("broken/unknown_light_type.json", {"lights[0]", "unknown light type 'cone'"});
+  ExpectInputError("broken/tube_no_length.json", {"lights[0]", "ends must differ"});
 }
 TEST(BrokenJson, NonPlanarPolygon) { ExpectInputError("broken/nonplanar_polygon.json", {"lights[0]", "not planar"}); }
 TEST(BrokenJson, NonConvexPolygon) { ExpectInputError("broken/nonconvex_polygon.json", {"lights[0]", "not convex"}); }

@@ -50,6 +50,72 @@ const RegularPolygonAngles& DiskPolygonAngles() {
   return angles;
 }
 
+void TubeSilhouette(Vec3f q0, Vec3f q1, float radius, Vec3f* out) {
+  const Vec3f axis = q1 - q0;
+  const float length2 = LengthSquared(axis), r2 = radius * radius;
+  // The point (the origin) relative to the axis: the offset v from the line, and where it lies.
+  const float t = -Dot(q0, axis) / length2;
+  const Vec3f v = -(q0 + axis * t);
+  const float rho2 = LengthSquared(v);
+  if (rho2 <= r2) {
+    const Vec3f q = t < 0 ? q0 : q1;
+    const float distance = Length(q);
+    const float sinAlpha = std::min(radius / distance, 1.0f), cosAlpha = SafeSqrt((1 - sinAlpha) * (1 + sinAlpha));
+    RegularPolygonAround(q / distance, cosAlpha, sinAlpha, SpherePolygonScale(sinAlpha * sinAlpha), out);
+    for (int i = 0; i < DiskPolygonVertices; ++i) out[i] = out[i] * distance;
+    return;
+  }
+  // The cylinder's tangent lines through the point touch it at r (cos(phi) v + sin(phi) s) / |v|
+  // from the axis, cos(phi) = r / |v|, s = axis x v.
+  const float rho = std::sqrt(rho2);
+  const Vec3f unit = axis * (1 / std::sqrt(length2)), vUnit = v * (1 / rho);
+  const Vec3f side = Cross(unit, vUnit);
+  const float cosPhi = radius / rho, sinPhi = SafeSqrt((1 - cosPhi) * (1 + cosPhi));
+  const Vec3f tangent = (vUnit * cosPhi + side * sinPhi) * radius;
+  const Vec3f q[2] = {q0, q1};
+  struct Arc {
+    Vec3f m, u, w;
+    float circle, beta;
+  } arcs[2];
+  for (int i = 0; i < 2; ++i) {
+    // End i's silhouette circle: centre m, radius R, in the plane orthogonal to q; its outer arc
+    // runs through u (away from the other end) between the two tangent points, at -beta, +beta.
+    const float distance = Length(q[i]);
+    const Vec3f qUnit = q[i] * (1 / distance);
+    const float sinAlpha = std::min(radius / distance, 1.0f), cosAlpha = SafeSqrt((1 - sinAlpha) * (1 + sinAlpha));
+    Arc& a = arcs[i];
+    a.m = qUnit * (distance - radius * sinAlpha);
+    a.circle = radius * cosAlpha;
+    const Vec3f away = i == 0 ? -unit : unit;
+    a.u = Normalize(away - qUnit * Dot(away, qUnit));
+    a.w = Cross(qUnit, a.u);
+    a.beta = TubeAcos(Dot(q[i] + tangent - a.m, a.u) / a.circle);
+  }
+  constexpr int ArcPoints = DiskPolygonVertices - 2;
+  const int first = 2 + int(std::floor(10 * arcs[0].beta / (arcs[0].beta + arcs[1].beta) + 0.5f));
+  const int count[2] = {first, ArcPoints - first};
+  auto arcPoint = [&](int i, int j) {
+    const Arc& a = arcs[i];
+    const float n = float(count[i]);
+    const float delta = 2 * a.beta / (n - 1), psi = -a.beta + delta * float(j);
+    const float scale = j == 0 || float(j) == n - 1 ? a.circle : a.circle * ArcPush(delta, n);
+    return a.m + (a.u * TubeCos(psi) + a.w * TubeSin(psi)) * scale;
+  };
+  // Arc 0, the middle of the line to arc 1, arc 1, the middle of the line back; counter-clockwise
+  // about q (w = q x u), so the whole loop is: the points go in backwards.
+  auto nearest = [](Vec3f a, Vec3f b) {  // the point of the segment a b nearest to the origin
+    const Vec3f ab = b - a;
+    return a + ab * Clamp(-Dot(a, ab) / LengthSquared(ab), 0, 1);
+  };
+  Vec3f loop[DiskPolygonVertices];
+  int k = 0;
+  for (int j = 0; j < count[0]; ++j) loop[k++] = arcPoint(0, j);
+  loop[k++] = nearest(arcPoint(0, count[0] - 1), arcPoint(1, 0));
+  for (int j = 0; j < count[1]; ++j) loop[k++] = arcPoint(1, j);
+  loop[k++] = nearest(arcPoint(1, count[1] - 1), arcPoint(0, 0));
+  for (k = 0; k < DiskPolygonVertices; ++k) out[k] = loop[DiskPolygonVertices - 1 - k];
+}
+
 AreaLight::AreaLight(std::vector<Vec3f> vertices, Vec3f radiance, bool twoSided, std::string name)
     : vertices_(std::move(vertices)), radiance_(radiance), twoSided_(twoSided), name_(std::move(name)) {
   const size_t n = vertices_.size();
@@ -69,6 +135,7 @@ AreaLight::AreaLight(std::vector<Vec3f> vertices, Vec3f radiance, bool twoSided,
     throw std::invalid_argument("light polygon has zero area");
   normal_ = sum / twiceArea;
   area_ = twiceArea / 2;
+  facingArea_ = area_;
   // Float rounding of positions on the light's plane, relative to its size and place.
   planeTolerance_ = 1e-6f * (extent + Length(vertices_[0]));
 
@@ -115,6 +182,7 @@ AreaLight AreaLight::Disk(Vec3f center, Vec3f normal, float radius, Vec3f radian
   light.twoSided_ = twoSided;
   light.name_ = std::move(name);
   light.area_ = Pi * radius * radius;
+  light.facingArea_ = light.area_;
   light.planeTolerance_ = 1e-6f * (2 * radius + Length(center));
   // The regular polygon of equal area in the disk's plane, counter-clockwise about its normal.
   Vec3f directions[DiskPolygonVertices];
@@ -135,13 +203,47 @@ AreaLight AreaLight::Sphere(Vec3f center, float radius, Vec3f radiance, std::str
   light.radiance_ = radiance;
   light.name_ = std::move(name);
   light.area_ = 4 * Pi * radius * radius;
+  light.facingArea_ = Pi * radius * radius;
   light.planeTolerance_ = 1e-5f * radius + 1e-6f * Length(center);
   if (!std::isfinite(light.area_)) throw std::invalid_argument("light radius is out of range");
   return light;
 }
 
+AreaLight AreaLight::Tube(Vec3f p0, Vec3f p1, float radius, Vec3f radiance, std::string name) {
+  if (!IsFinite(p0) || !IsFinite(p1)) throw std::invalid_argument("light end is not finite");
+  CheckRadius(radius);
+  CheckRadiance(radiance);
+  const float length = Length(p1 - p0);
+  if (!(length > 1e-6f * radius) || !std::isfinite(length))
+    throw std::invalid_argument("a tube light's ends must differ (a tube of no length is a sphere)");
+  AreaLight light;
+  light.shape_ = LightShape::Tube;
+  light.end_[0] = p0;
+  light.end_[1] = p1;
+  light.centroid_ = (p0 + p1) * 0.5f;
+  light.radius_ = radius;
+  light.radiance_ = radiance;
+  light.name_ = std::move(name);
+  light.area_ = TwoPi * radius * length + 4 * Pi * radius * radius;
+  light.facingArea_ = 2 * radius * length + Pi * radius * radius;
+  light.planeTolerance_ = 1e-5f * radius + 1e-6f * (Length(light.centroid_) + length);
+  if (!std::isfinite(light.area_)) throw std::invalid_argument("light radius is out of range");
+  return light;
+}
+
+Vec3f AreaLight::NearestOnSegment(Vec3f x) const {
+  const Vec3f axis = end_[1] - end_[0];
+  const float t = Clamp(Dot(x - end_[0], axis) / LengthSquared(axis), 0, 1);
+  return end_[0] + axis * t;
+}
+
 int AreaLight::PolygonSeenFrom(Vec3f p, Vec3f* out) const {
-  if (shape_ != LightShape::Sphere) {
+  if (shape_ == LightShape::Tube) {
+    if (!Faces(p)) return 0;
+    TubeSilhouette(end_[0] - p, end_[1] - p, radius_, out);
+    return DiskPolygonVertices;
+  }
+  if (Planar()) {
     for (size_t i = 0; i < vertices_.size(); ++i) out[i] = vertices_[i] - p;
     return int(vertices_.size());
   }
@@ -158,6 +260,7 @@ int AreaLight::PolygonSeenFrom(Vec3f p, Vec3f* out) const {
 
 bool AreaLight::Faces(Vec3f p) const {
   if (shape_ == LightShape::Sphere) return Length(p - centroid_) > radius_ + planeTolerance_;
+  if (shape_ == LightShape::Tube) return Length(p - NearestOnSegment(p)) > radius_ + planeTolerance_;
   const float d = Dot(normal_, p - vertices_[0]);
   return twoSided_ ? std::abs(d) > planeTolerance_ : d > planeTolerance_;
 }
@@ -165,6 +268,7 @@ bool AreaLight::Faces(Vec3f p) const {
 bool AreaLight::ReachesAbove(Vec3f p, Vec3f n) const {
   switch (shape_) {
     case LightShape::Sphere: return Dot(centroid_ - p, n) + radius_ > 0;
+    case LightShape::Tube: return std::max(Dot(end_[0] - p, n), Dot(end_[1] - p, n)) + radius_ > 0;
     case LightShape::Disk: return Dot(centroid_ - p, n) + radius_ * SafeSqrt(1 - Sqr(Dot(n, normal_))) > 0;
     case LightShape::Polygon: break;
   }
@@ -174,8 +278,9 @@ bool AreaLight::ReachesAbove(Vec3f p, Vec3f n) const {
 }
 
 Vec3f AreaLight::PointSeenFrom(Vec3f p) const {
-  if (shape_ != LightShape::Sphere) return centroid_;
-  return centroid_ + Normalize(p - centroid_) * radius_;
+  if (Planar()) return centroid_;
+  const Vec3f centre = shape_ == LightShape::Tube ? NearestOnSegment(p) : centroid_;
+  return centre + Normalize(p - centre) * radius_;
 }
 
 float AreaLight::SphereCapOneMinusCos(Vec3f p, Vec3f* axis) const {
@@ -189,6 +294,14 @@ float AreaLight::SphereCapOneMinusCos(Vec3f p, Vec3f* axis) const {
 
 float AreaLight::SolidAngle(Vec3f p) const {
   if (shape_ == LightShape::Sphere) return Faces(p) ? TwoPi * SphereCapOneMinusCos(p) : 0.0f;
+  if (shape_ == LightShape::Tube) {
+    // Its silhouette's (a heuristic's weight: tubes are sampled by area).
+    Vec3f v[DiskPolygonVertices];
+    if (PolygonSeenFrom(p, v) == 0) return 0;
+    float sum = 0;
+    for (int i = 1; i + 1 < DiskPolygonVertices; ++i) sum += SphericalTriangleArea({0, 0, 0}, v[0], v[i], v[i + 1]);
+    return sum;
+  }
   float sum = 0;
   for (size_t i = 1; i + 1 < vertices_.size(); ++i)
     sum += SphericalTriangleArea(p, vertices_[0], vertices_[i], vertices_[i + 1]);
@@ -196,14 +309,78 @@ float AreaLight::SolidAngle(Vec3f p) const {
 }
 
 bool AreaLight::UseAreaSampling(float solidAngle) const {
-  return shape_ == LightShape::Disk || solidAngle < SmallSolidAngle;
+  return shape_ == LightShape::Disk || shape_ == LightShape::Tube || solidAngle < SmallSolidAngle;
 }
 
 Vec3f AreaLight::EmittedTowards(Vec3f wi) const {
-  return (shape_ == LightShape::Sphere || twoSided_ || Dot(normal_, wi) < 0) ? radiance_ : Vec3f{0};
+  // A ray from outside meets a sphere or tube first on its emitting outside.
+  return (!Planar() || twoSided_ || Dot(normal_, wi) < 0) ? radiance_ : Vec3f{0};
 }
 
+namespace {
+
+// Ray-capsule intersection in double: near the silhouette the roots are nearly double, and the
+// normal there sets the pdf d^2 / (A cos).
+struct Vec3d {
+  double x, y, z;
+  explicit Vec3d(Vec3f v) : x(v.x), y(v.y), z(v.z) {}
+  Vec3d(double a, double b, double c) : x(a), y(b), z(c) {}
+  Vec3d operator+(Vec3d o) const { return {x + o.x, y + o.y, z + o.z}; }
+  Vec3d operator-(Vec3d o) const { return {x - o.x, y - o.y, z - o.z}; }
+  Vec3d operator*(double s) const { return {x * s, y * s, z * s}; }
+  double Dot(Vec3d o) const { return x * o.x + y * o.y + z * o.z; }
+};
+
+// The nearest positive root of |o + t w - c| = r (w unit), if the ray meets the sphere.
+std::optional<double> IntersectSphere(Vec3d o, Vec3d w, Vec3d c, double r) {
+  const Vec3d d = c - o;
+  const double along = d.Dot(w), miss2 = d.Dot(d) - along * along;
+  if (miss2 > r * r) return std::nullopt;
+  const double h = std::sqrt(r * r - miss2);
+  if (along - h > 0) return along - h;
+  if (along + h > 0) return along + h;
+  return std::nullopt;
+}
+
+// The nearest positive t where the ray o + t w (w unit) meets the capsule around a b.
+std::optional<float> IntersectCapsule(Vec3f origin, Vec3f direction, Vec3f end0, Vec3f end1, float radius) {
+  const Vec3d o(origin), w(direction), a(end0), b(end1);
+  const double r = radius;
+  std::optional<double> best;
+  auto keep = [&](std::optional<double> t) {
+    if (t && (!best || *t < *best)) best = t;
+  };
+  keep(IntersectSphere(o, w, a, r));
+  keep(IntersectSphere(o, w, b, r));
+  // The side: |(o + t w - a) x u| = r with u the unit axis, between the ends.
+  const Vec3d axis = b - a;
+  const double length = std::sqrt(axis.Dot(axis));
+  const Vec3d u = axis * (1 / length);
+  const Vec3d oa = o - a;
+  const Vec3d wp = w - u * w.Dot(u), op = oa - u * oa.Dot(u);
+  const double qa = wp.Dot(wp), qb = wp.Dot(op), qc = op.Dot(op) - r * r;
+  const double disc = qb * qb - qa * qc;
+  if (qa > 0 && disc >= 0) {
+    const double root = std::sqrt(disc);
+    for (const double t : {(-qb - root) / qa, (-qb + root) / qa}) {
+      const double s = (oa + w * t).Dot(u);
+      if (t > 0 && s >= 0 && s <= length) {
+        keep(t);
+        break;
+      }
+    }
+  }
+  if (!best) return std::nullopt;
+  return float(*best);
+}
+
+}  // namespace
+
 std::optional<float> AreaLight::Intersect(Vec3f p, Vec3f wi) const {
+  if (shape_ == LightShape::Tube) {
+    if (!Faces(p)) return std::nullopt;
+    return IntersectCapsule(p, wi, end_[0], end_[1], radius_);
+  }
   if (shape_ == LightShape::Sphere) {
     // The nearer root of |p + t wi - c| = r; |d x wi| is the centre's distance from the ray.
     const Vec3f d = centroid_ - p;
@@ -233,6 +410,7 @@ std::optional<float> AreaLight::Intersect(Vec3f p, Vec3f wi) const {
 std::optional<LightSample> AreaLight::Sample(Vec3f p, Vec2f u, float omega) const {
   if (!Faces(p)) return std::nullopt;
   if (shape_ == LightShape::Sphere) return SampleSphere(p, u);
+  if (shape_ == LightShape::Tube) return SampleTube(p, u);
   if (!(omega > 0)) return std::nullopt;
   const size_t triangles = vertices_.size() - 2;
 
@@ -317,8 +495,47 @@ std::optional<LightSample> AreaLight::SampleSphere(Vec3f p, Vec2f u) const {
   return LightSample{p + wi * distance, wi, distance, radiance_, 1 / (TwoPi * capOneMinusCos)};
 }
 
+std::optional<LightSample> AreaLight::SampleTube(Vec3f p, Vec2f u) const {
+  // Uniform by area: the side with probability 2 pi r L / A, else a point of the sphere at
+  // either end on that end's outer half. The density converts to solid angle by d^2 / cos.
+  const Vec3f axis = end_[1] - end_[0];
+  const float length = Length(axis);
+  const Vec3f unit = axis * (1 / length);
+  const Frame f = Frame::FromZ(unit);
+  const float side = TwoPi * radius_ * length / area_;
+  Vec3f point, normal;
+  if (u.x < side) {
+    const float t = u.x / side, phi = TwoPi * u.y;
+    normal = f.x * std::cos(phi) + f.y * std::sin(phi);
+    point = end_[0] + axis * t + normal * radius_;
+  } else {
+    normal = SampleUniformSphere({std::min((u.x - side) / (1 - side), OneMinusEpsilon), u.y});
+    normal = f.FromLocal(normal);
+    point = (Dot(normal, unit) > 0 ? end_[1] : end_[0]) + normal * radius_;
+  }
+  const Vec3f d = point - p;
+  const float dist2 = LengthSquared(d);
+  if (!(dist2 > 0)) return std::nullopt;
+  const float dist = std::sqrt(dist2);
+  const Vec3f wi = d / dist;
+  const float cosLight = -Dot(normal, wi);
+  // The far half faces away (and lies behind the near one): no sample.
+  if (!(cosLight > 0)) return std::nullopt;
+  return LightSample{point, wi, dist, radiance_, dist2 / (area_ * cosLight)};
+}
+
 float AreaLight::PDF(Vec3f p, Vec3f wi, float omega) const {
   if (!Faces(p)) return 0;
+  if (shape_ == LightShape::Tube) {
+    const auto t = Intersect(p, wi);
+    if (!t) return 0;
+    // The normal at the hit, in double (as the intersection).
+    const Vec3d x = Vec3d(p) + Vec3d(wi) * double(*t), e0(end_[0]), axis = Vec3d(end_[1]) - e0;
+    const double along = std::clamp((x - e0).Dot(axis) / axis.Dot(axis), 0.0, 1.0);
+    const Vec3d radial = x - (e0 + axis * along);
+    const float cosLight = float(std::abs(radial.Dot(Vec3d(wi))) / std::sqrt(radial.Dot(radial)));
+    return cosLight > 0 ? (*t * *t) / (area_ * cosLight) : 0.0f;
+  }
   if (shape_ == LightShape::Sphere) return Intersect(p, wi) ? 1 / (TwoPi * SphereCapOneMinusCos(p)) : 0.0f;
   const auto t = Intersect(p, wi);
   if (!t) return 0;

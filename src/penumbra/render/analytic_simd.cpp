@@ -165,6 +165,171 @@ void SpherePolygon(D d, V ax, V ay, V az, V distance, float radius, V* x, V* y, 
   }
 }
 
+// TubeAcos (area_light.h), operation for operation.
+V TubeAcos(D d, V x) {
+  const V a = hn::Min(hn::Abs(x), hn::Set(d, 1.0f));
+  V p = hn::Set(d, -0.0012624911f);
+  for (const float c :
+       {0.0066700901f, -0.0170881256f, 0.0308918810f, -0.0501743046f, 0.0889789874f, -0.2145988016f, 1.5707963050f})
+    p = hn::Add(hn::Mul(p, a), hn::Set(d, c));
+  const V r = hn::Mul(hn::Sqrt(hn::Sub(hn::Set(d, 1.0f), a)), p);
+  return hn::IfThenElse(hn::Lt(x, hn::Zero(d)), hn::Sub(hn::Set(d, Pi), r), r);
+}
+
+// TubeSin and TubeCos (area_light.h), operation for operation.
+V TubeSinHalf(D d, V x) {
+  const V x2 = hn::Mul(x, x);
+  V p = hn::Set(d, -2.5052108e-8f);
+  for (const float c : {2.7557319e-6f, -1.9841270e-4f, 8.3333333e-3f, -1.6666667e-1f})
+    p = hn::Add(hn::Mul(p, x2), hn::Set(d, c));
+  return hn::Add(x, hn::Mul(hn::Mul(x, x2), p));
+}
+V TubeCosHalf(D d, V x) {
+  const V x2 = hn::Mul(x, x);
+  V p = hn::Set(d, 2.0876757e-9f);
+  for (const float c : {-2.7557319e-7f, 2.4801587e-5f, -1.3888889e-3f, 4.1666667e-2f, -0.5f})
+    p = hn::Add(hn::Mul(p, x2), hn::Set(d, c));
+  return hn::Add(hn::Set(d, 1.0f), hn::Mul(x2, p));
+}
+V TubeSin(D d, V x) {
+  const V halfPi = hn::Set(d, PiOver2), pi = hn::Set(d, Pi);
+  const V reduced = hn::IfThenElse(hn::Gt(x, halfPi), hn::Sub(pi, x),
+                                   hn::IfThenElse(hn::Lt(x, hn::Neg(halfPi)), hn::Sub(hn::Neg(pi), x), x));
+  return TubeSinHalf(d, reduced);
+}
+V TubeCos(D d, V x) {
+  const V a = hn::Abs(x);
+  const auto far = hn::Gt(a, hn::Set(d, PiOver2));
+  const V c = TubeCosHalf(d, hn::IfThenElse(far, hn::Sub(hn::Set(d, Pi), a), a));
+  return hn::IfThenElse(far, hn::Neg(c), c);
+}
+
+V Cross3(V ax, V ay, V az, V bx, V by, V bz, int c) {
+  if (c == 0) return hn::Sub(hn::Mul(ay, bz), hn::Mul(az, by));
+  if (c == 1) return hn::Sub(hn::Mul(az, bx), hn::Mul(ax, bz));
+  return hn::Sub(hn::Mul(ax, by), hn::Mul(ay, bx));
+}
+
+// A tube's silhouette relative to each lane's point (TubeSilhouette, in its order of float
+// operations).
+void TubePolygon(D d, V px, V py, V pz, const LightGeometry& light, V* x, V* y, V* z) {
+  const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
+  const V radius = hn::Set(d, light.radius), r2 = hn::Set(d, light.radius * light.radius);
+  V q[2][3];
+  for (int i = 0; i < 2; ++i) {
+    q[i][0] = hn::Sub(hn::Set(d, light.end[i][0]), px);
+    q[i][1] = hn::Sub(hn::Set(d, light.end[i][1]), py);
+    q[i][2] = hn::Sub(hn::Set(d, light.end[i][2]), pz);
+  }
+  V axis[3];
+  for (int c = 0; c < 3; ++c) axis[c] = hn::Sub(q[1][c], q[0][c]);
+  const V length2 = Dot3(axis[0], axis[1], axis[2], axis[0], axis[1], axis[2]);
+  const V t = hn::Div(hn::Neg(Dot3(q[0][0], q[0][1], q[0][2], axis[0], axis[1], axis[2])), length2);
+  V v[3];
+  for (int c = 0; c < 3; ++c) v[c] = hn::Neg(hn::Add(q[0][c], hn::Mul(axis[c], t)));
+  const V rho2 = Dot3(v[0], v[1], v[2], v[0], v[1], v[2]);
+  const auto endOn = hn::Le(rho2, r2);
+  if (!hn::AllFalse(d, endOn)) {
+    // The near end's sphere alone (where the point lies within the cylinder's radius).
+    const auto nearFirst = hn::Lt(t, zero);
+    const V ex = hn::IfThenElse(nearFirst, q[0][0], q[1][0]), ey = hn::IfThenElse(nearFirst, q[0][1], q[1][1]),
+            ez = hn::IfThenElse(nearFirst, q[0][2], q[1][2]);
+    SpherePolygon(d, ex, ey, ez, hn::Sqrt(Dot3(ex, ey, ez, ex, ey, ez)), light.radius, x, y, z);
+    if (hn::AllTrue(d, endOn)) return;
+  }
+  const V rho = hn::Sqrt(rho2);
+  const V inverseLength = hn::Div(one, hn::Sqrt(length2)), inverseRho = hn::Div(one, rho);
+  V unit[3], vUnit[3], side[3], tangent[3];
+  for (int c = 0; c < 3; ++c) unit[c] = hn::Mul(axis[c], inverseLength), vUnit[c] = hn::Mul(v[c], inverseRho);
+  for (int c = 0; c < 3; ++c) side[c] = Cross3(unit[0], unit[1], unit[2], vUnit[0], vUnit[1], vUnit[2], c);
+  const V cosPhi = hn::Div(radius, rho);
+  const V sinPhi = hn::Sqrt(hn::Max(hn::Mul(hn::Sub(one, cosPhi), hn::Add(one, cosPhi)), zero));
+  for (int c = 0; c < 3; ++c)
+    tangent[c] = hn::Mul(hn::Add(hn::Mul(vUnit[c], cosPhi), hn::Mul(side[c], sinPhi)), radius);
+  V m[2][3], u[2][3], w[2][3], circle[2], beta[2];
+  for (int i = 0; i < 2; ++i) {
+    const V distance = hn::Sqrt(Dot3(q[i][0], q[i][1], q[i][2], q[i][0], q[i][1], q[i][2]));
+    const V inverse = hn::Div(one, distance);
+    V qUnit[3];
+    for (int c = 0; c < 3; ++c) qUnit[c] = hn::Mul(q[i][c], inverse);
+    const V sinAlpha = hn::Min(hn::Div(radius, distance), one);
+    const V cosAlpha = hn::Sqrt(hn::Max(hn::Mul(hn::Sub(one, sinAlpha), hn::Add(one, sinAlpha)), zero));
+    const V toCentre = hn::Sub(distance, hn::Mul(radius, sinAlpha));
+    for (int c = 0; c < 3; ++c) m[i][c] = hn::Mul(qUnit[c], toCentre);
+    circle[i] = hn::Mul(radius, cosAlpha);
+    V away[3];
+    for (int c = 0; c < 3; ++c) away[c] = i == 0 ? hn::Neg(unit[c]) : unit[c];
+    const V awayAlong = Dot3(away[0], away[1], away[2], qUnit[0], qUnit[1], qUnit[2]);
+    for (int c = 0; c < 3; ++c) u[i][c] = hn::Sub(away[c], hn::Mul(qUnit[c], awayAlong));
+    const V inverseU = hn::Div(one, hn::Sqrt(Dot3(u[i][0], u[i][1], u[i][2], u[i][0], u[i][1], u[i][2])));
+    for (int c = 0; c < 3; ++c) u[i][c] = hn::Mul(u[i][c], inverseU);
+    for (int c = 0; c < 3; ++c) w[i][c] = Cross3(qUnit[0], qUnit[1], qUnit[2], u[i][0], u[i][1], u[i][2], c);
+    V offset[3];
+    for (int c = 0; c < 3; ++c) offset[c] = hn::Sub(hn::Add(q[i][c], tangent[c]), m[i][c]);
+    const V cosBeta = hn::Div(Dot3(offset[0], offset[1], offset[2], u[i][0], u[i][1], u[i][2]), circle[i]);
+    beta[i] = TubeAcos(d, cosBeta);
+  }
+  constexpr float ArcPoints = DiskPolygonVertices - 2;
+  const V first = hn::Add(hn::Set(d, 2.0f),
+                          hn::Floor(hn::Add(hn::Div(hn::Mul(hn::Set(d, 10.0f), beta[0]), hn::Add(beta[0], beta[1])),
+                                            hn::Set(d, 0.5f))));
+  const V count[2] = {first, hn::Sub(hn::Set(d, ArcPoints), first)};
+  // Point j of arc i (lanes: j, and i where 'second'), as TubeSilhouette's arcPoint.
+  auto arcPoint = [&](hn::Mask<D> second, V j, V* out) {
+    const V n = hn::IfThenElse(second, count[1], count[0]);
+    const V b = hn::IfThenElse(second, beta[1], beta[0]);
+    const V delta = hn::Div(hn::Mul(hn::Set(d, 2.0f), b), hn::Sub(n, one));
+    const V psi = hn::Add(hn::Neg(b), hn::Mul(delta, j));
+    // ArcPush(delta, n).
+    const V sinDelta = TubeSin(d, delta);
+    const V push = hn::Add(one, hn::Div(hn::Mul(hn::Sub(n, one), hn::Sub(delta, sinDelta)),
+                                        hn::Mul(hn::Mul(hn::Set(d, 2.0f), hn::Sub(n, hn::Set(d, 2.0f))), sinDelta)));
+    const auto pushes = hn::And(hn::Gt(n, hn::Set(d, 2.5f)), hn::Gt(delta, hn::Set(d, 1e-3f)));
+    const auto endPoint = hn::Or(hn::Eq(j, zero), hn::Eq(j, hn::Sub(n, one)));
+    const V c0 = hn::IfThenElse(second, circle[1], circle[0]);
+    const V scale = hn::IfThenElse(hn::AndNot(endPoint, pushes), hn::Mul(c0, push), c0);
+    const V cosPsi = TubeCos(d, psi), sinPsi = TubeSin(d, psi);
+    for (int c = 0; c < 3; ++c) {
+      const V mc = hn::IfThenElse(second, m[1][c], m[0][c]), uc = hn::IfThenElse(second, u[1][c], u[0][c]),
+              wc = hn::IfThenElse(second, w[1][c], w[0][c]);
+      out[c] = hn::Add(mc, hn::Mul(hn::Add(hn::Mul(uc, cosPsi), hn::Mul(wc, sinPsi)), scale));
+    }
+  };
+  const auto none = hn::Lt(one, zero), all = hn::Lt(zero, one);
+  V end0[3], start1[3], end1[3], start0[3];
+  arcPoint(none, hn::Sub(count[0], one), end0);
+  arcPoint(all, zero, start1);
+  arcPoint(all, hn::Sub(count[1], one), end1);
+  arcPoint(none, zero, start0);
+  // The points of the tangent lines nearest to the viewer (TubeSilhouette's 'nearest').
+  V split[2][3];
+  for (int s = 0; s < 2; ++s) {
+    const V* a = s == 0 ? end0 : end1;
+    const V* b = s == 0 ? start1 : start0;
+    V ab[3];
+    for (int c = 0; c < 3; ++c) ab[c] = hn::Sub(b[c], a[c]);
+    const V t =
+        hn::Div(hn::Neg(Dot3(a[0], a[1], a[2], ab[0], ab[1], ab[2])), Dot3(ab[0], ab[1], ab[2], ab[0], ab[1], ab[2]));
+    const V clamped = hn::Min(hn::Max(t, zero), one);
+    for (int c = 0; c < 3; ++c) split[s][c] = hn::Add(a[c], hn::Mul(ab[c], clamped));
+  }
+  for (int k = 0; k < DiskPolygonVertices; ++k) {
+    // Loop slot k: arc 0 (k < n_0), the line's middle (k = n_0), arc 1, the middle back (k = 15).
+    const V kf = hn::Set(d, float(k));
+    const auto onFirst = hn::Lt(kf, first), firstMiddle = hn::Eq(kf, first);
+    V out[3];
+    arcPoint(hn::Not(onFirst), hn::IfThenElse(onFirst, kf, hn::Sub(kf, hn::Add(first, one))), out);
+    for (int c = 0; c < 3; ++c) {
+      if (k == DiskPolygonVertices - 1) out[c] = split[1][c];
+      else out[c] = hn::IfThenElse(firstMiddle, split[0][c], out[c]);
+    }
+    const int slot = DiskPolygonVertices - 1 - k;
+    x[slot] = hn::IfThenElse(endOn, x[slot], out[0]);
+    y[slot] = hn::IfThenElse(endOn, y[slot], out[1]);
+    z[slot] = hn::IfThenElse(endOn, z[slot], out[2]);
+  }
+}
+
 // One batch of lanes starting at point i; MaxIn bounds the light's vertex count.
 template <size_t MaxIn>
 void ShadeBatch(D d, const AnalyticPoints& pts, const LightGeometry& light, size_t i, AnalyticTermsSoA& out) {
@@ -176,7 +341,17 @@ void ShadeBatch(D d, const AnalyticPoints& pts, const LightGeometry& light, size
   const V tolerance = hn::Set(d, light.planeTolerance);
   auto faces = hn::Gt(zero, zero);
   V toCx = zero, toCy = zero, toCz = zero, toCentre = one;
-  if (light.sphere) {
+  if (light.tube) {
+    // Outside the capsule: farther than the radius from the nearest point of the segment.
+    const V wx = hn::Sub(px, hn::Set(d, light.end[0][0])), wy = hn::Sub(py, hn::Set(d, light.end[0][1])),
+            wz = hn::Sub(pz, hn::Set(d, light.end[0][2]));
+    const V ax = hn::Set(d, light.axis[0]), ay = hn::Set(d, light.axis[1]), az = hn::Set(d, light.axis[2]);
+    const V t = hn::Min(hn::Max(hn::Div(Dot3(wx, wy, wz, ax, ay, az), hn::Set(d, light.axisLength2)), zero), one);
+    const V nx = hn::Sub(px, hn::Add(hn::Set(d, light.end[0][0]), hn::Mul(ax, t))),
+            ny = hn::Sub(py, hn::Add(hn::Set(d, light.end[0][1]), hn::Mul(ay, t))),
+            nz = hn::Sub(pz, hn::Add(hn::Set(d, light.end[0][2]), hn::Mul(az, t)));
+    faces = hn::Gt(hn::Sqrt(Dot3(nx, ny, nz, nx, ny, nz)), hn::Add(hn::Set(d, light.radius), tolerance));
+  } else if (light.sphere) {
     toCx = hn::Sub(hn::Set(d, light.cx), px);
     toCy = hn::Sub(hn::Set(d, light.cy), py);
     toCz = hn::Sub(hn::Set(d, light.cz), pz);
@@ -202,12 +377,13 @@ void ShadeBatch(D d, const AnalyticPoints& pts, const LightGeometry& light, size
     const V t2x = load(AnalyticPoints::T2x), t2y = load(AnalyticPoints::T2y), t2z = load(AnalyticPoints::T2z);
     const V ax = load(AnalyticPoints::Nx), ay = load(AnalyticPoints::Ny), az = load(AnalyticPoints::Nz);
     V rx[MaxIn], ry[MaxIn], rz[MaxIn];
-    bool sphere = false;
+    bool round = false;
     if constexpr (MaxIn >= DiskPolygonVertices) {
-      sphere = light.sphere;
-      if (sphere) SpherePolygon(d, toCx, toCy, toCz, toCentre, light.radius, rx, ry, rz);
+      round = light.sphere || light.tube;
+      if (light.sphere) SpherePolygon(d, toCx, toCy, toCz, toCentre, light.radius, rx, ry, rz);
+      if (light.tube) TubePolygon(d, px, py, pz, light, rx, ry, rz);
     }
-    if (!sphere)
+    if (!round)
       for (int k = 0; k < light.count; ++k) {
         rx[k] = hn::Sub(hn::Set(d, light.vx[k]), px);
         ry[k] = hn::Sub(hn::Set(d, light.vy[k]), py);
@@ -496,6 +672,18 @@ LightGeometry::LightGeometry(const AreaLight& light) {
     vx[i] = v[i].x;
     vy[i] = v[i].y;
     vz[i] = v[i].z;
+  }
+  if (light.Shape() == LightShape::Tube) {
+    tube = true;
+    count = DiskPolygonVertices;
+    radius = light.Radius();
+    const Vec3f a = light.End(1) - light.End(0);
+    for (int c = 0; c < 3; ++c) {
+      end[0][c] = light.End(0)[c];
+      end[1][c] = light.End(1)[c];
+      axis[c] = a[c];
+    }
+    axisLength2 = LengthSquared(a);
   }
   if (light.Shape() == LightShape::Sphere) {
     sphere = true;

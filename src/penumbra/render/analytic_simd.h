@@ -50,9 +50,11 @@ struct LightGeometry {
   float nx = 0, ny = 0, nz = 0;  // the unit normal
   float planeTolerance = 0;      // of AreaLight::Faces
   bool twoSided = false;
-  // A sphere: no fixed vertices; each point integrates its own polygon (AreaLight::PolygonSeenFrom).
-  bool sphere = false;
+  // A sphere or tube: no fixed vertices; each point integrates its own polygon
+  // (AreaLight::PolygonSeenFrom). A tube's ends, and its axis p1 - p0 with its length squared.
+  bool sphere = false, tube = false;
   float cx = 0, cy = 0, cz = 0, radius = 0;
+  float end[2][3] = {}, axis[3] = {}, axisLength2 = 0;
   float radiance[3] = {};
 
   explicit LightGeometry(const AreaLight& light);

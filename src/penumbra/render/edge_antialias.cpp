@@ -4,8 +4,10 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <span>
 
 #include "penumbra/accel/embree_scene.h"
 #include "penumbra/math/rng.h"
@@ -20,6 +22,7 @@ namespace {
 
 constexpr float MatchNormalCos = 0.9f;  // ~25 degrees
 constexpr float EdgeContrast = 0.05f;   // relative luminance difference worth resolving
+constexpr int EmitterEdgeFactor = 16;   // sub-samples of a light's silhouette, in units of K
 
 // The covered pixels of a 3x3 neighbourhood, with their shading factors
 //   F_q = (I_q - emitted_q) / U_q   (per channel; 1 where U_q = 0 or without U).
@@ -78,28 +81,23 @@ struct EdgeWork {
   AnalyticScratch scratch;
 };
 
-}  // namespace
-
-void AntialiasEdges(const Scene& scene, const EmbreeScene& accel, const GBuffer& g, const Image* unshadowed,
-                    const EdgeAntialiasOptions& options, Image& image, RenderStats& stats) {
-  const auto start = Clock::now();
-  const int samples = options.samples;
-  const std::vector<uint32_t> edges =
-      samples > 0 ? FindEdgePixels(g, &image, EdgeContrast, options.isa) : std::vector<uint32_t>{};
-  const CameraRays cameraRays(g.camera, g.width, g.height);
-  const std::vector<LightGeometry> geometry =
-      options.isa == SimdIsa::Scalar ? std::vector<LightGeometry>{} : SceneLightGeometry(scene);
-  std::vector<Vec3f> resolved(edges.size());
-  tbb::enumerable_thread_specific<EdgeWork> workers;
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, edges.size(), 16), [&](const tbb::blocked_range<size_t>& batch) {
+// Sub-samples [first, first + count) of the Sobol sequence for each pixel of 'pixels' (indices
+// into 'edges'): their sum into sum[e], and whether they saw an emitter beside a non-emitter
+// (or missed one that the 3x3 pixels' centres see).
+void SubSample(const Scene& scene, const EmbreeScene& accel, const GBuffer& g, const Image& image,
+               const Image* unshadowed, const EdgeAntialiasOptions& options, const CameraRays& cameraRays,
+               std::span<const LightGeometry> geometry, std::span<const uint32_t> edges,
+               std::span<const uint32_t> pixels, int first, int count, std::vector<Vec3f>& sum,
+               std::vector<uint8_t>& mixed, tbb::enumerable_thread_specific<EdgeWork>& workers) {
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, pixels.size(), 16), [&](const tbb::blocked_range<size_t>& batch) {
     const FlushToZeroScope ftz;
     EdgeWork& w = workers.local();
-    // K rays per pixel through its scrambled Sobol points (coherent packets of neighbouring rays).
+    // 'count' rays per pixel through its scrambled Sobol points (coherent packets of neighbouring rays).
     w.rays.clear();
-    for (size_t e = batch.begin(); e < batch.end(); ++e) {
-      const uint32_t p = edges[e];
+    for (size_t b = batch.begin(); b < batch.end(); ++b) {
+      const uint32_t p = edges[pixels[b]];
       const uint64_t h = HashKey(options.seed, p, 0xED6E);
-      for (int k = 0; k < samples; ++k) {
+      for (int k = first; k < first + count; ++k) {
         const Point2u r = ScrambledSobol2D(h, uint32_t(k));
         w.rays.push_back(cameraRays.Generate(float(p % uint32_t(g.width)) + BitsToUnitFloat(r.x),
                                              float(p / uint32_t(g.width)) + BitsToUnitFloat(r.y)));
@@ -116,22 +114,60 @@ void AntialiasEdges(const Scene& scene, const EmbreeScene& accel, const GBuffer&
       }
     w.shaded.resize(w.surfaces.size());
     ShadePoints(scene, geometry, options.isa, w.surfaces, w.shaded, w.scratch);
-    for (size_t e = batch.begin(); e < batch.end(); ++e) {
+    for (size_t b = batch.begin(); b < batch.end(); ++b) {
+      const uint32_t e = pixels[b];
       const int x = int(edges[e] % uint32_t(g.width)), y = int(edges[e] / uint32_t(g.width));
       const Neighbourhood around(g, image, unshadowed, x, y);
-      Vec3f sum{0};
-      for (int k = 0; k < samples; ++k) {
-        const int32_t si = w.surfaceOf[(e - batch.begin()) * size_t(samples) + size_t(k)];
+      int emitters = 0;
+      for (int k = 0; k < count; ++k) {
+        const int32_t si = w.surfaceOf[(b - batch.begin()) * size_t(count) + size_t(k)];
         if (si < 0) continue;  // the background is black
         const SurfacePoint& s = w.surfaces[size_t(si)];
-        sum += s.emitted + (w.shaded[size_t(si)] - s.emitted) * around.FactorAt(s);
+        emitters += MaxComponent(s.emitted) > 0;
+        sum[e] += s.emitted + (w.shaded[size_t(si)] - s.emitted) * around.FactorAt(s);
       }
-      resolved[e] = sum / float(samples);
+      // An emitter among the sub-samples or the 3x3 pixels' centres, but not everywhere.
+      bool emitterNear = emitters > 0;
+      for (int qy = std::max(0, y - 1); qy <= std::min(g.height - 1, y + 1); ++qy)
+        for (int qx = std::max(0, x - 1); qx <= std::min(g.width - 1, x + 1); ++qx)
+          emitterNear = emitterNear || MaxComponent(g.emitted[g.Index(qx, qy)]) > 0;
+      mixed[e] = emitterNear && emitters < count;
     }
   });
+}
+
+}  // namespace
+
+void AntialiasEdges(const Scene& scene, const EmbreeScene& accel, const GBuffer& g, const Image* unshadowed,
+                    const EdgeAntialiasOptions& options, Image& image, RenderStats& stats) {
+  const auto start = Clock::now();
+  const int samples = options.samples;
+  const std::vector<uint32_t> edges =
+      samples > 0 ? FindEdgePixels(g, &image, EdgeContrast, options.isa) : std::vector<uint32_t>{};
+  const CameraRays cameraRays(g.camera, g.width, g.height);
+  const std::vector<LightGeometry> geometry =
+      options.isa == SimdIsa::Scalar ? std::vector<LightGeometry>{} : SceneLightGeometry(scene);
+  std::vector<Vec3f> sum(edges.size(), Vec3f{0});
+  std::vector<uint8_t> mixed(edges.size(), 0);
+  tbb::enumerable_thread_specific<EdgeWork> workers;
+  std::vector<uint32_t> pixels(edges.size());
+  for (size_t e = 0; e < edges.size(); ++e) pixels[e] = uint32_t(e);
+  SubSample(scene, accel, g, image, unshadowed, options, cameraRays, geometry, edges, pixels, 0, samples, sum, mixed,
+            workers);
+  // A light's silhouette is the brightest edge there is: where the first sub-samples saw both
+  // an emitter and something else (or only something else beside an emitting pixel),
+  // EmitterEdgeFactor times as many.
+  std::vector<uint32_t> refine;
   for (size_t e = 0; e < edges.size(); ++e)
-    image.SetRgb(int(edges[e] % uint32_t(g.width)), int(edges[e] / uint32_t(g.width)), resolved[e]);
-  stats.cameraRays += edges.size() * size_t(samples);
+    if (mixed[e]) refine.push_back(uint32_t(e));
+  const int more = samples * (EmitterEdgeFactor - 1);
+  SubSample(scene, accel, g, image, unshadowed, options, cameraRays, geometry, edges, refine, samples, more, sum, mixed,
+            workers);
+  for (size_t e = 0; e < edges.size(); ++e) {
+    const int count = samples + (std::binary_search(refine.begin(), refine.end(), uint32_t(e)) ? more : 0);
+    image.SetRgb(int(edges[e] % uint32_t(g.width)), int(edges[e] / uint32_t(g.width)), sum[e] / float(count));
+  }
+  stats.cameraRays += edges.size() * size_t(samples) + refine.size() * size_t(more);
   stats.AddPass("edge_aa", MillisecondsSince(start));
 }
 

@@ -122,9 +122,9 @@ void ComputeUnshadowedTerms(const Scene& scene, std::span<const LightGeometry> g
 namespace {
 
 // Whether some point of the box [lo, hi] lies in front of the light's plane (either side for a
-// two-sided light): the box's extreme corner along the normal. A sphere lights all around it.
+// two-sided light): the box's extreme corner along the normal. A sphere or tube lights all around.
 bool LightCanReachBox(const AreaLight& light, Vec3f lo, Vec3f hi) {
-  if (light.Shape() == LightShape::Sphere) return true;
+  if (!light.Planar()) return true;
   const Vec3f n = light.Normal(), v = light.Vertices()[0];
   const Vec3f front{n.x > 0 ? hi.x : lo.x, n.y > 0 ? hi.y : lo.y, n.z > 0 ? hi.z : lo.z};
   const Vec3f back{n.x > 0 ? lo.x : hi.x, n.y > 0 ? lo.y : hi.y, n.z > 0 ? lo.z : hi.z};
@@ -133,20 +133,19 @@ bool LightCanReachBox(const AreaLight& light, Vec3f lo, Vec3f hi) {
 }
 
 // The analytic pmf's floor weight: luminance x the point-light solid angle of the centroid,
-// min(2 pi, A |cos| / d^2) (a sphere: pi r^2 / d^2), tiny but non-zero where that rounds to 0.
+// min(2 pi, A |cos| / d^2) (a sphere or tube: its FacingArea / d^2), tiny but non-zero where that rounds to 0.
 float CentroidFloorWeight(const AreaLight& light, Vec3f p) {
   const Vec3f toPoint = p - light.Centroid();
   const float d2 = LengthSquared(toPoint);
-  const float projected = light.Shape() == LightShape::Sphere
-                              ? light.FacingArea() * std::sqrt(d2)
-                              : light.FacingArea() * std::abs(Dot(light.Normal(), toPoint));
+  const float projected = !light.Planar() ? light.FacingArea() * std::sqrt(d2)
+                                          : light.FacingArea() * std::abs(Dot(light.Normal(), toPoint));
   const float omega = d2 > 0 ? std::min(TwoPi, projected / (d2 * std::sqrt(d2))) : TwoPi;
   const float w = Luminance(light.Radiance()) * omega;
   return w > 0 && std::isfinite(w) ? w : 1e-12f;
 }
 
 // The uncalibrated point-light estimate Y(L) A cos(theta_l) cos(theta_p) / d^2 of a light's
-// centroid c (normal n; a sphere's is zero: cos(theta_l) = 1, A its cross-section) at p.
+// centroid c (normal n; a sphere's or tube's is zero: cos(theta_l) = 1, A its FacingArea) at p.
 float PointLightEstimate(Vec3f c, Vec3f n, bool twoSided, float scale, Vec3f p, Vec3f ng) {
   const Vec3f d = c - p;
   const float d2 = LengthSquared(d);

@@ -8,7 +8,8 @@
 //     {"type": "quad", "center": [0, 2, 0], "edge_u": [0.5, 0, 0], "edge_v": [0, 0, 0.5], "radiance": [10, 10, 10]},
 //     {"type": "polygon", "vertices": [[0, 2, 0], [1, 2, 0], [0, 2, 1]], "radiance": [5, 5, 5], "two_sided": true},
 //     {"type": "disk", "center": [1, 2, 0], "normal": [0, -1, 0], "radius": 0.3, "radiance": [8, 8, 8]},
-//     {"type": "sphere", "center": [-1, 1, 0], "radius": 0.2, "radiance": [20, 20, 20]}
+//     {"type": "sphere", "center": [-1, 1, 0], "radius": 0.2, "radiance": [20, 20, 20]},
+//     {"type": "tube", "p0": [-1, 2, -1], "p1": [1, 2, -1], "radius": 0.05, "radiance": [30, 30, 30]}
 //   ]
 // }
 
@@ -74,14 +75,16 @@ void JsonSceneReader::CheckKeys(const json& object, const std::vector<std::strin
 void JsonSceneReader::AddLight(Scene& scene, const json& j, size_t index) const {
   const std::string what = "lights[" + std::to_string(index) + "]";
   if (!j.is_object()) Fail(what + " must be an object");
-  if (!j.contains("type") || !j["type"].is_string()) Fail(what + ": needs a \"type\" (quad, polygon, disk or sphere)");
+  if (!j.contains("type") || !j["type"].is_string())
+    Fail(what + ": needs a \"type\" (quad, polygon, disk, sphere or tube)");
   const std::string type = j["type"];
   if (type == "quad")
     CheckKeys(j, {"type", "name", "corner", "center", "edge_u", "edge_v", "radiance", "two_sided"}, what);
   else if (type == "polygon") CheckKeys(j, {"type", "name", "vertices", "radiance", "two_sided"}, what);
   else if (type == "disk") CheckKeys(j, {"type", "name", "center", "normal", "radius", "radiance", "two_sided"}, what);
   else if (type == "sphere") CheckKeys(j, {"type", "name", "center", "radius", "radiance"}, what);
-  else Fail(what + ": unknown light type '" + type + "' (quad, polygon, disk or sphere)");
+  else if (type == "tube") CheckKeys(j, {"type", "name", "p0", "p1", "radius", "radiance"}, what);
+  else Fail(what + ": unknown light type '" + type + "' (quad, polygon, disk, sphere or tube)");
   auto need = [&](const char* key) -> const json& {
     if (!j.contains(key)) Fail(what + ": a " + type + " light needs \"" + key + "\"");
     return j[key];
@@ -117,6 +120,9 @@ void JsonSceneReader::AddLight(Scene& scene, const json& j, size_t index) const 
     if (type == "disk")
       light = AreaLight::Disk(ReadVec3(need("center"), what + ".center"), ReadVec3(need("normal"), what + ".normal"),
                               ReadPositive(need("radius"), what + ".radius"), radiance, twoSided, name);
+    else if (type == "tube")
+      light = AreaLight::Tube(ReadVec3(need("p0"), what + ".p0"), ReadVec3(need("p1"), what + ".p1"),
+                              ReadPositive(need("radius"), what + ".radius"), radiance, name);
     else if (type == "sphere")
       light = AreaLight::Sphere(ReadVec3(need("center"), what + ".center"),
                                 ReadPositive(need("radius"), what + ".radius"), radiance, name);

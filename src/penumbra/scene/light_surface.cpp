@@ -30,29 +30,45 @@ PrimitiveData DiskSurface(const AreaLight& light) {
   return data;
 }
 
-PrimitiveData SphereSurface(const AreaLight& light) {
+// Rings of SphereSurfaceSegments points from the pole above 'top' (along the frame's z) to the
+// pole below 'bottom': the upper half sphere about 'top', the lower about 'bottom' (a sphere:
+// the same centre; a capsule, 'split': its ends, with the side between the two equators).
+PrimitiveData RoundSurface(Vec3f top, Vec3f bottom, bool split, float radius, const Frame& f) {
   PrimitiveData data;
-  constexpr int Rings = SphereSurfaceSegments / 2;
-  for (int ring = 0; ring <= Rings; ++ring) {
-    const double theta = 3.14159265358979323846 * ring / Rings;
+  constexpr int HalfRings = SphereSurfaceSegments / 4;
+  constexpr double Pi64 = 3.14159265358979323846;
+  const int rows = split ? 2 * HalfRings + 2 : 2 * HalfRings + 1;
+  for (int row = 0; row < rows; ++row) {
+    const bool upper = row <= HalfRings;
+    const int ring = upper || !split ? row : row - 1;
+    const double theta = Pi64 * ring / (2 * HalfRings);
     for (int i = 0; i <= SphereSurfaceSegments; ++i) {
-      const double phi = 2 * 3.14159265358979323846 * i / SphereSurfaceSegments;
-      const Vec3f n{float(std::sin(theta) * std::cos(phi)), float(std::sin(theta) * std::sin(phi)),
-                    float(std::cos(theta))};
-      data.positions.push_back(light.Centroid() + n * light.Radius());
+      const double phi = 2 * Pi64 * i / SphereSurfaceSegments;
+      const Vec3f n = f.FromLocal(
+          {float(std::sin(theta) * std::cos(phi)), float(std::sin(theta) * std::sin(phi)), float(std::cos(theta))});
+      data.positions.push_back((upper ? top : bottom) + n * radius);
       data.normals.push_back(n);
     }
   }
-  // Two triangles per quad between rings, one at the poles (where a ring is a point), wound
+  // Two triangles per quad between rows, one at the poles (where a row is a point), wound
   // counter-clockwise seen from outside.
-  const uint32_t row = SphereSurfaceSegments + 1;
-  for (uint32_t ring = 0; ring < uint32_t(Rings); ++ring)
+  const uint32_t stride = SphereSurfaceSegments + 1;
+  for (uint32_t row = 0; row + 1 < uint32_t(rows); ++row)
     for (uint32_t i = 0; i < uint32_t(SphereSurfaceSegments); ++i) {
-      const uint32_t a = ring * row + i, b = a + 1, c = a + row, d = c + 1;
-      if (ring + 1 < uint32_t(Rings)) data.indices.insert(data.indices.end(), {a, c, d});
-      if (ring > 0) data.indices.insert(data.indices.end(), {a, d, b});
+      const uint32_t a = row * stride + i, b = a + 1, c = a + stride, d = c + 1;
+      if (row + 2 < uint32_t(rows)) data.indices.insert(data.indices.end(), {a, c, d});
+      if (row > 0) data.indices.insert(data.indices.end(), {a, d, b});
     }
   return data;
+}
+
+PrimitiveData SphereSurface(const AreaLight& light) {
+  return RoundSurface(light.Centroid(), light.Centroid(), false, light.Radius(), Frame{});
+}
+
+PrimitiveData TubeSurface(const AreaLight& light) {
+  const Frame f = Frame::FromZ(Normalize(light.End(1) - light.End(0)));
+  return RoundSurface(light.End(1), light.End(0), true, light.Radius(), f);
 }
 
 }  // namespace
@@ -80,6 +96,7 @@ PrimitiveData LightSurface(const AreaLight& light) {
   switch (light.Shape()) {
     case LightShape::Disk: return DiskSurface(light);
     case LightShape::Sphere: return SphereSurface(light);
+    case LightShape::Tube: return TubeSurface(light);
     case LightShape::Polygon: break;
   }
   return PolygonSurface(light);

@@ -1,7 +1,8 @@
 #pragma once
 // The triangles that make an explicit light scene geometry (seen by the camera, blocking other
-// lights): a polygon's fan; a disk's regular DiskSurfaceSegments-gon and a sphere's UV sphere
-// of SphereSurfaceSegments x SphereSurfaceSegments / 2 quads, both inscribed, so that a shadow
+// lights): a polygon's fan; a disk's regular DiskSurfaceSegments-gon, a sphere's UV sphere of
+// SphereSurfaceSegments x SphereSurfaceSegments / 2 quads and a tube's capsule of the same half
+// spheres with a side between, all inscribed, so that a shadow
 // ray ending on the true shape never meets the light's own triangles. What they miss of the
 // round shape (a disk: 1e-4 of its area; a sphere: about 5e-4 of its silhouette) is only what a
 // camera or BSDF ray can hit; the lighting itself uses the exact shape (lights/area_light.h).

@@ -61,6 +61,9 @@ AreaLight EditedLight(const AreaLight& light, const LightEdit& edit, Vec3f radia
   switch (light.Shape()) {
     case LightShape::Sphere:
       return AreaLight::Sphere(EditedPoint(edit, c, c), light.Radius() * edit.scale, radiance, light.Name());
+    case LightShape::Tube:
+      return AreaLight::Tube(EditedPoint(edit, c, light.End(0)), EditedPoint(edit, c, light.End(1)),
+                             light.Radius() * edit.scale, radiance, light.Name());
     case LightShape::Disk:
       return AreaLight::Disk(EditedPoint(edit, c, c), EditedDirection(edit, light.Normal()),
                              light.Radius() * edit.scale, radiance, twoSided, light.Name());
