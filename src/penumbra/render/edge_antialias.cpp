@@ -77,7 +77,10 @@ struct EdgeWork {
   std::vector<RayHit> hits;
   std::vector<int32_t> surfaceOf;  // per ray: index into 'surfaces', -1 on a miss
   std::vector<SurfacePoint> surfaces;
-  std::vector<Vec3f> shaded;  // U + emission per surface
+  std::vector<Vec3f> shaded;      // U + emission per surface
+  std::vector<SurfacePoint> lit;  // the surfaces that reflect light, and their U + emission
+  std::vector<uint32_t> litIndex;
+  std::vector<Vec3f> litShaded;
   AnalyticScratch scratch;
 };
 
@@ -112,8 +115,22 @@ void SubSample(const Scene& scene, const EmbreeScene& accel, const GBuffer& g, c
         w.surfaceOf[r] = int32_t(w.surfaces.size());
         w.surfaces.push_back(ResolveSurface(scene, w.rays[r], w.hits[r]));
       }
+    // Black surfaces (lights' own) reflect nothing: only the others are shaded, so that a
+    // light's silhouette costs its rays and not its U.
+    w.lit.clear();
+    w.litIndex.clear();
     w.shaded.resize(w.surfaces.size());
-    ShadePoints(scene, geometry, options.isa, w.surfaces, w.shaded, w.scratch);
+    for (size_t k = 0; k < w.surfaces.size(); ++k) {
+      const BsdfParams& b = w.surfaces[k].bsdf;
+      w.shaded[k] = w.surfaces[k].emitted;
+      if (MaxComponent(b.diffuse) > 0 || MaxComponent(b.f0) > 0 || MaxComponent(b.f90) > 0) {
+        w.litIndex.push_back(uint32_t(k));
+        w.lit.push_back(w.surfaces[k]);
+      }
+    }
+    w.litShaded.resize(w.lit.size());
+    ShadePoints(scene, geometry, options.isa, w.lit, w.litShaded, w.scratch);
+    for (size_t k = 0; k < w.lit.size(); ++k) w.shaded[w.litIndex[k]] = w.litShaded[k];
     for (size_t b = batch.begin(); b < batch.end(); ++b) {
       const uint32_t e = pixels[b];
       const int x = int(edges[e] % uint32_t(g.width)), y = int(edges[e] / uint32_t(g.width));
