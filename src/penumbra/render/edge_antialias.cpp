@@ -85,8 +85,8 @@ struct EdgeWork {
 };
 
 // Sub-samples [first, first + count) of the Sobol sequence for each pixel of 'pixels' (indices
-// into 'edges'): their sum into sum[e], and whether they saw an emitter beside a non-emitter
-// (or missed one that the 3x3 pixels' centres see).
+// into 'edges'): their sum into sum[e], and whether the pixel lies on a light's silhouette (its
+// 3x3 pixels' centres see an emitter and something else).
 void SubSample(const Scene& scene, const EmbreeScene& accel, const GBuffer& g, const Image& image,
                const Image* unshadowed, const EdgeAntialiasOptions& options, const CameraRays& cameraRays,
                std::span<const LightGeometry> geometry, std::span<const uint32_t> edges,
@@ -135,20 +135,23 @@ void SubSample(const Scene& scene, const EmbreeScene& accel, const GBuffer& g, c
       const uint32_t e = pixels[b];
       const int x = int(edges[e] % uint32_t(g.width)), y = int(edges[e] / uint32_t(g.width));
       const Neighbourhood around(g, image, unshadowed, x, y);
-      int emitters = 0;
       for (int k = 0; k < count; ++k) {
         const int32_t si = w.surfaceOf[(b - batch.begin()) * size_t(count) + size_t(k)];
         if (si < 0) continue;  // the background is black
         const SurfacePoint& s = w.surfaces[size_t(si)];
-        emitters += MaxComponent(s.emitted) > 0;
         sum[e] += s.emitted + (w.shaded[size_t(si)] - s.emitted) * around.FactorAt(s);
       }
-      // An emitter among the sub-samples or the 3x3 pixels' centres, but not everywhere.
-      bool emitterNear = emitters > 0;
+      // Whether the 3x3 pixels' centres see both an emitter and something else: decided from
+      // the G-buffer alone, not from the sub-samples (refining where they happened to disagree
+      // would bias the mean: pixels left alone keep their error).
+      int emitting = 0, others = 0;
       for (int qy = std::max(0, y - 1); qy <= std::min(g.height - 1, y + 1); ++qy)
-        for (int qx = std::max(0, x - 1); qx <= std::min(g.width - 1, x + 1); ++qx)
-          emitterNear = emitterNear || MaxComponent(g.emitted[g.Index(qx, qy)]) > 0;
-      mixed[e] = emitterNear && emitters < count;
+        for (int qx = std::max(0, x - 1); qx <= std::min(g.width - 1, x + 1); ++qx) {
+          const size_t q = g.Index(qx, qy);
+          if (g.valid[q] && MaxComponent(g.emitted[q]) > 0) ++emitting;
+          else ++others;
+        }
+      mixed[e] = emitting > 0 && others > 0;
     }
   });
 }
@@ -171,9 +174,7 @@ void AntialiasEdges(const Scene& scene, const EmbreeScene& accel, const GBuffer&
   for (size_t e = 0; e < edges.size(); ++e) pixels[e] = uint32_t(e);
   SubSample(scene, accel, g, image, unshadowed, options, cameraRays, geometry, edges, pixels, 0, samples, sum, mixed,
             workers);
-  // A light's silhouette is the brightest edge there is: where the first sub-samples saw both
-  // an emitter and something else (or only something else beside an emitting pixel),
-  // EmitterEdgeFactor times as many.
+  // A light's silhouette is the brightest edge there is: there, EmitterEdgeFactor times as many.
   std::vector<uint32_t> refine;
   for (size_t e = 0; e < edges.size(); ++e)
     if (mixed[e]) refine.push_back(uint32_t(e));

@@ -9,9 +9,11 @@
 // (0,2)-sequence, Owen-scrambled per pixel by a hash (math/sampler.h; Burley 2020), an
 // unbiased estimate of the box filter whose first 2^m points stratify the pixel in every
 // 2^a x 2^b grid (a + b = m): an edge's coverage error fell 1.8x against rotated R2 points.
-// A light's silhouette, where the K sub-samples saw both an emitter and something else (or no
-// emitter, beside a pixel whose centre sees one), gets 16K of them (the same sequence continued): an emitter is far brighter than what it lights, so
-// its coverage error dominates the frame's (tests/render/round_lights_test.cpp).
+// A light's silhouette (an edge pixel whose 3x3 pixels' centres see an emitter and something
+// else) gets 16K sub-samples, the same sequence continued: an emitter is far brighter than what
+// it lights, so its coverage error dominates the frame's (tests/render/round_lights_test.cpp).
+// The choice rests on the G-buffer alone; choosing by what the first K samples saw would bias
+// the mean (the pixels left alone keep their error).
 // Only the noise-free part is supersampled: each sub-sample gets its own analytic U (LTC, the
 // SIMD kernels) and emission, and borrows the frame's shading factor
 //   F_q = (I_q - emitted_q) / U_q   (per channel; 1 where U_q = 0)
