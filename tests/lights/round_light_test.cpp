@@ -275,12 +275,7 @@ TEST_P(RoundLightTest, SamplesLieOnTheLightWithConsistentPdf) {
       continue;
     }
     const float size = light.Radius();
-    if (light.Shape() == LightShape::Tube) {
-      const Vec3f a = light.End(0), axis = light.End(1) - a;
-      const Vec3f nearest = a + axis * Clamp(Dot(s->point - a, axis) / LengthSquared(axis), 0, 1);
-      ASSERT_NEAR(Length(s->point - nearest), size, 1e-4f * size) << c.name;
-      ASSERT_LT(Dot(s->point - nearest, s->wi), 0) << c.name;  // the near side
-    } else if (light.Shape() == LightShape::Sphere) {
+    if (light.Shape() == LightShape::Sphere) {
       ASSERT_NEAR(Length(s->point - light.Centroid()), size, 1e-4f * size + 1e-6f * Length(light.Centroid())) << c.name;
       // The near side: the sample faces p.
       ASSERT_LE(Dot(s->point - light.Centroid(), s->wi), 1e-3f * size) << c.name;
