@@ -73,6 +73,7 @@ set(PENUMBRA_SOURCES
   src/penumbra/image/srgb.cpp
   src/penumbra/image/ssim.cpp
   src/penumbra/lights/area_light.cpp
+  src/penumbra/lights/light_texture.cpp
   src/penumbra/ltc/ltc.cpp
   src/penumbra/ltc/ltc_fit.cpp
   src/penumbra/ltc/ltc_polygon_sampler.cpp

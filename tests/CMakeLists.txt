@@ -18,6 +18,7 @@ set(PENUMBRA_TEST_SOURCES
   library/folder_order_test.cpp
   lights/area_light_test.cpp
   lights/round_light_test.cpp
+  lights/textured_light_test.cpp
   ltc/ltc_accuracy_test.cpp
   ltc/ltc_fit_test.cpp
   ltc/ltc_polygon_sampler_test.cpp
@@ -40,6 +41,7 @@ set(PENUMBRA_TEST_SOURCES
   render/ray_budget_test.cpp
   render/reference_test.cpp
   render/round_lights_test.cpp
+  render/textured_lights_test.cpp
   render/sampling_simd_test.cpp
   render/shadow_ray_mis_test.cpp
   render/validation_test.cpp

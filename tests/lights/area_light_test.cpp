@@ -123,10 +123,10 @@ TEST(AreaLight, FacesOnlyFromTheFront) {
   EXPECT_TRUE(two.Faces({0.3f, 0.2f, 2}));
   EXPECT_TRUE(two.Faces({0.3f, 0.2f, 0}));
   // wi is the direction from the receiver to the light: going up, it meets the front (-z).
-  EXPECT_EQ(one.EmittedTowards({0, 0, 1}).y, kRadiance.y);
-  EXPECT_EQ(one.EmittedTowards(Normalize(Vec3f{0.1f, 0, 1})).y, kRadiance.y);
-  EXPECT_EQ(MaxComponent(one.EmittedTowards({0, 0, -1})), 0);  // going down, it meets the back
-  EXPECT_EQ(two.EmittedTowards({0, 0, -1}).z, kRadiance.z);
+  EXPECT_EQ(one.EmittedFrom(Vec3f{0}, {0, 0, 1}).y, kRadiance.y);
+  EXPECT_EQ(one.EmittedFrom(Vec3f{0}, Normalize(Vec3f{0.1f, 0, 1})).y, kRadiance.y);
+  EXPECT_EQ(MaxComponent(one.EmittedFrom(Vec3f{0}, {0, 0, -1})), 0);  // going down, it meets the back
+  EXPECT_EQ(two.EmittedFrom(Vec3f{0}, {0, 0, -1}).z, kRadiance.z);
 }
 
 TEST(AreaLight, Intersect) {
@@ -145,7 +145,7 @@ TEST(AreaLight, Intersect) {
   EXPECT_FALSE(rect.Intersect(p, Normalize(Vec3f{0, 0.6f, 1} - p)));
   EXPECT_FALSE(rect.Intersect(p, {1, 0, 0}));
   EXPECT_FALSE(rect.Intersect(p, {0, 0, -1}));
-  // The geometry is hit from behind too (Faces and EmittedTowards handle sidedness).
+  // The geometry is hit from behind too (Faces and EmittedFrom handle sidedness).
   t = rect.Intersect({0, 0, 3}, {0, 0, -1});
   ASSERT_TRUE(t);
   EXPECT_NEAR(*t, 2, 1e-6);
@@ -213,7 +213,7 @@ TEST_P(AreaLightTest, SamplesLieOnTheLightWithConsistentPdf) {
     ASSERT_NEAR(Length(s->wi), 1, 1e-5) << c.name;
     ASSERT_NEAR(s->distance, Length(s->point - c.p), 1e-5f * s->distance) << c.name;
     ASSERT_NEAR(Length(s->wi * s->distance + c.p - s->point), 0, 1e-5f * s->distance) << c.name;
-    ASSERT_EQ(s->radiance.y, light.EmittedTowards(s->wi).y) << c.name;
+    ASSERT_EQ(s->radiance.y, light.EmittedFrom(s->point, s->wi).y) << c.name;
     ASSERT_GT(s->pdf, 0) << c.name;
     // PDF() re-finds the light along wi; a point on the boundary can round to a miss.
     const float pdf = light.PDF(c.p, s->wi);

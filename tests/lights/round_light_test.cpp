@@ -60,7 +60,7 @@ TEST(RoundLight, DiskGeometry) {
   EXPECT_NEAR(disk.Normal().y, -1, 1e-7);
   EXPECT_TRUE(disk.Faces({0.3f, 0, 0.1f}));
   EXPECT_FALSE(disk.Faces({0.3f, 3, 0.1f}));
-  EXPECT_EQ(MaxComponent(disk.EmittedTowards({0, -1, 0})), 0);  // going down meets its back
+  EXPECT_EQ(MaxComponent(disk.EmittedFrom(Vec3f{0}, {0, -1, 0})), 0);  // going down meets its back
   // Its polygon has the disk's area, counter-clockwise about the normal.
   const AreaLight polygon(disk.Vertices(), kRadiance, false);
   EXPECT_NEAR(polygon.Area(), disk.Area(), 1e-5 * disk.Area());
@@ -87,7 +87,7 @@ TEST(RoundLight, SphereGeometry) {
   EXPECT_TRUE(sphere.Faces({1, 0, -1}));
   EXPECT_FALSE(sphere.Faces(c + Vec3f{0.3f, 0, 0}));  // inside
   EXPECT_FALSE(sphere.Faces(c + Vec3f{0.5f, 0, 0}));  // on it
-  EXPECT_EQ(sphere.EmittedTowards({0, -1, 0}).z, kRadiance.z);
+  EXPECT_EQ(sphere.EmittedFrom(Vec3f{0}, {0, -1, 0}).z, kRadiance.z);
   // Closed forms seen from p, 1.5 below the centre: 1 - cos(alpha) and the near root.
   const Vec3f p = c - Vec3f{0, 1.5f, 0};
   const double sinAlpha = 0.5 / 1.5;

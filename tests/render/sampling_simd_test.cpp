@@ -256,7 +256,7 @@ TEST(SamplingSimd, EveryIsaMatchesTheScalarMixtureLaneByLane) {
             const float lobeP = mis.LobeProbability();
             const float qAt = lightSample ? (1 - lobeP) * qLight + lobeP * mis.LobePDF(wl) : mis.PDF(wi);
             const double pdfSame = RelativeDifference(out.pdf[i], qAt);
-            const Vec3f valueAt = bsdf.Eval(in.woLocal[i], wl) * light.EmittedTowards(wi) * (wl.z / qAt);
+            const Vec3f valueAt = bsdf.Eval(in.woLocal[i], wl) * light.EmittedFrom(Vec3f{0}, wi) * (wl.z / qAt);
             const double valueSame = RelativeDifference(Luminance(value), Luminance(valueAt));
             note(worst.pdfSame, pdfSame, worst.pdfSameAt);
             note(worst.valueSame, valueSame, worst.valueSameAt);

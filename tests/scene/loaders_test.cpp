@@ -409,6 +409,23 @@ TEST(JsonScene, OverridesAndAddedLights) {
   EXPECT_EQ(perLight[3], 3);
 }
 
+// A quad's "texture" (relative to the scene file): the light's radiance is its scale times the
+// texture, the image upright seen from the emitting side (bottom-left pixel at the corner).
+TEST(JsonScene, TexturedQuadLight) {
+  const Scene scene = LoadScene(DataPath("scenes/textured_quad.json"));
+  ASSERT_EQ(scene.lights.size(), 1u);
+  const AreaLight& light = scene.lights[0];
+  ASSERT_NE(light.Texture(), nullptr);
+  EXPECT_EQ(light.Texture()->Width(), 2);
+  EXPECT_EQ(light.TextureCells().size(), 4u);  // a 2 x 2 texture: one cell per texel
+  const Vec3f up{0, 1, 0};                     // wi of a point below it, which the light faces
+  // u along edge_u (+x), v along edge_v (+z): (0.25, 0.25) is the bottom-left texel (10, 200, 30).
+  const Vec3f bottomLeft = light.EmittedFrom({-0.25f, 2, -0.25f}, up);
+  EXPECT_NEAR(bottomLeft.y, 3 * Srgb8ToLinear(200), 1e-4f);
+  EXPECT_NEAR(light.EmittedFrom({0.25f, 2, 0.25f}, up).z, 3 * Srgb8ToLinear(255), 1e-4f);  // top right
+  EXPECT_EQ(MaxComponent(light.EmittedFrom({0.25f, 2, 0.25f}, {0, -1, 0})), 0);               // its back
+}
+
 TEST(JsonScene, DiskSphereAndTubeLights) {
   const Scene scene = LoadScene(DataPath("scenes/round_lights.json"));
   ExpectConsistentMesh(scene);
@@ -562,6 +579,16 @@ TEST(BrokenJson, RoundLights) {
   ExpectInputError("broken/disk_huge_center.json", {"lights[0].center", "not finite"});
   ExpectInputError("broken/unknown_light_type.json", {"lights[0]", "unknown light type 'cone'"});
   ExpectInputError("broken/tube_no_length.json", {"lights[0]", "ends must differ"});
+}
+TEST(BrokenJson, LightTextures) {
+  ExpectInputError("broken/texture_missing.json",
+                   {"lights[0].texture", DataPath("broken/no_such_texture.png") + ": no such file"});
+  ExpectInputError("broken/texture_unreadable.json", {"lights[0].texture", "huge_dimensions.png"});
+  ExpectInputError("broken/texture_not_an_image.json", {"lights[0].texture", "scene.fbx", "not a .png or .exr"});
+  ExpectInputError("broken/texture_not_a_name.json", {"lights[0].texture must be an image file name"});
+  ExpectInputError("broken/texture_on_a_disk.json", {"lights[0]", "only a quad light takes a \"texture\""});
+  ExpectInputError("broken/texture_on_a_parallelogram.json",
+                   {"lights[0]", "only a rectangle light can have a texture"});
 }
 TEST(BrokenJson, NonPlanarPolygon) { ExpectInputError("broken/nonplanar_polygon.json", {"lights[0]", "not planar"}); }
 TEST(BrokenJson, NonConvexPolygon) { ExpectInputError("broken/nonconvex_polygon.json", {"lights[0]", "not convex"}); }

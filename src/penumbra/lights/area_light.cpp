@@ -312,9 +312,38 @@ bool AreaLight::UseAreaSampling(float solidAngle) const {
   return shape_ == LightShape::Disk || shape_ == LightShape::Tube || solidAngle < SmallSolidAngle;
 }
 
-Vec3f AreaLight::EmittedTowards(Vec3f wi) const {
+Vec3f AreaLight::EmittedFrom(Vec3f point, Vec3f wi) const {
   // A ray from outside meets a sphere or tube first on its emitting outside.
-  return (!Planar() || twoSided_ || Dot(normal_, wi) < 0) ? radiance_ : Vec3f{0};
+  if (!(!Planar() || twoSided_ || Dot(normal_, wi) < 0)) return Vec3f{0};
+  return texture_ ? radiance_ * texture_->Radiance(UvAt(point)) : radiance_;
+}
+
+void AreaLight::SetTexture(std::shared_ptr<const LightTexture> texture) {
+  if (texture && !rectangle_) throw std::invalid_argument("only a rectangle light can have a texture");
+  texture_ = std::move(texture);
+  cells_.reset();
+  if (!texture_) return;
+  const int nu = std::min(TextureCellsPerSide, texture_->Width()),
+            nv = std::min(TextureCellsPerSide, texture_->Height());
+  const Vec3f eu = (vertices_[1] - vertices_[0]) / float(nu), ev = (vertices_[3] - vertices_[0]) / float(nv);
+  auto cells = std::make_shared<std::vector<AreaLight>>();
+  for (int j = 0; j < nv; ++j)
+    for (int i = 0; i < nu; ++i) {
+      const Vec3f c = vertices_[0] + eu * float(i) + ev * float(j);
+      cells->push_back(
+          AreaLight({c, c + eu, c + eu + ev, c + ev}, radiance_ * texture_->CellMean(i, j, nu, nv), twoSided_, name_));
+    }
+  cells_ = std::move(cells);
+}
+
+const std::vector<AreaLight>& AreaLight::TextureCells() const {
+  static const std::vector<AreaLight> none;
+  return cells_ ? *cells_ : none;
+}
+
+Vec2f AreaLight::UvAt(Vec3f point) const {
+  const Vec3f d = point - vertices_[0], eu = vertices_[1] - vertices_[0], ev = vertices_[3] - vertices_[0];
+  return {Dot(d, eu) / LengthSquared(eu), Dot(d, ev) / LengthSquared(ev)};
 }
 
 namespace {
@@ -412,8 +441,41 @@ std::optional<LightSample> AreaLight::Sample(Vec3f p, Vec2f u, float omega) cons
   if (shape_ == LightShape::Sphere) return SampleSphere(p, u);
   if (shape_ == LightShape::Tube) return SampleTube(p, u);
   if (!(omega > 0)) return std::nullopt;
-  const size_t triangles = vertices_.size() - 2;
+  float pdf;
+  if (!texture_) {
+    const auto point = SamplePlanarPoint(p, u, omega, pdf);
+    if (!point) return std::nullopt;
+    return SampleTowards(p, *point, pdf);
+  }
+  // The mixture: u.x < 1/2 picks the rectangle's own strategy, the rest the texture's.
+  const bool byTexture = u.x >= 0.5f;
+  const Vec2f v{std::min(byTexture ? 2 * u.x - 1 : 2 * u.x, OneMinusEpsilon), u.y};
+  std::optional<Vec3f> point;
+  if (byTexture) {
+    float density;
+    const Vec2f uv = texture_->Sample(v, density);
+    if (density > 0) point = vertices_[0] + (vertices_[1] - vertices_[0]) * uv.x + (vertices_[3] - vertices_[0]) * uv.y;
+  } else {
+    point = SamplePlanarPoint(p, v, omega, pdf);
+  }
+  if (!point) return std::nullopt;
+  auto s = SampleTowards(p, *point, 1);
+  if (!s) return std::nullopt;
+  s->pdf = TexturedPDF(s->wi, s->distance, *point, omega);
+  if (!(s->pdf > 0)) return std::nullopt;
+  return s;
+}
 
+float AreaLight::TexturedPDF(Vec3f wi, float distance, Vec3f point, float omega) const {
+  const float cosLight = std::abs(Dot(normal_, wi));
+  if (!(cosLight > 0)) return 0;
+  const float perArea = distance * distance / (area_ * cosLight);  // area density 1 / A in solid angle
+  const float own = UseAreaSampling(omega) ? perArea : 1 / omega;
+  return 0.5f * own + 0.5f * texture_->Pdf(UvAt(point)) * perArea;
+}
+
+std::optional<Vec3f> AreaLight::SamplePlanarPoint(Vec3f p, Vec2f u, float omega, float& pdf) const {
+  const size_t triangles = vertices_.size() - 2;
   // Pick a fan triangle in proportion to its weight (area or solid angle), reusing u.x.
   auto pickTriangle = [&](auto weight, float total, float& ux) {
     float acc = 0;
@@ -429,7 +491,6 @@ std::optional<LightSample> AreaLight::Sample(Vec3f p, Vec2f u, float omega) cons
   };
 
   Vec3f point;
-  float pdf;
   if (shape_ == LightShape::Disk) {
     const Vec2f d = SampleUniformDiskConcentric(u);
     const Frame f = Frame::FromZ(normal_);
@@ -459,8 +520,7 @@ std::optional<LightSample> AreaLight::Sample(Vec3f p, Vec2f u, float omega) cons
     point = s->point;
     pdf = 1 / omega;
   }
-
-  return SampleTowards(p, point, pdf);
+  return point;
 }
 
 std::optional<LightSample> AreaLight::SampleTowards(Vec3f p, Vec3f point, float pdf) const {
@@ -474,7 +534,7 @@ std::optional<LightSample> AreaLight::SampleTowards(Vec3f p, Vec3f point, float 
     if (!(cosLight > 0)) return std::nullopt;
     pdf = dist2 / (area_ * cosLight);
   }
-  return LightSample{point, wi, dist, EmittedTowards(wi), pdf};
+  return LightSample{point, wi, dist, EmittedFrom(point, wi), pdf};
 }
 
 std::optional<LightSample> AreaLight::SampleSphere(Vec3f p, Vec2f u) const {
@@ -540,6 +600,7 @@ float AreaLight::PDF(Vec3f p, Vec3f wi, float omega) const {
   const auto t = Intersect(p, wi);
   if (!t) return 0;
   if (!(omega > 0)) return 0;
+  if (texture_) return TexturedPDF(wi, *t, p + wi * *t, omega);
   if (UseAreaSampling(omega)) {
     const float cosLight = std::abs(Dot(normal_, wi));
     return cosLight > 0 ? (*t * *t) / (area_ * cosLight) : 0;
@@ -549,7 +610,8 @@ float AreaLight::PDF(Vec3f p, Vec3f wi, float omega) const {
 
 LightFromPoint::LightFromPoint(const AreaLight& light, Vec3f p) : light_(light), p_(p) {
   if (!light.Faces(p)) return;
-  if (light.IsRectangle()) {
+  // (A textured rectangle's mixture is AreaLight::Sample's.)
+  if (light.IsRectangle() && !light.Texture()) {
     const auto& v = light.Vertices();
     rectangle_.emplace(p, v[0], v[1] - v[0], v[3] - v[0]);
     solidAngle_ = rectangle_->SolidAngle();

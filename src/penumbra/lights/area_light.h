@@ -1,12 +1,14 @@
 #pragma once
-// An area light of uniform radiance, of one of three shapes (docs/lights.md):
+// An area light of uniform radiance, of one of four shapes (docs/lights.md), or a rectangle
+// whose radiance an image modulates (SetTexture):
 //
 // - a planar, convex polygon. It emits from its front side (the side its counter-clockwise
 //   winding faces) unless it is two-sided. Sampled by solid angle: spherical rectangles
 //   (Urena et al. 2013) when the polygon is a rectangle, otherwise spherical triangles
 //   (Arvo 1995) over a triangle fan, chosen in proportion to their solid angles. Lights too
 //   small or far to be seen with float precision (solid angle below SmallSolidAngle) are
-//   sampled by area instead.
+//   sampled by area instead. A textured rectangle is sampled by a mixture, half by that and
+//   half by area in proportion to its texture (LightTexture::Sample); its pdf is the mixture's.
 // - a disk (one- or two-sided, like a polygon), sampled uniformly by area (the concentric
 //   map), the density converted to solid angle.
 // - a sphere, emitting outwards from its whole surface, sampled uniformly in the solid
@@ -21,10 +23,12 @@
 // (TubeSilhouette). Their integrals differ from the round shapes' by about 1e-4 relative
 // (tubes: 1e-3; tests/lights/round_light_test.cpp).
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "penumbra/lights/light_texture.h"
 #include "penumbra/math/constants.h"
 #include "penumbra/math/sampling.h"
 #include "penumbra/math/vec.h"
@@ -104,6 +108,8 @@ inline float ArcPush(float delta, float n) {
 // Below this solid angle, float spherical sampling loses accuracy (its area is a
 // difference of angles near pi); area sampling is then nearly as good and exact.
 inline constexpr float SmallSolidAngle = 1e-3f;
+// The cells of a textured rectangle per side (AreaLight::TextureCells).
+inline constexpr int TextureCellsPerSide = 3;
 
 struct LightSample {
   Vec3f point;     // on the light
@@ -127,6 +133,19 @@ class AreaLight {
   static AreaLight Sphere(Vec3f center, float radius, Vec3f radiance, std::string name = "light");
   // A capsule around the segment p0 p1 (p0 != p1).
   static AreaLight Tube(Vec3f p0, Vec3f p1, float radius, Vec3f radiance, std::string name = "light");
+  // Makes a rectangle's radiance Radiance() times the texture at each point: u along the edge
+  // from vertex 0 to vertex 1, v from vertex 0 to vertex 3 (light_texture.h). Throws
+  // std::invalid_argument for a light that is not a rectangle; null removes the texture.
+  void SetTexture(std::shared_ptr<const LightTexture> texture);
+  const LightTexture* Texture() const { return texture_.get(); }
+  const std::shared_ptr<const LightTexture>& SharedTexture() const { return texture_; }
+  // A textured rectangle's (u, v) of a point in its plane.
+  Vec2f UvAt(Vec3f point) const;
+  // A textured rectangle's TextureCellsPerSide x TextureCellsPerSide cells (fewer for a texture
+  // narrower than that), rectangles of uniform radiance: Radiance() times the texture's mean over
+  // each. The analytic U of the light is the sum of theirs, exact for a texture constant over each
+  // cell (docs/lights.md, "Textured quads"). Empty for other lights.
+  const std::vector<AreaLight>& TextureCells() const;
 
   LightShape Shape() const { return shape_; }
   // A polygon's vertices; a disk's regular polygon of equal area; empty for a sphere or tube.
@@ -140,7 +159,10 @@ class AreaLight {
   bool Planar() const { return shape_ == LightShape::Polygon || shape_ == LightShape::Disk; }
   float Radius() const { return radius_; }    // a disk's, sphere's or tube's (0 for a polygon)
   Vec3f End(int i) const { return end_[i]; }  // a tube's segment p0 p1
+  // The radiance (of a textured light: the texture's scale).
   Vec3f Radiance() const { return radiance_; }
+  // Its mean over the light (a textured light: Radiance() times the texture's mean).
+  Vec3f MeanRadiance() const { return texture_ ? radiance_ * texture_->Mean() : radiance_; }
   bool TwoSided() const { return twoSided_; }
   float Area() const { return area_; }  // of the emitting surface (a sphere: 4 pi r^2)
   bool IsRectangle() const { return rectangle_; }
@@ -172,8 +194,8 @@ class AreaLight {
   float PDF(Vec3f p, Vec3f wi, float solidAngle) const;
   // Distance along the ray (p, wi) to the polygon, if it hits it.
   std::optional<float> Intersect(Vec3f p, Vec3f wi) const;
-  // Radiance the light sends along -wi, towards p.
-  Vec3f EmittedTowards(Vec3f wi) const;
+  // Radiance the light sends from 'point' (on it) along -wi.
+  Vec3f EmittedFrom(Vec3f point, Vec3f wi) const;
 
  private:
   friend class LightFromPoint;
@@ -187,6 +209,13 @@ class AreaLight {
   float SphereCapOneMinusCos(Vec3f p, Vec3f* axis = nullptr) const;
   // The sample towards 'point' on the light (pdf < 0: convert the area density 1/area).
   std::optional<LightSample> SampleTowards(Vec3f p, Vec3f point, float pdf) const;
+  // A polygon's or disk's point by its solid angle or area strategy, its pdf (< 0: by area).
+  std::optional<Vec3f> SamplePlanarPoint(Vec3f p, Vec2f u, float solidAngle, float& pdf) const;
+  // A textured rectangle's mixture: pdf of the direction wi that meets the light at 'point',
+  // 'distance' from p.
+  float TexturedPDF(Vec3f wi, float distance, Vec3f point, float solidAngle) const;
+  std::shared_ptr<const LightTexture> texture_;
+  std::shared_ptr<const std::vector<AreaLight>> cells_;
   std::vector<Vec3f> vertices_;
   LightShape shape_ = LightShape::Polygon;
   Vec3f normal_, radiance_, centroid_;

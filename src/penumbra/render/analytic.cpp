@@ -69,6 +69,17 @@ AnalyticLightTerms AnalyticShader::Shade(const AreaLight& light, ClippedLight* c
   AnalyticLightTerms t;
   t.diffuseAlbedo = diffuseAlbedo_;
   t.specularAlbedo = specularAlbedo_;
+  if (light.Texture()) {
+    // The sum over the light's cells, each of uniform radiance (AreaLight::TextureCells).
+    for (const AreaLight& cell : light.TextureCells()) {
+      const AnalyticLightTerms part = Shade(cell);
+      t.unshadowed += part.unshadowed;
+      t.diffuseIntegral += part.diffuseIntegral;
+      t.specularIntegral += part.specularIntegral;
+    }
+    if (clipped) ClipLight(light, *clipped);
+    return t;
+  }
   ClippedLight own;
   ClippedLight& c = clipped ? *clipped : own;
   ClipLight(light, c);

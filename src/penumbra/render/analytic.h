@@ -15,6 +15,8 @@
 // one the Fresnel towards itself (for F0 = 0.04 the mean over the lobe is up to ~1.3x the
 // Fresnel at its peak). Where F0 = F90 (a white conductor) the Fresnel is constant and E_S
 // is kept as it is.
+// A textured light's U is the sum of its cells' (AreaLight::TextureCells: each the texture's mean
+// over it).
 // Like the reference renderer (which needs wi.ng > 0 and wi.ns > 0), the light is also
 // clipped to the geometric normal's hemisphere, which matters for smooth or normal-mapped
 // shading normals.

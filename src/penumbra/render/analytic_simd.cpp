@@ -332,7 +332,12 @@ void TubePolygon(D d, V px, V py, V pz, const LightGeometry& light, V* x, V* y, 
 
 // One batch of lanes starting at point i; MaxIn bounds the light's vertex count.
 template <size_t MaxIn>
-void ShadeBatch(D d, const AnalyticPoints& pts, const LightGeometry& light, size_t i, AnalyticTermsSoA& out) {
+void ShadeBatch(D d, const AnalyticPoints& pts, const LightGeometry& light, bool accumulate, size_t i,
+                AnalyticTermsSoA& out) {
+  // Stores a result, or adds it to what is there (a textured light's cells).
+  auto put = [&](V v, std::vector<float>& plane) {
+    hn::StoreU(accumulate ? hn::Add(hn::LoadU(d, plane.data() + i), v) : v, d, plane.data() + i);
+  };
   auto load = [&](AnalyticPoints::Field f) { return hn::LoadU(d, pts[f] + i); };
   const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
   const V px = load(AnalyticPoints::Px), py = load(AnalyticPoints::Py), pz = load(AnalyticPoints::Pz);
@@ -364,6 +369,7 @@ void ShadeBatch(D d, const AnalyticPoints& pts, const LightGeometry& light, size
     faces = light.twoSided ? hn::Gt(hn::Abs(plane), tolerance) : hn::Gt(plane, tolerance);
   }
   if (hn::AllFalse(d, faces)) {
+    if (accumulate) return;
     hn::StoreU(zero, d, out.diffuseIntegral.data() + i);
     hn::StoreU(zero, d, out.specularIntegral.data() + i);
     for (int c = 0; c < 3; ++c) hn::StoreU(zero, d, out.unshadowed[c].data() + i);
@@ -454,8 +460,8 @@ void ShadeBatch(D d, const AnalyticPoints& pts, const LightGeometry& light, size
   }
 
   // U_l = L (E_D I_D + E_S ((1 - w) I_S / H + w I_D)).
-  hn::StoreU(diffuse, d, out.diffuseIntegral.data() + i);
-  hn::StoreU(specular, d, out.specularIntegral.data() + i);
+  put(diffuse, out.diffuseIntegral);
+  put(specular, out.specularIntegral);
   const AnalyticPoints::Field diffuseAlbedo[3] = {AnalyticPoints::DiffuseR, AnalyticPoints::DiffuseG,
                                                   AnalyticPoints::DiffuseB};
   const AnalyticPoints::Field specularAlbedo[3] = {AnalyticPoints::SpecularR, AnalyticPoints::SpecularG,
@@ -504,7 +510,7 @@ void ShadeBatch(D d, const AnalyticPoints& pts, const LightGeometry& light, size
   }
   for (int c = 0; c < 3; ++c) {
     const V shading = hn::Add(hn::Mul(load(diffuseAlbedo[c]), diffuse), hn::Mul(towards[c], modelled));
-    hn::StoreU(hn::Mul(hn::Set(d, light.radiance[c]), shading), d, out.unshadowed[c].data() + i);
+    put(hn::Mul(hn::Set(d, light.radiance[c]), shading), out.unshadowed[c]);
   }
 }
 
@@ -648,13 +654,13 @@ void SetupAnalytic(const SurfacePoints& in, AnalyticPoints& out) {
   for (size_t i = 0; i < padded; i += lanes) SetupBatch(d, in, i, out);
 }
 
-void ShadeAnalytic(const AnalyticPoints& points, const LightGeometry& light, AnalyticTermsSoA& out) {
+void ShadeAnalytic(const AnalyticPoints& points, const LightGeometry& light, bool accumulate, AnalyticTermsSoA& out) {
   const D d;
   const size_t lanes = hn::Lanes(d);
   const size_t padded = PaddedSimdCount(points.count);
   for (size_t i = 0; i < padded; i += lanes) {
-    if (light.count <= 4) ShadeBatch<4>(d, points, light, i, out);
-    else ShadeBatch<MaxPolygonVertices>(d, points, light, i, out);
+    if (light.count <= 4) ShadeBatch<4>(d, points, light, accumulate, i, out);
+    else ShadeBatch<MaxPolygonVertices>(d, points, light, accumulate, i, out);
   }
 }
 
@@ -701,6 +707,7 @@ LightGeometry::LightGeometry(const AreaLight& light) {
   radiance[0] = light.Radiance().x;
   radiance[1] = light.Radiance().y;
   radiance[2] = light.Radiance().z;
+  for (const AreaLight& cell : light.TextureCells()) cells.emplace_back(cell);
 }
 
 void AnalyticPoints::Resize(size_t n) {
@@ -836,25 +843,36 @@ void SetupAnalyticSimd(SimdIsa isa, const SurfacePoints& in, AnalyticPoints& out
   HWY_STATIC_DISPATCH(SetupAnalytic)(in, out);
 }
 
-void ShadeAnalyticSimd(SimdIsa isa, const AnalyticPoints& points, const LightGeometry& light, AnalyticTermsSoA& out) {
-  out.Resize(PaddedSimdCount(points.count));
-  if (points.count == 0) return;
+namespace {
+
+void DispatchShadeAnalytic(SimdIsa isa, const AnalyticPoints& points, const LightGeometry& light, bool accumulate,
+                           AnalyticTermsSoA& out) {
   // Never run an instruction set the CPU lacks (that would be SIGILL, not a slow path).
   if (!IsSimdIsaSupported(isa)) isa = SupportedSimdIsas().back();
   switch (isa) {
 #if HWY_TARGETS & HWY_AVX3
-    case SimdIsa::Avx512: return N_AVX3::ShadeAnalytic(points, light, out);
+    case SimdIsa::Avx512: return N_AVX3::ShadeAnalytic(points, light, accumulate, out);
 #endif
 #if HWY_TARGETS & HWY_AVX2
-    case SimdIsa::Avx2: return N_AVX2::ShadeAnalytic(points, light, out);
+    case SimdIsa::Avx2: return N_AVX2::ShadeAnalytic(points, light, accumulate, out);
 #endif
 #if HWY_TARGETS & HWY_SSE4
-    case SimdIsa::Sse4: return N_SSE4::ShadeAnalytic(points, light, out);
+    case SimdIsa::Sse4: return N_SSE4::ShadeAnalytic(points, light, accumulate, out);
 #endif
     default: break;
   }
   // Scalar, or an ISA this build lacks: the baseline target's kernel (same arithmetic).
-  HWY_STATIC_DISPATCH(ShadeAnalytic)(points, light, out);
+  HWY_STATIC_DISPATCH(ShadeAnalytic)(points, light, accumulate, out);
+}
+
+}  // namespace
+
+void ShadeAnalyticSimd(SimdIsa isa, const AnalyticPoints& points, const LightGeometry& light, AnalyticTermsSoA& out) {
+  out.Resize(PaddedSimdCount(points.count));
+  if (points.count == 0) return;
+  if (light.cells.empty()) return DispatchShadeAnalytic(isa, points, light, false, out);
+  // A textured light: the sum over its cells, in AnalyticShader::Shade's order.
+  for (size_t c = 0; c < light.cells.size(); ++c) DispatchShadeAnalytic(isa, points, light.cells[c], c > 0, out);
 }
 
 }  // namespace penumbra

@@ -56,6 +56,8 @@ struct LightGeometry {
   float cx = 0, cy = 0, cz = 0, radius = 0;
   float end[2][3] = {}, axis[3] = {}, axisLength2 = 0;
   float radiance[3] = {};
+  // A textured rectangle: its cells' (AreaLight::TextureCells), whose U the kernel sums.
+  std::vector<LightGeometry> cells;
 
   explicit LightGeometry(const AreaLight& light);
   LightGeometry() = default;

@@ -37,9 +37,9 @@ void LightPmf::Build(const Scene& scene, Vec3f p, Vec3f ng) {
   float total = 0;
   for (size_t i = 0; i < n; ++i) {
     const AreaLight& light = scene.lights[i];
-    if (!(MaxComponent(light.Radiance()) > 0) || !LightCanReach(light, p, ng)) continue;
+    if (!(MaxComponent(light.MeanRadiance()) > 0) || !LightCanReach(light, p, ng)) continue;
     solidAngle_[i] = light.SolidAngle(p);
-    float w = Luminance(light.Radiance()) * solidAngle_[i];
+    float w = Luminance(light.MeanRadiance()) * solidAngle_[i];
     if (!(w > 0)) w = 1e-12f;
     probability_[i] = w;
     total += w;
@@ -105,7 +105,7 @@ void ComputeUnshadowedTerms(const Scene& scene, std::span<const LightGeometry> g
       for (size_t k = 0; k < n; ++k) {
         const AnalyticLightTerms t = scratch.shader[k].Shade(light);
         out.unshadowed[k * m + j] = Luminance(t.unshadowed);
-        out.diffuse[k] += Luminance(light.Radiance() * t.diffuseAlbedo) * t.diffuseIntegral;
+        out.diffuse[k] += Luminance(light.MeanRadiance() * t.diffuseAlbedo) * t.diffuseIntegral;
       }
       continue;
     }
@@ -114,7 +114,7 @@ void ComputeUnshadowedTerms(const Scene& scene, std::span<const LightGeometry> g
     for (size_t k = 0; k < n; ++k) {
       out.unshadowed[k * m + j] = Luminance(Vec3f{u[0][k], u[1][k], u[2][k]});
       out.diffuse[k] +=
-          Luminance(light.Radiance() * scratch.shader[k].DiffuseAlbedo()) * scratch.terms.diffuseIntegral[k];
+          Luminance(light.MeanRadiance() * scratch.shader[k].DiffuseAlbedo()) * scratch.terms.diffuseIntegral[k];
     }
   }
 }
@@ -140,7 +140,7 @@ float CentroidFloorWeight(const AreaLight& light, Vec3f p) {
   const float projected = !light.Planar() ? light.FacingArea() * std::sqrt(d2)
                                           : light.FacingArea() * std::abs(Dot(light.Normal(), toPoint));
   const float omega = d2 > 0 ? std::min(TwoPi, projected / (d2 * std::sqrt(d2))) : TwoPi;
-  const float w = Luminance(light.Radiance()) * omega;
+  const float w = Luminance(light.MeanRadiance()) * omega;
   return w > 0 && std::isfinite(w) ? w : 1e-12f;
 }
 
@@ -207,7 +207,7 @@ void BuildTileLightList(const Scene& scene, std::span<const LightGeometry> geome
   mean = mean * (1 / float(n));
   for (size_t l = 0; l < lightCount; ++l) {
     const AreaLight& light = scene.lights[l];
-    if (MaxComponent(light.Radiance()) > 0 && LightCanReachBox(light, lo, hi)) out.candidates.push_back(int(l));
+    if (MaxComponent(light.MeanRadiance()) > 0 && LightCanReachBox(light, lo, hi)) out.candidates.push_back(int(l));
   }
   const size_t m = out.candidates.size();
   if (m == 0) return;
@@ -228,7 +228,7 @@ void BuildTileLightList(const Scene& scene, std::span<const LightGeometry> geome
     estimateSum.assign(m, 0.0f);
     for (size_t j = 0; j < m; ++j) {
       const AreaLight& light = scene.lights[out.candidates[j]];
-      const float scale = Luminance(light.Radiance()) * light.FacingArea();
+      const float scale = Luminance(light.MeanRadiance()) * light.FacingArea();
       for (size_t i = 0; i < r; ++i) {
         const float u = UnshadowedWeight(out.representativeTerms.unshadowed[i * m + j]);
         out.rankKey[j] = std::max(out.rankKey[j], u);
@@ -253,7 +253,7 @@ void BuildTileLightList(const Scene& scene, std::span<const LightGeometry> geome
       out.tailCentroid.push_back(light.Centroid());
       out.tailNormal.push_back(light.Normal());
       out.tailTwoSided.push_back(light.TwoSided());
-      const float scale = c * Luminance(light.Radiance()) * light.FacingArea();
+      const float scale = c * Luminance(light.MeanRadiance()) * light.FacingArea();
       out.tailScale.push_back(std::isfinite(scale) ? scale : 0.0f);
     }
     out.candidates.swap(ranked);

@@ -236,7 +236,7 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
         const AreaLight& target = scene.lights[l];
         const auto t = target.Intersect(sp.position, wi);
         if (!t) return;
-        const Vec3f le = target.EmittedTowards(wi);
+        const Vec3f le = target.EmittedFrom(sp.position + wi * *t, wi);
         if (!(MaxComponent(le) > 0)) return;
         const float pdfLight = probability(l) * target.PDF(sp.position, wi);
         const float weight = MisWeight(options.heuristic, bs->pdf, pdfLight);
@@ -275,10 +275,12 @@ Image RenderReference(const Scene& scene, const EmbreeScene& accel, const Camera
         const SurfacePoint& sp = w.surfaces[b.point];
         const AreaLight& target = scene.lights[l];
         const Vec3f wi = w.bsdfRays[i].direction;
-        const Vec3f le = target.EmittedTowards(wi);
         // The light's own polygon must agree (its pdf is 0 off it): where Embree's triangles and
         // the polygon differ by rounding at an edge, the direction counts for neither.
-        if (!(MaxComponent(le) > 0) || !target.Intersect(sp.position, wi)) continue;
+        const auto t = target.Intersect(sp.position, wi);
+        if (!t) continue;
+        const Vec3f le = target.EmittedFrom(sp.position + wi * *t, wi);
+        if (!(MaxComponent(le) > 0)) continue;
         const float p = analytic ? w.lights.Probability(b.point, sp.position, sp.ng, w.analyticTotal[b.point],
                                                         w.floorTotal[b.point], l)
                                  : w.powerProbability[b.point * lightCount + l];

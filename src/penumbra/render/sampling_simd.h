@@ -48,8 +48,9 @@ struct SamplingLight {
   SamplingLight() = default;
 };
 
-// Whether the SIMD sampling kernel handles this light (rectangles; the others stay scalar).
-inline bool SimdSamplingSupports(const AreaLight& light) { return light.IsRectangle(); }
+// Whether the SIMD sampling kernel handles this light (untextured rectangles; the others stay
+// scalar).
+inline bool SimdSamplingSupports(const AreaLight& light) { return light.IsRectangle() && !light.Texture(); }
 
 // The light-independent per-point inputs, SoA, padded like AnalyticPoints.
 struct SamplingPoints {

@@ -103,7 +103,7 @@ std::optional<ShadowRaySample> ShadowRayMis::Sample(float uStrategy, Vec2f u, ui
   } else if (const auto t = light_.Intersect(surface_.position, s.wi)) {
     s.hitsLight = true;
     s.distance = *t;
-    emitted = light_.EmittedTowards(s.wi);
+    emitted = light_.EmittedFrom(surface_.position + s.wi * *t, s.wi);
     if (lightWeight_ > 0) lightPdf = view_.PDF(s.wi);
   }
   const Vec3f wiLocal = surface_.shading.ToLocal(s.wi);

@@ -50,9 +50,9 @@ inline SurfacePoint ResolveSurface(const Scene& scene, const Ray& ray, const Ray
     return ref.transform.Apply(uv[idx[0]] * w0 + uv[idx[1]] * w1 + uv[idx[2]] * w2);
   };
 
-  // Emission: the light's uniform radiance, from its emitting side only.
+  // Emission: the light's radiance at the hit, from its emitting side only.
   const int light = mesh.triangleLight[hit.triangle];
-  if (light >= 0) s.emitted = scene.lights[light].EmittedTowards(ray.direction);
+  if (light >= 0) s.emitted = scene.lights[light].EmittedFrom(s.position, ray.direction);
 
   // Material parameters with their textures (glTF 2.0 section 3.9.2).
   const Material& m = scene.materials[s.material];

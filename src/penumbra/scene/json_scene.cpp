@@ -6,6 +6,8 @@
 //   "replace_lights": false,
 //   "lights": [
 //     {"type": "quad", "center": [0, 2, 0], "edge_u": [0.5, 0, 0], "edge_v": [0, 0, 0.5], "radiance": [10, 10, 10]},
+//     {"type": "quad", "corner": [2, 2, 0], "edge_u": [0, 0, 1], "edge_v": [1, 0, 0], "radiance": [4, 4, 4],
+//      "texture": "window.png"},
 //     {"type": "polygon", "vertices": [[0, 2, 0], [1, 2, 0], [0, 2, 1]], "radiance": [5, 5, 5], "two_sided": true},
 //     {"type": "disk", "center": [1, 2, 0], "normal": [0, -1, 0], "radius": 0.3, "radiance": [8, 8, 8]},
 //     {"type": "sphere", "center": [-1, 1, 0], "radius": 0.2, "radiance": [20, 20, 20]},
@@ -18,8 +20,10 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 
+#include "penumbra/image/image_io.h"
 #include "penumbra/scene/light_surface.h"
 #include "penumbra/scene/loaders.h"
 #include "penumbra/scene/mesh_builder.h"
@@ -44,6 +48,7 @@ class JsonSceneReader {
   float ReadPositive(const json& j, const std::string& what) const;
   void CheckKeys(const json& object, const std::vector<std::string>& allowed, const std::string& what) const;
   void AddLight(Scene& scene, const json& j, size_t index) const;
+  std::shared_ptr<const LightTexture> ReadLightTexture(const json& j, const std::string& what) const;
   std::string file_;
 };
 
@@ -72,14 +77,27 @@ void JsonSceneReader::CheckKeys(const json& object, const std::vector<std::strin
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) Fail(what + ": unknown key '" + key + "'");
 }
 
+std::shared_ptr<const LightTexture> JsonSceneReader::ReadLightTexture(const json& j, const std::string& what) const {
+  if (!j.is_string() || j.get<std::string>().empty()) Fail(what + " must be an image file name (.png or .exr)");
+  const std::filesystem::path image = std::filesystem::path(file_).parent_path() / j.get<std::string>();
+  const std::string extension = LowercaseExtension(image);
+  if (extension != ".png" && extension != ".exr") Fail(what + ": '" + image.string() + "' is not a .png or .exr file");
+  try {
+    return std::make_shared<const LightTexture>(ReadImage(image.string()));
+  } catch (const std::exception& e) {
+    Fail(what + ": " + e.what());
+  }
+}
+
 void JsonSceneReader::AddLight(Scene& scene, const json& j, size_t index) const {
   const std::string what = "lights[" + std::to_string(index) + "]";
   if (!j.is_object()) Fail(what + " must be an object");
   if (!j.contains("type") || !j["type"].is_string())
     Fail(what + ": needs a \"type\" (quad, polygon, disk, sphere or tube)");
   const std::string type = j["type"];
+  if (type != "quad" && j.is_object() && j.contains("texture")) Fail(what + ": only a quad light takes a \"texture\"");
   if (type == "quad")
-    CheckKeys(j, {"type", "name", "corner", "center", "edge_u", "edge_v", "radiance", "two_sided"}, what);
+    CheckKeys(j, {"type", "name", "corner", "center", "edge_u", "edge_v", "radiance", "two_sided", "texture"}, what);
   else if (type == "polygon") CheckKeys(j, {"type", "name", "vertices", "radiance", "two_sided"}, what);
   else if (type == "disk") CheckKeys(j, {"type", "name", "center", "normal", "radius", "radiance", "two_sided"}, what);
   else if (type == "sphere") CheckKeys(j, {"type", "name", "center", "radius", "radiance"}, what);
@@ -127,6 +145,7 @@ void JsonSceneReader::AddLight(Scene& scene, const json& j, size_t index) const 
       light = AreaLight::Sphere(ReadVec3(need("center"), what + ".center"),
                                 ReadPositive(need("radius"), what + ".radius"), radiance, name);
     else light = AreaLight(vertices, radiance, twoSided, name);
+    if (j.contains("texture")) light->SetTexture(ReadLightTexture(j["texture"], what + ".texture"));
   } catch (const std::invalid_argument& e) {
     Fail(what + ": " + e.what());
   }

@@ -71,7 +71,9 @@ AreaLight EditedLight(const AreaLight& light, const LightEdit& edit, Vec3f radia
   }
   std::vector<Vec3f> vertices;
   for (Vec3f v : light.Vertices()) vertices.push_back(EditedPoint(edit, c, v));
-  return AreaLight(vertices, radiance, twoSided, light.Name());
+  AreaLight edited(vertices, radiance, twoSided, light.Name());
+  edited.SetTexture(light.SharedTexture());  // (a rectangle stays one)
+  return edited;
 }
 
 }  // namespace

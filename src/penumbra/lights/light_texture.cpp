@@ -1,0 +1,120 @@
+#include "penumbra/lights/light_texture.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "penumbra/math/constants.h"
+
+namespace penumbra {
+
+namespace {
+
+// Where a coordinate in texels (texel centres at i + 0.5) falls: the texel below and the weight
+// of the one above, both clamped to the image.
+struct Tap {
+  int lo, hi;
+  float t;
+};
+Tap TapAt(float s, int size) {
+  const float f = std::floor(s);
+  const int i = int(f);
+  return {std::clamp(i, 0, size - 1), std::clamp(i + 1, 0, size - 1), s - f};
+}
+
+}  // namespace
+
+Vec3f LightTexture::Radiance(Vec2f uv) const {
+  const Tap x = TapAt(uv.x * float(width_) - 0.5f, width_), y = TapAt((1 - uv.y) * float(height_) - 0.5f, height_);
+  const Vec3f top = At(x.lo, y.lo) * (1 - x.t) + At(x.hi, y.lo) * x.t;
+  const Vec3f bottom = At(x.lo, y.hi) * (1 - x.t) + At(x.hi, y.hi) * x.t;
+  return top * (1 - y.t) + bottom * y.t;
+}
+
+LightTexture::LightTexture(const Image& image) : width_(image.Width()), height_(image.Height()) {
+  if (width_ < 1 || height_ < 1) throw std::invalid_argument("the light texture is empty");
+  double sum[3] = {0, 0, 0};
+  for (int y = 0; y < height_; ++y)
+    for (int x = 0; x < width_; ++x) {
+      const Vec3f t = image.Rgb(x, y);
+      if (!IsFinite(t) || t.x < 0 || t.y < 0 || t.z < 0)
+        throw std::invalid_argument("the light texture has a negative or non-finite texel at (" + std::to_string(x) +
+                                    ", " + std::to_string(y) + ")");
+      texels_.push_back(t);
+      for (int c = 0; c < 3; ++c) sum[c] += t[c];
+    }
+  const double count = double(width_) * double(height_);
+  mean_ = {float(sum[0] / count), float(sum[1] / count), float(sum[2] / count)};
+
+  // Sampling weights: each texel's 3x3 neighbourhood's largest luminance.
+  const int w = width_, h = height_;
+  rowCdf_.assign(size_t(h) + 1, 0.0f);
+  columnCdf_.assign(size_t(h) * size_t(w + 1), 0.0f);
+  density_.assign(size_t(w) * size_t(h), 0.0f);
+  double total = 0;
+  for (int y = 0; y < h; ++y) {
+    double row = 0;
+    for (int x = 0; x < w; ++x) {
+      float weight = 0;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+          weight = std::max(weight, Luminance(At(std::clamp(x + dx, 0, w - 1), std::clamp(y + dy, 0, h - 1))));
+      density_[size_t(y) * size_t(w) + size_t(x)] = weight;
+      row += weight;
+      columnCdf_[size_t(y) * size_t(w + 1) + size_t(x) + 1] = float(row);
+    }
+    total += row;
+    rowCdf_[size_t(y) + 1] = float(total);
+  }
+  for (float& d : density_) d = total > 0 ? float(double(d) * count / total) : 0.0f;
+}
+
+Vec3f LightTexture::CellMean(int i, int j, int nu, int nv) const {
+  const int su = std::max(16, 8 * ((width_ + nu - 1) / nu)), sv = std::max(16, 8 * ((height_ + nv - 1) / nv));
+  double sum[3] = {0, 0, 0};
+  for (int b = 0; b < sv; ++b)
+    for (int a = 0; a < su; ++a) {
+      const Vec3f r = Radiance({(float(i) + (float(a) + 0.5f) / float(su)) / float(nu),
+                                (float(j) + (float(b) + 0.5f) / float(sv)) / float(nv)});
+      for (int c = 0; c < 3; ++c) sum[c] += r[c];
+    }
+  const double n = double(su) * double(sv);
+  return {float(sum[0] / n), float(sum[1] / n), float(sum[2] / n)};
+}
+
+int LightTexture::TexelIndex(Vec2f uv) const {
+  const int w = Width(), h = Height();
+  const int x = std::clamp(int(std::floor(uv.x * float(w))), 0, w - 1);
+  const int y = std::clamp(int(std::floor((1 - uv.y) * float(h))), 0, h - 1);
+  return y * w + x;
+}
+
+float LightTexture::Pdf(Vec2f uv) const {
+  if (!(uv.x >= 0 && uv.x <= 1 && uv.y >= 0 && uv.y <= 1)) return 0;
+  return density_[size_t(TexelIndex(uv))];
+}
+
+Vec2f LightTexture::Sample(Vec2f u, float& pdf) const {
+  const int w = Width(), h = Height();
+  const float total = rowCdf_.back();
+  if (!(total > 0)) {
+    pdf = 0;
+    return {0.5f, 0.5f};
+  }
+  // The row by u.y, then the texel along it by u.x, each reused as the position inside.
+  auto pick = [](const float* cdf, int count, float target, float& fraction) {
+    const int i = std::clamp(int(std::upper_bound(cdf + 1, cdf + count + 1, target) - (cdf + 1)), 0, count - 1);
+    const float width = cdf[i + 1] - cdf[i];
+    fraction = width > 0 ? Clamp((target - cdf[i]) / width, 0, OneMinusEpsilon) : 0.5f;
+    return i;
+  };
+  float fy, fx;
+  const int y = pick(rowCdf_.data(), h, u.y * total, fy);
+  const float* row = &columnCdf_[size_t(y) * size_t(w + 1)];
+  const int x = pick(row, w, u.x * row[w], fx);
+  pdf = density_[size_t(y) * size_t(w) + size_t(x)];
+  return {(float(x) + fx) / float(w), 1 - (float(y) + fy) / float(h)};
+}
+
+}  // namespace penumbra

@@ -1,0 +1,52 @@
+#pragma once
+// The radiance image of a textured quad light (docs/lights.md, "Textured quads"): linear RGB
+// over the quad's unit square of (u, v), u along edge_u and v along edge_v from the corner.
+// The image's bottom-left pixel lies at the corner: seen from the side the quad emits to, with
+// edge_u pointing right, edge_v points up and the image is upright.
+//
+// Two views of the same image:
+// - Radiance: what the light emits, bilinear between texel centres, clamped at the edges. The
+//   reference, the shadow rays' U_N and S_N, the camera and the analytic U's cells (CellMean)
+//   see this.
+// - Sample / Pdf: a point of the square in proportion to the luminance of each texel's 3x3
+//   neighbourhood's brightest texel (so that the density is positive wherever the bilinear
+//   radiance is), piecewise constant over the texels.
+
+#include <vector>
+
+#include "penumbra/image/image.h"
+#include "penumbra/math/vec.h"
+
+namespace penumbra {
+
+class LightTexture {
+ public:
+  // Throws std::invalid_argument for an empty image or a texel that is negative or not finite.
+  explicit LightTexture(const Image& image);
+  int Width() const { return width_; }
+  int Height() const { return height_; }
+  // The mean of Radiance over the square (the mean of the texels: bilinear interpolation with
+  // clamped edges keeps it).
+  Vec3f Mean() const { return mean_; }
+  Vec3f Radiance(Vec2f uv) const;
+  // The mean of Radiance over the cell [i / nu, (i + 1) / nu] x [j / nv, (j + 1) / nv] (by 8 x 8
+  // samples per texel the cell covers, at least 16 x 16: the bilinear radiance is smooth within a
+  // texel).
+  Vec3f CellMean(int i, int j, int nu, int nv) const;
+  // A point of the square and its density there (0 only where the whole image is black: then
+  // the point is the centre).
+  Vec2f Sample(Vec2f u, float& pdf) const;
+  float Pdf(Vec2f uv) const;
+
+ private:
+  Vec3f At(int x, int y) const { return texels_[size_t(y) * size_t(width_) + size_t(x)]; }
+  int TexelIndex(Vec2f uv) const;
+  int width_ = 0, height_ = 0;
+  std::vector<Vec3f> texels_;  // rows from v = 1 (the image's top) down
+  Vec3f mean_;
+  // The sampling weights' cumulative sums: over the rows (height + 1) and along each row
+  // (height x (width + 1)), and each texel's density over the square.
+  std::vector<float> rowCdf_, columnCdf_, density_;
+};
+
+}  // namespace penumbra
