@@ -589,6 +589,8 @@ PYBIND11_MODULE(_core, m) {
               d["vertices"] = vertices;
               d["normal"] = FromVec3(light.Normal());
               d["radiance"] = FromVec3(light.Radiance());
+              d["mean_radiance"] = FromVec3(light.MeanRadiance());
+              if (const LightTexture* t = light.Texture()) d["texture_size"] = py::make_tuple(t->Width(), t->Height());
               d["area"] = light.Area();
               d["two_sided"] = light.TwoSided();
               lights.append(d);
@@ -597,7 +599,9 @@ PYBIND11_MODULE(_core, m) {
           },
           "the lights, described: [{name, type (polygon, disk, sphere, tube), center, radius (disk, sphere, tube; "
           "else 0), ends (a tube's p0, p1), vertices (a disk: its polygon of equal area; a sphere or tube: none), "
-          "normal (zero for a sphere or tube), radiance (RGB, W sr^-1 m^-2), area, two_sided}]")
+          "normal (zero for a sphere or tube), radiance (RGB, W sr^-1 m^-2; a textured quad: the texture's scale), "
+          "mean_radiance (radiance times a texture's mean), texture_size (a textured quad's (width, height)), area, "
+          "two_sided}]")
       .def_property_readonly("material_count", [](const PyScene& s) { return s.Get().materials.size(); })
       .def_property_readonly(
           "cameras", [](const PyScene& s) { return s.Get().cameras; }, "the scene's cameras (copies)")

@@ -156,12 +156,15 @@ TEST(RoundLights, RatioConvergesToTheShadowedReference) {
     }
 }
 
-// The bundled scene of every shape: loads, and its ratio frame is finite and lit by each light.
+// The bundled scene of every shape (its quad textured): loads, and its ratio frame is finite and lit by
+// each light.
 TEST(RoundLights, BundledSceneHasEveryShape) {
   const Scene scene = LoadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/round-lights/round_lights.json");
   ASSERT_EQ(scene.lights.size(), 4u);
   const LightShape shapes[] = {LightShape::Polygon, LightShape::Disk, LightShape::Sphere, LightShape::Tube};
   for (int l = 0; l < 4; ++l) EXPECT_EQ(scene.lights[l].Shape(), shapes[l]) << l;
+  ASSERT_NE(scene.lights[0].Texture(), nullptr);  // the quad is textured (stained_glass.png)
+  EXPECT_EQ(scene.lights[0].Texture()->Width(), 48);
   double previous = -1;
   for (int k = 1; k <= 4; ++k) {
     const Image image = RenderRatioFrame(WithFirstLights(scene, k), 48, 32, 2);
