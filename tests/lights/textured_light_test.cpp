@@ -8,6 +8,7 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "../math/chi2.h"
 #include "penumbra/lights/area_light.h"
@@ -19,36 +20,29 @@ namespace {
 // 12 x 7 texels: a dark background, a bright window at the top right, a coloured stripe and one
 // black column (whose pdf is zero where the bilinear radiance is zero).
 std::shared_ptr<const LightTexture> WindowTexture() {
-  Image image(12, 7, 3);
+  std::vector<Vec3f> texels;
   for (int y = 0; y < 7; ++y)
     for (int x = 0; x < 12; ++x) {
       Vec3f c{0.05f, 0.04f, 0.03f};
       if (x >= 8 && y <= 2) c = {5, 4.5f, 4};
       if (y == 5) c = {0.2f, 0.9f, 1.5f};
       if (x <= 1) c = Vec3f{0};
-      image.SetRgb(x, y, c);
+      texels.push_back(c);
     }
-  return std::make_shared<const LightTexture>(image);
+  return std::make_shared<const LightTexture>(12, 7, std::move(texels));
 }
 
 TEST(LightTexture, RejectsBadImages) {
-  EXPECT_THROW(LightTexture(Image(0, 0, 3)), std::invalid_argument);
-  Image negative(2, 2, 3);
-  negative.SetRgb(1, 1, {0, -1, 0});
-  EXPECT_THROW((LightTexture(negative)), std::invalid_argument);
-  Image nan(2, 2, 3);
-  nan.SetRgb(0, 1, {NAN, 0, 0});
-  EXPECT_THROW((LightTexture(nan)), std::invalid_argument);
+  EXPECT_THROW(LightTexture(0, 0, {}), std::invalid_argument);
+  EXPECT_THROW(LightTexture(2, 2, {Vec3f{1}}), std::invalid_argument);  // too few texels
+  EXPECT_THROW(LightTexture(1, 2, {Vec3f{1}, Vec3f{0, -1, 0}}), std::invalid_argument);
+  EXPECT_THROW(LightTexture(2, 1, {Vec3f{NAN, 0, 0}, Vec3f{1}}), std::invalid_argument);
 }
 
 // The image's bottom-left pixel is at (u, v) = (0, 0); texel centres return the texel.
 TEST(LightTexture, OrientationAndBilinearRadiance) {
-  Image image(2, 2, 3);
-  image.SetRgb(0, 0, {1, 0, 0});  // top left
-  image.SetRgb(1, 0, {0, 1, 0});  // top right
-  image.SetRgb(0, 1, {0, 0, 1});  // bottom left
-  image.SetRgb(1, 1, {1, 1, 1});  // bottom right
-  const LightTexture t(image);
+  // Top left red, top right green, bottom left blue, bottom right white.
+  const LightTexture t(2, 2, {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}});
   EXPECT_EQ(t.Radiance({0.25f, 0.25f}).z, 1);  // bottom left
   EXPECT_EQ(t.Radiance({0.25f, 0.75f}).x, 1);  // top left
   EXPECT_EQ(t.Radiance({0.75f, 0.75f}).y, 1);  // top right

@@ -366,6 +366,17 @@ class Arrays(TempDir):
         self.assertEqual(r.spp, 64)
         self.assertEqual(r.size, (512, 512))
 
+    def test_light_shapes_and_textures(self):
+        scene = penumbra.load_scene(os.path.join(SOURCE, "scenes", "round-lights", "round_lights.json"))
+        types = [light["type"] for light in scene.lights]
+        self.assertEqual(types, ["polygon", "disk", "sphere", "tube"])
+        quad = scene.lights[0]
+        self.assertEqual(quad["texture_size"], (48, 32))  # stained_glass.png
+        # The mean radiance is the scale times the texture's mean: dimmer than the scale.
+        self.assertTrue(all(0 < m < r for m, r in zip(quad["mean_radiance"], quad["radiance"])))
+        self.assertNotIn("texture_size", scene.lights[1])
+        self.assertEqual(scene.lights[1]["mean_radiance"], scene.lights[1]["radiance"])
+
     def test_image_files(self):
         rng = np.random.default_rng(1)
         image = rng.random((5, 7, 3), dtype=np.float32) * 4

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "penumbra/accel/embree_scene.h"
 #include "penumbra/image/metrics.h"
@@ -25,10 +26,10 @@ namespace {
 // Textures of w x h texels: colour(x, y) for x from the left, y from the top.
 template <typename F>
 std::shared_ptr<const LightTexture> MakeTexture(int w, int h, F colour) {
-  Image image(w, h, 3);
+  std::vector<Vec3f> texels;
   for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) image.SetRgb(x, y, colour(x, y));
-  return std::make_shared<const LightTexture>(image);
+    for (int x = 0; x < w; ++x) texels.push_back(colour(x, y));
+  return std::make_shared<const LightTexture>(w, h, std::move(texels));
 }
 
 // A stained-glass pattern: coloured cells, some dark, and a bright window in one corner.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "penumbra/math/constants.h"
 
@@ -32,18 +33,19 @@ Vec3f LightTexture::Radiance(Vec2f uv) const {
   return top * (1 - y.t) + bottom * y.t;
 }
 
-LightTexture::LightTexture(const Image& image) : width_(image.Width()), height_(image.Height()) {
+LightTexture::LightTexture(int width, int height, std::vector<Vec3f> texels)
+    : width_(width), height_(height), texels_(std::move(texels)) {
   if (width_ < 1 || height_ < 1) throw std::invalid_argument("the light texture is empty");
+  if (texels_.size() != size_t(width_) * size_t(height_))
+    throw std::invalid_argument("the light texture's texels do not match its size");
   double sum[3] = {0, 0, 0};
-  for (int y = 0; y < height_; ++y)
-    for (int x = 0; x < width_; ++x) {
-      const Vec3f t = image.Rgb(x, y);
-      if (!IsFinite(t) || t.x < 0 || t.y < 0 || t.z < 0)
-        throw std::invalid_argument("the light texture has a negative or non-finite texel at (" + std::to_string(x) +
-                                    ", " + std::to_string(y) + ")");
-      texels_.push_back(t);
-      for (int c = 0; c < 3; ++c) sum[c] += t[c];
-    }
+  for (size_t i = 0; i < texels_.size(); ++i) {
+    const Vec3f t = texels_[i];
+    if (!IsFinite(t) || t.x < 0 || t.y < 0 || t.z < 0)
+      throw std::invalid_argument("the light texture has a negative or non-finite texel at (" +
+                                  std::to_string(i % size_t(width_)) + ", " + std::to_string(i / size_t(width_)) + ")");
+    for (int c = 0; c < 3; ++c) sum[c] += t[c];
+  }
   const double count = double(width_) * double(height_);
   mean_ = {float(sum[0] / count), float(sum[1] / count), float(sum[2] / count)};
 

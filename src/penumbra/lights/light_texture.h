@@ -14,15 +14,15 @@
 
 #include <vector>
 
-#include "penumbra/image/image.h"
 #include "penumbra/math/vec.h"
 
 namespace penumbra {
 
 class LightTexture {
  public:
-  // Throws std::invalid_argument for an empty image or a texel that is negative or not finite.
-  explicit LightTexture(const Image& image);
+  // width x height linear RGB texels, row by row from the image's top. Throws
+  // std::invalid_argument for an empty image or a texel that is negative or not finite.
+  LightTexture(int width, int height, std::vector<Vec3f> texels);
   int Width() const { return width_; }
   int Height() const { return height_; }
   // The mean of Radiance over the square (the mean of the texels: bilinear interpolation with

@@ -22,6 +22,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "penumbra/image/image_io.h"
 #include "penumbra/scene/light_surface.h"
@@ -83,7 +84,11 @@ std::shared_ptr<const LightTexture> JsonSceneReader::ReadLightTexture(const json
   const std::string extension = LowercaseExtension(image);
   if (extension != ".png" && extension != ".exr") Fail(what + ": '" + image.string() + "' is not a .png or .exr file");
   try {
-    return std::make_shared<const LightTexture>(ReadImage(image.string()));
+    const Image pixels = ReadImage(image.string());
+    std::vector<Vec3f> texels;
+    for (int y = 0; y < pixels.Height(); ++y)
+      for (int x = 0; x < pixels.Width(); ++x) texels.push_back(pixels.Rgb(x, y));
+    return std::make_shared<const LightTexture>(pixels.Width(), pixels.Height(), std::move(texels));
   } catch (const std::exception& e) {
     Fail(what + ": " + e.what());
   }
