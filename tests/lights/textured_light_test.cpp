@@ -60,8 +60,18 @@ TEST(LightTexture, MeansAreTheRadiancesIntegrals) {
   EXPECT_NEAR(sum / (double(n) * n), t->Mean().x, 2e-3 * t->Mean().x);
   double cells = 0;
   for (int j = 0; j < 3; ++j)
-    for (int i = 0; i < 3; ++i) cells += t->CellMean(i, j, 3, 3).x / 9;
-  EXPECT_NEAR(cells, t->Mean().x, 1e-3 * t->Mean().x);
+    for (int i = 0; i < 3; ++i) {
+      const double mean = t->CellMean(i, j, 3, 3).x;
+      cells += mean / 9;
+      // Against a Riemann sum of 300 x 300 points over the cell.
+      double riemann = 0;
+      for (int b = 0; b < 300; ++b)
+        for (int a = 0; a < 300; ++a)
+          riemann += t->Radiance({(i + (a + 0.5f) / 300) / 3, (j + (b + 0.5f) / 300) / 3}).x;
+      riemann /= 300.0 * 300.0;
+      EXPECT_NEAR(mean, riemann, 1e-4 * t->Mean().x + 1e-3 * riemann) << i << " " << j;
+    }
+  EXPECT_NEAR(cells, t->Mean().x, 1e-5 * t->Mean().x);
 }
 
 // The density over the square: the samples' histogram over the texels against Pdf (chi-square),

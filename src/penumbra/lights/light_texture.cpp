@@ -72,17 +72,37 @@ LightTexture::LightTexture(int width, int height, std::vector<Vec3f> texels)
   for (float& d : density_) d = total > 0 ? float(double(d) * count / total) : 0.0f;
 }
 
+namespace {
+
+// The points where the bilinear radiance's pieces meet along one axis within [lo, hi] (texel
+// centres (i + 0.5) / size), with lo and hi themselves, in order.
+std::vector<float> PieceBounds(float lo, float hi, int size) {
+  std::vector<float> bounds{lo};
+  for (int i = 0; i < size; ++i) {
+    const float centre = (float(i) + 0.5f) / float(size);
+    if (centre > lo && centre < hi) bounds.push_back(centre);
+  }
+  bounds.push_back(hi);
+  return bounds;
+}
+
+}  // namespace
+
 Vec3f LightTexture::CellMean(int i, int j, int nu, int nv) const {
-  const int su = std::max(16, 8 * ((width_ + nu - 1) / nu)), sv = std::max(16, 8 * ((height_ + nv - 1) / nv));
+  // Between texel centres the radiance is bilinear (constant beyond the outer ones), so on each
+  // piece its mean is its value at the piece's centre: the sum is exact.
+  const std::vector<float> us = PieceBounds(float(i) / float(nu), float(i + 1) / float(nu), width_);
+  // v = 1 is the top row: the centres along v are (1 - (y + 0.5) / height), the same set.
+  const std::vector<float> vs = PieceBounds(float(j) / float(nv), float(j + 1) / float(nv), height_);
   double sum[3] = {0, 0, 0};
-  for (int b = 0; b < sv; ++b)
-    for (int a = 0; a < su; ++a) {
-      const Vec3f r = Radiance({(float(i) + (float(a) + 0.5f) / float(su)) / float(nu),
-                                (float(j) + (float(b) + 0.5f) / float(sv)) / float(nv)});
-      for (int c = 0; c < 3; ++c) sum[c] += r[c];
+  for (size_t b = 0; b + 1 < vs.size(); ++b)
+    for (size_t a = 0; a + 1 < us.size(); ++a) {
+      const double area = double(us[a + 1] - us[a]) * double(vs[b + 1] - vs[b]);
+      const Vec3f r = Radiance({(us[a] + us[a + 1]) / 2, (vs[b] + vs[b + 1]) / 2});
+      for (int c = 0; c < 3; ++c) sum[c] += area * r[c];
     }
-  const double n = double(su) * double(sv);
-  return {float(sum[0] / n), float(sum[1] / n), float(sum[2] / n)};
+  const double area = double(us.back() - us.front()) * double(vs.back() - vs.front());
+  return {float(sum[0] / area), float(sum[1] / area), float(sum[2] / area)};
 }
 
 int LightTexture::TexelIndex(Vec2f uv) const {

@@ -29,9 +29,8 @@ class LightTexture {
   // clamped edges keeps it).
   Vec3f Mean() const { return mean_; }
   Vec3f Radiance(Vec2f uv) const;
-  // The mean of Radiance over the cell [i / nu, (i + 1) / nu] x [j / nv, (j + 1) / nv] (by 8 x 8
-  // samples per texel the cell covers, at least 16 x 16: the bilinear radiance is smooth within a
-  // texel).
+  // The mean of Radiance over the cell [i / nu, (i + 1) / nu] x [j / nv, (j + 1) / nv] (exact:
+  // the bilinear pieces' centres weighted by their areas).
   Vec3f CellMean(int i, int j, int nu, int nv) const;
   // A point of the square and its density there (0 only where the whole image is black: then
   // the point is the centre).
