@@ -2,13 +2,15 @@
 // exact and the rational edge form, and U alone (shading points set up beforehand) on the
 // scalar reference and on the SIMD kernels of every ISA this CPU runs; and the shadow-ray
 // sampling per (pixel, light), scalar and per ISA, and its random numbers; and the per-pixel
-// set-up of both. Surfaces are the G-buffer pixels of the glossy scene.
+// set-up of both; and U and the sampling for each light type. Surfaces are the G-buffer pixels of
+// the glossy scene.
 //   build/penumbra_bench --benchmark_filter='Analytic|PointSetup|ShadowRaySampling|ScreenSampler'
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "penumbra/accel/embree_scene.h"
@@ -252,6 +254,100 @@ void BM_ShadowRaySamplingIsa(benchmark::State& state) {
 }
 
 BENCHMARK(BM_ShadowRaySamplingIsa)->Apply(EveryIsa);
+
+// One light of each type over the glossy scene's geometry (scenes/round-lights): its quad
+// untextured, the same quad with its stained-glass texture, the disk, the sphere and the tube.
+const std::vector<AreaLight>& ShapeLights() {
+  static const std::vector<AreaLight> lights = [] {
+    const Scene scene = LoadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/round-lights/round_lights.json");
+    AreaLight plain = scene.lights[0];
+    plain.SetTexture(nullptr);
+    return std::vector<AreaLight>{plain, scene.lights[0], scene.lights[1], scene.lights[2], scene.lights[3]};
+  }();
+  return lights;
+}
+const char* const ShapeNames[] = {"quad", "textured quad", "disk", "sphere", "tube"};
+
+void EveryShape(benchmark::internal::Benchmark* b) {
+  for (int shape = 0; shape < 5; ++shape)
+    for (const SimdIsa isa : {SimdIsa::Scalar, SimdIsa::Avx512}) b->Args({shape, int(isa)});
+  b->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+}
+
+// U per (pixel, light) for each light type, on the scalar reference and on AVX-512 (as
+// BM_AnalyticShadeIsa).
+void BM_AnalyticShapeIsa(benchmark::State& state) {
+  auto& f = AnalyticFixture::Get();
+  const AreaLight& light = ShapeLights()[size_t(state.range(0))];
+  const SimdIsa isa = SimdIsa(state.range(1));
+  if (!IsSimdIsaSupported(isa)) {
+    state.SkipWithError("ISA not supported by this CPU or build");
+    return;
+  }
+  std::vector<AnalyticShader> shaders;
+  for (const SurfacePoint& s : f.surfaces) shaders.emplace_back(s);
+  AnalyticPoints points;
+  points.Resize(shaders.size());
+  for (size_t i = 0; i < shaders.size(); ++i) points.Set(i, shaders[i]);
+  points.Pad();
+  const LightGeometry geometry(light);
+  AnalyticTermsSoA terms;
+  float sum = 0;
+  for (auto _ : state) {
+    if (isa == SimdIsa::Scalar) {
+      for (const AnalyticShader& shader : shaders) sum += shader.Shade(light).unshadowed.x;
+    } else {
+      ShadeAnalyticSimd(isa, points, geometry, terms);
+      sum += terms.unshadowed[0][0];
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+  state.counters["ns/eval"] =
+      benchmark::Counter(double(f.surfaces.size()),
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.SetLabel(std::string(ShapeNames[state.range(0)]) + ", " + SimdIsaName(isa));
+}
+
+BENCHMARK(BM_AnalyticShapeIsa)->Apply(EveryShape);
+
+// The sampling per (pixel, light) at 1 spp for each light type on the scalar path (as
+// BM_ShadowRaySampling), where the lighting pass samples every light but an untextured
+// rectangle (BM_ShadowRaySamplingIsa has the quad's SIMD kernel).
+void BM_ShadowRaySamplingShape(benchmark::State& state) {
+  auto& f = AnalyticFixture::Get();
+  const AreaLight& light = ShapeLights()[size_t(state.range(0))];
+  std::vector<AnalyticLightTerms> terms;
+  std::vector<Bsdf> bsdfs;
+  std::vector<Vec3f> woLocal;
+  for (const SurfacePoint& s : f.surfaces) {
+    terms.push_back(AnalyticShader(s).Shade(light));
+    bsdfs.emplace_back(s.bsdf);
+    woLocal.push_back(s.shading.ToLocal(s.wo));
+  }
+  Rng rng(1);
+  float sum = 0;
+  for (auto _ : state) {
+    for (size_t i = 0; i < f.surfaces.size(); ++i) {
+      const SurfacePoint& s = f.surfaces[i];
+      const LightFromPoint view(light, s.position);
+      const ShadowRayMis mis(s, bsdfs[i], woLocal[i], light, view, terms[i]);
+      const float uStrategy = rng.Uniform();
+      const Vec2f u{rng.Uniform(), rng.Uniform()};
+      if (const auto sample = mis.Sample(uStrategy, u)) sum += sample->pdf;
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+  state.counters["ns/eval"] =
+      benchmark::Counter(double(f.surfaces.size()),
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.SetLabel(ShapeNames[state.range(0)]);
+}
+
+BENCHMARK(BM_ShadowRaySamplingShape)
+    ->DenseRange(0, 4)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
 
 // The lighting pass's random numbers per (pixel, light, sample): ScreenSampler's Get1D and
 // Get2D (blue noise, the default) per pixel (Arg 0: the scalar path), or per 16x16 tile through
