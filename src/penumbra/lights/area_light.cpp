@@ -441,12 +441,15 @@ std::optional<LightSample> AreaLight::Sample(Vec3f p, Vec2f u, float omega) cons
   if (shape_ == LightShape::Sphere) return SampleSphere(p, u);
   if (shape_ == LightShape::Tube) return SampleTube(p, u);
   if (!(omega > 0)) return std::nullopt;
+  if (texture_) return SampleTextured(p, u, omega, nullptr);
   float pdf;
-  if (!texture_) {
-    const auto point = SamplePlanarPoint(p, u, omega, pdf);
-    if (!point) return std::nullopt;
-    return SampleTowards(p, *point, pdf);
-  }
+  const auto point = SamplePlanarPoint(p, u, omega, pdf);
+  if (!point) return std::nullopt;
+  return SampleTowards(p, *point, pdf);
+}
+
+std::optional<LightSample> AreaLight::SampleTextured(Vec3f p, Vec2f u, float omega,
+                                                     const SphericalRectangle* rectangle) const {
   // The mixture: u.x < 1/2 picks the rectangle's own strategy, the rest the texture's.
   const bool byTexture = u.x >= 0.5f;
   const Vec2f v{std::min(byTexture ? 2 * u.x - 1 : 2 * u.x, OneMinusEpsilon), u.y};
@@ -455,7 +458,10 @@ std::optional<LightSample> AreaLight::Sample(Vec3f p, Vec2f u, float omega) cons
     float density;
     const Vec2f uv = texture_->Sample(v, density);
     if (density > 0) point = vertices_[0] + (vertices_[1] - vertices_[0]) * uv.x + (vertices_[3] - vertices_[0]) * uv.y;
+  } else if (rectangle) {
+    point = rectangle->Sample(v);
   } else {
+    float pdf;
     point = SamplePlanarPoint(p, v, omega, pdf);
   }
   if (!point) return std::nullopt;
@@ -610,12 +616,13 @@ float AreaLight::PDF(Vec3f p, Vec3f wi, float omega) const {
 
 LightFromPoint::LightFromPoint(const AreaLight& light, Vec3f p) : light_(light), p_(p) {
   if (!light.Faces(p)) return;
-  // (A textured rectangle's mixture is AreaLight::Sample's.)
-  if (light.IsRectangle() && !light.Texture()) {
+  if (light.IsRectangle()) {
     const auto& v = light.Vertices();
     rectangle_.emplace(p, v[0], v[1] - v[0], v[3] - v[0]);
     solidAngle_ = rectangle_->SolidAngle();
     if (light.UseAreaSampling(solidAngle_)) rectangle_.reset();
+  } else if (light.Shape() == LightShape::Disk || light.Shape() == LightShape::Tube) {
+    solidAngle_ = 1;  // sampled by area: only its sign counts (SolidAngle())
   } else {
     solidAngle_ = light.SolidAngle(p);
   }
@@ -623,6 +630,8 @@ LightFromPoint::LightFromPoint(const AreaLight& light, Vec3f p) : light_(light),
 
 std::optional<LightSample> LightFromPoint::Sample(Vec2f u) const {
   if (!rectangle_) return light_.Sample(p_, u, solidAngle_);
+  if (light_.Texture())
+    return light_.Faces(p_) ? light_.SampleTextured(p_, u, solidAngle_, &*rectangle_) : std::nullopt;
   return light_.SampleTowards(p_, rectangle_->Sample(u), 1 / solidAngle_);
 }
 

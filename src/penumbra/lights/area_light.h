@@ -211,8 +211,11 @@ class AreaLight {
   std::optional<LightSample> SampleTowards(Vec3f p, Vec3f point, float pdf) const;
   // A polygon's or disk's point by its solid angle or area strategy, its pdf (< 0: by area).
   std::optional<Vec3f> SamplePlanarPoint(Vec3f p, Vec2f u, float solidAngle, float& pdf) const;
-  // A textured rectangle's mixture: pdf of the direction wi that meets the light at 'point',
+  // A textured rectangle's mixture: a sample (its own half from 'rectangle' where given, else
+  // from SamplePlanarPoint), and the pdf of the direction wi that meets the light at 'point',
   // 'distance' from p.
+  std::optional<LightSample> SampleTextured(Vec3f p, Vec2f u, float solidAngle,
+                                            const SphericalRectangle* rectangle) const;
   float TexturedPDF(Vec3f wi, float distance, Vec3f point, float solidAngle) const;
   std::shared_ptr<const LightTexture> texture_;
   std::shared_ptr<const std::vector<AreaLight>> cells_;
@@ -232,6 +235,9 @@ class AreaLight {
 class LightFromPoint {
  public:
   LightFromPoint(const AreaLight& light, Vec3f p);
+  // The light's solid angle at p (0 where p does not face it). Disks and tubes are sampled by
+  // area whatever their solid angle, so for them only its sign is kept: 1 where p faces the
+  // light (which saves summing the spherical triangles of a 16-gon).
   float SolidAngle() const { return solidAngle_; }
   std::optional<LightSample> Sample(Vec2f u) const;
   float PDF(Vec3f wi) const;
