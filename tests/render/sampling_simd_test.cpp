@@ -48,7 +48,7 @@ AreaLight Rectangle(Vec3f center, Vec3f normal, float a, float b, bool twoSided 
   const Frame f = Frame::FromZ(Normalize(normal));
   const Vec3f x = f.x * std::cos(rotation) + f.y * std::sin(rotation), y = Cross(f.z, x);
   return AreaLight({center - x * a - y * b, center + x * a - y * b, center + x * a + y * b, center - x * a + y * b},
-                      Vec3f{3, 2, 1}, twoSided);
+                   Vec3f{3, 2, 1}, twoSided);
 }
 
 BsdfParams Material(Rng& rng, int kind) {
@@ -138,6 +138,13 @@ std::vector<Case> Cases() {
                              Rectangle({0, 0, -0.01f}, {0, 0, 1}, 0.5f, 0.2f, true),
                              Rectangle({3, 0, 0.5f}, {0, 0, -1}, 0.4f, 0.4f, true)},
                             UpperHemisphere, 2.0f));
+  // Spheres: overhead, near (the point within 1.01 radii), crossing the horizon, far and tiny.
+  cases.push_back(
+      PlaneCase("spheres",
+                {AreaLight::Sphere({0, 0, 1.5f}, 0.4f, {4, 3, 2}), AreaLight::Sphere({0.2f, 0, 0.3f}, 0.29f, Vec3f{1}),
+                 AreaLight::Sphere({2, 0.5f, 0.1f}, 0.5f, Vec3f{2}), AreaLight::Sphere({1, 2, 40}, 0.5f, Vec3f{3}),
+                 AreaLight::Sphere({0, 0, 10}, 1e-3f, Vec3f{5})},
+                UpperHemisphere));
   return cases;
 }
 
@@ -181,7 +188,7 @@ TEST(SamplingSimd, EveryIsaMatchesTheScalarMixtureLaneByLane) {
     Worst worst;
     for (size_t l = 0; l < c.lights.size(); ++l) {
       const AreaLight& light = c.lights[l];
-      ASSERT_TRUE(light.IsRectangle());
+      ASSERT_TRUE(SimdSamplingSupports(light));
       std::vector<AnalyticLightTerms> terms;
       std::vector<float> iD(padded), iS(padded);
       for (size_t i = 0; i < n; ++i) {
@@ -381,7 +388,10 @@ double Mean(const Image& image) {
 // per image within a tight bound (the samples are the same numbers through float instead of
 // double, so the means agree far closer than the noise), and every SIMD ISA renders the same bits.
 TEST(SamplingSimd, RatioFrameMatchesTheScalarPathOnEveryIsa) {
-  for (const char* file : {"/scenes/glossy/glossy.gltf", "/scenes/many-lights/many_lights.gltf"}) {
+  // (round_lights: a sphere on the SIMD sampling, a textured quad, a disk and a tube beside it on
+  // the scalar path.)
+  for (const char* file : {"/scenes/glossy/glossy.gltf", "/scenes/many-lights/many_lights.gltf",
+                           "/scenes/round-lights/round_lights.json"}) {
     const Scene scene = LoadScene(std::string(PENUMBRA_SOURCE_DIR) + file);
     LightingOptions options;
     options.spp = 4;

@@ -128,6 +128,30 @@ void InteriorAngle(V3 a, V3 b, V& c, V& s) {
   s = Length(Cross(a, b));
 }
 
+// A sphere seen from the point (AreaLight::SphereCapOneMinusCos and Faces, LightFromPoint's
+// solid angle 2 pi (1 - cos alpha)), in the scalar code's operations.
+void SetupSphere(D d, const SamplingLight& light, V3 p, V lobe, size_t i, SamplingSetup& out) {
+  auto store = [&](SamplingSetup::Field f, V v) { hn::StoreU(v, d, out.field[f].data() + i); };
+  const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
+  const V3 toCentre = Sub3(Set3(d, light.centre), p);
+  const V distance2 = Dot(toCentre, toCentre);
+  const auto faces = hn::Gt(hn::Sqrt(distance2), hn::Set(d, light.radius + light.planeTolerance));
+  const V sin2 = hn::Min(hn::Div(hn::Set(d, light.radius * light.radius), distance2), one);
+  const V cap = hn::Div(sin2, hn::Add(one, SafeSqrt(d, hn::Sub(one, sin2))));
+  const V3 axis = Scale3(toCentre, hn::Div(one, hn::Sqrt(distance2)));
+  const V solidAngle = hn::IfThenElseZero(faces, hn::Mul(hn::Set(d, TwoPi), cap));
+  lobe = hn::IfThenElse(hn::Gt(solidAngle, zero), lobe, one);
+  store(SamplingSetup::LobeProbability, lobe);
+  store(SamplingSetup::LightWeight, hn::Sub(one, lobe));
+  store(SamplingSetup::SolidAngle, solidAngle);
+  store(SamplingSetup::AreaSampling, zero);
+  store(SamplingSetup::NeedsDouble, zero);
+  store(SamplingSetup::AxisX, axis.x);
+  store(SamplingSetup::AxisY, axis.y);
+  store(SamplingSetup::AxisZ, axis.z);
+  store(SamplingSetup::CapOneMinusCos, cap);
+}
+
 void Setup(const SamplingPoints& points, const SamplingLight& light, const float* diffuseIntegral,
            const float* specularIntegral, size_t i, SamplingSetup& out) {
   const D d;
@@ -140,6 +164,7 @@ void Setup(const SamplingPoints& points, const SamplingLight& light, const float
   const V pDiff = load(SamplingPoints::DiffuseProbability);
   const V iD = hn::LoadU(d, diffuseIntegral + i), iS = hn::LoadU(d, specularIntegral + i);
   V lobe = Clamp(hn::Add(iS, hn::Mul(pDiff, hn::Sub(iD, iS))), zero, one);
+  if (light.sphere) return SetupSphere(d, light, p, lobe, i, out);
 
   // AreaLight::Faces.
   const V3 v0 = Set3(d, light.v[0]), n = Set3(d, light.n);
@@ -347,6 +372,40 @@ V IntersectRectangle(D d, const SamplingLight& light, V3 p, V3 wi, M& hit) {
   return t;
 }
 
+// AreaLight::Intersect for a sphere: the nearer root along (p, wi), where the ray meets it in front.
+V IntersectSphere(D d, const SamplingLight& light, V3 p, V3 wi, M& hit) {
+  const V3 toCentre = Sub3(Set3(d, light.centre), p);
+  const V along = Dot(toCentre, wi);
+  const V3 c = Cross(toCentre, wi);
+  const V miss2 = Dot(c, c), r2 = hn::Set(d, light.radius * light.radius);
+  const V t = hn::Sub(along, hn::Sqrt(hn::Max(hn::Sub(r2, miss2), hn::Zero(d))));
+  hit = hn::And(hn::And(hn::Gt(along, hn::Zero(d)), hn::Le(miss2, r2)), hn::Gt(t, hn::Zero(d)));
+  return t;
+}
+
+// AreaLight::SampleSphere: a direction uniform in the cap, 1 - cos(theta) = u.x (1 - cos alpha),
+// and the distance to the sphere's near side along it (valid where it is positive).
+V3 SampleSphereCap(D d, const SamplingLight& light, V3 p, const SamplingSetup& setup, size_t i, V ux, V uy,
+                   V& distance) {
+  auto load = [&](SamplingSetup::Field f) { return hn::LoadU(d, setup[f] + i); };
+  const V one = hn::Set(d, 1.0f);
+  const V oneMinusCos = hn::Mul(ux, load(SamplingSetup::CapOneMinusCos));
+  const V cosTheta = hn::Sub(one, oneMinusCos);
+  const V sinTheta = SafeSqrt(d, hn::Mul(oneMinusCos, hn::Sub(hn::Set(d, 2.0f), oneMinusCos)));
+  V sinPhi, cosPhi;
+  SinCosQuarterTurns(d, hn::Mul(uy, hn::Set(d, 4.0f)), sinPhi, cosPhi);
+  const V3 axis{load(SamplingSetup::AxisX), load(SamplingSetup::AxisY), load(SamplingSetup::AxisZ)};
+  V3 x, y;
+  FrameFromZ(d, axis.x, axis.y, axis.z, x.x, x.y, x.z, y.x, y.y, y.z);
+  const V3 wi = Normalize(d, Add3(Add3(Scale3(x, hn::Mul(sinTheta, cosPhi)), Scale3(y, hn::Mul(sinTheta, sinPhi))),
+                                  Scale3(axis, cosTheta)));
+  const V3 toCentre = Sub3(Set3(d, light.centre), p);
+  const V along = Dot(toCentre, wi);
+  const V3 c = Cross(toCentre, wi);
+  distance = hn::Sub(along, SafeSqrt(d, hn::Sub(hn::Set(d, light.radius * light.radius), Dot(c, c))));
+  return wi;
+}
+
 void SampleBatch(const SamplingPoints& points, const SamplingLight& light, const SamplingSetup& setup,
                  const SamplingNumbers& numbers, size_t i, SamplingResults& out) {
   const D d;
@@ -389,24 +448,32 @@ void SampleBatch(const SamplingPoints& points, const SamplingLight& light, const
   const auto lobeValid = hn::Gt(wiLobe.z, zero);
   const V3 lobeWorld = Normalize(d, Add3(Add3(Scale3(sx, wiLobe.x), Scale3(sy, wiLobe.y)), Scale3(sz, wiLobe.z)));
 
-  // The light sample (AreaLight::SampleTowards): the point, its direction and distance.
+  // The light sample (AreaLight::SampleTowards): the point, its direction and distance; a
+  // sphere's from its cap.
   const auto lightLanes = hn::Not(lobe);
-  V3 point = p;
-  if (!hn::AllFalse(d, hn::And(byArea, lightLanes))) point = SampleByArea(d, light, ux, uy);
-  const auto spherical = hn::AndNot(byArea, lightLanes);
-  const auto doubled = hn::And(spherical, hn::Gt(hn::LoadU(d, setup[SamplingSetup::NeedsDouble] + i), zero));
-  const auto singled = hn::AndNot(doubled, spherical);
-  if (!hn::AllFalse(d, singled))
-    point = Select3(singled, SampleSphericalRectangle(d, light, p, setup, i, ux, uy), point);
-  if (!hn::AllFalse(d, doubled)) {
-    const V3 exact{hn::LoadU(d, out.doublePoint[0].data() + i), hn::LoadU(d, out.doublePoint[1].data() + i),
-                   hn::LoadU(d, out.doublePoint[2].data() + i)};
-    point = Select3(doubled, exact, point);
+  V3 lightWorld;
+  V dist, dist2;
+  if (light.sphere) {
+    lightWorld = SampleSphereCap(d, light, p, setup, i, ux, uy, dist);
+    dist2 = hn::IfThenElseZero(hn::Gt(dist, zero), hn::Mul(dist, dist));
+  } else {
+    V3 point = p;
+    if (!hn::AllFalse(d, hn::And(byArea, lightLanes))) point = SampleByArea(d, light, ux, uy);
+    const auto spherical = hn::AndNot(byArea, lightLanes);
+    const auto doubled = hn::And(spherical, hn::Gt(hn::LoadU(d, setup[SamplingSetup::NeedsDouble] + i), zero));
+    const auto singled = hn::AndNot(doubled, spherical);
+    if (!hn::AllFalse(d, singled))
+      point = Select3(singled, SampleSphericalRectangle(d, light, p, setup, i, ux, uy), point);
+    if (!hn::AllFalse(d, doubled)) {
+      const V3 exact{hn::LoadU(d, out.doublePoint[0].data() + i), hn::LoadU(d, out.doublePoint[1].data() + i),
+                     hn::LoadU(d, out.doublePoint[2].data() + i)};
+      point = Select3(doubled, exact, point);
+    }
+    const V3 toPoint = Sub3(point, p);
+    dist2 = Dot(toPoint, toPoint);
+    dist = hn::Sqrt(dist2);
+    lightWorld = Scale3(toPoint, hn::Div(one, dist));
   }
-  const V3 toPoint = Sub3(point, p);
-  const V dist2 = Dot(toPoint, toPoint);
-  const V dist = hn::Sqrt(dist2);
-  const V3 lightWorld = Scale3(toPoint, hn::Div(one, dist));
   const V3 n = Set3(d, light.n);
   const V cosLightSample = hn::Abs(Dot(n, lightWorld));
   const V areaPdf = hn::Div(dist2, hn::Mul(hn::Set(d, light.area), cosLightSample));
@@ -418,7 +485,8 @@ void SampleBatch(const SamplingPoints& points, const SamplingLight& light, const
   const V3 wi = Select3(lobe, lobeWorld, lightWorld);
   M lobeHits = hn::Lt(one, zero);
   V tHit = zero;
-  if (!hn::AllFalse(d, lobe)) tHit = IntersectRectangle(d, light, p, wi, lobeHits);
+  if (!hn::AllFalse(d, lobe))
+    tHit = light.sphere ? IntersectSphere(d, light, p, wi, lobeHits) : IntersectRectangle(d, light, p, wi, lobeHits);
   const V cosLightHit = hn::Abs(Dot(n, wi));
   const V lobeLightPdf =
       hn::IfThenElse(byArea,
@@ -444,7 +512,8 @@ void SampleBatch(const SamplingPoints& points, const SamplingLight& light, const
 
   // Emission towards the point; f L cos / q where the sample reaches the light from above.
   V emitted[3];
-  const auto front = light.twoSided ? hn::Eq(zero, zero) : hn::Lt(Dot(n, wi), zero);
+  // (A sphere emits outwards all over: a ray meets its outside first.)
+  const auto front = light.twoSided || light.sphere ? hn::Eq(zero, zero) : hn::Lt(Dot(n, wi), zero);
   for (int c = 0; c < 3; ++c) emitted[c] = hn::IfThenElseZero(front, hn::Set(d, light.radiance[c]));
   const V maxEmitted = hn::Max(emitted[0], hn::Max(emitted[1], emitted[2]));
   const V3 ng{load(SamplingPoints::Ngx), load(SamplingPoints::Ngy), load(SamplingPoints::Ngz)};
@@ -579,6 +648,17 @@ HWY_AFTER_NAMESPACE();
 namespace penumbra {
 
 SamplingLight::SamplingLight(const AreaLight& light) {
+  if (light.Shape() == LightShape::Sphere) {
+    sphere = true;
+    for (int c = 0; c < 3; ++c) {
+      centre[c] = light.Centroid()[c];
+      radiance[c] = light.Radiance()[c];
+    }
+    radius = light.Radius();
+    area = light.Area();
+    planeTolerance = light.PlaneTolerance();
+    return;
+  }
   const auto& vs = light.Vertices();
   for (int k = 0; k < 4 && k < int(vs.size()); ++k)
     for (int c = 0; c < 3; ++c) v[k][c] = vs[size_t(k)][c];

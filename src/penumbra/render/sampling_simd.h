@@ -1,13 +1,14 @@
 #pragma once
 // ShadowRayMis::Sample (the paper's mixture, Heitz, Hill & McGuire 2018, section 5) over many
-// shading points at once, for one rectangular light: Google Highway kernels for SSE4 / AVX2 /
+// shading points at once, for one rectangular or spherical light: Google Highway kernels for SSE4 / AVX2 /
 // AVX-512 (util/simd_isa.h picks one), lanes = pixels of a tile, masks instead of branches.
 //
 // Per lane, as the scalar reference: the probabilities P_diff, P_brdf from the analytic terms,
 // the strategy (lobe or light, then which lobe) from uStrategy, the direction (cosine lobe,
 // GGX visible normals, or the light: the spherical rectangle of Urena et al. 2013, area
-// sampling below SmallSolidAngle), the mixture density q(w) (for a lobe sample, the light's pdf
-// through a ray-rectangle test), f L cos / q and the distance to the light.
+// sampling below SmallSolidAngle; a sphere uniformly in its cap), the mixture density q(w) (for
+// a lobe sample, the light's pdf through a ray-rectangle or ray-sphere test), f L cos / q and
+// the distance to the light.
 //
 // The spherical rectangle in float (the scalar code needs double for it): the solid angle is the
 // sum of two triangles' tan(Omega / 2) = [a b c] / (|a||b||c| + (a.b)|c| + (b.c)|a| + (c.a)|b|)
@@ -32,7 +33,7 @@
 
 namespace penumbra {
 
-// A rectangular light as the sampling kernel reads it (once per light and frame).
+// A rectangular or spherical light as the sampling kernel reads it (once per light and frame).
 struct SamplingLight {
   float v[4][3] = {};                    // vertices, counter-clockwise about the normal
   float n[3] = {};                       // unit normal
@@ -43,14 +44,19 @@ struct SamplingLight {
   float planeTolerance = 0;
   bool twoSided = false;
   float radiance[3] = {};
+  // A sphere (AreaLight::SampleSphere: uniform in its cap; the fields above are unused).
+  bool sphere = false;
+  float centre[3] = {}, radius = 0;
 
   explicit SamplingLight(const AreaLight& light);
   SamplingLight() = default;
 };
 
-// Whether the SIMD sampling kernel handles this light (untextured rectangles; the others stay
-// scalar).
-inline bool SimdSamplingSupports(const AreaLight& light) { return light.IsRectangle() && !light.Texture(); }
+// Whether the SIMD sampling kernel handles this light (untextured rectangles and spheres; the
+// others stay scalar).
+inline bool SimdSamplingSupports(const AreaLight& light) {
+  return (light.IsRectangle() && !light.Texture()) || light.Shape() == LightShape::Sphere;
+}
 
 // The light-independent per-point inputs, SoA, padded like AnalyticPoints.
 struct SamplingPoints {
@@ -97,6 +103,7 @@ struct SamplingSetup {
     B0, B1,           // the z components of the edge normals n0, n2
     CosK, SinK,       // of k = 2 pi - g2 - g3
     NeedsDouble,      // 1 where the rectangle is seen too obliquely for float (GrazingRatio)
+    AxisX, AxisY, AxisZ, CapOneMinusCos,  // a sphere's cap: the unit axis to its centre, 1 - cos(alpha)
     FieldCount
   };
   // clang-format on
