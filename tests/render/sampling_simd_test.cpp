@@ -145,6 +145,13 @@ std::vector<Case> Cases() {
                  AreaLight::Sphere({2, 0.5f, 0.1f}, 0.5f, Vec3f{2}), AreaLight::Sphere({1, 2, 40}, 0.5f, Vec3f{3}),
                  AreaLight::Sphere({0, 0, 10}, 1e-3f, Vec3f{5})},
                 UpperHemisphere));
+  // Disks: facing down, tilted and two-sided (seen from behind too), edge-on beside the points, tiny.
+  cases.push_back(PlaneCase("disks",
+                            {AreaLight::Disk({0, 0, 1.2f}, {0, 0.2f, -1}, 0.5f, {4, 3, 2}, false),
+                             AreaLight::Disk({0.5f, 0, 0.4f}, {1, 0, 1}, 0.3f, Vec3f{2}, true),
+                             AreaLight::Disk({3, 0, 0.01f}, {0, 0, -1}, 0.4f, Vec3f{1}, true),
+                             AreaLight::Disk({0, 0, 10}, {0, 0, -1}, 1e-3f, Vec3f{5}, false)},
+                            UpperHemisphere));
   return cases;
 }
 

@@ -152,6 +152,23 @@ void SetupSphere(D d, const SamplingLight& light, V3 p, V lobe, size_t i, Sampli
   store(SamplingSetup::CapOneMinusCos, cap);
 }
 
+// A disk seen from the point: sampled by area wherever it faces the point (LightFromPoint keeps
+// its solid angle's sign only: 1).
+void SetupDisk(D d, const SamplingLight& light, V3 p, V lobe, size_t i, SamplingSetup& out) {
+  auto store = [&](SamplingSetup::Field f, V v) { hn::StoreU(v, d, out.field[f].data() + i); };
+  const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
+  const V side = Dot(Set3(d, light.n), Sub3(p, Set3(d, light.v[0])));
+  const V tolerance = hn::Set(d, light.planeTolerance);
+  const auto faces = light.twoSided ? hn::Gt(hn::Abs(side), tolerance) : hn::Gt(side, tolerance);
+  const V solidAngle = hn::IfThenElseZero(faces, one);
+  lobe = hn::IfThenElse(faces, lobe, one);
+  store(SamplingSetup::LobeProbability, lobe);
+  store(SamplingSetup::LightWeight, hn::Sub(one, lobe));
+  store(SamplingSetup::SolidAngle, solidAngle);
+  store(SamplingSetup::AreaSampling, one);
+  store(SamplingSetup::NeedsDouble, zero);
+}
+
 void Setup(const SamplingPoints& points, const SamplingLight& light, const float* diffuseIntegral,
            const float* specularIntegral, size_t i, SamplingSetup& out) {
   const D d;
@@ -165,6 +182,7 @@ void Setup(const SamplingPoints& points, const SamplingLight& light, const float
   const V iD = hn::LoadU(d, diffuseIntegral + i), iS = hn::LoadU(d, specularIntegral + i);
   V lobe = Clamp(hn::Add(iS, hn::Mul(pDiff, hn::Sub(iD, iS))), zero, one);
   if (light.sphere) return SetupSphere(d, light, p, lobe, i, out);
+  if (light.disk) return SetupDisk(d, light, p, lobe, i, out);
 
   // AreaLight::Faces.
   const V3 v0 = Set3(d, light.v[0]), n = Set3(d, light.n);
@@ -269,8 +287,8 @@ V3 SampleByArea(D d, const SamplingLight& light, V ux, V uy) {
   return Add3(Add3(Scale3(a, hn::Sub(one, su)), Scale3(b, hn::Mul(su, hn::Sub(one, uy)))), Scale3(c, hn::Mul(su, uy)));
 }
 
-// SampleCosineHemisphere: the concentric disk (Shirley & Chiu 1997) lifted to the hemisphere.
-V3 SampleCosine(D d, V ux, V uy) {
+// SampleUniformDiskConcentric (Shirley & Chiu 1997): a point of the unit disk.
+void SampleConcentricDisk(D d, V ux, V uy, V& dx, V& dy) {
   const V one = hn::Set(d, 1.0f), two = hn::Set(d, 2.0f), zero = hn::Zero(d);
   const V ox = hn::Sub(hn::Mul(two, ux), one), oy = hn::Sub(hn::Mul(two, uy), one);
   const auto alongX = hn::Gt(hn::Abs(ox), hn::Abs(oy));
@@ -280,8 +298,15 @@ V3 SampleCosine(D d, V ux, V uy) {
   const V phi = hn::Mul(hn::Set(d, Pi / 4), ratio);
   const V s = SinReduced(d, phi), c = CosReduced(d, phi);
   const auto origin = hn::And(hn::Eq(ox, zero), hn::Eq(oy, zero));
-  const V dx = hn::IfThenElseZero(hn::Not(origin), hn::Mul(r, hn::IfThenElse(alongX, c, s)));
-  const V dy = hn::IfThenElseZero(hn::Not(origin), hn::Mul(r, hn::IfThenElse(alongX, s, c)));
+  dx = hn::IfThenElseZero(hn::Not(origin), hn::Mul(r, hn::IfThenElse(alongX, c, s)));
+  dy = hn::IfThenElseZero(hn::Not(origin), hn::Mul(r, hn::IfThenElse(alongX, s, c)));
+}
+
+// SampleCosineHemisphere: the concentric disk lifted to the hemisphere.
+V3 SampleCosine(D d, V ux, V uy) {
+  const V one = hn::Set(d, 1.0f);
+  V dx, dy;
+  SampleConcentricDisk(d, ux, uy, dx, dy);
   const V dz = SafeSqrt(d, hn::Sub(hn::Sub(one, hn::Mul(dx, dx)), hn::Mul(dy, dy)));
   return {dx, dy, dz};
 }
@@ -372,6 +397,26 @@ V IntersectRectangle(D d, const SamplingLight& light, V3 p, V3 wi, M& hit) {
   return t;
 }
 
+// AreaLight::Intersect for a disk: its plane, within its radius of the centre.
+V IntersectDisk(D d, const SamplingLight& light, V3 p, V3 wi, M& hit) {
+  const V zero = hn::Zero(d);
+  const V3 n = Set3(d, light.n);
+  const V denom = Dot(n, wi);
+  const V t = hn::Div(Dot(n, Sub3(Set3(d, light.v[0]), p)), denom);
+  const V3 offset = Sub3(Add3(p, Scale3(wi, t)), Set3(d, light.centre));
+  hit = hn::And(hn::And(hn::Ne(denom, zero), hn::Gt(t, zero)),
+                hn::Not(hn::Gt(Dot(offset, offset), hn::Set(d, light.radius * light.radius))));
+  return t;
+}
+
+// AreaLight's disk sampling: the concentric map in the disk's frame.
+V3 SampleDiskByArea(D d, const SamplingLight& light, V ux, V uy) {
+  V dx, dy;
+  SampleConcentricDisk(d, ux, uy, dx, dy);
+  const V3 across = Add3(Scale3(Set3(d, light.frameX), dx), Scale3(Set3(d, light.frameY), dy));
+  return Add3(Set3(d, light.centre), Scale3(across, hn::Set(d, light.radius)));
+}
+
 // AreaLight::Intersect for a sphere: the nearer root along (p, wi), where the ray meets it in front.
 V IntersectSphere(D d, const SamplingLight& light, V3 p, V3 wi, M& hit) {
   const V3 toCentre = Sub3(Set3(d, light.centre), p);
@@ -458,7 +503,8 @@ void SampleBatch(const SamplingPoints& points, const SamplingLight& light, const
     dist2 = hn::IfThenElseZero(hn::Gt(dist, zero), hn::Mul(dist, dist));
   } else {
     V3 point = p;
-    if (!hn::AllFalse(d, hn::And(byArea, lightLanes))) point = SampleByArea(d, light, ux, uy);
+    if (!hn::AllFalse(d, hn::And(byArea, lightLanes)))
+      point = light.disk ? SampleDiskByArea(d, light, ux, uy) : SampleByArea(d, light, ux, uy);
     const auto spherical = hn::AndNot(byArea, lightLanes);
     const auto doubled = hn::And(spherical, hn::Gt(hn::LoadU(d, setup[SamplingSetup::NeedsDouble] + i), zero));
     const auto singled = hn::AndNot(doubled, spherical);
@@ -486,7 +532,9 @@ void SampleBatch(const SamplingPoints& points, const SamplingLight& light, const
   M lobeHits = hn::Lt(one, zero);
   V tHit = zero;
   if (!hn::AllFalse(d, lobe))
-    tHit = light.sphere ? IntersectSphere(d, light, p, wi, lobeHits) : IntersectRectangle(d, light, p, wi, lobeHits);
+    tHit = light.sphere ? IntersectSphere(d, light, p, wi, lobeHits)
+           : light.disk ? IntersectDisk(d, light, p, wi, lobeHits)
+                        : IntersectRectangle(d, light, p, wi, lobeHits);
   const V cosLightHit = hn::Abs(Dot(n, wi));
   const V lobeLightPdf =
       hn::IfThenElse(byArea,
@@ -660,6 +708,16 @@ SamplingLight::SamplingLight(const AreaLight& light) {
     return;
   }
   const auto& vs = light.Vertices();
+  if (light.Shape() == LightShape::Disk) {
+    disk = true;
+    const Frame f = Frame::FromZ(light.Normal());
+    for (int c = 0; c < 3; ++c) {
+      centre[c] = light.Centroid()[c];
+      frameX[c] = f.x[c];
+      frameY[c] = f.y[c];
+    }
+    radius = light.Radius();
+  }
   for (int k = 0; k < 4 && k < int(vs.size()); ++k)
     for (int c = 0; c < 3; ++c) v[k][c] = vs[size_t(k)][c];
   for (int c = 0; c < 3; ++c) n[c] = light.Normal()[c];

@@ -1,14 +1,14 @@
 #pragma once
 // ShadowRayMis::Sample (the paper's mixture, Heitz, Hill & McGuire 2018, section 5) over many
-// shading points at once, for one rectangular or spherical light: Google Highway kernels for SSE4 / AVX2 /
+// shading points at once, for one rectangular, spherical or disk light: Google Highway kernels for SSE4 / AVX2 /
 // AVX-512 (util/simd_isa.h picks one), lanes = pixels of a tile, masks instead of branches.
 //
 // Per lane, as the scalar reference: the probabilities P_diff, P_brdf from the analytic terms,
 // the strategy (lobe or light, then which lobe) from uStrategy, the direction (cosine lobe,
 // GGX visible normals, or the light: the spherical rectangle of Urena et al. 2013, area
-// sampling below SmallSolidAngle; a sphere uniformly in its cap), the mixture density q(w) (for
-// a lobe sample, the light's pdf through a ray-rectangle or ray-sphere test), f L cos / q and
-// the distance to the light.
+// sampling below SmallSolidAngle; a sphere uniformly in its cap; a disk by area), the mixture
+// density q(w) (for a lobe sample, the light's pdf through a ray-rectangle, -sphere or -disk
+// test), f L cos / q and the distance to the light.
 //
 // The spherical rectangle in float (the scalar code needs double for it): the solid angle is the
 // sum of two triangles' tan(Omega / 2) = [a b c] / (|a||b||c| + (a.b)|c| + (b.c)|a| + (c.a)|b|)
@@ -33,7 +33,7 @@
 
 namespace penumbra {
 
-// A rectangular or spherical light as the sampling kernel reads it (once per light and frame).
+// A rectangular, spherical or disk light as the sampling kernel reads it (once per light and frame).
 struct SamplingLight {
   float v[4][3] = {};                    // vertices, counter-clockwise about the normal
   float n[3] = {};                       // unit normal
@@ -44,18 +44,21 @@ struct SamplingLight {
   float planeTolerance = 0;
   bool twoSided = false;
   float radiance[3] = {};
-  // A sphere (AreaLight::SampleSphere: uniform in its cap; the fields above are unused).
-  bool sphere = false;
-  float centre[3] = {}, radius = 0;
+  // A sphere (AreaLight::SampleSphere: uniform in its cap; the rectangle's fields are unused), or
+  // a disk (uniform by area, the concentric map in Frame::FromZ(n): its x and y; v[0] a point of
+  // its plane).
+  bool sphere = false, disk = false;
+  float centre[3] = {}, radius = 0, frameX[3] = {}, frameY[3] = {};
 
   explicit SamplingLight(const AreaLight& light);
   SamplingLight() = default;
 };
 
-// Whether the SIMD sampling kernel handles this light (untextured rectangles and spheres; the
-// others stay scalar).
+// Whether the SIMD sampling kernel handles this light (untextured rectangles, spheres and disks;
+// tubes and textured rectangles stay scalar).
 inline bool SimdSamplingSupports(const AreaLight& light) {
-  return (light.IsRectangle() && !light.Texture()) || light.Shape() == LightShape::Sphere;
+  return (light.IsRectangle() && !light.Texture()) || light.Shape() == LightShape::Sphere ||
+         light.Shape() == LightShape::Disk;
 }
 
 // The light-independent per-point inputs, SoA, padded like AnalyticPoints.
