@@ -152,6 +152,14 @@ std::vector<Case> Cases() {
                              AreaLight::Disk({3, 0, 0.01f}, {0, 0, -1}, 0.4f, Vec3f{1}, true),
                              AreaLight::Disk({0, 0, 10}, {0, 0, -1}, 1e-3f, Vec3f{5}, false)},
                             UpperHemisphere));
+  // Tubes: across overhead, end-on, near (0.02 above its surface), crossing the horizon, thin and far.
+  cases.push_back(PlaneCase("tubes",
+                            {AreaLight::Tube({-0.6f, 0, 1}, {0.6f, 0.2f, 1.1f}, 0.1f, {4, 3, 2}),
+                             AreaLight::Tube({0, 0, 0.8f}, {0, 0, 2}, 0.15f, Vec3f{2}),
+                             AreaLight::Tube({-1, 0.3f, 0.12f}, {1, 0.3f, 0.12f}, 0.1f, Vec3f{3}),
+                             AreaLight::Tube({2, -1, 0}, {2, 1, 0.3f}, 0.2f, Vec3f{1}),
+                             AreaLight::Tube({-3, 5, 8}, {3, 5, 8}, 2e-3f, Vec3f{5})},
+                            UpperHemisphere));
   return cases;
 }
 
@@ -160,6 +168,20 @@ double Angle(Vec3f a, Vec3f b) {
   return std::atan2(double(Length(c)), double(Dot(a, b)));
 }
 double RelativeDifference(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-30); }
+
+// A tube's density by area of the point p + distance wi on it, in solid angle: d^2 / (A cos), the
+// normal from the segment's nearest point. The point rebuilt in float from p, wi and the distance
+// is off by about 1.2e-7 (|p| + distance), which moves cos by that over the radius: NaN where
+// that would move the density by more than 1e-5 (a thin or far tube seen near its silhouette,
+// where the density diverges; the kernel takes the sampled normal itself).
+float TubeAreaPdf(const AreaLight& tube, Vec3f p, Vec3f wi, float distance) {
+  const Vec3f x = p + wi * distance, axis = tube.End(1) - tube.End(0);
+  const float along = Clamp(Dot(x - tube.End(0), axis) / LengthSquared(axis), 0, 1);
+  const Vec3f radial = x - (tube.End(0) + axis * along);
+  const float cosLight = std::abs(Dot(radial, wi)) / Length(radial);
+  const float rebuilt = 1.2e-7f * (Length(p) + distance) / (tube.Radius() * cosLight);
+  return rebuilt > 1e-5f ? NAN : distance * distance / (tube.Area() * cosLight);
+}
 
 struct Inputs {
   std::vector<AnalyticShader> shaders;
@@ -262,9 +284,12 @@ TEST(SamplingSimd, EveryIsaMatchesTheScalarMixtureLaneByLane) {
             // The scalar density and value at the kernel's own direction.
             const Vec3f wl = s.shading.ToLocal(wi);
             const bool lightSample = numbers.strategy[i] >= mis.LobeProbability();
-            // The light's density of the kernel's own sample: by area (dist^2 / (A cos)) or 1 / S.
+            // The light's density of the kernel's own sample: by area (dist^2 / (A cos)) or 1 / S;
+            // a tube's by area with its surface normal at the kernel's point (re-intersecting
+            // would move the point where the density diverges, at the silhouette).
             const float qLight =
-                setup[SamplingSetup::AreaSampling][i] > 0
+                light.Shape() == LightShape::Tube ? TubeAreaPdf(light, s.position, wi, out.distance[i])
+                : setup[SamplingSetup::AreaSampling][i] > 0
                     ? out.distance[i] * out.distance[i] / (light.Area() * std::abs(Dot(light.Normal(), wi)))
                     : 1 / view.SolidAngle();
             const float lobeP = mis.LobeProbability();
@@ -272,8 +297,10 @@ TEST(SamplingSimd, EveryIsaMatchesTheScalarMixtureLaneByLane) {
             const double pdfSame = RelativeDifference(out.pdf[i], qAt);
             const Vec3f valueAt = bsdf.Eval(in.woLocal[i], wl) * light.EmittedFrom(Vec3f{0}, wi) * (wl.z / qAt);
             const double valueSame = RelativeDifference(Luminance(value), Luminance(valueAt));
-            note(worst.pdfSame, pdfSame, worst.pdfSameAt);
-            note(worst.valueSame, valueSame, worst.valueSameAt);
+            if (std::isfinite(qLight)) {
+              note(worst.pdfSame, pdfSame, worst.pdfSameAt);
+              note(worst.valueSame, valueSame, worst.valueSameAt);
+            }
             note(worst.direction, angle, worst.directionAt);
             note(worst.pdf, pdf, worst.pdfAt);
             note(worst.value, v, worst.valueAt);

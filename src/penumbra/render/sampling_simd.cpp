@@ -169,6 +169,23 @@ void SetupDisk(D d, const SamplingLight& light, V3 p, V lobe, size_t i, Sampling
   store(SamplingSetup::NeedsDouble, zero);
 }
 
+// A tube seen from the point: sampled by area wherever the point lies outside it (AreaLight::Faces:
+// farther than the radius from the segment; LightFromPoint keeps its solid angle's sign only).
+void SetupTube(D d, const SamplingLight& light, V3 p, V lobe, size_t i, SamplingSetup& out) {
+  auto store = [&](SamplingSetup::Field f, V v) { hn::StoreU(v, d, out.field[f].data() + i); };
+  const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
+  const V3 e0 = Set3(d, light.end0), axis = Set3(d, light.axis);
+  const V t = Clamp(hn::Div(Dot(Sub3(p, e0), axis), Dot(axis, axis)), zero, one);
+  const V3 offset = Sub3(p, Add3(e0, Scale3(axis, t)));
+  const auto faces = hn::Gt(Length(offset), hn::Set(d, light.radius + light.planeTolerance));
+  lobe = hn::IfThenElse(faces, lobe, one);
+  store(SamplingSetup::LobeProbability, lobe);
+  store(SamplingSetup::LightWeight, hn::Sub(one, lobe));
+  store(SamplingSetup::SolidAngle, hn::IfThenElseZero(faces, one));
+  store(SamplingSetup::AreaSampling, one);
+  store(SamplingSetup::NeedsDouble, zero);
+}
+
 void Setup(const SamplingPoints& points, const SamplingLight& light, const float* diffuseIntegral,
            const float* specularIntegral, size_t i, SamplingSetup& out) {
   const D d;
@@ -183,6 +200,7 @@ void Setup(const SamplingPoints& points, const SamplingLight& light, const float
   V lobe = Clamp(hn::Add(iS, hn::Mul(pDiff, hn::Sub(iD, iS))), zero, one);
   if (light.sphere) return SetupSphere(d, light, p, lobe, i, out);
   if (light.disk) return SetupDisk(d, light, p, lobe, i, out);
+  if (light.tube) return SetupTube(d, light, p, lobe, i, out);
 
   // AreaLight::Faces.
   const V3 v0 = Set3(d, light.v[0]), n = Set3(d, light.n);
@@ -409,6 +427,72 @@ V IntersectDisk(D d, const SamplingLight& light, V3 p, V3 wi, M& hit) {
   return t;
 }
 
+// AreaLight::SampleTube: a point uniform by area over the capsule and the surface's normal there:
+// the side with probability 2 pi r L / A (t = u.x / share, phi = 2 pi u.y), else a uniform
+// direction of the sphere (SampleUniformSphere, u.x rescaled) about the end it points from.
+V3 SampleTubeByArea(D d, const SamplingLight& light, V ux, V uy, V3& normal) {
+  const V one = hn::Set(d, 1.0f), share = hn::Set(d, light.sideShare);
+  const auto onSide = hn::Lt(ux, share);
+  V sinPhi, cosPhi;
+  SinCosQuarterTurns(d, hn::Mul(uy, hn::Set(d, 4.0f)), sinPhi, cosPhi);
+  const V3 fx = Set3(d, light.frameX), fy = Set3(d, light.frameY), unit = Set3(d, light.unit);
+  const V3 radial = Add3(Scale3(fx, cosPhi), Scale3(fy, sinPhi));
+  const V3 sidePoint = Add3(Add3(Set3(d, light.end0), Scale3(Set3(d, light.axis), hn::Div(ux, share))),
+                            Scale3(radial, hn::Set(d, light.radius)));
+  const V us = hn::Min(hn::Div(hn::Sub(ux, share), hn::Set(d, 1 - light.sideShare)), hn::Set(d, OneMinusEpsilon));
+  const V z = hn::Sub(one, hn::Mul(hn::Set(d, 2.0f), us));
+  const V r = SafeSqrt(d, hn::Sub(one, hn::Mul(z, z)));
+  const V3 capNormal = Add3(Add3(Scale3(fx, hn::Mul(r, cosPhi)), Scale3(fy, hn::Mul(r, sinPhi))), Scale3(unit, z));
+  const V3 end = Select3(hn::Gt(Dot(capNormal, unit), hn::Zero(d)), Set3(d, light.end1), Set3(d, light.end0));
+  const V3 capPoint = Add3(end, Scale3(capNormal, hn::Set(d, light.radius)));
+  normal = Select3(onSide, radial, capNormal);
+  return Select3(onSide, sidePoint, capPoint);
+}
+
+// AreaLight::Intersect for a tube: the nearest entry of the ray into the capsule (its end spheres
+// and the cylinder between), and |cos| of the surface normal there with the ray.
+V IntersectCapsule(D d, const SamplingLight& light, V3 p, V3 wi, M& hit, V& cosHit) {
+  const V zero = hn::Zero(d), one = hn::Set(d, 1.0f), r2 = hn::Set(d, light.radius * light.radius);
+  const V big = hn::Set(d, 3.40282347e38f);
+  V best = big;
+  for (const float* centre : {light.end0, light.end1}) {
+    const V3 toCentre = Sub3(Set3(d, centre), p);
+    const V along = Dot(toCentre, wi);
+    const V miss2 = hn::Sub(Dot(toCentre, toCentre), hn::Mul(along, along));
+    const V h = SafeSqrt(d, hn::Sub(r2, miss2));
+    const V near = hn::Sub(along, h), far = hn::Add(along, h);
+    const V t = hn::IfThenElse(hn::Gt(near, zero), near, far);
+    best = hn::IfThenElse(hn::And(hn::And(hn::Le(miss2, r2), hn::Gt(t, zero)), hn::Lt(t, best)), t, best);
+  }
+  // The side: |(p + t wi - p0) x u| = r, between the ends.
+  const V3 unit = Set3(d, light.unit), fromEnd = Sub3(p, Set3(d, light.end0));
+  const V3 wp = Sub3(wi, Scale3(unit, Dot(wi, unit))), op = Sub3(fromEnd, Scale3(unit, Dot(fromEnd, unit)));
+  const V qa = Dot(wp, wp), qb = Dot(wp, op), qc = hn::Sub(Dot(op, op), r2);
+  const V disc = hn::Sub(hn::Mul(qb, qb), hn::Mul(qa, qc));
+  const V root = SafeSqrt(d, disc);
+  const auto solvable = hn::And(hn::Gt(qa, zero), hn::Ge(disc, zero));
+  const V length = hn::Set(d, light.length);
+  M sideFound = hn::Lt(one, zero);
+  V sideT = zero;
+  for (const bool first : {true, false}) {
+    const V t = hn::Div(first ? hn::Sub(hn::Neg(qb), root) : hn::Sub(root, qb), qa);
+    const V s = Dot(Add3(fromEnd, Scale3(wi, t)), unit);
+    const auto ok =
+        hn::AndNot(sideFound, hn::And(solvable, hn::And(hn::Gt(t, zero), hn::And(hn::Ge(s, zero), hn::Le(s, length)))));
+    sideT = hn::IfThenElse(ok, t, sideT);
+    sideFound = hn::Or(sideFound, ok);
+  }
+  best = hn::IfThenElse(hn::And(sideFound, hn::Lt(sideT, best)), sideT, best);
+  hit = hn::Lt(best, big);
+  // The normal at the hit: from the segment's nearest point.
+  const V3 axis = Set3(d, light.axis);
+  const V3 x = Add3(p, Scale3(wi, best));
+  const V along = Clamp(hn::Div(Dot(Sub3(x, Set3(d, light.end0)), axis), Dot(axis, axis)), zero, one);
+  const V3 radial = Sub3(x, Add3(Set3(d, light.end0), Scale3(axis, along)));
+  cosHit = hn::Div(hn::Abs(Dot(radial, wi)), Length(radial));
+  return best;
+}
+
 // AreaLight's disk sampling: the concentric map in the disk's frame.
 V3 SampleDiskByArea(D d, const SamplingLight& light, V ux, V uy) {
   V dx, dy;
@@ -498,9 +582,15 @@ void SampleBatch(const SamplingPoints& points, const SamplingLight& light, const
   const auto lightLanes = hn::Not(lobe);
   V3 lightWorld;
   V dist, dist2;
+  V3 tubeNormal{zero, zero, zero};  // a tube's surface normal at the light sample
   if (light.sphere) {
     lightWorld = SampleSphereCap(d, light, p, setup, i, ux, uy, dist);
     dist2 = hn::IfThenElseZero(hn::Gt(dist, zero), hn::Mul(dist, dist));
+  } else if (light.tube) {
+    const V3 toPoint = Sub3(SampleTubeByArea(d, light, ux, uy, tubeNormal), p);
+    dist2 = Dot(toPoint, toPoint);
+    dist = hn::Sqrt(dist2);
+    lightWorld = Scale3(toPoint, hn::Div(one, dist));
   } else {
     V3 point = p;
     if (!hn::AllFalse(d, hn::And(byArea, lightLanes)))
@@ -521,7 +611,8 @@ void SampleBatch(const SamplingPoints& points, const SamplingLight& light, const
     lightWorld = Scale3(toPoint, hn::Div(one, dist));
   }
   const V3 n = Set3(d, light.n);
-  const V cosLightSample = hn::Abs(Dot(n, lightWorld));
+  // (A tube's far half faces away: a sample there has cos <= 0 and is no sample.)
+  const V cosLightSample = light.tube ? hn::Neg(Dot(tubeNormal, lightWorld)) : hn::Abs(Dot(n, lightWorld));
   const V areaPdf = hn::Div(dist2, hn::Mul(hn::Set(d, light.area), cosLightSample));
   const V lightSamplePdf = hn::IfThenElse(byArea, areaPdf, hn::Div(one, solidAngle));
   const auto lightValid = hn::And(hn::And(hn::Gt(dist2, zero), hn::Gt(solidAngle, zero)),
@@ -531,11 +622,12 @@ void SampleBatch(const SamplingPoints& points, const SamplingLight& light, const
   const V3 wi = Select3(lobe, lobeWorld, lightWorld);
   M lobeHits = hn::Lt(one, zero);
   V tHit = zero;
+  V cosLightHit = hn::Abs(Dot(n, wi));
   if (!hn::AllFalse(d, lobe))
     tHit = light.sphere ? IntersectSphere(d, light, p, wi, lobeHits)
            : light.disk ? IntersectDisk(d, light, p, wi, lobeHits)
+           : light.tube ? IntersectCapsule(d, light, p, wi, lobeHits, cosLightHit)
                         : IntersectRectangle(d, light, p, wi, lobeHits);
-  const V cosLightHit = hn::Abs(Dot(n, wi));
   const V lobeLightPdf =
       hn::IfThenElse(byArea,
                      hn::IfThenElseZero(hn::Gt(cosLightHit, zero),
@@ -560,8 +652,8 @@ void SampleBatch(const SamplingPoints& points, const SamplingLight& light, const
 
   // Emission towards the point; f L cos / q where the sample reaches the light from above.
   V emitted[3];
-  // (A sphere emits outwards all over: a ray meets its outside first.)
-  const auto front = light.twoSided || light.sphere ? hn::Eq(zero, zero) : hn::Lt(Dot(n, wi), zero);
+  // (A sphere or tube emits outwards all over: a ray meets its outside first.)
+  const auto front = light.twoSided || light.sphere || light.tube ? hn::Eq(zero, zero) : hn::Lt(Dot(n, wi), zero);
   for (int c = 0; c < 3; ++c) emitted[c] = hn::IfThenElseZero(front, hn::Set(d, light.radiance[c]));
   const V maxEmitted = hn::Max(emitted[0], hn::Max(emitted[1], emitted[2]));
   const V3 ng{load(SamplingPoints::Ngx), load(SamplingPoints::Ngy), load(SamplingPoints::Ngz)};
@@ -704,6 +796,27 @@ SamplingLight::SamplingLight(const AreaLight& light) {
     }
     radius = light.Radius();
     area = light.Area();
+    planeTolerance = light.PlaneTolerance();
+    return;
+  }
+  if (light.Shape() == LightShape::Tube) {
+    tube = true;
+    const Vec3f a = light.End(1) - light.End(0);
+    length = Length(a);
+    const Vec3f u = a * (1 / length);
+    const Frame f = Frame::FromZ(u);
+    for (int c = 0; c < 3; ++c) {
+      end0[c] = light.End(0)[c];
+      end1[c] = light.End(1)[c];
+      axis[c] = a[c];
+      unit[c] = u[c];
+      frameX[c] = f.x[c];
+      frameY[c] = f.y[c];
+      radiance[c] = light.Radiance()[c];
+    }
+    radius = light.Radius();
+    area = light.Area();
+    sideShare = TwoPi * radius * length / area;
     planeTolerance = light.PlaneTolerance();
     return;
   }

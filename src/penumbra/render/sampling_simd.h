@@ -1,14 +1,14 @@
 #pragma once
 // ShadowRayMis::Sample (the paper's mixture, Heitz, Hill & McGuire 2018, section 5) over many
-// shading points at once, for one rectangular, spherical or disk light: Google Highway kernels for SSE4 / AVX2 /
+// shading points at once, for one light of any shape but a textured rectangle: Google Highway kernels for SSE4 / AVX2 /
 // AVX-512 (util/simd_isa.h picks one), lanes = pixels of a tile, masks instead of branches.
 //
 // Per lane, as the scalar reference: the probabilities P_diff, P_brdf from the analytic terms,
 // the strategy (lobe or light, then which lobe) from uStrategy, the direction (cosine lobe,
 // GGX visible normals, or the light: the spherical rectangle of Urena et al. 2013, area
-// sampling below SmallSolidAngle; a sphere uniformly in its cap; a disk by area), the mixture
-// density q(w) (for a lobe sample, the light's pdf through a ray-rectangle, -sphere or -disk
-// test), f L cos / q and the distance to the light.
+// sampling below SmallSolidAngle; a sphere uniformly in its cap; a disk or a tube by area), the
+// mixture density q(w) (for a lobe sample, the light's pdf through a ray-rectangle, -sphere, -disk
+// or -capsule test), f L cos / q and the distance to the light.
 //
 // The spherical rectangle in float (the scalar code needs double for it): the solid angle is the
 // sum of two triangles' tan(Omega / 2) = [a b c] / (|a||b||c| + (a.b)|c| + (b.c)|a| + (c.a)|b|)
@@ -33,7 +33,8 @@
 
 namespace penumbra {
 
-// A rectangular, spherical or disk light as the sampling kernel reads it (once per light and frame).
+// A light as the sampling kernel reads it (once per light and frame): a rectangle, sphere, disk
+// or tube.
 struct SamplingLight {
   float v[4][3] = {};                    // vertices, counter-clockwise about the normal
   float n[3] = {};                       // unit normal
@@ -49,16 +50,20 @@ struct SamplingLight {
   // its plane).
   bool sphere = false, disk = false;
   float centre[3] = {}, radius = 0, frameX[3] = {}, frameY[3] = {};
+  // A tube (AreaLight::SampleTube: uniform by area over the capsule, a sample on its far half is
+  // none): its ends, the axis p1 - p0, its unit vector (frameX, frameY about it), its length and
+  // the side's share of the area 2 pi r L / A.
+  bool tube = false;
+  float end0[3] = {}, end1[3] = {}, axis[3] = {}, unit[3] = {}, length = 0, sideShare = 0;
 
   explicit SamplingLight(const AreaLight& light);
   SamplingLight() = default;
 };
 
-// Whether the SIMD sampling kernel handles this light (untextured rectangles, spheres and disks;
-// tubes and textured rectangles stay scalar).
+// Whether the SIMD sampling kernel handles this light: every untextured rectangle, sphere, disk
+// and tube (other polygons and textured rectangles stay scalar).
 inline bool SimdSamplingSupports(const AreaLight& light) {
-  return (light.IsRectangle() && !light.Texture()) || light.Shape() == LightShape::Sphere ||
-         light.Shape() == LightShape::Disk;
+  return !light.Texture() && (light.Shape() != LightShape::Polygon || light.IsRectangle());
 }
 
 // The light-independent per-point inputs, SoA, padded like AnalyticPoints.
