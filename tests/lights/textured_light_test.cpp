@@ -61,7 +61,7 @@ TEST(LightTexture, MeansAreTheRadiancesIntegrals) {
   double cells = 0;
   for (int j = 0; j < 3; ++j)
     for (int i = 0; i < 3; ++i) {
-      const double mean = t->CellMean(i, j, 3, 3).x;
+      const double mean = t->CellMean(i, j).x;
       cells += mean / 9;
       // Against a Riemann sum of 300 x 300 points over the cell.
       double riemann = 0;
@@ -130,7 +130,7 @@ TEST(TexturedLight, OnlyRectanglesTakeATexture) {
   AreaLight disk = AreaLight::Disk({0, 1, 0}, {0, -1, 0}, 0.5f, Vec3f{1}, false);
   EXPECT_THROW(disk.SetTexture(WindowTexture()), std::invalid_argument);
   const AreaLight light = TexturedRectangle();
-  EXPECT_EQ(light.TextureCells().size(), size_t(TextureCellsPerSide * TextureCellsPerSide));
+  EXPECT_EQ(light.TextureCells().size(), size_t(LightTexture::CellsPerSide * LightTexture::CellsPerSide));
   EXPECT_NEAR(light.MeanRadiance().y, kScale.y * light.Texture()->Mean().y, 1e-6f);
   // The cells tile the light: their areas add up, their radiance is the scale times the means.
   float area = 0;

@@ -323,15 +323,14 @@ void AreaLight::SetTexture(std::shared_ptr<const LightTexture> texture) {
   texture_ = std::move(texture);
   cells_.reset();
   if (!texture_) return;
-  const int nu = std::min(TextureCellsPerSide, texture_->Width()),
-            nv = std::min(TextureCellsPerSide, texture_->Height());
+  const int nu = texture_->CellsU(), nv = texture_->CellsV();
   const Vec3f eu = (vertices_[1] - vertices_[0]) / float(nu), ev = (vertices_[3] - vertices_[0]) / float(nv);
   auto cells = std::make_shared<std::vector<AreaLight>>();
   for (int j = 0; j < nv; ++j)
     for (int i = 0; i < nu; ++i) {
       const Vec3f c = vertices_[0] + eu * float(i) + ev * float(j);
       cells->push_back(
-          AreaLight({c, c + eu, c + eu + ev, c + ev}, radiance_ * texture_->CellMean(i, j, nu, nv), twoSided_, name_));
+          AreaLight({c, c + eu, c + eu + ev, c + ev}, radiance_ * texture_->CellMean(i, j), twoSided_, name_));
     }
   cells_ = std::move(cells);
 }

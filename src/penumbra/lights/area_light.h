@@ -108,8 +108,6 @@ inline float ArcPush(float delta, float n) {
 // Below this solid angle, float spherical sampling loses accuracy (its area is a
 // difference of angles near pi); area sampling is then nearly as good and exact.
 inline constexpr float SmallSolidAngle = 1e-3f;
-// The cells of a textured rectangle per side (AreaLight::TextureCells).
-inline constexpr int TextureCellsPerSide = 3;
 
 struct LightSample {
   Vec3f point;     // on the light
@@ -141,7 +139,7 @@ class AreaLight {
   const std::shared_ptr<const LightTexture>& SharedTexture() const { return texture_; }
   // A textured rectangle's (u, v) of a point in its plane.
   Vec2f UvAt(Vec3f point) const;
-  // A textured rectangle's TextureCellsPerSide x TextureCellsPerSide cells (fewer for a texture
+  // A textured rectangle's cells (LightTexture::CellsPerSide a side, fewer for a texture
   // narrower than that), rectangles of uniform radiance: Radiance() times the texture's mean over
   // each. The analytic U of the light is the sum of theirs, exact for a texture constant over each
   // cell (docs/lights.md, "Textured quads"). Empty for other lights.

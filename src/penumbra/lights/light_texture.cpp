@@ -48,6 +48,10 @@ LightTexture::LightTexture(int width, int height, std::vector<Vec3f> texels)
   }
   const double count = double(width_) * double(height_);
   mean_ = {float(sum[0] / count), float(sum[1] / count), float(sum[2] / count)};
+  cellsU_ = std::min(CellsPerSide, width_);
+  cellsV_ = std::min(CellsPerSide, height_);
+  for (int j = 0; j < cellsV_; ++j)
+    for (int i = 0; i < cellsU_; ++i) cellMeans_.push_back(ComputeCellMean(i, j));
 
   // Sampling weights: each texel's 3x3 neighbourhood's largest luminance.
   const int w = width_, h = height_;
@@ -88,7 +92,8 @@ std::vector<float> PieceBounds(float lo, float hi, int size) {
 
 }  // namespace
 
-Vec3f LightTexture::CellMean(int i, int j, int nu, int nv) const {
+Vec3f LightTexture::ComputeCellMean(int i, int j) const {
+  const int nu = cellsU_, nv = cellsV_;
   // Between texel centres the radiance is bilinear (constant beyond the outer ones), so on each
   // piece its mean is its value at the piece's centre: the sum is exact.
   const std::vector<float> us = PieceBounds(float(i) / float(nu), float(i + 1) / float(nu), width_);
@@ -107,14 +112,15 @@ Vec3f LightTexture::CellMean(int i, int j, int nu, int nv) const {
 
 int LightTexture::TexelIndex(Vec2f uv) const {
   const int w = Width(), h = Height();
-  const int x = std::clamp(int(std::floor(uv.x * float(w))), 0, w - 1);
-  const int y = std::clamp(int(std::floor((1 - uv.y) * float(h))), 0, h - 1);
+  const float u = Clamp(uv.x, 0, 1), v = Clamp(uv.y, 0, 1);
+  const int x = std::clamp(int(std::floor(u * float(w))), 0, w - 1);
+  const int y = std::clamp(int(std::floor((1 - v) * float(h))), 0, h - 1);
   return y * w + x;
 }
 
 float LightTexture::Pdf(Vec2f uv) const {
-  if (!(uv.x >= 0 && uv.x <= 1 && uv.y >= 0 && uv.y <= 1)) return 0;
-  return density_[size_t(TexelIndex(uv))];
+  if (!std::isfinite(uv.x) || !std::isfinite(uv.y)) return 0;
+  return density_[size_t(TexelIndex(uv))];  // (TexelIndex clamps to the image)
 }
 
 Vec2f LightTexture::Sample(Vec2f u, float& pdf) const {

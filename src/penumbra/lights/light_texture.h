@@ -6,8 +6,8 @@
 //
 // Two views of the same image:
 // - Radiance: what the light emits, bilinear between texel centres, clamped at the edges. The
-//   reference, the shadow rays' U_N and S_N, the camera and the analytic U's cells (CellMean)
-//   see this.
+//   reference, the shadow rays' U_N and S_N, the camera and the analytic U's cells (CellMean: its
+//   mean over each) see this.
 // - Sample / Pdf: a point of the square in proportion to the luminance of each texel's 3x3
 //   neighbourhood's brightest texel (so that the density is positive wherever the bilinear
 //   radiance is), piecewise constant over the texels.
@@ -29,20 +29,29 @@ class LightTexture {
   // clamped edges keeps it).
   Vec3f Mean() const { return mean_; }
   Vec3f Radiance(Vec2f uv) const;
-  // The mean of Radiance over the cell [i / nu, (i + 1) / nu] x [j / nv, (j + 1) / nv] (exact:
-  // the bilinear pieces' centres weighted by their areas).
-  Vec3f CellMean(int i, int j, int nu, int nv) const;
+  // The analytic U's cells (AreaLight::TextureCells): CellsPerSide a side, fewer for a texture
+  // narrower than that, CellsU() x CellsV() in all.
+  static constexpr int CellsPerSide = 3;
+  int CellsU() const { return cellsU_; }
+  int CellsV() const { return cellsV_; }
+  // The mean of Radiance over cell (i, j), [i / CellsU, (i + 1) / CellsU] x [j / CellsV, ...]
+  // (computed once: the bilinear pieces' centres weighted by their areas, exact).
+  Vec3f CellMean(int i, int j) const { return cellMeans_[size_t(j) * size_t(cellsU_) + size_t(i)]; }
   // A point of the square and its density there (0 only where the whole image is black: then
   // the point is the centre).
   Vec2f Sample(Vec2f u, float& pdf) const;
+  // The density at uv, clamped to the square (a point on the light's edge may round outside).
   float Pdf(Vec2f uv) const;
 
  private:
   Vec3f At(int x, int y) const { return texels_[size_t(y) * size_t(width_) + size_t(x)]; }
   int TexelIndex(Vec2f uv) const;
+  Vec3f ComputeCellMean(int i, int j) const;
   int width_ = 0, height_ = 0;
   std::vector<Vec3f> texels_;  // rows from v = 1 (the image's top) down
   Vec3f mean_;
+  int cellsU_ = 0, cellsV_ = 0;
+  std::vector<Vec3f> cellMeans_;
   // The sampling weights' cumulative sums: over the rows (height + 1) and along each row
   // (height x (width + 1)), and each texel's density over the square.
   std::vector<float> rowCdf_, columnCdf_, density_;

@@ -455,10 +455,13 @@ V IntersectCapsule(D d, const SamplingLight& light, V3 p, V3 wi, M& hit, V& cosH
   const V zero = hn::Zero(d), one = hn::Set(d, 1.0f), r2 = hn::Set(d, light.radius * light.radius);
   const V big = hn::Set(d, 3.40282347e38f);
   V best = big;
+  // (Squared distances of closest approach as |a x w|^2 and |op - wp qb / qa|^2, not differences
+  // of squares: in float those cancel for a thin or far tube, which double hides in the scalar code.)
   for (const float* centre : {light.end0, light.end1}) {
     const V3 toCentre = Sub3(Set3(d, centre), p);
     const V along = Dot(toCentre, wi);
-    const V miss2 = hn::Sub(Dot(toCentre, toCentre), hn::Mul(along, along));
+    const V3 across = Cross(toCentre, wi);
+    const V miss2 = Dot(across, across);
     const V h = SafeSqrt(d, hn::Sub(r2, miss2));
     const V near = hn::Sub(along, h), far = hn::Add(along, h);
     const V t = hn::IfThenElse(hn::Gt(near, zero), near, far);
@@ -467,8 +470,9 @@ V IntersectCapsule(D d, const SamplingLight& light, V3 p, V3 wi, M& hit, V& cosH
   // The side: |(p + t wi - p0) x u| = r, between the ends.
   const V3 unit = Set3(d, light.unit), fromEnd = Sub3(p, Set3(d, light.end0));
   const V3 wp = Sub3(wi, Scale3(unit, Dot(wi, unit))), op = Sub3(fromEnd, Scale3(unit, Dot(fromEnd, unit)));
-  const V qa = Dot(wp, wp), qb = Dot(wp, op), qc = hn::Sub(Dot(op, op), r2);
-  const V disc = hn::Sub(hn::Mul(qb, qb), hn::Mul(qa, qc));
+  const V qa = Dot(wp, wp), qb = Dot(wp, op);
+  const V3 closest = Sub3(op, Scale3(wp, hn::Div(qb, qa)));
+  const V disc = hn::Mul(qa, hn::Sub(r2, Dot(closest, closest)));  // qb^2 - qa (|op|^2 - r^2)
   const V root = SafeSqrt(d, disc);
   const auto solvable = hn::And(hn::Gt(qa, zero), hn::Ge(disc, zero));
   const V length = hn::Set(d, light.length);
@@ -628,6 +632,8 @@ void SampleBatch(const SamplingPoints& points, const SamplingLight& light, const
            : light.disk ? IntersectDisk(d, light, p, wi, lobeHits)
            : light.tube ? IntersectCapsule(d, light, p, wi, lobeHits, cosLightHit)
                         : IntersectRectangle(d, light, p, wi, lobeHits);
+  // (AreaLight::Intersect meets a tube only from outside it, where it faces the point.)
+  if (light.tube) lobeHits = hn::And(lobeHits, hn::Gt(solidAngle, zero));
   const V lobeLightPdf =
       hn::IfThenElse(byArea,
                      hn::IfThenElseZero(hn::Gt(cosLightHit, zero),
