@@ -286,6 +286,13 @@ JSON_CASES = {
     "sixteen_gon": {"lights": [{"type": "polygon", "radiance": [1, 1, 1], "vertices": [
         [round(__import__("math").cos(a * 0.3927), 6), 2, round(-__import__("math").sin(a * 0.3927), 6)] for a in range(16)]}]},
     "mesh_gltf": {"mesh": "missing.gltf"},
+    "light_shapes": {"mesh": "mesh.obj", "lights": [
+        {"type": "quad", "corner": [-0.5, 1.5, -0.5], "edge_u": [1, 0, 0], "edge_v": [0, 0, 1], "radiance": [2, 2, 2],
+         "texture": "checker.png"},
+        {"type": "disk", "center": [0, 1.8, 0], "normal": [0, -1, 0], "radius": 0.3, "radiance": [4, 4, 4],
+         "two_sided": True},
+        {"type": "sphere", "center": [0.5, 1, 0], "radius": 0.2, "radiance": [8, 8, 8]},
+        {"type": "tube", "p0": [-0.5, 1.2, 0.5], "p1": [0.5, 1.2, 0.5], "radius": 0.05, "radiance": [9, 9, 9]}]},
 }
 
 
