@@ -140,6 +140,10 @@ TEST(TexturedLight, OnlyRectanglesTakeATexture) {
     power += cell.Radiance() * cell.Area();
   }
   EXPECT_NEAR(area, light.Area(), 1e-5f * light.Area());
+  // A hard shadow aims at the brightest cell: the window at the top right (u and v near 1).
+  const Vec2f aim = light.UvAt(light.PointSeenFrom({0, 0, 0}));
+  EXPECT_GT(aim.x, 2.0f / 3) << aim.x;
+  EXPECT_GT(aim.y, 2.0f / 3) << aim.y;
   EXPECT_NEAR(power.z / area, light.MeanRadiance().z, 1e-3f * light.MeanRadiance().z);
 }
 

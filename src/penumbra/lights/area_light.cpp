@@ -278,7 +278,7 @@ bool AreaLight::ReachesAbove(Vec3f p, Vec3f n) const {
 }
 
 Vec3f AreaLight::PointSeenFrom(Vec3f p) const {
-  if (Planar()) return centroid_;
+  if (Planar()) return cells_ ? brightestCell_ : centroid_;
   const Vec3f centre = shape_ == LightShape::Tube ? NearestOnSegment(p) : centroid_;
   return centre + Normalize(p - centre) * radius_;
 }
@@ -331,6 +331,12 @@ void AreaLight::SetTexture(std::shared_ptr<const LightTexture> texture) {
       const Vec3f c = vertices_[0] + eu * float(i) + ev * float(j);
       cells->push_back(
           AreaLight({c, c + eu, c + eu + ev, c + ev}, radiance_ * texture_->CellMean(i, j), twoSided_, name_));
+    }
+  float brightest = -1;
+  for (const AreaLight& cell : *cells)
+    if (Luminance(cell.Radiance()) > brightest) {
+      brightest = Luminance(cell.Radiance());
+      brightestCell_ = cell.Centroid();
     }
   cells_ = std::move(cells);
 }

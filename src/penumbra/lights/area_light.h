@@ -178,8 +178,9 @@ class AreaLight {
   // The area that a point light's estimate scales by cos(theta_l): a planar light's area, a
   // sphere's cross-section pi r^2 (which it shows from every side), a tube's seen side-on.
   float FacingArea() const { return facingArea_; }
-  // A point of the light that p sees when nothing is in the way: a planar light's centroid,
-  // the point of a sphere nearest to p (a hard shadow's target).
+  // A point of the light that p sees when nothing is in the way: a planar light's centroid (a
+  // textured one's brightest cell's, which is lit), the point of a sphere nearest to p (a hard
+  // shadow's target).
   Vec3f PointSeenFrom(Vec3f p) const;
   // Solid angle the polygon subtends at p.
   float SolidAngle(Vec3f p) const;
@@ -217,6 +218,7 @@ class AreaLight {
   float TexturedPDF(Vec3f wi, float distance, Vec3f point, float solidAngle) const;
   std::shared_ptr<const LightTexture> texture_;
   std::shared_ptr<const std::vector<AreaLight>> cells_;
+  Vec3f brightestCell_;  // the centroid of the cell of largest luminance
   std::vector<Vec3f> vertices_;
   LightShape shape_ = LightShape::Polygon;
   Vec3f normal_, radiance_, centroid_;
