@@ -87,12 +87,8 @@ void EveryIsa(benchmark::internal::Benchmark* b) {
 
 // U of one light at every surface, shaders (and their SoA form) built beforehand: the part of
 // the lighting pass's "analytic" phase that runs once per (pixel, light).
-void BM_AnalyticShadeIsa(benchmark::State& state) {
+void ShadeLight(benchmark::State& state, const AreaLight& light, SimdIsa isa) {
   auto& f = AnalyticFixture::Get();
-  const std::optional<SimdIsa> found = BenchmarkedIsa(state);
-  if (!found) return;
-  const SimdIsa isa = *found;
-  const AreaLight& light = f.scene.lights[0];
   std::vector<AnalyticShader> shaders;
   for (const SurfacePoint& s : f.surfaces) shaders.emplace_back(s);
   AnalyticPoints points;
@@ -114,7 +110,13 @@ void BM_AnalyticShadeIsa(benchmark::State& state) {
   state.counters["ns/eval"] =
       benchmark::Counter(double(f.surfaces.size()),
                          benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-  state.SetLabel(SimdIsaName(isa));
+}
+
+void BM_AnalyticShadeIsa(benchmark::State& state) {
+  const std::optional<SimdIsa> isa = BenchmarkedIsa(state);
+  if (!isa) return;
+  ShadeLight(state, AnalyticFixture::Get().scene.lights[0], *isa);
+  state.SetLabel(SimdIsaName(*isa));
 }
 
 BENCHMARK(BM_AnalyticShadeIsa)->Apply(EveryIsa);
@@ -160,9 +162,8 @@ BENCHMARK(BM_PointSetupIsa)->Apply(EveryIsa);
 // The lighting pass's sampling work per (pixel, light) at 1 spp on the scalar reference: the
 // light seen from the point (spherical rectangle), the MIS set-up and one sample with its pdfs
 // and BSDF value (the paper's lobes), U given.
-void BM_ShadowRaySampling(benchmark::State& state) {
+void SampleLightScalar(benchmark::State& state, const AreaLight& light) {
   auto& f = AnalyticFixture::Get();
-  const AreaLight& light = f.scene.lights[0];
   std::vector<AnalyticLightTerms> terms;
   std::vector<Bsdf> bsdfs;
   std::vector<Vec3f> woLocal;
@@ -187,6 +188,10 @@ void BM_ShadowRaySampling(benchmark::State& state) {
   state.counters["ns/eval"] =
       benchmark::Counter(double(f.surfaces.size()),
                          benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+void BM_ShadowRaySampling(benchmark::State& state) {
+  SampleLightScalar(state, AnalyticFixture::Get().scene.lights[0]);
   state.SetLabel("scalar");
 }
 
@@ -277,69 +282,22 @@ void EveryShape(benchmark::internal::Benchmark* b) {
 // U per (pixel, light) for each light type, on the scalar reference and on AVX-512 (as
 // BM_AnalyticShadeIsa).
 void BM_AnalyticShapeIsa(benchmark::State& state) {
-  auto& f = AnalyticFixture::Get();
-  const AreaLight& light = ShapeLights()[size_t(state.range(0))];
   const SimdIsa isa = SimdIsa(state.range(1));
   if (!IsSimdIsaSupported(isa)) {
     state.SkipWithError("ISA not supported by this CPU or build");
     return;
   }
-  std::vector<AnalyticShader> shaders;
-  for (const SurfacePoint& s : f.surfaces) shaders.emplace_back(s);
-  AnalyticPoints points;
-  points.Resize(shaders.size());
-  for (size_t i = 0; i < shaders.size(); ++i) points.Set(i, shaders[i]);
-  points.Pad();
-  const LightGeometry geometry(light);
-  AnalyticTermsSoA terms;
-  float sum = 0;
-  for (auto _ : state) {
-    if (isa == SimdIsa::Scalar) {
-      for (const AnalyticShader& shader : shaders) sum += shader.Shade(light).unshadowed.x;
-    } else {
-      ShadeAnalyticSimd(isa, points, geometry, terms);
-      sum += terms.unshadowed[0][0];
-    }
-    benchmark::DoNotOptimize(sum);
-  }
-  state.counters["ns/eval"] =
-      benchmark::Counter(double(f.surfaces.size()),
-                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  ShadeLight(state, ShapeLights()[size_t(state.range(0))], isa);
   state.SetLabel(std::string(ShapeNames[state.range(0)]) + ", " + SimdIsaName(isa));
 }
 
 BENCHMARK(BM_AnalyticShapeIsa)->Apply(EveryShape);
 
 // The sampling per (pixel, light) at 1 spp for each light type on the scalar path (as
-// BM_ShadowRaySampling), where the lighting pass samples every light but an untextured
-// rectangle (BM_ShadowRaySamplingIsa has the quad's SIMD kernel).
+// BM_ShadowRaySampling); the lighting pass samples all but textured rectangles by the SIMD
+// kernel (BM_ShadowRaySamplingIsa has the quad's).
 void BM_ShadowRaySamplingShape(benchmark::State& state) {
-  auto& f = AnalyticFixture::Get();
-  const AreaLight& light = ShapeLights()[size_t(state.range(0))];
-  std::vector<AnalyticLightTerms> terms;
-  std::vector<Bsdf> bsdfs;
-  std::vector<Vec3f> woLocal;
-  for (const SurfacePoint& s : f.surfaces) {
-    terms.push_back(AnalyticShader(s).Shade(light));
-    bsdfs.emplace_back(s.bsdf);
-    woLocal.push_back(s.shading.ToLocal(s.wo));
-  }
-  Rng rng(1);
-  float sum = 0;
-  for (auto _ : state) {
-    for (size_t i = 0; i < f.surfaces.size(); ++i) {
-      const SurfacePoint& s = f.surfaces[i];
-      const LightFromPoint view(light, s.position);
-      const ShadowRayMis mis(s, bsdfs[i], woLocal[i], light, view, terms[i]);
-      const float uStrategy = rng.Uniform();
-      const Vec2f u{rng.Uniform(), rng.Uniform()};
-      if (const auto sample = mis.Sample(uStrategy, u)) sum += sample->pdf;
-    }
-    benchmark::DoNotOptimize(sum);
-  }
-  state.counters["ns/eval"] =
-      benchmark::Counter(double(f.surfaces.size()),
-                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  SampleLightScalar(state, ShapeLights()[size_t(state.range(0))]);
   state.SetLabel(ShapeNames[state.range(0)]);
 }
 

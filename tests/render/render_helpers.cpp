@@ -7,8 +7,11 @@
 #include "penumbra/accel/embree_scene.h"
 #include "penumbra/math/constants.h"
 
+#include "penumbra/image/metrics.h"
 #include "penumbra/render/analytic.h"
 #include "penumbra/render/camera.h"
+#include "penumbra/render/frame.h"
+#include "penumbra/scene/light_surface.h"
 #include "penumbra/scene/loaders.h"
 #include "penumbra/scene/mesh_builder.h"
 
@@ -57,6 +60,36 @@ Scene GlossyFloorScene(bool occluder) {
   scene.cameras.push_back(camera);
   scene.ComputeBounds();
   return scene;
+}
+
+Scene FloorUnderLight(AreaLight light, float roughness, bool occluder) {
+  Scene scene = GlossyFloorScene(occluder);
+  Material& floor = scene.materials[0];
+  if (roughness < 0) {
+    floor = LambertMaterial(Vec3f(0.8f), "floor");
+  } else {
+    floor.baseColor = Vec3f(1);
+    floor.metallic = 1;
+    floor.roughness = roughness;
+  }
+  AddExplicitLight(scene, std::move(light), "test");
+  scene.ComputeBounds();
+  return scene;
+}
+
+Image RenderRatioFrame(const Scene& scene, int width, int height, int spp) {
+  EmbreeDevice device;
+  const EmbreeScene accel(device, scene);
+  RenderStats stats;
+  const GBuffer g = RenderGBuffer(scene, accel, SelectCamera(scene, -1), width, height, stats);
+  FrameOptions options;
+  options.lighting.spp = spp;
+  FrameRenderer renderer(options);
+  return renderer.Render(scene, accel, g, stats);
+}
+
+ImageComparison CompareImages(const Image& candidate, const Image& reference) {
+  return {MaskedMean(candidate, {}).y / MaskedMean(reference, {}).y, RelativeMse(candidate, reference, {})};
 }
 
 SurfacePoint BentSurface(Vec3f p, Vec3f ng, Vec3f wo, float bend, Rng& rng) {

@@ -26,6 +26,20 @@ void AddQuad(Scene& scene, std::vector<Vec3f> corners, uint32_t material, const 
 // ComputeBounds).
 Scene GlossyFloorScene(bool occluder);
 
+// GlossyFloorScene with its floor made Lambert 0.8 (roughness < 0) or a white GGX conductor of
+// that roughness, lit by 'light' (which is geometry too: AddExplicitLight).
+Scene FloorUnderLight(AreaLight light, float roughness, bool occluder);
+
+// What a user gets from --method ratio (denoised, edges antialiased), from the first camera.
+Image RenderRatioFrame(const Scene& scene, int width, int height, int spp);
+
+// A candidate image against a reference over all pixels: the ratio of their mean greens and
+// the relMSE.
+struct ImageComparison {
+  double meanRatio, relMse;
+};
+ImageComparison CompareImages(const Image& candidate, const Image& reference);
+
 // A direction uniform on the unit sphere.
 Vec3f UniformSphere(Rng& rng);
 

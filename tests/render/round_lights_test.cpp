@@ -28,31 +28,15 @@ const char* Name(Shape s) { return s == Shape::Disk ? "disk" : s == Shape::Spher
 // The disk faces down from 1.2 m (radius 0.35), the sphere floats at 1 m (radius 0.25), the
 // tube (radius 0.08) lies across at 1 m: all above the floating square of
 // GlossyFloorScene(true) (y = 0.6), which shadows the floor.
-void AddLight(Scene& scene, Shape shape) {
+AreaLight ShapeLight(Shape shape) {
   if (shape == Shape::Disk)
-    AddExplicitLight(scene, AreaLight::Disk({0.1f, 1.2f, 0}, {0.2f, -1, 0}, 0.35f, Vec3f{5, 4.5f, 4}, false, "disk"),
-                     "test");
-  else if (shape == Shape::Sphere)
-    AddExplicitLight(scene, AreaLight::Sphere({0.1f, 1.0f, 0}, 0.25f, Vec3f{8, 7, 6}, "sphere"), "test");
-  else
-    AddExplicitLight(scene, AreaLight::Tube({-0.5f, 1.0f, -0.2f}, {0.6f, 1.1f, 0.2f}, 0.08f, Vec3f{12, 11, 10}, "tube"),
-                     "test");
-  scene.ComputeBounds();
+    return AreaLight::Disk({0.1f, 1.2f, 0}, {0.2f, -1, 0}, 0.35f, Vec3f{5, 4.5f, 4}, false, "disk");
+  if (shape == Shape::Sphere) return AreaLight::Sphere({0.1f, 1.0f, 0}, 0.25f, Vec3f{8, 7, 6}, "sphere");
+  return AreaLight::Tube({-0.5f, 1.0f, -0.2f}, {0.6f, 1.1f, 0.2f}, 0.08f, Vec3f{12, 11, 10}, "tube");
 }
 
-// GlossyFloorScene with its floor made Lambert (roughness < 0) or a white GGX conductor.
 Scene FloorScene(Shape shape, float roughness, bool occluder) {
-  Scene scene = test::GlossyFloorScene(occluder);
-  Material& floor = scene.materials[0];
-  if (roughness < 0) {
-    floor = test::LambertMaterial(Vec3f(0.8f), "floor");
-  } else {
-    floor.baseColor = Vec3f(1);
-    floor.metallic = 1;
-    floor.roughness = roughness;
-  }
-  AddLight(scene, shape);
-  return scene;
+  return test::FloorUnderLight(ShapeLight(shape), roughness, occluder);
 }
 
 // A white Lambert floor seen straight down through the centre pixel, the light's centre h above
@@ -89,13 +73,8 @@ TEST(RoundLights, LambertFloorMatchesTheClosedForms) {
   }
 }
 
-struct Comparison {
-  double meanRatio, relMse;
-};
-
-Comparison Compare(const Image& candidate, const Image& reference) {
-  return {MaskedMean(candidate, {}).y / MaskedMean(reference, {}).y, RelativeMse(candidate, reference, {})};
-}
+using test::CompareImages;
+using test::RenderRatioFrame;
 
 // The bounds: analytic within 1 % of Monte Carlo on Lambert, 2 % on GGX at roughness 0.4
 // (and the quads' whole-image goal of 0.5 %, docs/ltc.md, where the LTC allows it).
@@ -109,7 +88,7 @@ TEST(RoundLights, AnalyticMatchesTheUnshadowedReference) {
       options.spp = 512;
       options.pixelCenter = true;
       options.shadows = false;
-      const Comparison c = Compare(analytic, test::RenderReferenceImage(scene, w, h, options));
+      const test::ImageComparison c = CompareImages(analytic, test::RenderReferenceImage(scene, w, h, options));
       std::printf("[ figures  ] %s over %s floor %.2f: analytic / reference mean %.4f, relMSE %.2g\n", Name(shape),
                   roughness < 0 ? "a Lambert" : "a GGX", roughness, c.meanRatio, c.relMse);
       EXPECT_NEAR(c.meanRatio, 1, roughness < 0 ? 0.003 : 0.02) << Name(shape) << " " << roughness;
@@ -122,17 +101,6 @@ TEST(RoundLights, AnalyticMatchesTheUnshadowedReference) {
 // 2 % in the mean and relMSE <= 5e-3 (the check), and at 16 spp the error is below that
 // of 1 and 4 spp. (Edge pixels on a light's silhouette carry a floor of sub-sample noise: the
 // analytic frame alone is 1-2e-3 from the truth on the tube.)
-Image RenderRatioFrame(const Scene& scene, int w, int h, int spp) {
-  EmbreeDevice device;
-  const EmbreeScene accel(device, scene);
-  RenderStats stats;
-  const GBuffer g = RenderGBuffer(scene, accel, SelectCamera(scene, -1), w, h, stats);
-  FrameOptions options;
-  options.lighting.spp = spp;
-  FrameRenderer renderer(options);
-  return renderer.Render(scene, accel, g, stats);
-}
-
 TEST(RoundLights, RatioConvergesToTheShadowedReference) {
   const int w = 64, h = 48;
   for (const Shape shape : {Shape::Disk, Shape::Sphere, Shape::Tube})
@@ -143,7 +111,7 @@ TEST(RoundLights, RatioConvergesToTheShadowedReference) {
       const Image truth = test::RenderReferenceImage(scene, w, h, options);
       double worst = 0;
       for (const int spp : {1, 4, 16}) {
-        const Comparison c = Compare(RenderRatioFrame(scene, w, h, spp), truth);
+        const test::ImageComparison c = CompareImages(RenderRatioFrame(scene, w, h, spp), truth);
         std::printf("[ figures  ] %s over %s floor, ratio at %2d spp: mean %.4f, relMSE %.2g\n", Name(shape),
                     roughness < 0 ? "a Lambert" : "a GGX 0.4", spp, c.meanRatio, c.relMse);
         if (spp == 4) {

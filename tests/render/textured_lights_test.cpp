@@ -44,7 +44,7 @@ std::shared_ptr<const LightTexture> PatternTexture() {
 }
 
 // A rectangle facing down from 1.2 m (0.8 x 0.5 m), u along +x and v along +z, above the
-// floating square of GlossyFloorScene(true).
+// floating square of GlossyFloorUnderLight(true).
 AreaLight TexturedQuad(std::shared_ptr<const LightTexture> texture, Vec3f radiance = Vec3f{3}) {
   const Vec3f corner{-0.3f, 1.2f, -0.25f}, eu{0.8f, 0, 0}, ev{0, 0, 0.5f};
   AreaLight light({corner, corner + eu, corner + eu + ev, corner + ev}, radiance, false, "textured");
@@ -52,39 +52,10 @@ AreaLight TexturedQuad(std::shared_ptr<const LightTexture> texture, Vec3f radian
   return light;
 }
 
-Scene FloorScene(AreaLight light, float roughness, bool occluder) {
-  Scene scene = test::GlossyFloorScene(occluder);
-  Material& floor = scene.materials[0];
-  if (roughness < 0) {
-    floor = test::LambertMaterial(Vec3f(0.8f), "floor");
-  } else {
-    floor.baseColor = Vec3f(1);
-    floor.metallic = 1;
-    floor.roughness = roughness;
-  }
-  AddExplicitLight(scene, std::move(light), "test");
-  scene.ComputeBounds();
-  return scene;
-}
-
-struct Comparison {
-  double meanRatio, relMse;
-};
-
-Comparison Compare(const Image& candidate, const Image& reference) {
-  return {MaskedMean(candidate, {}).y / MaskedMean(reference, {}).y, RelativeMse(candidate, reference, {})};
-}
-
-Image RenderRatioFrame(const Scene& scene, int w, int h, int spp) {
-  EmbreeDevice device;
-  const EmbreeScene accel(device, scene);
-  RenderStats stats;
-  const GBuffer g = RenderGBuffer(scene, accel, SelectCamera(scene, -1), w, h, stats);
-  FrameOptions options;
-  options.lighting.spp = spp;
-  FrameRenderer renderer(options);
-  return renderer.Render(scene, accel, g, stats);
-}
+using test::CompareImages;
+using test::FloorUnderLight;
+using test::ImageComparison;
+using test::RenderRatioFrame;
 
 double MaxRelativeDifference(const Image& a, const Image& b) {
   double worst = 0;
@@ -102,17 +73,18 @@ TEST(TexturedLights, ConstantTextureIsTheUntexturedLight) {
   const Vec3f colour{0.5f, 0.75f, 1.25f}, radiance{2, 3, 4};
   const auto constant = MakeTexture(5, 3, [&](int, int) { return colour; });
   for (const float roughness : {-1.0f, 0.4f}) {
-    const Scene textured = FloorScene(TexturedQuad(constant, radiance), roughness, true);
+    const Scene textured = FloorUnderLight(TexturedQuad(constant, radiance), roughness, true);
     AreaLight plain = TexturedQuad(nullptr, radiance * colour);
-    const Scene untextured = FloorScene(plain, roughness, true);
+    const Scene untextured = FloorUnderLight(plain, roughness, true);
     const double analytic = MaxRelativeDifference(test::RenderAnalyticImage(textured, 48, 32),
                                                   test::RenderAnalyticImage(untextured, 48, 32));
     EXPECT_LT(analytic, 3e-4) << roughness;
     ReferenceOptions options;
     options.spp = 1024;
-    const Comparison reference = Compare(test::RenderReferenceImage(textured, 48, 32, options),
-                                         test::RenderReferenceImage(untextured, 48, 32, options));
-    const Comparison ratio = Compare(RenderRatioFrame(textured, 48, 32, 16), RenderRatioFrame(untextured, 48, 32, 16));
+    const ImageComparison reference = CompareImages(test::RenderReferenceImage(textured, 48, 32, options),
+                                                    test::RenderReferenceImage(untextured, 48, 32, options));
+    const ImageComparison ratio =
+        CompareImages(RenderRatioFrame(textured, 48, 32, 16), RenderRatioFrame(untextured, 48, 32, 16));
     std::printf(
         "[ figures  ] constant texture vs untextured, floor %.1f: analytic max diff %.2g, reference mean %.4f relMSE "
         "%.2g, ratio 16 spp mean %.4f relMSE %.2g\n",
@@ -169,13 +141,13 @@ TEST(TexturedLights, HalfBlackTextureGivesHalf) {
 TEST(TexturedLights, AnalyticMatchesTheUnshadowedReference) {
   const int w = 96, h = 64;
   for (const float roughness : {-1.0f, 0.25f, 0.4f, 0.6f}) {
-    const Scene scene = FloorScene(TexturedQuad(PatternTexture()), roughness, false);
+    const Scene scene = FloorUnderLight(TexturedQuad(PatternTexture()), roughness, false);
     ReferenceOptions options;
     options.spp = 512;
     options.pixelCenter = true;
     options.shadows = false;
-    const Comparison c =
-        Compare(test::RenderAnalyticImage(scene, w, h), test::RenderReferenceImage(scene, w, h, options));
+    const ImageComparison c =
+        CompareImages(test::RenderAnalyticImage(scene, w, h), test::RenderReferenceImage(scene, w, h, options));
     std::printf("[ figures  ] textured quad over %s floor %.2f: analytic / reference mean %.4f, relMSE %.2g\n",
                 roughness < 0 ? "a Lambert" : "a GGX", roughness, c.meanRatio, c.relMse);
     EXPECT_NEAR(c.meanRatio, 1, roughness < 0 ? 0.01 : 0.02) << roughness;
@@ -188,13 +160,13 @@ TEST(TexturedLights, AnalyticMatchesTheUnshadowedReference) {
 TEST(TexturedLights, RatioConvergesToTheShadowedReference) {
   const int w = 64, h = 48;
   for (const float roughness : {-1.0f, 0.4f}) {
-    const Scene scene = FloorScene(TexturedQuad(PatternTexture()), roughness, true);
+    const Scene scene = FloorUnderLight(TexturedQuad(PatternTexture()), roughness, true);
     ReferenceOptions options;
     options.spp = 2048;
     const Image truth = test::RenderReferenceImage(scene, w, h, options);
     double worst = 0;
     for (const int spp : {1, 4, 16}) {
-      const Comparison c = Compare(RenderRatioFrame(scene, w, h, spp), truth);
+      const ImageComparison c = CompareImages(RenderRatioFrame(scene, w, h, spp), truth);
       std::printf("[ figures  ] textured quad over %s floor, ratio at %2d spp: mean %.4f, relMSE %.2g\n",
                   roughness < 0 ? "a Lambert" : "a GGX 0.4", spp, c.meanRatio, c.relMse);
       if (spp == 4) {
