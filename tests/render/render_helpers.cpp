@@ -62,6 +62,20 @@ Scene GlossyFloorScene(bool occluder) {
   return scene;
 }
 
+Scene WhiteFloorSeenFromAbove(float yfov) {
+  Scene scene;
+  scene.materials.push_back(LambertMaterial(Vec3f(1), "floor"));
+  AddQuad(scene, {{-3, 0, -3}, {-3, 0, 3}, {3, 0, 3}, {3, 0, -3}}, 0, "floor");
+  Camera camera;
+  camera.position = {0, 0.5f, 0};
+  camera.forward = {0, -1, 0};
+  camera.right = {1, 0, 0};
+  camera.up = Cross(camera.right, camera.forward);
+  camera.yfov = yfov;
+  scene.cameras.push_back(camera);
+  return scene;
+}
+
 Scene FloorUnderLight(AreaLight light, float roughness, bool occluder) {
   Scene scene = GlossyFloorScene(occluder);
   Material& floor = scene.materials[0];

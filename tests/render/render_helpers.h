@@ -26,6 +26,11 @@ void AddQuad(Scene& scene, std::vector<Vec3f> corners, uint32_t material, const 
 // ComputeBounds).
 Scene GlossyFloorScene(bool occluder);
 
+// A white Lambert floor (y = 0, 6 x 6 m) seen straight down from 0.5 m above the origin with a
+// field of view of yfov: the closed-form tests read its centre pixels. No lights (add them,
+// then ComputeBounds).
+Scene WhiteFloorSeenFromAbove(float yfov);
+
 // GlossyFloorScene with its floor made Lambert 0.8 (roughness < 0) or a white GGX conductor of
 // that roughness, lit by 'light' (which is geometry too: AddExplicitLight).
 Scene FloorUnderLight(AreaLight light, float roughness, bool occluder);

@@ -43,20 +43,11 @@ Scene FloorScene(Shape shape, float roughness, bool occluder) {
 // it: L r^2 / h^2 under a sphere, L R^2 / (R^2 + h^2) under a disk facing down.
 TEST(RoundLights, LambertFloorMatchesTheClosedForms) {
   for (const Shape shape : {Shape::Disk, Shape::Sphere}) {
-    Scene scene;
-    scene.materials.push_back(test::LambertMaterial(Vec3f(1), "floor"));
-    test::AddQuad(scene, {{-3, 0, -3}, {-3, 0, 3}, {3, 0, 3}, {3, 0, -3}}, 0, "floor");
+    Scene scene = test::WhiteFloorSeenFromAbove(0.2f);
     const float h = 1.5f, r = 0.4f, radiance = 2;
     if (shape == Shape::Disk)
       AddExplicitLight(scene, AreaLight::Disk({0, h, 0}, {0, -1, 0}, r, Vec3f(radiance), false, "disk"), "test");
     else AddExplicitLight(scene, AreaLight::Sphere({0, h, 0}, r, Vec3f(radiance), "sphere"), "test");
-    Camera camera;
-    camera.position = {0, 0.5f, 0};
-    camera.forward = {0, -1, 0};
-    camera.right = {1, 0, 0};
-    camera.up = Cross(camera.right, camera.forward);
-    camera.yfov = 0.2f;
-    scene.cameras.push_back(camera);
     scene.ComputeBounds();
     const double exact = shape == Shape::Disk ? radiance * r * r / (r * r + h * h) : radiance * r * r / (h * h);
     const Image analytic = test::RenderAnalyticImage(scene, 5, 5);

@@ -98,21 +98,12 @@ TEST(TexturedLights, ConstantTextureIsTheUntexturedLight) {
 // half: by symmetry exactly half of the untextured light's irradiance, in U and in the reference.
 TEST(TexturedLights, HalfBlackTextureGivesHalf) {
   for (const bool vertical : {false, true}) {
-    Scene scene;
-    scene.materials.push_back(test::LambertMaterial(Vec3f(1), "floor"));
-    test::AddQuad(scene, {{-3, 0, -3}, {-3, 0, 3}, {3, 0, 3}, {3, 0, -3}}, 0, "floor");
+    Scene scene = test::WhiteFloorSeenFromAbove(0.05f);
     const float h = 1.0f, a = 0.5f, radiance = 2;
     const Vec3f corner{-a, h, -a}, eu{2 * a, 0, 0}, ev{0, 0, 2 * a};
     AreaLight light({corner, corner + eu, corner + eu + ev, corner + ev}, Vec3f(radiance), false, "half");
     light.SetTexture(MakeTexture(8, 8, [&](int x, int y) { return Vec3f((vertical ? y : x) < 4 ? 0.0f : 1.0f); }));
     AddExplicitLight(scene, std::move(light), "test");
-    Camera camera;
-    camera.position = {0, 0.5f, 0};
-    camera.forward = {0, -1, 0};
-    camera.right = {1, 0, 0};
-    camera.up = Cross(camera.right, camera.forward);
-    camera.yfov = 0.05f;
-    scene.cameras.push_back(camera);
     scene.ComputeBounds();
     // The form factor of a square of side 2a centred h above the point, halved.
     const double x = a / std::sqrt(a * a + h * h);
