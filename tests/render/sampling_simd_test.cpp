@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -160,6 +161,22 @@ std::vector<Case> Cases() {
                              AreaLight::Tube({2, -1, 0}, {2, 1, 0.3f}, 0.2f, Vec3f{1}),
                              AreaLight::Tube({-3, 5, 8}, {3, 5, 8}, 2e-3f, Vec3f{5})},
                             UpperHemisphere));
+  // Textured rectangles: a bright window in a dark, partly black panel, overhead, crossing the
+  // horizon (two-sided), small enough for area sampling, and grazing.
+  auto textured = [](AreaLight light) {
+    std::vector<Vec3f> texels;
+    for (int y = 0; y < 6; ++y)
+      for (int x = 0; x < 10; ++x)
+        texels.push_back(x < 2 ? Vec3f{0} : x > 6 && y < 2 ? Vec3f{6, 5, 4} : Vec3f{0.1f, 0.2f, 0.3f});
+    light.SetTexture(std::make_shared<const LightTexture>(10, 6, std::move(texels)));
+    return light;
+  };
+  cases.push_back(PlaneCase("textured",
+                            {textured(Rectangle({0, 0, 1.5f}, down, 0.8f, 0.5f)),
+                             textured(Rectangle({1.5f, 0, 0.2f}, {-1, 0, 0.1f}, 0.6f, 0.4f, true, 0.4f)),
+                             textured(Rectangle({0, 0, 10}, down, 5e-3f, 5e-3f)),
+                             textured(Rectangle({3, 0, 0.3f}, {-1, 0, -0.2f}, 0.5f, 0.3f))},
+                            UpperHemisphere));
   return cases;
 }
 
@@ -181,6 +198,14 @@ float TubeAreaPdf(const AreaLight& tube, Vec3f p, Vec3f wi, float distance) {
   const float cosLight = std::abs(Dot(radial, wi)) / Length(radial);
   const float rebuilt = 1.2e-7f * (Length(p) + distance) / (tube.Radius() * cosLight);
   return rebuilt > 1e-5f ? NAN : distance * distance / (tube.Area() * cosLight);
+}
+
+// Whether 'point' lies within 1e-3 texel of an edge between a textured rectangle's texels.
+bool NearTexelEdge(const AreaLight& light, Vec3f point) {
+  if (!light.Texture()) return false;
+  const Vec2f uv = light.UvAt(point);
+  auto near = [](float x) { return std::abs(x - std::round(x)) < 1e-3f; };
+  return near(uv.x * float(light.Texture()->Width())) || near(uv.y * float(light.Texture()->Height()));
 }
 
 struct Inputs {
@@ -287,23 +312,31 @@ TEST(SamplingSimd, EveryIsaMatchesTheScalarMixtureLaneByLane) {
             // The light's density of the kernel's own sample: by area (dist^2 / (A cos)) or 1 / S;
             // a tube's by area with its surface normal at the kernel's point (re-intersecting
             // would move the point where the density diverges, at the silhouette).
-            const float qLight =
-                light.Shape() == LightShape::Tube ? TubeAreaPdf(light, s.position, wi, out.distance[i])
-                : setup[SamplingSetup::AreaSampling][i] > 0
-                    ? out.distance[i] * out.distance[i] / (light.Area() * std::abs(Dot(light.Normal(), wi)))
-                    : 1 / view.SolidAngle();
+            const float perArea =
+                out.distance[i] * out.distance[i] / (light.Area() * std::abs(Dot(light.Normal(), wi)));
+            float qLight = light.Shape() == LightShape::Tube ? TubeAreaPdf(light, s.position, wi, out.distance[i])
+                           : setup[SamplingSetup::AreaSampling][i] > 0 ? perArea
+                                                                       : 1 / view.SolidAngle();
+            // A textured rectangle's mixture (AreaLight::TexturedPDF) at the kernel's point.
+            const Vec3f point = s.position + wi * out.distance[i];
+            if (light.Texture()) qLight = 0.5f * qLight + 0.5f * light.Texture()->Pdf(light.UvAt(point)) * perArea;
             const float lobeP = mis.LobeProbability();
             const float qAt = lightSample ? (1 - lobeP) * qLight + lobeP * mis.LobePDF(wl) : mis.PDF(wi);
             const double pdfSame = RelativeDifference(out.pdf[i], qAt);
-            const Vec3f valueAt = bsdf.Eval(in.woLocal[i], wl) * light.EmittedFrom(Vec3f{0}, wi) * (wl.z / qAt);
+            const Vec3f valueAt = bsdf.Eval(in.woLocal[i], wl) * light.EmittedFrom(point, wi) * (wl.z / qAt);
             const double valueSame = RelativeDifference(Luminance(value), Luminance(valueAt));
             if (std::isfinite(qLight)) {
               note(worst.pdfSame, pdfSame, worst.pdfSameAt);
               note(worst.valueSame, valueSame, worst.valueSameAt);
             }
             note(worst.direction, angle, worst.directionAt);
-            note(worst.pdf, pdf, worst.pdfAt);
-            note(worst.value, v, worst.valueAt);
+            // A textured rectangle's density is piecewise constant over its texels: where the
+            // kernel's point and the scalar's (1e-6 apart) straddle a texel's edge, they differ by
+            // the jump.
+            if (!NearTexelEdge(light, point)) {
+              note(worst.pdf, pdf, worst.pdfAt);
+              note(worst.value, v, worst.valueAt);
+            }
             note(worst.distance, dist, worst.distanceAt);
           }
           first = std::move(out);

@@ -609,6 +609,12 @@ void SampleBatch(const SamplingPoints& points, const SamplingLight& light, const
                      hn::LoadU(d, out.doublePoint[2].data() + i)};
       point = Select3(doubled, exact, point);
     }
+    if (light.texture) {
+      const auto textured = hn::Gt(hn::LoadU(d, out.fromTexture.data() + i), zero);
+      const V3 drawn{hn::LoadU(d, out.texturePoint[0].data() + i), hn::LoadU(d, out.texturePoint[1].data() + i),
+                     hn::LoadU(d, out.texturePoint[2].data() + i)};
+      point = Select3(textured, drawn, point);
+    }
     const V3 toPoint = Sub3(point, p);
     dist2 = Dot(toPoint, toPoint);
     dist = hn::Sqrt(dist2);
@@ -860,6 +866,7 @@ SamplingLight::SamplingLight(const AreaLight& light) {
   planeTolerance = light.PlaneTolerance();
   twoSided = light.TwoSided();
   for (int c = 0; c < 3; ++c) radiance[c] = light.Radiance()[c];
+  texture = light.Texture();
 }
 
 void SamplingPoints::Resize(size_t n) {
@@ -910,6 +917,67 @@ void SamplingResults::Resize(size_t padded) {
                   &doublePoint[2]})
     v->resize(padded);
 }
+
+namespace {
+
+Vec3f Vec3Of(const float* v) { return {v[0], v[1], v[2]}; }
+
+// A textured rectangle's light lanes, before the kernel: u0 < 1/2 picks the rectangle's own
+// strategy (u0 doubled for it), the rest the texture's, whose point is drawn here (the shading
+// point itself where the texture is black all over: no sample).
+void DrawTextureLanes(const SamplingPoints& points, const SamplingLight& light, const SamplingSetup& setup,
+                      const SamplingNumbers& numbers, SamplingResults& out) {
+  const size_t padded = numbers.u0.size();
+  out.textureNumbers = numbers;
+  out.fromTexture.assign(padded, 0.0f);
+  for (auto& c : out.texturePoint) c.resize(padded);
+  const Vec3f v0 = Vec3Of(light.v[0]), edgeU = Vec3Of(light.v[1]) - v0, edgeV = Vec3Of(light.v[3]) - v0;
+  for (size_t i = 0; i < points.count; ++i) {
+    if (numbers.strategy[i] < setup[SamplingSetup::LobeProbability][i]) continue;  // a lobe sample
+    const float ux = numbers.u0[i];
+    const bool byTexture = ux >= 0.5f;
+    out.textureNumbers.u0[i] = std::min(byTexture ? 2 * ux - 1 : 2 * ux, OneMinusEpsilon);
+    if (!byTexture) continue;
+    float density;
+    const Vec2f uv = light.texture->Sample({out.textureNumbers.u0[i], numbers.u1[i]}, density);
+    const Vec3f p{points[SamplingPoints::Px][i], points[SamplingPoints::Py][i], points[SamplingPoints::Pz][i]};
+    const Vec3f point = density > 0 ? v0 + edgeU * uv.x + edgeV * uv.y : p;
+    out.fromTexture[i] = 1;
+    for (int c = 0; c < 3; ++c) out.texturePoint[c][i] = point[c];
+  }
+}
+
+// After the kernel: each lane that reaches the light gets the texture's radiance where it does,
+// and the mixture's density, q = q_kernel + (1 - P_brdf) (p_tex d^2 / (A cos) - q_own) / 2
+// (AreaLight::TexturedPDF; the kernel weighed the light by its own strategy's q_own alone).
+void WeighTextureLanes(const SamplingPoints& points, const SamplingLight& light, const SamplingSetup& setup,
+                       SamplingResults& out) {
+  const Vec3f v0 = Vec3Of(light.v[0]), edgeU = Vec3Of(light.v[1]) - v0, edgeV = Vec3Of(light.v[3]) - v0;
+  const Vec3f n = Vec3Of(light.n);
+  for (size_t i = 0; i < points.count; ++i) {
+    if (!(out.hit[i] > 0)) continue;
+    const Vec3f p{points[SamplingPoints::Px][i], points[SamplingPoints::Py][i], points[SamplingPoints::Pz][i]};
+    const Vec3f wi{out.wx[i], out.wy[i], out.wz[i]};
+    const float distance = out.distance[i];
+    const Vec3f d = p + wi * distance - v0;
+    const Vec2f uv{Dot(d, edgeU) / LengthSquared(edgeU), Dot(d, edgeV) / LengthSquared(edgeV)};
+    const float perArea = distance * distance / (light.area * std::abs(Dot(n, wi)));
+    const float own = setup[SamplingSetup::AreaSampling][i] > 0 ? perArea : 1 / setup[SamplingSetup::SolidAngle][i];
+    const float q = out.pdf[i] + setup[SamplingSetup::LightWeight][i] * 0.5f * (light.texture->Pdf(uv) * perArea - own);
+    const Vec3f radiance = light.texture->Radiance(uv);
+    float* value[3] = {&out.valueR[i], &out.valueG[i], &out.valueB[i]};
+    if (!(MaxComponent(radiance) > 0) || !(q > 0) || !std::isfinite(q)) {
+      out.hit[i] = 0;
+      for (float* v : value) *v = 0;
+      continue;
+    }
+    const float scale = out.pdf[i] / q;
+    for (int c = 0; c < 3; ++c) *value[c] *= radiance[c] * scale;
+    out.pdf[i] = q;
+  }
+}
+
+}  // namespace
 
 namespace {
 
@@ -998,20 +1066,22 @@ void SampleShadowRaysSimd(SimdIsa isa, const SamplingPoints& points, const Sampl
                           const SamplingSetup& setup, const SamplingNumbers& numbers, SamplingResults& out) {
   out.Resize(PaddedSimdCount(points.count));
   if (points.count == 0) return;
-  SampleGrazingLanes(points, setup, numbers, out);
+  if (light.texture) DrawTextureLanes(points, light, setup, numbers, out);
+  const SamplingNumbers& used = light.texture ? out.textureNumbers : numbers;
+  SampleGrazingLanes(points, setup, used, out);
   switch (Runnable(isa)) {
 #if HWY_TARGETS & HWY_AVX3
-    case SimdIsa::Avx512: return N_AVX3::SampleShadowRays(points, light, setup, numbers, out);
+    case SimdIsa::Avx512: N_AVX3::SampleShadowRays(points, light, setup, used, out); break;
 #endif
 #if HWY_TARGETS & HWY_AVX2
-    case SimdIsa::Avx2: return N_AVX2::SampleShadowRays(points, light, setup, numbers, out);
+    case SimdIsa::Avx2: N_AVX2::SampleShadowRays(points, light, setup, used, out); break;
 #endif
 #if HWY_TARGETS & HWY_SSE4
-    case SimdIsa::Sse4: return N_SSE4::SampleShadowRays(points, light, setup, numbers, out);
+    case SimdIsa::Sse4: N_SSE4::SampleShadowRays(points, light, setup, used, out); break;
 #endif
-    default: break;
+    default: HWY_STATIC_DISPATCH(SampleShadowRays)(points, light, setup, used, out);
   }
-  HWY_STATIC_DISPATCH(SampleShadowRays)(points, light, setup, numbers, out);
+  if (light.texture) WeighTextureLanes(points, light, setup, out);
 }
 
 void ShadowRayEndsSimd(SimdIsa isa, const SurfacePoints& points, const SamplingResults& samples, ShadowRayEnds& out) {

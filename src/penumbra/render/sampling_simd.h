@@ -1,7 +1,7 @@
 #pragma once
 // ShadowRayMis::Sample (the paper's mixture, Heitz, Hill & McGuire 2018, section 5) over many
-// shading points at once, for one light of any shape but a textured rectangle: Google Highway kernels for SSE4 / AVX2 /
-// AVX-512 (util/simd_isa.h picks one), lanes = pixels of a tile, masks instead of branches.
+// shading points at once, for one light of any shape but a polygon other than a rectangle: Google Highway kernels for
+// SSE4 / AVX2 / AVX-512 (util/simd_isa.h picks one), lanes = pixels of a tile, masks instead of branches.
 //
 // Per lane, as the scalar reference: the probabilities P_diff, P_brdf from the analytic terms,
 // the strategy (lobe or light, then which lobe) from uStrategy, the direction (cosine lobe,
@@ -33,8 +33,8 @@
 
 namespace penumbra {
 
-// A light as the sampling kernel reads it (once per light and frame): a rectangle, sphere, disk
-// or tube.
+// A light as the sampling kernel reads it (once per light and frame): a rectangle (textured or
+// not), sphere, disk or tube.
 struct SamplingLight {
   float v[4][3] = {};                    // vertices, counter-clockwise about the normal
   float n[3] = {};                       // unit normal
@@ -55,15 +55,18 @@ struct SamplingLight {
   // the side's share of the area 2 pi r L / A.
   bool tube = false;
   float end0[3] = {}, end1[3] = {}, axis[3] = {}, unit[3] = {}, length = 0, sideShare = 0;
+  // A textured rectangle's texture (AreaLight::SampleTextured's mixture: SampleShadowRaysSimd
+  // draws the texture half's points and weighs the kernel's results by the texture).
+  const LightTexture* texture = nullptr;
 
   explicit SamplingLight(const AreaLight& light);
   SamplingLight() = default;
 };
 
-// Whether the SIMD sampling kernel handles this light: every untextured rectangle, sphere, disk
-// and tube (other polygons and textured rectangles stay scalar).
+// Whether the SIMD sampling kernel handles this light: every rectangle (textured or not), sphere,
+// disk and tube (other polygons stay scalar).
 inline bool SimdSamplingSupports(const AreaLight& light) {
-  return !light.Texture() && (light.Shape() != LightShape::Polygon || light.IsRectangle());
+  return light.Shape() != LightShape::Polygon || light.IsRectangle();
 }
 
 // The light-independent per-point inputs, SoA, padded like AnalyticPoints.
@@ -132,6 +135,10 @@ struct SamplingNumbers {
 struct SamplingResults {
   std::vector<float> hit, wx, wy, wz, pdf, distance, valueR, valueG, valueB;
   std::vector<float> doublePoint[3];  // scratch: the light samples of the NeedsDouble lanes
+  // Scratch of a textured rectangle: the numbers with the mixture's choice taken out of u0, and
+  // the lanes whose light sample is the texture's (1) with its point.
+  SamplingNumbers textureNumbers;
+  std::vector<float> fromTexture, texturePoint[3];
   void Resize(size_t padded);
 };
 
@@ -151,7 +158,10 @@ void SetSamplingPointsSimd(SimdIsa isa, const SurfacePoints& in, const AnalyticP
 // The set-up for every point: diffuseIntegral, specularIntegral are I_D, I_S (AnalyticTermsSoA).
 void SetupSamplingSimd(SimdIsa isa, const SamplingPoints& points, const SamplingLight& light,
                        const float* diffuseIntegral, const float* specularIntegral, SamplingSetup& out);
-// One sample per point from the numbers.
+// One sample per point from the numbers. A textured rectangle's mixture (AreaLight::SampleTextured)
+// takes three steps: its texture half's points are drawn per lane (a search of the texture's CDF),
+// the kernel samples and weighs the rectangle as an untextured one, and each lane that reaches
+// the light is then weighed by the texture's radiance there and the mixture's density.
 void SampleShadowRaysSimd(SimdIsa isa, const SamplingPoints& points, const SamplingLight& light,
                           const SamplingSetup& setup, const SamplingNumbers& numbers, SamplingResults& out);
 // The shadow rays of those samples at every point (misses included: the caller keeps the
